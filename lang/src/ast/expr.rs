@@ -1,0 +1,217 @@
+//! Expressions: constants, variables, function calls and the special forms whose arguments are
+//! not plain expressions (`if`, `while`, `loop-for-count`, `switch`, `progn$`/`foreach`, `bind`
+//! and the fact-set and instance-set query functions).
+
+use crate::source::Span;
+
+/// A name as written, with where it was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Name {
+    pub text: String,
+    pub span: Span,
+}
+
+/// A constant as CLIPS reads it. SYMBOL, STRING and INSTANCE-NAME stay distinct.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Literal {
+    Symbol(String),
+    /// The string's contents, escapes already decoded.
+    String(String),
+    Integer(i64),
+    Float(f64),
+    /// The instance name without its brackets.
+    InstanceName(String),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    Literal(Literal),
+    /// `?x`; the name is stored without the `?`.
+    Variable(String),
+    /// `$?x`.
+    MultiVariable(String),
+    /// `?*x*`; the name is stored without `?*` and `*`.
+    Global(String),
+    /// `$?*x*`.
+    MultiGlobal(String),
+    Call(Call),
+    If(Box<If>),
+    While(Box<While>),
+    LoopForCount(Box<LoopForCount>),
+    Switch(Box<Switch>),
+    /// `(progn$ ...)` and `(foreach ...)`.
+    Foreach(Box<Foreach>),
+    Bind(Box<Bind>),
+    /// `(do-for-fact ...)` and the other fact-set and instance-set queries.
+    Query(Box<Query>),
+}
+
+/// `(name arg*)`. For `assert`, `modify` and the like, the arguments are kept as calls too:
+/// whether `(slot 1)` is a slot or a nested call depends on the templates, which the compiler
+/// knows and the reader does not.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Call {
+    pub name: Name,
+    pub args: Vec<Expr>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct If {
+    pub condition: Expr,
+    pub then_actions: Vec<Expr>,
+    /// `None` when there is no `else`.
+    pub else_actions: Option<Vec<Expr>>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct While {
+    pub condition: Expr,
+    pub body: Vec<Expr>,
+}
+
+/// `(loop-for-count <end> ...)`, `(loop-for-count (?i <end>) ...)` or
+/// `(loop-for-count (?i <start> <end>) ...)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoopForCount {
+    pub variable: Option<Name>,
+    /// `None` means the default start, 1.
+    pub start: Option<Expr>,
+    pub end: Expr,
+    pub body: Vec<Expr>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Switch {
+    pub subject: Expr,
+    pub cases: Vec<SwitchCase>,
+    pub default: Option<Vec<Expr>>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SwitchCase {
+    pub value: Expr,
+    pub actions: Vec<Expr>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ForeachForm {
+    /// `(progn$ (?x <expr>*) ...)` or `(progn$ <expr> ...)`.
+    Progn,
+    /// `(foreach ?x <expr>* ...)`.
+    Foreach,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Foreach {
+    pub form: ForeachForm,
+    /// The loop variable; `progn$` may omit it.
+    pub variable: Option<Name>,
+    pub list: Expr,
+    pub body: Vec<Expr>,
+}
+
+/// `(bind ?x <expr>*)` or `(bind ?*g* <expr>*)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bind {
+    pub target: BindTarget,
+    pub values: Vec<Expr>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum BindTarget {
+    Local(Name),
+    Global(Name),
+}
+
+/// The query functions, each with its CLIPS name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum QueryKind {
+    AnyFact,
+    FindFact,
+    FindAllFacts,
+    DoForFact,
+    DoForAllFacts,
+    DelayedDoForAllFacts,
+    AnyInstance,
+    FindInstance,
+    FindAllInstances,
+    DoForInstance,
+    DoForAllInstances,
+    DelayedDoForAllInstances,
+}
+
+impl QueryKind {
+    pub const ALL: [QueryKind; 12] = [
+        QueryKind::AnyFact,
+        QueryKind::FindFact,
+        QueryKind::FindAllFacts,
+        QueryKind::DoForFact,
+        QueryKind::DoForAllFacts,
+        QueryKind::DelayedDoForAllFacts,
+        QueryKind::AnyInstance,
+        QueryKind::FindInstance,
+        QueryKind::FindAllInstances,
+        QueryKind::DoForInstance,
+        QueryKind::DoForAllInstances,
+        QueryKind::DelayedDoForAllInstances,
+    ];
+
+    pub fn clips_name(self) -> &'static str {
+        match self {
+            QueryKind::AnyFact => "any-factp",
+            QueryKind::FindFact => "find-fact",
+            QueryKind::FindAllFacts => "find-all-facts",
+            QueryKind::DoForFact => "do-for-fact",
+            QueryKind::DoForAllFacts => "do-for-all-facts",
+            QueryKind::DelayedDoForAllFacts => "delayed-do-for-all-facts",
+            QueryKind::AnyInstance => "any-instancep",
+            QueryKind::FindInstance => "find-instance",
+            QueryKind::FindAllInstances => "find-all-instances",
+            QueryKind::DoForInstance => "do-for-instance",
+            QueryKind::DoForAllInstances => "do-for-all-instances",
+            QueryKind::DelayedDoForAllInstances => "delayed-do-for-all-instances",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<QueryKind> {
+        QueryKind::ALL.into_iter().find(|k| k.clips_name() == name)
+    }
+
+    /// True for the forms that take actions after the query.
+    pub fn has_actions(self) -> bool {
+        matches!(
+            self,
+            QueryKind::DoForFact
+                | QueryKind::DoForAllFacts
+                | QueryKind::DelayedDoForAllFacts
+                | QueryKind::DoForInstance
+                | QueryKind::DoForAllInstances
+                | QueryKind::DelayedDoForAllInstances
+        )
+    }
+}
+
+/// `(do-for-fact ((?f t1 t2) (?g t3)) <query> <action>*)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Query {
+    pub kind: QueryKind,
+    pub templates: Vec<QueryTemplate>,
+    pub query: Expr,
+    pub actions: Vec<Expr>,
+}
+
+/// `(?f t1 t2)`: a member variable and the templates (or classes) it ranges over.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QueryTemplate {
+    pub variable: Name,
+    /// Template names; a template may also be given by an expression, as CLIPS allows.
+    pub templates: Vec<Expr>,
+    pub span: Span,
+}

@@ -1,0 +1,101 @@
+//! Diagnostics: what went wrong, where, and under which CLIPS error id.
+//!
+//! A [`Diagnostic`] holds data only; two renderers turn it into text. [`render_clips`] prints
+//! exactly what CLIPS 6.4 prints (`[PRNTUTIL2] file.clp, Line 3: Syntax Error: ...` followed by
+//! the `ERROR:` echo of the construct); [`Report`] adapts it to miette, which underlines the
+//! offending code with file, line and column.
+
+mod id;
+mod render;
+
+pub use id::ErrorId;
+pub use render::{render_clips, ClipsLocation, Report};
+
+use crate::source::Span;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// One problem found while reading (or, in the runtime, compiling or running) CLIPS code.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    pub severity: Severity,
+    /// The CLIPS error id, where CLIPS has one.
+    pub id: Option<ErrorId>,
+    /// The message exactly as CLIPS words it, without the id prefix.
+    pub message: String,
+    /// Where the problem was detected: the token CLIPS stopped at.
+    pub span: Span,
+    /// A short note shown under the underline (clipsx's own wording).
+    pub label: Option<String>,
+    /// Other places worth showing, e.g. where an unclosed form was opened.
+    pub related: Vec<(Span, String)>,
+    pub help: Option<String>,
+    /// The construct text CLIPS echoes after `ERROR:` (its pretty-print buffer at the point of
+    /// failure); `None` for errors outside a construct.
+    pub echo: Option<String>,
+    /// CLIPS starts most error reports with an empty line; a few (warnings, `[COMMLINE1]`)
+    /// start directly.
+    pub newline_before: bool,
+}
+
+impl Diagnostic {
+    pub fn error(id: Option<ErrorId>, message: impl Into<String>, span: Span) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Error,
+            id,
+            message: message.into(),
+            span,
+            label: None,
+            related: Vec::new(),
+            help: None,
+            echo: None,
+            newline_before: true,
+        }
+    }
+
+    pub fn warning(id: Option<ErrorId>, message: impl Into<String>, span: Span) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Warning,
+            newline_before: false,
+            ..Diagnostic::error(id, message, span)
+        }
+    }
+
+    /// Drops the empty line CLIPS prints before most reports.
+    pub fn without_newline(mut self) -> Diagnostic {
+        self.newline_before = false;
+        self
+    }
+
+    /// `[PRNTUTIL2] Syntax Error:  Check appropriate syntax for <what>.`
+    pub fn syntax(what: &str, span: Span) -> Diagnostic {
+        Diagnostic::error(
+            Some(ErrorId::PRNTUTIL2),
+            format!("Syntax Error:  Check appropriate syntax for {what}."),
+            span,
+        )
+    }
+
+    pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
+        self.label = Some(label.into());
+        self
+    }
+
+    pub fn with_related(mut self, span: Span, note: impl Into<String>) -> Diagnostic {
+        self.related.push((span, note.into()));
+        self
+    }
+
+    pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}

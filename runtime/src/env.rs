@@ -1,0 +1,280 @@
+//! The environment: one independent CLIPS world (its constructs, globals, functions and
+//! router). Several can live in one process; nothing is global.
+
+use crate::function::{Args, Registry};
+use crate::router::{Output, Router, StdStreams};
+use crate::value::Value;
+use clipsx_lang::ast::{Deffunction, Defrule, Deffacts, Deftemplate, Expr};
+use clipsx_lang::diagnostic::{render_clips, ClipsLocation, Diagnostic, ErrorId};
+use clipsx_lang::parser::{SlotShape, TemplateShape};
+use clipsx_lang::{Arity, ParseEnv, SourceFile, Span};
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// A defined global variable.
+pub struct Global {
+    pub name: String,
+    pub value: Value,
+    /// The expression that gives its value at `(reset)`.
+    pub initial: Expr,
+    pub pretty: String,
+}
+
+/// A construct kept by name, in definition order.
+pub struct Named<T> {
+    pub name: String,
+    pub def: Arc<T>,
+    pub pretty: String,
+}
+
+/// Constructs of one kind, by name, in definition order.
+pub struct Table<T> {
+    items: Vec<Named<T>>,
+    index: HashMap<String, usize>,
+}
+
+impl<T> Default for Table<T> {
+    fn default() -> Self {
+        Table { items: Vec::new(), index: HashMap::new() }
+    }
+}
+
+impl<T> Table<T> {
+    /// Adds `def`, replacing a construct of the same name in place.
+    pub fn define(&mut self, name: &str, def: T, pretty: String) {
+        let named = Named { name: name.to_string(), def: Arc::new(def), pretty };
+        match self.index.get(name) {
+            Some(&i) => self.items[i] = named,
+            None => {
+                self.index.insert(name.to_string(), self.items.len());
+                self.items.push(named);
+            }
+        }
+    }
+
+    pub fn get(&self, name: &str) -> Option<&Named<T>> {
+        self.index.get(name).map(|&i| &self.items[i])
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Named<T>> {
+        self.items.iter()
+    }
+
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    pub fn clear(&mut self) {
+        self.items.clear();
+        self.index.clear();
+    }
+}
+
+/// The defined globals, by name, in definition order.
+#[derive(Default)]
+pub struct Globals {
+    items: Vec<Global>,
+    index: HashMap<String, usize>,
+}
+
+impl Globals {
+    /// Defines (or redefines in place) a global.
+    pub fn define(&mut self, global: Global) {
+        match self.index.get(&global.name) {
+            Some(&i) => self.items[i] = global,
+            None => {
+                self.index.insert(global.name.clone(), self.items.len());
+                self.items.push(global);
+            }
+        }
+    }
+
+    pub fn get(&self, name: &str) -> Option<&Global> {
+        self.index.get(name).map(|&i| &self.items[i])
+    }
+
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut Global> {
+        self.index.get(name).map(|&i| &mut self.items[i])
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Global> {
+        self.items.iter()
+    }
+
+    pub fn clear(&mut self) {
+        self.items.clear();
+        self.index.clear();
+    }
+}
+
+/// What is being loaded, so that messages can name the file (as CLIPS does during `load`).
+pub(crate) struct Loading {
+    pub file: Arc<SourceFile>,
+    /// Where the construct being processed ends, for CLIPS's "Line N".
+    pub at: Span,
+}
+
+pub struct Environment {
+    pub(crate) router: Router,
+    pub(crate) functions: Registry,
+    pub(crate) deffunctions: Table<Deffunction>,
+    pub(crate) templates: Table<Deftemplate>,
+    pub(crate) rules: Table<Defrule>,
+    pub(crate) deffacts: Table<Deffacts>,
+    pub(crate) globals: Globals,
+    pub(crate) modules: Vec<String>,
+    pub(crate) current_module: usize,
+    pub(crate) loading: Vec<Loading>,
+    pub(crate) call_depth: usize,
+    pub(crate) exit_code: Option<i32>,
+}
+
+impl Environment {
+    /// An environment with no functions at all, writing to the process's streams. Install a
+    /// function library (the `clipsx-stdlib` crate) before use.
+    pub fn new_raw() -> Environment {
+        Environment {
+            router: Router::new(Box::new(StdStreams)),
+            functions: Registry::default(),
+            deffunctions: Table::default(),
+            templates: Table::default(),
+            rules: Table::default(),
+            deffacts: Table::default(),
+            globals: Globals::default(),
+            modules: vec!["MAIN".to_string()],
+            current_module: 0,
+            loading: Vec::new(),
+            call_depth: 0,
+            exit_code: None,
+        }
+    }
+
+    pub fn functions_mut(&mut self) -> &mut Registry {
+        &mut self.functions
+    }
+
+    pub fn functions(&self) -> &Registry {
+        &self.functions
+    }
+
+    pub fn set_output(&mut self, output: Box<dyn Output>) {
+        self.router.set_output(output);
+    }
+
+    /// Writes `text` to the logical name `name` (`t`, `stdout`, `stderr`, ...).
+    pub fn write(&mut self, name: &str, text: &str) {
+        self.router.write(name, text);
+    }
+
+    pub fn flush(&mut self) {
+        self.router.flush();
+    }
+
+    /// Set by `(exit)`; the console stops reading commands.
+    pub fn exit_code(&self) -> Option<i32> {
+        self.exit_code
+    }
+
+    pub fn request_exit(&mut self, code: i32) {
+        self.exit_code = Some(code);
+    }
+
+    pub fn current_module_name(&self) -> &str {
+        &self.modules[self.current_module]
+    }
+
+    pub fn global(&self, name: &str) -> Option<&Value> {
+        self.globals.get(name).map(|g| &g.value)
+    }
+
+    pub fn templates(&self) -> &Table<Deftemplate> {
+        &self.templates
+    }
+
+    pub fn rules(&self) -> &Table<Defrule> {
+        &self.rules
+    }
+
+    pub fn deffacts(&self) -> &Table<Deffacts> {
+        &self.deffacts
+    }
+
+    pub fn deffunctions(&self) -> &Table<Deffunction> {
+        &self.deffunctions
+    }
+
+    /// Prints a diagnostic as CLIPS does, naming the file when one is being loaded.
+    pub fn report(&mut self, diag: &Diagnostic) {
+        let text = match self.loading.last() {
+            Some(l) => render_clips(diag, ClipsLocation::Loading(&l.file)),
+            None => render_clips(diag, ClipsLocation::Command),
+        };
+        let name = if diag.is_error() { "stderr" } else { "stdwrn" };
+        self.router.write(name, &text);
+    }
+
+    /// Reports a run-time error (the id, its message, no echo) and returns the unwind that
+    /// stops evaluation.
+    pub fn error(&mut self, id: ErrorId, message: impl Into<String>) -> crate::eval::Unwind {
+        let span = self.loading.last().map_or(Span::default(), |l| l.at);
+        let diag = Diagnostic::error(Some(id), message, span).without_newline();
+        self.report(&diag);
+        crate::eval::Unwind::Error
+    }
+
+    /// `[ARGACCES2]`: argument `index` (0-based) of the call is not of an accepted type.
+    pub fn type_error(&mut self, args: &Args, index: usize, expected: &str) -> crate::eval::Unwind {
+        let message = format!(
+            "Function '{}' expected argument #{} to be of type {}.",
+            args.function,
+            index + 1,
+            expected
+        );
+        self.error(ErrorId::new("ARGACCES", 2), message)
+    }
+
+    /// What the reader may ask about this environment.
+    pub fn parse_env(&self) -> EnvView<'_> {
+        EnvView { env: self }
+    }
+}
+
+/// The environment as the reader sees it: which functions, modules and templates exist.
+pub struct EnvView<'a> {
+    env: &'a Environment,
+}
+
+impl ParseEnv for EnvView<'_> {
+    fn current_module(&self) -> &str {
+        self.env.current_module_name()
+    }
+
+    fn function_arity(&self, name: &str) -> Option<Arity> {
+        if let Some(f) = self.env.deffunctions.get(name) {
+            let n = f.def.params.len();
+            return Some(if f.def.rest.is_some() { Arity::at_least(n) } else { Arity::exactly(n) });
+        }
+        self.env.functions.lookup(name).map(|id| self.env.functions.get(id).arity)
+    }
+
+    fn module_exists(&self, name: &str) -> bool {
+        self.env.modules.iter().any(|m| m == name)
+    }
+
+    fn template_shape(&self, name: &str) -> TemplateShape {
+        match self.env.templates.get(name) {
+            Some(t) => TemplateShape::Slots(
+                t.def
+                    .slots
+                    .iter()
+                    .map(|s| SlotShape { name: s.name.text.clone(), multi: s.multi })
+                    .collect(),
+            ),
+            None => TemplateShape::Ordered,
+        }
+    }
+}

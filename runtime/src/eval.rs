@@ -1,0 +1,342 @@
+//! The expression evaluator: variables, calls (builtins and deffunctions) and the special
+//! forms. Errors are reported through the router where they happen, as in CLIPS, and then
+//! unwind the evaluation with [`Unwind::Error`].
+
+use crate::env::Environment;
+use crate::function::{Args, Implementation};
+use crate::value::{Multifield, Value};
+use clipsx_lang::ast::*;
+use clipsx_lang::diagnostic::ErrorId;
+use std::sync::Arc;
+
+/// The deepest nesting of deffunction calls; deeper recursion is an error, not a crash.
+pub const MAX_CALL_DEPTH: usize = 512;
+
+/// Why an evaluation stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Unwind {
+    /// An error was reported; everything up to the command is abandoned.
+    Error,
+    /// `(return <value>)` from a deffunction or rule.
+    Return(Value),
+    /// `(break)` out of a loop.
+    Break,
+}
+
+pub type Eval<T = Value> = Result<T, Unwind>;
+
+/// The local variables of one deffunction call, rule firing or command.
+#[derive(Default, Debug)]
+pub struct Frame {
+    locals: Vec<(String, Value)>,
+}
+
+impl Frame {
+    pub fn new() -> Frame {
+        Frame::default()
+    }
+
+    pub fn get(&self, name: &str) -> Option<&Value> {
+        self.locals.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v)
+    }
+
+    pub fn set(&mut self, name: &str, value: Value) {
+        match self.locals.iter_mut().rev().find(|(n, _)| n == name) {
+            Some(slot) => slot.1 = value,
+            None => self.locals.push((name.to_string(), value)),
+        }
+    }
+
+    /// Removes a binding (a loop variable going out of scope).
+    fn unset(&mut self, name: &str) {
+        if let Some(i) = self.locals.iter().rposition(|(n, _)| n == name) {
+            self.locals.remove(i);
+        }
+    }
+}
+
+impl Environment {
+    pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
+        match &expr.kind {
+            ExprKind::Literal(lit) => Ok(literal_value(lit)),
+            ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {
+                Some(v) => Ok(v.clone()),
+                None => Err(self.error(ErrorId::new("EVALUATN", 1), format!("Variable ?{name} is unbound."))),
+            },
+            ExprKind::Global(name) | ExprKind::MultiGlobal(name) => match self.global(name) {
+                Some(v) => Ok(v.clone()),
+                None => Err(self.error(
+                    ErrorId::new("GLOBLDEF", 1),
+                    format!("Global variable ?*{name}* is unbound."),
+                )),
+            },
+            ExprKind::Call(call) => self.call(call, frame),
+            ExprKind::If(form) => {
+                if self.eval(&form.condition, frame)?.is_true() {
+                    self.eval_actions(&form.then_actions, frame)
+                } else if let Some(actions) = &form.else_actions {
+                    self.eval_actions(actions, frame)
+                } else {
+                    Ok(Value::boolean(false))
+                }
+            }
+            ExprKind::While(form) => {
+                while self.eval(&form.condition, frame)?.is_true() {
+                    match self.eval_actions(&form.body, frame) {
+                        Err(Unwind::Break) => break,
+                        other => other?,
+                    };
+                }
+                Ok(Value::boolean(false))
+            }
+            ExprKind::LoopForCount(form) => self.loop_for_count(form, frame),
+            ExprKind::Switch(form) => self.switch(form, frame),
+            ExprKind::Foreach(form) => self.foreach(form, frame),
+            ExprKind::Bind(form) => self.bind(form, frame),
+            ExprKind::Query(query) => self.query(query, frame),
+        }
+    }
+
+    /// Evaluates actions in order; the value is the last one's (FALSE when there are none).
+    pub fn eval_actions(&mut self, actions: &[Expr], frame: &mut Frame) -> Eval {
+        let mut last = Value::boolean(false);
+        for action in actions {
+            last = self.eval(action, frame)?;
+        }
+        Ok(last)
+    }
+
+    fn call(&mut self, call: &Call, frame: &mut Frame) -> Eval {
+        let name = call.name.text.as_str();
+        if let Some(def) = self.deffunctions.get(name).map(|d| Arc::clone(&d.def)) {
+            let values = self.eval_args(&call.args, frame)?;
+            return self.call_deffunction(name, &def, values);
+        }
+        let Some(id) = self.functions.lookup(name) else {
+            return Err(self.error(
+                ErrorId::new("EVALUATN", 2),
+                format!("No function, generic function or deffunction of name {name} exists for external call."),
+            ));
+        };
+        match self.functions.get(id).implementation {
+            Implementation::Strict(f) => {
+                let values = self.eval_args(&call.args, frame)?;
+                f(self, &Args { function: name, values })
+            }
+            Implementation::Lazy(f) => f(self, frame, &call.args),
+            Implementation::SpecialForm => self.special_call(name, &call.args, frame),
+        }
+    }
+
+    /// The calls the reader keeps in call shape but that control evaluation.
+    fn special_call(&mut self, name: &str, args: &[Expr], frame: &mut Frame) -> Eval {
+        match name {
+            "return" => {
+                let value = match args.first() {
+                    Some(e) => self.eval(e, frame)?,
+                    None => Value::Void,
+                };
+                Err(Unwind::Return(value))
+            }
+            "break" => Err(Unwind::Break),
+            _ => self.eval_actions(args, frame),
+        }
+    }
+
+    /// Evaluates arguments, splicing `$?x` multifield arguments into the list as CLIPS's
+    /// sequence expansion does.
+    pub fn eval_args(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
+        let mut values = Vec::with_capacity(args.len());
+        for arg in args {
+            let value = self.eval(arg, frame)?;
+            match (&arg.kind, value) {
+                (ExprKind::MultiVariable(_) | ExprKind::MultiGlobal(_), Value::Multifield(m)) => {
+                    values.extend(m.as_slice().iter().cloned())
+                }
+                (_, v) => values.push(v),
+            }
+        }
+        Ok(values)
+    }
+
+    pub fn call_deffunction(&mut self, name: &str, def: &Deffunction, values: Vec<Value>) -> Eval {
+        if self.call_depth >= MAX_CALL_DEPTH {
+            return Err(self.error(
+                ErrorId::new("CLIPSX", 1),
+                format!("Deffunction calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
+            ));
+        }
+        let mut frame = Frame::new();
+        let mut values = values.into_iter();
+        for param in &def.params {
+            frame.set(&param.text, values.next().unwrap_or(Value::Void));
+        }
+        if let Some(rest) = &def.rest {
+            frame.set(&rest.text, Value::Multifield(Multifield::new(values.collect())));
+        }
+        self.call_depth += 1;
+        let result = self.eval_actions(&def.body, &mut frame);
+        self.call_depth -= 1;
+        match result {
+            Ok(v) | Err(Unwind::Return(v)) => Ok(v),
+            Err(Unwind::Break) => Ok(Value::boolean(false)),
+            Err(Unwind::Error) => {
+                self.error(
+                    ErrorId::new("PRCCODE", 4),
+                    format!("Execution halted during the actions of deffunction '{name}'."),
+                );
+                Err(Unwind::Error)
+            }
+        }
+    }
+
+    fn integer_of(&mut self, expr: &Expr, frame: &mut Frame, function: &str, index: usize) -> Eval<i64> {
+        match self.eval(expr, frame)? {
+            Value::Integer(i) => Ok(i),
+            Value::Float(f) => Ok(f as i64),
+            _ => {
+                let args = Args { function, values: Vec::new() };
+                Err(self.type_error(&args, index, "integer"))
+            }
+        }
+    }
+
+    fn loop_for_count(&mut self, form: &LoopForCount, frame: &mut Frame) -> Eval {
+        let start = match &form.start {
+            Some(e) => self.integer_of(e, frame, "loop-for-count", 0)?,
+            None => 1,
+        };
+        let end = self.integer_of(&form.end, frame, "loop-for-count", 1)?;
+        let mut i = start;
+        while i <= end {
+            if let Some(var) = &form.variable {
+                frame.set(&var.text, Value::Integer(i));
+            }
+            match self.eval_actions(&form.body, frame) {
+                Err(Unwind::Break) => break,
+                other => other?,
+            };
+            i += 1;
+        }
+        if let Some(var) = &form.variable {
+            frame.unset(&var.text);
+        }
+        Ok(Value::boolean(false))
+    }
+
+    fn switch(&mut self, form: &Switch, frame: &mut Frame) -> Eval {
+        let subject = self.eval(&form.subject, frame)?;
+        for case in &form.cases {
+            if self.eval(&case.value, frame)? == subject {
+                return self.eval_actions(&case.actions, frame);
+            }
+        }
+        match &form.default {
+            Some(actions) => self.eval_actions(actions, frame),
+            None => Ok(Value::boolean(false)),
+        }
+    }
+
+    fn foreach(&mut self, form: &Foreach, frame: &mut Frame) -> Eval {
+        let list = match self.eval(&form.list, frame)? {
+            Value::Multifield(m) => m,
+            other => Multifield::new(vec![other]),
+        };
+        let var = form.variable.as_ref().map(|v| v.text.clone());
+        let index_name = var.as_ref().map(|v| format!("{v}-index"));
+        let mut result = Ok(Value::boolean(false));
+        for (i, value) in list.as_slice().iter().enumerate() {
+            if let (Some(v), Some(ix)) = (&var, &index_name) {
+                frame.set(v, value.clone());
+                frame.set(ix, Value::Integer(i as i64 + 1));
+            }
+            match self.eval_actions(&form.body, frame) {
+                Err(Unwind::Break) => break,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+                Ok(_) => {}
+            }
+        }
+        if let (Some(v), Some(ix)) = (&var, &index_name) {
+            frame.unset(v);
+            frame.unset(ix);
+        }
+        result
+    }
+
+    fn bind(&mut self, form: &Bind, frame: &mut Frame) -> Eval {
+        let mut values = self.eval_args(&form.values, frame)?;
+        let value = match values.len() {
+            0 => None,
+            1 if !matches!(form.values[0].kind, ExprKind::MultiVariable(_)) => values.pop(),
+            _ => Some(Value::Multifield(Multifield::new(values))),
+        };
+        match &form.target {
+            BindTarget::Local(name) => match value {
+                Some(v) => {
+                    frame.set(&name.text, v.clone());
+                    Ok(v)
+                }
+                None => {
+                    frame.unset(&name.text);
+                    Ok(Value::boolean(false))
+                }
+            },
+            BindTarget::Global(name) => {
+                let v = match value {
+                    Some(v) => v,
+                    None => match self.globals.get(&name.text) {
+                        Some(g) => {
+                            let initial = g.initial.clone();
+                            self.eval(&initial, &mut Frame::new())?
+                        }
+                        None => Value::boolean(false),
+                    },
+                };
+                if !self.set_global(&name.text, v.clone()) {
+                    return Err(self.error(
+                        ErrorId::new("GLOBLDEF", 1),
+                        format!("Global variable ?*{}* is unbound.", name.text),
+                    ));
+                }
+                Ok(v)
+            }
+        }
+    }
+
+    /// The fact-set queries. There is no fact base yet (see the engine issue), so every
+    /// query ranges over no facts: nothing matches and no action runs.
+    fn query(&mut self, query: &Query, _frame: &mut Frame) -> Eval {
+        Ok(match query.kind {
+            QueryKind::AnyFact | QueryKind::AnyInstance => Value::boolean(false),
+            QueryKind::FindFact
+            | QueryKind::FindAllFacts
+            | QueryKind::FindInstance
+            | QueryKind::FindAllInstances => Value::Multifield(Multifield::default()),
+            _ => Value::boolean(false),
+        })
+    }
+
+    /// Sets a defined global; false if there is none of that name.
+    pub fn set_global(&mut self, name: &str, value: Value) -> bool {
+        match self.globals.get_mut(name) {
+            Some(g) => {
+                g.value = value;
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+pub fn literal_value(lit: &Literal) -> Value {
+    match lit {
+        Literal::Symbol(s) => Value::symbol(s),
+        Literal::String(s) => Value::string(s),
+        Literal::Integer(i) => Value::Integer(*i),
+        Literal::Float(f) => Value::Float(*f),
+        Literal::InstanceName(s) => Value::InstanceName(s.as_str().into()),
+    }
+}

@@ -1,0 +1,19 @@
+//! The clipsx runtime: an [`Environment`] that reads constructs and commands, keeps their
+//! definitions, evaluates expressions and writes all output through its router.
+//!
+//! The runtime has no functions of its own; the function library (`clipsx-stdlib`) installs
+//! them. The fact base, the Rete matcher and the agenda come with the engine issue.
+
+pub mod define;
+pub mod env;
+pub mod eval;
+pub mod function;
+pub mod load;
+pub mod router;
+pub mod value;
+
+pub use env::Environment;
+pub use eval::{Eval, Frame, Unwind};
+pub use function::{Args, Registry};
+pub use load::BatchMode;
+pub use value::{Multifield, Value};

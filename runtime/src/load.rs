@@ -1,0 +1,198 @@
+//! Reading code into an environment: `load` (constructs only), `batch` (commands, as if typed
+//! at the console) and single commands. Every message is printed as CLIPS prints it.
+
+use crate::env::{Environment, Loading};
+use crate::eval::{Frame, Unwind};
+use crate::value::Value;
+use clipsx_lang::ast::{Construct, ConstructKind, Item};
+use clipsx_lang::command::batch_commands;
+use clipsx_lang::{Parser, SourceFile};
+use std::sync::Arc;
+
+/// How a batch file is run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BatchMode {
+    /// `batch*` / `-f2`: commands run silently.
+    Silent,
+    /// `batch` / `-f`: each command is echoed after a `CLIPS> ` prompt, with its result.
+    Echo,
+}
+
+/// The prompt CLIPS's console prints.
+pub const PROMPT: &str = "CLIPS> ";
+
+impl Environment {
+    /// `(load FILE)` (`progress` true: a mark per construct) or `(load* FILE)`. Returns
+    /// `Ok(true)` when every construct loaded, `Err` when the file cannot be read.
+    pub fn load_file(&mut self, path: &str, progress: bool) -> std::io::Result<bool> {
+        let bytes = std::fs::read(path)?;
+        Ok(self.load_source(Arc::new(SourceFile::from_bytes(path, &bytes)), progress))
+    }
+
+    /// Loads constructs from text (`load-from-string`, tests, embedding).
+    pub fn load_source(&mut self, file: Arc<SourceFile>, progress: bool) -> bool {
+        let mut ok = true;
+        let mut parser = Parser::new(&file);
+        self.loading.push(Loading { file: Arc::clone(&file), at: Default::default() });
+        loop {
+            let result = {
+                let view = self.parse_env();
+                parser.next_construct(&view)
+            };
+            let Some(result) = result else { break };
+            if let Some(l) = self.loading.last_mut() {
+                l.at = clipsx_lang::Span::point(parser.last_end().saturating_sub(1));
+            }
+            if progress {
+                if let Some(keyword) = parser.last_construct_named() {
+                    self.write("stdout", progress_mark(keyword));
+                }
+            }
+            for warning in parser.take_warnings() {
+                self.report(&warning);
+            }
+            match result {
+                Ok(construct) => {
+                    if self.define(construct).is_err() {
+                        parser.abandon_construct();
+                        ok = false;
+                    }
+                }
+                Err(diag) => {
+                    self.report(&diag);
+                    ok = false;
+                }
+            }
+            if self.exit_code.is_some() {
+                break;
+            }
+        }
+        self.loading.pop();
+        if progress {
+            self.write("stdout", "\n");
+        }
+        ok
+    }
+
+    /// `(batch FILE)` / `(batch* FILE)`: runs the file's commands. `Err` when it cannot be
+    /// read.
+    pub fn batch_file(&mut self, path: &str, mode: BatchMode) -> std::io::Result<()> {
+        let bytes = std::fs::read(path)?;
+        self.batch_source(Arc::new(SourceFile::from_bytes(path, &bytes)), mode);
+        Ok(())
+    }
+
+    /// Runs every command of `file` as CLIPS's batch reader cuts them: a command ends with
+    /// the line that balances it, and only its first form runs.
+    pub fn batch_source(&mut self, file: Arc<SourceFile>, mode: BatchMode) {
+        for range in batch_commands(file.text()) {
+            if mode == BatchMode::Echo {
+                self.write("stdout", PROMPT);
+                self.write("stdout", &file.text()[range.clone()]);
+            }
+            self.run_command(&file, range, mode == BatchMode::Echo);
+            if self.exit_code.is_some() {
+                return;
+            }
+        }
+        if mode == BatchMode::Echo {
+            self.write("stdout", PROMPT);
+        }
+    }
+
+    /// Runs the first form of `file[range]` as a console command; `print_result` prints
+    /// its value as the interactive console does.
+    pub fn run_command(&mut self, file: &SourceFile, range: std::ops::Range<usize>, print_result: bool) {
+        let mut parser = Parser::with_range(file, range);
+        parser.set_completion_errors(false);
+        let item = {
+            let view = self.parse_env();
+            parser.next_command(&view)
+        };
+        for warning in parser.take_warnings() {
+            self.report(&warning);
+        }
+        match item {
+            None => {}
+            Some(Err(diag)) => self.report(&diag),
+            Some(Ok(Item::Construct(construct))) => self.define_command(construct, &mut parser),
+            Some(Ok(Item::Expr(expr))) => {
+                let result = self.eval(&expr, &mut Frame::new());
+                if let (Ok(value), true) = (result, print_result) {
+                    if value != Value::Void {
+                        let text = format!("{}\n", value.print_form());
+                        self.write("stdout", &text);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Defines a construct given as a command, with the rest of a multi-part construct.
+    fn define_command(&mut self, construct: Construct, parser: &mut Parser<'_>) {
+        let multi_part = matches!(construct.kind, ConstructKind::Defglobal(_));
+        if self.define(construct).is_err() {
+            return;
+        }
+        if multi_part {
+            loop {
+                let next = {
+                    let view = self.parse_env();
+                    parser.continue_construct(&view)
+                };
+                match next {
+                    None => break,
+                    Some(Err(diag)) => {
+                        self.report(&diag);
+                        break;
+                    }
+                    Some(Ok(part)) => {
+                        if self.define(part).is_err() {
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Evaluates one command given as text (the first form of it), printing nothing but
+    /// what the command prints. Returns its value, or `None` after an error.
+    pub fn eval_str(&mut self, text: &str) -> Option<Value> {
+        let file = SourceFile::new("command", text);
+        let mut parser = Parser::new(&file);
+        let item = {
+            let view = self.parse_env();
+            parser.next_command(&view)
+        };
+        match item? {
+            Err(diag) => {
+                self.report(&diag);
+                None
+            }
+            Ok(Item::Construct(c)) => self.define(c).ok().map(|_| Value::Void),
+            Ok(Item::Expr(expr)) => match self.eval(&expr, &mut Frame::new()) {
+                Ok(v) | Err(Unwind::Return(v)) => Some(v),
+                Err(_) => None,
+            },
+        }
+    }
+}
+
+/// The character CLIPS's `load` prints for each construct.
+fn progress_mark(keyword: &str) -> &'static str {
+    match keyword {
+        "deftemplate" => "%",
+        "defrule" => "*",
+        "deffacts" => "$",
+        "defglobal" => ":",
+        "deffunction" => "!",
+        "defmodule" => "+",
+        "defgeneric" => "^",
+        "defmethod" => "&",
+        "defclass" => "#",
+        "definstances" => "@",
+        "defmessage-handler" => "~",
+        _ => "",
+    }
+}

@@ -1,0 +1,163 @@
+//! Runtime values, as CLIPS has them: SYMBOL, STRING and INSTANCE-NAME stay distinct types,
+//! INTEGER is 64-bit, FLOAT is a double, and multifields are immutable sequences that are
+//! cheap to share.
+
+use clipsx_lang::number::{format_float, string_print_form};
+use std::fmt;
+use std::sync::Arc;
+
+/// Text shared between values without copying.
+pub type Atom = Arc<str>;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    /// The "no value" result of functions such as `printout`.
+    Void,
+    Symbol(Atom),
+    String(Atom),
+    InstanceName(Atom),
+    Integer(i64),
+    Float(f64),
+    Multifield(Multifield),
+}
+
+/// An immutable sequence of single-field values.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Multifield(Arc<[Value]>);
+
+impl Multifield {
+    pub fn new(values: Vec<Value>) -> Multifield {
+        Multifield(values.into())
+    }
+
+    pub fn as_slice(&self) -> &[Value] {
+        &self.0
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl Value {
+    pub fn symbol(s: &str) -> Value {
+        Value::Symbol(Atom::from(s))
+    }
+
+    pub fn string(s: &str) -> Value {
+        Value::String(Atom::from(s))
+    }
+
+    pub fn boolean(b: bool) -> Value {
+        Value::symbol(if b { "TRUE" } else { "FALSE" })
+    }
+
+    /// CLIPS truth: everything but the symbol FALSE is true.
+    pub fn is_true(&self) -> bool {
+        !matches!(self, Value::Symbol(s) if &**s == "FALSE")
+    }
+
+    /// The CLIPS type name, as `(type ...)` returns it.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Void => "VOID",
+            Value::Symbol(_) => "SYMBOL",
+            Value::String(_) => "STRING",
+            Value::InstanceName(_) => "INSTANCE-NAME",
+            Value::Integer(_) => "INTEGER",
+            Value::Float(_) => "FLOAT",
+            Value::Multifield(_) => "MULTIFIELD",
+        }
+    }
+
+    /// The text of a symbol, string or instance name.
+    pub fn lexeme(&self) -> Option<&str> {
+        match self {
+            Value::Symbol(s) | Value::String(s) | Value::InstanceName(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The value as `printout` writes it: strings and symbols bare (multifields as in
+    /// [`Value::print_form`]).
+    pub fn display(&self) -> Display<'_> {
+        Display { value: self, style: Style::Raw }
+    }
+
+    /// The value as the console prints a result: strings quoted, multifields parenthesised.
+    pub fn print_form(&self) -> Display<'_> {
+        Display { value: self, style: Style::PrintForm }
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Style {
+    Raw,
+    PrintForm,
+}
+
+/// A value formatted in one of CLIPS's two styles.
+pub struct Display<'a> {
+    value: &'a Value,
+    style: Style,
+}
+
+impl fmt::Display for Display<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.value, self.style) {
+            (Value::Void, _) => Ok(()),
+            (Value::Symbol(s), _) => f.write_str(s),
+            (Value::String(s), Style::Raw) => f.write_str(s),
+            (Value::String(s), Style::PrintForm) => f.write_str(&string_print_form(s)),
+            (Value::InstanceName(s), _) => write!(f, "[{s}]"),
+            (Value::Integer(i), _) => write!(f, "{i}"),
+            (Value::Float(x), _) => f.write_str(&format_float(*x)),
+            (Value::Multifield(m), _) => {
+                f.write_str("(")?;
+                write_fields(f, m.as_slice())?;
+                f.write_str(")")
+            }
+        }
+    }
+}
+
+/// The fields of a multifield separated by spaces, strings quoted (`implode$`'s form).
+pub fn write_fields(f: &mut impl fmt::Write, values: &[Value]) -> fmt::Result {
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            f.write_str(" ")?;
+        }
+        write!(f, "{}", v.print_form())?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn printout_and_print_forms_differ_for_strings() {
+        let mf = Value::Multifield(Multifield::new(vec![
+            Value::symbol("a"),
+            Value::string("b c"),
+            Value::Float(2.0),
+            Value::Integer(-3),
+        ]));
+        assert_eq!(mf.display().to_string(), "(a \"b c\" 2.0 -3)");
+        assert_eq!(mf.print_form().to_string(), "(a \"b c\" 2.0 -3)");
+        assert_eq!(Value::string("x\"y").print_form().to_string(), "\"x\\\"y\"");
+        assert_eq!(Value::string("x\"y").display().to_string(), "x\"y");
+    }
+
+    #[test]
+    fn only_false_is_false() {
+        assert!(!Value::boolean(false).is_true());
+        assert!(Value::symbol("nil").is_true());
+        assert!(Value::Integer(0).is_true());
+    }
+}

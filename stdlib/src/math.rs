@@ -1,0 +1,110 @@
+//! Arithmetic and numeric comparison.
+
+use crate::args::{integer, number, Number};
+use clipsx_lang::diagnostic::ErrorId;
+use clipsx_lang::Arity;
+use clipsx_runtime::{Args, Environment, Eval, Registry, Value};
+
+pub fn install(r: &mut Registry) {
+    r.strict("+", Arity::at_least(2), add);
+    r.strict("-", Arity::at_least(2), subtract);
+    r.strict("*", Arity::at_least(2), multiply);
+    r.strict("/", Arity::at_least(2), divide);
+    r.strict("div", Arity::at_least(2), integer_divide);
+    r.strict("=", Arity::at_least(2), |e, a| compare(e, a, |o| o == std::cmp::Ordering::Equal));
+    r.strict("<>", Arity::at_least(2), not_equal);
+    r.strict("<", Arity::at_least(2), |e, a| compare(e, a, |o| o == std::cmp::Ordering::Less));
+    r.strict("<=", Arity::at_least(2), |e, a| compare(e, a, |o| o != std::cmp::Ordering::Greater));
+    r.strict(">", Arity::at_least(2), |e, a| compare(e, a, |o| o == std::cmp::Ordering::Greater));
+    r.strict(">=", Arity::at_least(2), |e, a| compare(e, a, |o| o != std::cmp::Ordering::Less));
+}
+
+/// Folds the arguments left to right; the result is an integer while every operand is one.
+fn fold(env: &mut Environment, args: &Args, int: fn(i64, i64) -> i64, float: fn(f64, f64) -> f64) -> Eval {
+    let mut acc = number(env, args, 0)?;
+    for i in 1..args.len() {
+        let next = number(env, args, i)?;
+        acc = match (acc, next) {
+            (Number::Integer(a), Number::Integer(b)) => Number::Integer(int(a, b)),
+            (a, b) => Number::Float(float(a.as_f64(), b.as_f64())),
+        };
+    }
+    Ok(acc.into_value())
+}
+
+fn add(env: &mut Environment, args: &Args) -> Eval {
+    fold(env, args, i64::wrapping_add, |a, b| a + b)
+}
+
+fn subtract(env: &mut Environment, args: &Args) -> Eval {
+    fold(env, args, i64::wrapping_sub, |a, b| a - b)
+}
+
+fn multiply(env: &mut Environment, args: &Args) -> Eval {
+    fold(env, args, i64::wrapping_mul, |a, b| a * b)
+}
+
+fn divide_by_zero(env: &mut Environment, function: &str) -> clipsx_runtime::Unwind {
+    env.error(ErrorId::new("PRNTUTIL", 7), format!("Attempt to divide by zero in '{function}' function."))
+}
+
+/// `/` always gives a float.
+fn divide(env: &mut Environment, args: &Args) -> Eval {
+    let mut acc = number(env, args, 0)?.as_f64();
+    for i in 1..args.len() {
+        let d = number(env, args, i)?.as_f64();
+        if d == 0.0 {
+            return Err(divide_by_zero(env, "/"));
+        }
+        acc /= d;
+    }
+    Ok(Value::Float(acc))
+}
+
+/// `div`: integer division of the integer parts.
+fn integer_divide(env: &mut Environment, args: &Args) -> Eval {
+    let whole = |n: Number| match n {
+        Number::Integer(i) => i,
+        Number::Float(f) => f as i64,
+    };
+    let mut acc = whole(number(env, args, 0)?);
+    for i in 1..args.len() {
+        let d = whole(number(env, args, i)?);
+        if d == 0 {
+            return Err(divide_by_zero(env, "div"));
+        }
+        acc = acc.wrapping_div(d);
+    }
+    let _ = integer;
+    Ok(Value::Integer(acc))
+}
+
+fn ordering(a: Number, b: Number) -> std::cmp::Ordering {
+    match (a, b) {
+        (Number::Integer(x), Number::Integer(y)) => x.cmp(&y),
+        (x, y) => x.as_f64().partial_cmp(&y.as_f64()).unwrap_or(std::cmp::Ordering::Equal),
+    }
+}
+
+/// True when each adjacent pair of arguments satisfies `ok`; every argument is checked.
+fn compare(env: &mut Environment, args: &Args, ok: fn(std::cmp::Ordering) -> bool) -> Eval {
+    let mut prev = number(env, args, 0)?;
+    let mut result = true;
+    for i in 1..args.len() {
+        let next = number(env, args, i)?;
+        result &= ok(ordering(prev, next));
+        prev = next;
+    }
+    Ok(Value::boolean(result))
+}
+
+/// `<>`: the first argument differs from every other one.
+fn not_equal(env: &mut Environment, args: &Args) -> Eval {
+    let first = number(env, args, 0)?;
+    let mut result = true;
+    for i in 1..args.len() {
+        let next = number(env, args, i)?;
+        result &= ordering(first, next) != std::cmp::Ordering::Equal;
+    }
+    Ok(Value::boolean(result))
+}

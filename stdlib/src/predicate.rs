@@ -1,0 +1,45 @@
+//! Equality, logic and type predicates.
+
+use clipsx_lang::ast::Expr;
+use clipsx_lang::Arity;
+use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Value};
+
+pub fn install(r: &mut Registry) {
+    r.strict("eq", Arity::at_least(2), |_, a| Ok(Value::boolean(a.values[1..].iter().all(|v| *v == a.values[0]))));
+    r.strict("neq", Arity::at_least(2), |_, a| Ok(Value::boolean(a.values[1..].iter().all(|v| *v != a.values[0]))));
+    r.strict("not", Arity::exactly(1), |_, a| Ok(Value::boolean(!a.get(0).is_true())));
+    r.lazy("and", Arity::at_least(2), and);
+    r.lazy("or", Arity::at_least(2), or);
+    r.strict("numberp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Integer(_) | Value::Float(_)))));
+    r.strict("integerp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Integer(_)))));
+    r.strict("floatp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Float(_)))));
+    r.strict("symbolp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Symbol(_)))));
+    r.strict("stringp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::String(_)))));
+    r.strict("lexemep", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Symbol(_) | Value::String(_)))));
+    r.strict("multifieldp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Multifield(_)))));
+    r.strict("type", Arity::exactly(1), type_of);
+}
+
+/// `(and ...)`: FALSE at the first false argument, whose followers are not evaluated.
+fn and(env: &mut Environment, frame: &mut Frame, args: &[Expr]) -> Eval {
+    for arg in args {
+        if !env.eval(arg, frame)?.is_true() {
+            return Ok(Value::boolean(false));
+        }
+    }
+    Ok(Value::boolean(true))
+}
+
+/// `(or ...)`: TRUE at the first true argument.
+fn or(env: &mut Environment, frame: &mut Frame, args: &[Expr]) -> Eval {
+    for arg in args {
+        if env.eval(arg, frame)?.is_true() {
+            return Ok(Value::boolean(true));
+        }
+    }
+    Ok(Value::boolean(false))
+}
+
+fn type_of(_: &mut Environment, args: &Args) -> Eval {
+    Ok(Value::symbol(args.get(0).type_name()))
+}

@@ -1,0 +1,1 @@
+(load* "data/bin1.clp")

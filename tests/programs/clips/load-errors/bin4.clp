@@ -1,0 +1,1 @@
+(load* "data/bin4.clp")

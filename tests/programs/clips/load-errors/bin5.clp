@@ -1,0 +1,1 @@
+(load* "data/bin5.clp")

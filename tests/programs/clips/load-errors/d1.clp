@@ -1,0 +1,1 @@
+(load* "data/d1.clp")

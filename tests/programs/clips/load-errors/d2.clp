@@ -1,0 +1,1 @@
+(load* "data/d2.clp")

@@ -1,0 +1,1 @@
+(load* "data/d3.clp")

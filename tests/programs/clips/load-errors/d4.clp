@@ -1,0 +1,1 @@
+(load* "data/d4.clp")

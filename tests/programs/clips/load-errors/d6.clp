@@ -1,0 +1,1 @@
+(load* "data/d6.clp")

@@ -1,0 +1,1 @@
+(load* "data/d7.clp")

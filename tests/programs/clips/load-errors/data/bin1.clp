@@ -1,0 +1,3 @@
+ÿş junk
+(deftemplate a (slot x))
+(list-deftemplates)

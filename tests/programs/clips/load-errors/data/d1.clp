@@ -1,0 +1,1 @@
+(defrule d1 (declare (salience abc)) (a) =>)

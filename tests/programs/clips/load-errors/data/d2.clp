@@ -1,0 +1,1 @@
+(defrule d2 (declare (salience 10) (foo 1)) (a) =>)

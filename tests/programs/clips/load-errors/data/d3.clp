@@ -1,0 +1,1 @@
+(defrule d3 (declare (salience 10 20)) (a) =>)

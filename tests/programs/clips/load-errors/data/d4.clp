@@ -1,0 +1,1 @@
+(defrule d4 (a) (declare (salience 1)) =>)

@@ -1,0 +1,1 @@
+(defrule d5 (declare (auto-focus maybe)) =>)

@@ -1,0 +1,1 @@
+(defrule d6 (declare (salience 100000)) =>)

@@ -1,0 +1,1 @@
+(defrule d7 (declare salience) =>)

@@ -1,0 +1,1 @@
+(deffunction f2 (?a b) (+ ?a 1))

@@ -1,0 +1,1 @@
+(deffunction f3 "doc" ($?a ?b) (+ ?b 1))

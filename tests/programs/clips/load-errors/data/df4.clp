@@ -1,0 +1,1 @@
+(deffunction f4 (?a) (+ ?a ?z))

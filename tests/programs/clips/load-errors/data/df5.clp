@@ -1,0 +1,1 @@
+(deffunction f5 x (+ 1 2))

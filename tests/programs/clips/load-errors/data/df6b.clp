@@ -1,0 +1,2 @@
+(deffunction f6 (?a)
+   (printout t ?a crlf)

@@ -1,0 +1,1 @@
+(deffunction f7 (?a) (+ ?a 1) ) )

@@ -1,0 +1,1 @@
+(deffacts d1 "doc" (a 1) (b ?x))

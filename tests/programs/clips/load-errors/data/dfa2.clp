@@ -1,0 +1,1 @@
+(deffacts d2 (a 1) b (c))

@@ -1,0 +1,3 @@
+(deffacts d3
+  (a 1)
+  (b (+ 1 (nofn))))

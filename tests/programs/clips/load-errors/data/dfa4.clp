@@ -1,0 +1,2 @@
+(deftemplate p (slot x))
+(deffacts d4 (p (y 1)))

@@ -1,0 +1,1 @@
+(defmodule A "doc" (export ?ALL) (import))

@@ -1,0 +1,1 @@
+(defmodule B (export deftemplate foo bar) (bogus))

@@ -1,0 +1,1 @@
+(defmodule C (export deftemplate ?NONE x))

@@ -1,0 +1,1 @@
+(defmodule D (import NOPE ?ALL))

@@ -1,0 +1,1 @@
+(defmodule E (export defwidget ?ALL))

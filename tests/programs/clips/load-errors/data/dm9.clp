@@ -1,0 +1,1 @@
+(defmodule M1 "doc" (export deftemplate ?ALL) (import MAIN ?ALL))

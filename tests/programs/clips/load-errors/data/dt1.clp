@@ -1,0 +1,2 @@
+(deftemplate foo
+  (slot a (type FOO)))

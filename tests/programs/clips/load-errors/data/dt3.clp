@@ -1,0 +1,1 @@
+(deftemplate 3 (slot a))

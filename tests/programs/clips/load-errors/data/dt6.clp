@@ -1,0 +1,1 @@
+(deftemplate foo (slot a (default ?NONE) (default 3)))

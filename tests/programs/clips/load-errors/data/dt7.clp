@@ -1,0 +1,4 @@
+(deftemplate foo
+   ;; comment
+   (slot a)
+   (slit b))

@@ -1,0 +1,3 @@
+(defrule r (a)
+  =>
+  (printout t "x" crlf)

@@ -1,0 +1,1 @@
+(deftemplate foo (slot a (default 1

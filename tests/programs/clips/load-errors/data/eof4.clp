@@ -1,0 +1,1 @@
+(defrule r (a) => (printout t "abc

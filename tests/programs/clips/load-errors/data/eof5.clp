@@ -1,0 +1,1 @@
+(deffacts d (a 1)

@@ -1,0 +1,2 @@
+foo
+(deftemplate a (slot x))

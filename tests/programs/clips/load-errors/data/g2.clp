@@ -1,0 +1,2 @@
+)
+(deftemplate a (slot x))

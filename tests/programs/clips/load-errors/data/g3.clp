@@ -1,0 +1,2 @@
+"a string"
+(deftemplate a (slot x))

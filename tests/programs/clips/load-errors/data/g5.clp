@@ -1,0 +1,2 @@
+(printout t "x")
+(foo bar)

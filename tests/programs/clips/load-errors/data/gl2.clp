@@ -1,0 +1,2 @@
+(defglobal ?*x* = 3
+   ?*y* = (+ 1 (nofn 2)))

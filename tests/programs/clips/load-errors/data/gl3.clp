@@ -1,0 +1,1 @@
+(defglobal ?x = 3)

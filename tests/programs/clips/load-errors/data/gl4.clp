@@ -1,0 +1,1 @@
+(defglobal MAIN ?*x* = 3 foo)

@@ -1,0 +1,1 @@
+(defglobal NOPE ?*x* = 3)

@@ -1,0 +1,2 @@
+(defglobal ?*x* = (/ 1 0))
+(defglobal MAIN ?*y* 3)

@@ -1,0 +1,1 @@
+(defgeneric g1 "doc" extra)

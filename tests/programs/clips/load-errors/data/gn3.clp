@@ -1,0 +1,1 @@
+(defmethod g3 1 ((?a INTEGER (> ?a 1)) $?r) "doc" (+ ?a (nofn)))

@@ -1,0 +1,4 @@
+(defmethod g4 ((?a INTEGER)
+    (?b)
+    (c))
+  (+ ?a ?b))

@@ -1,0 +1,1 @@
+(defmethod g5 abc ((?a)) 1)

@@ -1,0 +1,1 @@
+(defmethod g6 ((?a INTEGER) ?b) (+ ?a ?b) (zork))

@@ -1,0 +1,1 @@
+(defgeneric 7)

@@ -1,0 +1,1 @@
+(defrule h1 (a) => (printout t (+ 1)))

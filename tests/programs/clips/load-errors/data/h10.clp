@@ -1,0 +1,1 @@
+(defrule h10 (a) => (retract))

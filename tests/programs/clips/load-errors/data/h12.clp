@@ -1,0 +1,1 @@
+(defrule h12 (a) => (printout t ?*nog*))

@@ -1,0 +1,1 @@
+(defrule h2 (a) => (printout t (str-length 1 2)))

@@ -1,0 +1,1 @@
+(defrule h3 (a) => (printout t (+ 1 abc)))

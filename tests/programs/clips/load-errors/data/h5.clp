@@ -1,0 +1,1 @@
+(defrule h5 (a) => (bind x 1))

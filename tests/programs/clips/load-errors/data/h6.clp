@@ -1,0 +1,1 @@
+(defrule h6 (a) => foo (bar))

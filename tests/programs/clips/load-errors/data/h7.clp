@@ -1,0 +1,1 @@
+(defrule h7 (a) => (printout t 1) ) )

@@ -1,0 +1,1 @@
+(defrule l1 (not (b) (c)) =>)

@@ -1,0 +1,1 @@
+(defrule l10 (a) ("str") =>)

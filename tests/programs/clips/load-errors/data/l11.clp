@@ -1,0 +1,1 @@
+(defrule l11 (a) (or (b) (not (c ?x) (d))) =>)

@@ -1,0 +1,1 @@
+(defrule l12 (a) (forall (b)) =>)

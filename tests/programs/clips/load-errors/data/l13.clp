@@ -1,0 +1,1 @@
+(defrule l13 (a) (not (logical (b))) =>)

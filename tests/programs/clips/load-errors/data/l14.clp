@@ -1,0 +1,1 @@
+(defrule l14 (a) b =>)

@@ -1,0 +1,1 @@
+(defrule l2 (a) (and) =>)

@@ -1,0 +1,1 @@
+(defrule l3 (a) ?f (b) =>)

@@ -1,0 +1,1 @@
+(defrule l4 (a) ?f <- b =>)

@@ -1,0 +1,1 @@
+(defrule l5 (a) (not ?f <- (b)) =>)

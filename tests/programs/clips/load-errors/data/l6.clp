@@ -1,0 +1,1 @@
+(defrule l6 (a ?x&) =>)

@@ -1,0 +1,1 @@
+(defrule l7 (a &b) =>)

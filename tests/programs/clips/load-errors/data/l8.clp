@@ -1,0 +1,1 @@
+(defrule l8 (a) (test) =>)

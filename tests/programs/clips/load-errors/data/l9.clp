@@ -1,0 +1,1 @@
+(defrule l9 (a) (test (> 1 2) (b)) =>)

@@ -1,0 +1,4 @@
+(deftemplate foo (slot a)) ; comment
+(defrule bar
+   (foo (b 1))
+   =>)

@@ -1,0 +1,4 @@
+(defrule r (a) =>
+ (
+ nofn
+ 1))

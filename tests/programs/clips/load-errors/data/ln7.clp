@@ -1,0 +1,3 @@
+(defrule r (a) => (if (> 1 2) "multi
+line"
+  then))

@@ -1,0 +1,3 @@
+(deftemplate foo (slot a (type
+  FOO))
+)

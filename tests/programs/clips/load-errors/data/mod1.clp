@@ -1,0 +1,6 @@
+(defmodule A)
+(deftemplate foo (slot))
+(deftemplate MAIN::bar (slot))
+(defrule NOPE::r =>)
+(defrule A::r2 (a) (nofn))
+(defglobal ?*x* = (nofn))

@@ -1,0 +1,1 @@
+(defrule r3 (a) (b))

@@ -1,0 +1,1 @@
+(defrule r8 (a ?x) => (loop-for-count (?i 1 3) do (printout t ?i) (bad)))

@@ -1,0 +1,1 @@
+(defrule r (a) => (nofn (deffacts x (a))))

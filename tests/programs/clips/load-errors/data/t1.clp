@@ -1,0 +1,1 @@
+(deftemplate t1 (slot a (type INTEGER) (default abc)))

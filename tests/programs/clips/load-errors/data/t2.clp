@@ -1,0 +1,1 @@
+(deftemplate t2 (slot a (default (nofn 1))))

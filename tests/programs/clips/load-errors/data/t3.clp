@@ -1,0 +1,1 @@
+(deftemplate t3 (slot a (range 5 1)))

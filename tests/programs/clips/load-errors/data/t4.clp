@@ -1,0 +1,1 @@
+(deftemplate t4 (slot a (type INTEGER SYMBOL ?VARIABLE)))

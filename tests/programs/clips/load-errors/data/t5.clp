@@ -1,0 +1,1 @@
+(deftemplate t5 (slot a (allowed-symbols a b 3)))

@@ -1,0 +1,1 @@
+(deftemplate t6 (slot a (cardinality 1 2)))

@@ -1,0 +1,1 @@
+(deftemplate t8 (slot a (type)))

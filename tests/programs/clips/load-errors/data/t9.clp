@@ -1,0 +1,1 @@
+(deftemplate t9 (slot a) b)

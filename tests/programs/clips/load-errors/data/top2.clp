@@ -1,0 +1,3 @@
+(deftemplate a (slot x)))
+(deftemplate b (slot x)) junk
+(list-deftemplates)

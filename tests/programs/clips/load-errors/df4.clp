@@ -1,0 +1,1 @@
+(load* "data/df4.clp")

@@ -1,0 +1,1 @@
+(load* "data/df5.clp")

@@ -1,0 +1,1 @@
+(load* "data/df6b.clp")

@@ -1,0 +1,1 @@
+(load* "data/df7.clp")

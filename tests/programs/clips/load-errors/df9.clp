@@ -1,0 +1,1 @@
+(load* "data/df9.clp")

@@ -1,0 +1,1 @@
+(load* "data/dfa1.clp")

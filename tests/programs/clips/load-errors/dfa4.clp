@@ -1,0 +1,1 @@
+(load* "data/dfa4.clp")

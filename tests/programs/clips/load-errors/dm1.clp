@@ -1,0 +1,1 @@
+(load* "data/dm1.clp")

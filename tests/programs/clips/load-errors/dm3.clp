@@ -1,0 +1,1 @@
+(load* "data/dm3.clp")

@@ -1,0 +1,1 @@
+(load* "data/dm4.clp")

@@ -1,0 +1,1 @@
+(load* "data/dm5.clp")

@@ -1,0 +1,1 @@
+(load* "data/dm8.clp")

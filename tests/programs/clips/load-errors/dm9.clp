@@ -1,0 +1,1 @@
+(load* "data/dm9.clp")

@@ -1,0 +1,1 @@
+(load* "data/dt5.clp")

@@ -1,0 +1,1 @@
+(load* "data/dt7.clp")

@@ -1,0 +1,1 @@
+(load* "data/e3.clp")

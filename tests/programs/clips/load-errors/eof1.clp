@@ -1,0 +1,1 @@
+(load* "data/eof1.clp")

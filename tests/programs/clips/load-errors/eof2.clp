@@ -1,0 +1,1 @@
+(load* "data/eof2.clp")

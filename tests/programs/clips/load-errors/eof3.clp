@@ -1,0 +1,1 @@
+(load* "data/eof3.clp")

@@ -1,0 +1,1 @@
+(load* "data/eof5.clp")

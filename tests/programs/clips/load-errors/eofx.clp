@@ -1,0 +1,1 @@
+(load* "data/eofx.clp")

@@ -1,0 +1,1 @@
+(load* "data/full1.clp")

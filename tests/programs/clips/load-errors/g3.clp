@@ -1,0 +1,1 @@
+(load* "data/g3.clp")

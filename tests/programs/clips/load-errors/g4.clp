@@ -1,0 +1,1 @@
+(load* "data/g4.clp")

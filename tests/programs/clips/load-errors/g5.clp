@@ -1,0 +1,1 @@
+(load* "data/g5.clp")

@@ -1,0 +1,1 @@
+(load* "data/gl5.clp")

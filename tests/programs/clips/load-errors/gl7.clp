@@ -1,0 +1,1 @@
+(load* "data/gl7.clp")

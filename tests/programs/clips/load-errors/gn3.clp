@@ -1,0 +1,1 @@
+(load* "data/gn3.clp")

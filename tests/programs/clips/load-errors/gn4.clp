@@ -1,0 +1,1 @@
+(load* "data/gn4.clp")

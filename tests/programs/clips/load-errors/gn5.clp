@@ -1,0 +1,1 @@
+(load* "data/gn5.clp")

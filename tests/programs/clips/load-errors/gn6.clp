@@ -1,0 +1,1 @@
+(load* "data/gn6.clp")

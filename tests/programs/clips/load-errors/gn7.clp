@@ -1,0 +1,1 @@
+(load* "data/gn7.clp")

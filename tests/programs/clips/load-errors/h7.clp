@@ -1,0 +1,1 @@
+(load* "data/h7.clp")

@@ -1,0 +1,1 @@
+(load* "data/h8.clp")

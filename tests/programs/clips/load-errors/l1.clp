@@ -1,0 +1,1 @@
+(load* "data/l1.clp")

@@ -1,0 +1,1 @@
+(load* "data/l13.clp")

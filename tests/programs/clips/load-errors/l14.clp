@@ -1,0 +1,1 @@
+(load* "data/l14.clp")

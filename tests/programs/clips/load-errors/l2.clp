@@ -1,0 +1,1 @@
+(load* "data/l2.clp")

@@ -1,0 +1,1 @@
+(load* "data/l6.clp")

@@ -1,0 +1,1 @@
+(load* "data/ld1.clp")

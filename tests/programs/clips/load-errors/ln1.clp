@@ -1,0 +1,1 @@
+(load* "data/ln1.clp")

@@ -1,0 +1,1 @@
+(load* "data/ln2.clp")

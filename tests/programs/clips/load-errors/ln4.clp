@@ -1,0 +1,1 @@
+(load* "data/ln4.clp")

@@ -1,0 +1,1 @@
+(load* "data/ln5.clp")

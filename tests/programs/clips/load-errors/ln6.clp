@@ -1,0 +1,1 @@
+(load* "data/ln6.clp")

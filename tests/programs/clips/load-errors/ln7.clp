@@ -1,0 +1,1 @@
+(load* "data/ln7.clp")

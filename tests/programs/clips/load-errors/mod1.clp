@@ -1,0 +1,1 @@
+(load* "data/mod1.clp")

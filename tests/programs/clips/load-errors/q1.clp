@@ -1,0 +1,1 @@
+(load* "data/q1.clp")

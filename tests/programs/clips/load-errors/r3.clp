@@ -1,0 +1,1 @@
+(load* "data/r3.clp")

@@ -1,0 +1,1 @@
+(load* "data/r6.clp")

@@ -1,0 +1,1 @@
+(load* "data/rs1.clp")

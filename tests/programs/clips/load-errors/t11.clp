@@ -1,0 +1,1 @@
+(load* "data/t11.clp")

@@ -1,0 +1,1 @@
+(load* "data/t6.clp")

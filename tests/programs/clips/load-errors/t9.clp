@@ -1,0 +1,1 @@
+(load* "data/t9.clp")

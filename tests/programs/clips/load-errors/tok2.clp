@@ -1,0 +1,1 @@
+(load* "data/tok2.clp")

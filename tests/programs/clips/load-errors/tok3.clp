@@ -1,0 +1,1 @@
+(load* "data/tok3.clp")

@@ -1,0 +1,1 @@
+(load* "data/top1.clp")

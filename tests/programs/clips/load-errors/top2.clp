@@ -1,0 +1,1 @@
+(load* "data/top2.clp")
