@@ -19,6 +19,7 @@ use std::process::Command;
 fn main() {
     let args = Arguments::from_args();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/programs");
+    let expected_failures = expected_failures(&root);
     let mut trials = Vec::new();
     for suite in ["clips", "clipsx"] {
         let mut cases = Vec::new();
@@ -27,10 +28,33 @@ fn main() {
         for case in cases {
             let name = case.strip_prefix(&root).unwrap().with_extension("").display().to_string();
             let from_clips = suite == "clips";
-            trials.push(Trial::test(name, move || run_case(&case, from_clips)));
+            let reason = expected_failures.iter().find(|(c, _)| *c == name).map(|(_, r)| r.clone());
+            trials.push(Trial::test(name, move || match reason {
+                None => run_case(&case, from_clips),
+                Some(reason) => match run_case(&case, from_clips) {
+                    Err(_) => Ok(()),
+                    Ok(()) => Err(format!(
+                        "listed in expected-failures.txt ({reason}) but passes now: remove it from the list"
+                    )
+                    .into()),
+                },
+            }));
         }
     }
     libtest_mimic::run(&args, trials).exit();
+}
+
+/// `tests/programs/expected-failures.txt`: cases that must fail, each with its reason.
+fn expected_failures(root: &Path) -> Vec<(String, String)> {
+    let text = std::fs::read_to_string(root.join("expected-failures.txt")).unwrap_or_default();
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .map(|l| match l.split_once(char::is_whitespace) {
+            Some((case, reason)) => (case.to_string(), reason.trim().to_string()),
+            None => (l.to_string(), String::new()),
+        })
+        .collect()
 }
 
 fn collect_cases(dir: &Path, out: &mut Vec<PathBuf>) {

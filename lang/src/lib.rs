@@ -31,7 +31,7 @@ pub use source::{SourceFile, Span};
 
 /// Reads every construct of a file without resolving any name (what `clipsx check` does).
 pub fn parse_file(file: &SourceFile) -> (Vec<ast::Construct>, Vec<Diagnostic>) {
-    Parser::new(file).parse_constructs(&AcceptAll)
+    Parser::new(file).parse_constructs(&mut AcceptAll)
 }
 
 /// Every syntax diagnostic of a file of constructs and/or commands (what `clipsx check`
@@ -45,14 +45,14 @@ pub fn check_file(file: &SourceFile) -> Vec<Diagnostic> {
     for form in forms {
         parser.seek_token(form.first);
         let open = parser.tokens()[form.first].span;
-        let result = parser.next_command(&AcceptAll);
+        let result = parser.next_command(&mut AcceptAll);
         diags.append(&mut parser.take_warnings());
         let mut error = match result {
             Some(Err(d)) => Some(d),
             _ => None,
         };
         while error.is_none() {
-            match parser.continue_construct(&AcceptAll) {
+            match parser.continue_construct(&mut AcceptAll) {
                 Some(Err(d)) => error = Some(d),
                 Some(Ok(_)) => {}
                 None => break,

@@ -59,6 +59,12 @@ impl Environment {
             }
             ConstructKind::Defmodule(m) => {
                 let name = m.name.text.clone();
+                let exports = m.ports.iter().any(|p| {
+                    p.import_from.is_none() && !matches!(p.items, clipsx_lang::ast::PortItems::None)
+                });
+                if exports && !self.exporting_modules.contains(&name) {
+                    self.exporting_modules.push(name.clone());
+                }
                 match self.modules.iter().position(|x| *x == name) {
                     Some(i) => self.current_module = i,
                     None => {
@@ -67,7 +73,19 @@ impl Environment {
                     }
                 }
             }
-            ConstructKind::Defgeneric(_) | ConstructKind::Defmethod(_) | ConstructKind::Cool(_) => {
+            ConstructKind::Defgeneric(g) => {
+                let name = g.name.name.clone();
+                self.generics.define(&name, g, pretty);
+            }
+            ConstructKind::Defmethod(m) => {
+                let name = m.name.name.clone();
+                if self.generics.get(&name).is_none() {
+                    let generic = clipsx_lang::ast::Defgeneric { name: m.name.clone(), comment: None };
+                    self.generics.define(&name, generic, String::new());
+                }
+                self.methods.push(std::sync::Arc::new(m));
+            }
+            ConstructKind::Cool(_) => {
                 let keyword = construct_keyword(&pretty);
                 let diag = Diagnostic::error(
                     Some(ErrorId::new("CLIPSX", 2)),

@@ -126,7 +126,12 @@ pub struct Environment {
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
     pub(crate) globals: Globals,
+    /// Generic functions and their methods: defined, but method dispatch is not there yet.
+    pub(crate) generics: Table<clipsx_lang::ast::Defgeneric>,
+    pub(crate) methods: Vec<Arc<clipsx_lang::ast::Defmethod>>,
     pub(crate) modules: Vec<String>,
+    /// Modules with at least one `(export ...)` that exports something.
+    pub(crate) exporting_modules: Vec<String>,
     pub(crate) current_module: usize,
     pub(crate) loading: Vec<Loading>,
     pub(crate) call_depth: usize,
@@ -145,7 +150,10 @@ impl Environment {
             rules: Table::default(),
             deffacts: Table::default(),
             globals: Globals::default(),
+            generics: Table::default(),
+            methods: Vec::new(),
             modules: vec!["MAIN".to_string()],
+            exporting_modules: Vec::new(),
             current_module: 0,
             loading: Vec::new(),
             call_depth: 0,
@@ -238,14 +246,14 @@ impl Environment {
     }
 
     /// What the reader may ask about this environment.
-    pub fn parse_env(&self) -> EnvView<'_> {
+    pub fn parse_env(&mut self) -> EnvView<'_> {
         EnvView { env: self }
     }
 }
 
 /// The environment as the reader sees it: which functions, modules and templates exist.
 pub struct EnvView<'a> {
-    env: &'a Environment,
+    env: &'a mut Environment,
 }
 
 impl ParseEnv for EnvView<'_> {
@@ -258,11 +266,52 @@ impl ParseEnv for EnvView<'_> {
             let n = f.def.params.len();
             return Some(if f.def.rest.is_some() { Arity::at_least(n) } else { Arity::exactly(n) });
         }
-        self.env.functions.lookup(name).map(|id| self.env.functions.get(id).arity)
+        if let Some(id) = self.env.functions.lookup(name) {
+            return Some(self.env.functions.get(id).arity);
+        }
+        self.env.generics.get(name).map(|_| Arity::ANY)
     }
 
     fn module_exists(&self, name: &str) -> bool {
         self.env.modules.iter().any(|m| m == name)
+    }
+
+    fn module_exports_constructs(&self, name: &str) -> bool {
+        self.env.exporting_modules.iter().any(|m| m == name)
+    }
+
+    fn global_exists(&self, name: &str) -> bool {
+        self.env.globals.get(name).is_some()
+    }
+
+    /// Salience expressions are evaluated when read, as CLIPS does.
+    fn check_salience(&mut self, salience: &Expr) -> Result<(), Diagnostic> {
+        if matches!(salience.kind, clipsx_lang::ast::ExprKind::Literal(_)) {
+            return Ok(());
+        }
+        let value = match self.env.eval(salience, &mut crate::eval::Frame::new()) {
+            Ok(v) | Err(crate::eval::Unwind::Return(v)) => v,
+            Err(_) => {
+                return Err(Diagnostic::error(
+                    Some(ErrorId::new("PRNTUTIL", 8)),
+                    "This error occurred while evaluating the salience.",
+                    salience.span,
+                ))
+            }
+        };
+        match value {
+            Value::Integer(i) if (-10000..=10000).contains(&i) => Ok(()),
+            Value::Integer(_) => Err(Diagnostic::error(
+                Some(ErrorId::new("PRNTUTIL", 9)),
+                "Salience value out of range -10000 to 10000.",
+                salience.span,
+            )),
+            _ => Err(Diagnostic::error(
+                Some(ErrorId::new("PRNTUTIL", 10)),
+                "Salience value must be an integer value.",
+                salience.span,
+            )),
+        }
     }
 
     fn template_shape(&self, name: &str) -> TemplateShape {

@@ -113,6 +113,12 @@ impl Environment {
             return self.call_deffunction(name, &def, values);
         }
         let Some(id) = self.functions.lookup(name) else {
+            if self.generics.get(name).is_some() {
+                return Err(self.error(
+                    ErrorId::new("CLIPSX", 3),
+                    format!("Generic function '{name}' is defined, but method dispatch is not implemented yet."),
+                ));
+            }
             return Err(self.error(
                 ErrorId::new("EVALUATN", 2),
                 format!("No function, generic function or deffunction of name {name} exists for external call."),

@@ -36,8 +36,8 @@ impl Environment {
         self.loading.push(Loading { file: Arc::clone(&file), at: Default::default() });
         loop {
             let result = {
-                let view = self.parse_env();
-                parser.next_construct(&view)
+                let mut view = self.parse_env();
+                parser.next_construct(&mut view)
             };
             let Some(result) = result else { break };
             if let Some(l) = self.loading.last_mut() {
@@ -106,8 +106,8 @@ impl Environment {
         let mut parser = Parser::with_range(file, range);
         parser.set_completion_errors(false);
         let item = {
-            let view = self.parse_env();
-            parser.next_command(&view)
+            let mut view = self.parse_env();
+            parser.next_command(&mut view)
         };
         for warning in parser.take_warnings() {
             self.report(&warning);
@@ -137,8 +137,8 @@ impl Environment {
         if multi_part {
             loop {
                 let next = {
-                    let view = self.parse_env();
-                    parser.continue_construct(&view)
+                    let mut view = self.parse_env();
+                    parser.continue_construct(&mut view)
                 };
                 match next {
                     None => break,
@@ -162,8 +162,8 @@ impl Environment {
         let file = SourceFile::new("command", text);
         let mut parser = Parser::new(&file);
         let item = {
-            let view = self.parse_env();
-            parser.next_command(&view)
+            let mut view = self.parse_env();
+            parser.next_command(&mut view)
         };
         match item? {
             Err(diag) => {

@@ -13,7 +13,7 @@ impl<'s> Parser<'s> {
         &mut self,
         mut tok: Token,
         multi: bool,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<(Vec<Constraint>, Token)> {
         let mut out = Vec::new();
         while tok.kind != TokenKind::RParen {
@@ -50,7 +50,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `term (& term | '|' term)*`; returns the constraint and the token after it.
-    fn connected_constraint(&mut self, first: Token, env: &dyn ParseEnv) -> PResult<(Constraint, Token)> {
+    fn connected_constraint(&mut self, first: Token, env: &mut dyn ParseEnv) -> PResult<(Constraint, Token)> {
         let start = first.span.start;
         let mut alternatives = vec![vec![self.term(first, env)?]];
         let mut tok = self.next_token();
@@ -72,7 +72,7 @@ impl<'s> Parser<'s> {
     }
 
     /// One term, possibly negated with `~`.
-    fn term(&mut self, mut tok: Token, env: &dyn ParseEnv) -> PResult<Term> {
+    fn term(&mut self, mut tok: Token, env: &mut dyn ParseEnv) -> PResult<Term> {
         let start = tok.span.start;
         let negated = tok.kind == TokenKind::Tilde;
         if negated {

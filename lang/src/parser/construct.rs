@@ -9,7 +9,7 @@ use crate::lexer::{Token, TokenKind};
 use crate::source::Span;
 
 /// Parses the construct whose keyword was just read; `start` is the offset of its `(`.
-pub(super) fn parse(p: &mut Parser<'_>, keyword: &'static str, start: u32, env: &dyn ParseEnv) -> PResult<Construct> {
+pub(super) fn parse(p: &mut Parser<'_>, keyword: &'static str, start: u32, env: &mut dyn ParseEnv) -> PResult<Construct> {
     p.pp.save("(");
     p.pp.save(keyword);
     p.pp.save(" ");
@@ -35,7 +35,7 @@ impl<'s> Parser<'s> {
         &mut self,
         keyword: &'static str,
         qualify: bool,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<(QualifiedName, Option<String>, Token)> {
         let tok = self.next_token();
         if tok.kind != TokenKind::Symbol {
@@ -100,7 +100,7 @@ impl<'s> Parser<'s> {
         Ok((name, comment, next))
     }
 
-    fn deftemplate(&mut self, env: &dyn ParseEnv) -> PResult<ConstructKind> {
+    fn deftemplate(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         let (name, comment, next) = self.name_and_comment("deftemplate", true, env)?;
         if is_reserved_relation(&name.name) {
             return Err(reserved_symbol(&name.name, "a deftemplate name", name.span));
@@ -109,7 +109,7 @@ impl<'s> Parser<'s> {
         Ok(ConstructKind::Deftemplate(Deftemplate { name, comment, slots }))
     }
 
-    fn defrule(&mut self, env: &dyn ParseEnv) -> PResult<ConstructKind> {
+    fn defrule(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         let (name, comment, first) = self.name_and_comment("defrule", true, env)?;
         let lhs = self.rule_lhs(first, env)?;
         self.pp.save("\n   ");
@@ -124,6 +124,14 @@ impl<'s> Parser<'s> {
             return Err(self.syntax_error("defrule", actions.end, "an action or `)`"));
         }
         check_logical_placement(&lhs.conditions, actions.end.span)?;
+        let mut known = std::collections::HashSet::new();
+        super::scope::lhs_bindings(&lhs.conditions, &mut known);
+        if let Some((var, span)) = super::scope::undefined_variable(&actions.exprs, &known) {
+            return Err(super::scope::undefined_variable_error(&var, span, "RHS of defrule"));
+        }
+        if let Some(diag) = super::scope::undefined_global(&actions.exprs, env) {
+            return Err(diag);
+        }
         self.pp.save("\n");
         Ok(ConstructKind::Defrule(Defrule {
             name,
@@ -136,7 +144,7 @@ impl<'s> Parser<'s> {
         }))
     }
 
-    fn deffacts(&mut self, env: &dyn ParseEnv) -> PResult<ConstructKind> {
+    fn deffacts(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         let (name, comment, mut tok) = self.name_and_comment("deffacts", true, env)?;
         self.pp.set_indent(3);
         let mut facts = Vec::new();
@@ -164,7 +172,7 @@ impl<'s> Parser<'s> {
 
     /// A fact written in a deffacts or an `assert`: `(relation field*)` or
     /// `(template (slot value*)*)`, kept in call shape; `open` is its `(`.
-    pub(super) fn rhs_pattern(&mut self, open: Token, env: &dyn ParseEnv) -> PResult<Expr> {
+    pub(super) fn rhs_pattern(&mut self, open: Token, env: &mut dyn ParseEnv) -> PResult<Expr> {
         let head = self.next_token();
         if head.kind != TokenKind::Symbol || matches!(self.text(head), "=" | ":") {
             return Err(self.syntax_error("first field of a RHS pattern", head, "a relation name"));
@@ -175,7 +183,7 @@ impl<'s> Parser<'s> {
         result
     }
 
-    fn rhs_pattern_body(&mut self, open: Token, head: Token, env: &dyn ParseEnv) -> PResult<Expr> {
+    fn rhs_pattern_body(&mut self, open: Token, head: Token, env: &mut dyn ParseEnv) -> PResult<Expr> {
         let relation = self.name(head);
         if is_reserved_relation(&relation.text) {
             return Err(reserved_symbol(&relation.text, "a relation name", head.span));
@@ -208,7 +216,7 @@ impl<'s> Parser<'s> {
 
     /// The slots of a fact of a known template; each slot is kept as a call-shaped
     /// `(slot value*)`.
-    fn template_fact(&mut self, relation: &Name, slots: &[super::SlotShape], env: &dyn ParseEnv) -> PResult<Vec<Expr>> {
+    fn template_fact(&mut self, relation: &Name, slots: &[super::SlotShape], env: &mut dyn ParseEnv) -> PResult<Vec<Expr>> {
         let mut out: Vec<Expr> = Vec::new();
         loop {
             let tok = self.next_token();
@@ -260,7 +268,7 @@ impl<'s> Parser<'s> {
 
     /// The header of a defglobal and its first variable; later variables come from
     /// [`Parser::continue_construct`].
-    fn defglobal_start(&mut self, start: u32, env: &dyn ParseEnv) -> PResult<Construct> {
+    fn defglobal_start(&mut self, start: u32, env: &mut dyn ParseEnv) -> PResult<Construct> {
         self.pp.set_indent(3);
         let tok = self.next_token();
         let module = if tok.kind == TokenKind::Symbol {
@@ -299,7 +307,7 @@ impl<'s> Parser<'s> {
         first: Option<Token>,
         module: Option<Name>,
         start: u32,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Construct> {
         let tok = match first {
             Some(t) => t,
@@ -359,7 +367,7 @@ impl<'s> Parser<'s> {
 
     /// Continues a construct that yields several parts (a `defglobal` with several
     /// variables): `None` when there is nothing more to read in it.
-    pub fn continue_construct(&mut self, env: &dyn ParseEnv) -> Option<PResult<Construct>> {
+    pub fn continue_construct(&mut self, env: &mut dyn ParseEnv) -> Option<PResult<Construct>> {
         self.defglobal_module.as_ref()?;
         let start = self.defglobal_start_offset;
         let result = self.global_definition(None, None, start, env);
@@ -383,7 +391,7 @@ impl<'s> Parser<'s> {
         self.recovering = true;
     }
 
-    fn deffunction(&mut self, env: &dyn ParseEnv) -> PResult<ConstructKind> {
+    fn deffunction(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let (name, comment, open) = self.name_and_comment("deffunction", true, env)?;
         let (params, rest) = self.parameter_list(open)?;
@@ -394,6 +402,13 @@ impl<'s> Parser<'s> {
         let actions = self.group_actions(None, None, env)?;
         if actions.end.kind != TokenKind::RParen {
             return Err(self.syntax_error("deffunction", actions.end, "an action or `)`"));
+        }
+        let known = params.iter().chain(rest.iter()).map(|p| p.text.clone()).collect();
+        if let Some((var, span)) = super::scope::undefined_variable(&actions.exprs, &known) {
+            return Err(super::scope::undefined_variable_error(&var, span, "deffunction"));
+        }
+        if let Some(diag) = super::scope::undefined_global(&actions.exprs, env) {
+            return Err(diag);
         }
         self.pp.backup();
         self.pp.backup();
@@ -449,7 +464,7 @@ impl<'s> Parser<'s> {
         Ok((params, rest))
     }
 
-    fn defmodule(&mut self, env: &dyn ParseEnv) -> PResult<ConstructKind> {
+    fn defmodule(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let (qname, comment, mut tok) = self.name_and_comment("defmodule", false, env)?;
         let name = Name { text: qname.name, span: qname.span };
@@ -478,7 +493,7 @@ impl<'s> Parser<'s> {
     }
 
     /// The rest of `(import MODULE ...)` / `(export ...)` after its keyword.
-    fn port_spec(&mut self, open: Token, import: bool, env: &dyn ParseEnv) -> PResult<PortSpec> {
+    fn port_spec(&mut self, open: Token, import: bool, env: &mut dyn ParseEnv) -> PResult<PortSpec> {
         let what = if import { "defmodule import specification" } else { "defmodule export specification" };
         let mut import_from = None;
         if import {
@@ -494,6 +509,13 @@ impl<'s> Parser<'s> {
                     module.span,
                 )
                 .without_newline());
+            }
+            if !env.module_exports_constructs(self.text(module)) {
+                return Err(Diagnostic::error(
+                    Some(ErrorId::new("MODULPSR", 1)),
+                    format!("Module '{}' does not export any constructs.", self.text(module)),
+                    module.span,
+                ));
             }
             import_from = Some(self.name(module));
         }
@@ -553,7 +575,7 @@ impl<'s> Parser<'s> {
         Ok(PortSpec { import_from, construct, items, span })
     }
 
-    fn defgeneric(&mut self, env: &dyn ParseEnv) -> PResult<ConstructKind> {
+    fn defgeneric(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let (name, comment, close) = self.name_and_comment("defgeneric", true, env)?;
         if close.kind != TokenKind::RParen {
@@ -568,7 +590,7 @@ impl<'s> Parser<'s> {
         Ok(ConstructKind::Defgeneric(Defgeneric { name, comment }))
     }
 
-    fn defmethod(&mut self, env: &dyn ParseEnv) -> PResult<ConstructKind> {
+    fn defmethod(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let tok = self.next_token();
         if tok.kind != TokenKind::Symbol {
@@ -641,7 +663,7 @@ impl<'s> Parser<'s> {
     }
 
     /// Method parameters after the list's `(`: `?x`, `(?x TYPE* [query])`, `$?r`, `($?r ...)`.
-    fn method_params(&mut self, env: &dyn ParseEnv) -> PResult<(Vec<MethodParam>, Option<MethodParam>)> {
+    fn method_params(&mut self, env: &mut dyn ParseEnv) -> PResult<(Vec<MethodParam>, Option<MethodParam>)> {
         let mut params: Vec<MethodParam> = Vec::new();
         let mut rest: Option<MethodParam> = None;
         let mut first = true;
@@ -678,25 +700,32 @@ impl<'s> Parser<'s> {
                     }
                     let mut types = Vec::new();
                     let mut query = None;
-                    loop {
+                    let mut t = self.next_token();
+                    while t.kind != TokenKind::RParen {
+                        self.pp.backup();
                         self.pp.save(" ");
-                        let t = self.next_token();
+                        let form = self.print_form(t);
+                        self.pp.save(&form);
+                        if query.is_some() {
+                            return Err(Diagnostic::error(
+                                Some(ErrorId::new("GENRCPSR", 10)),
+                                "Query must be last in parameter restriction.",
+                                t.span,
+                            )
+                            .without_newline());
+                        }
                         match t.kind {
-                            TokenKind::RParen => {
-                                self.pp.backup();
-                                self.pp.backup();
-                                self.pp.save(")");
-                                break;
+                            TokenKind::Symbol => {
+                                if !env.class_exists(self.text(t)) {
+                                    return Err(Diagnostic::error(
+                                        Some(ErrorId::new("GENRCPSR", 14)),
+                                        "Unknown class in method.",
+                                        t.span,
+                                    )
+                                    .without_newline());
+                                }
+                                types.push(self.name(t));
                             }
-                            _ if query.is_some() => {
-                                return Err(Diagnostic::error(
-                                    Some(ErrorId::new("GENRCPSR", 10)),
-                                    "Query must be last in parameter restriction.",
-                                    t.span,
-                                )
-                                .without_newline())
-                            }
-                            TokenKind::Symbol => types.push(self.name(t)),
                             TokenKind::LParen => query = Some(self.call_after_lparen(t, env)?),
                             TokenKind::GlobalVar => query = Some(self.atom(t)?),
                             _ => {
@@ -708,6 +737,15 @@ impl<'s> Parser<'s> {
                                 .without_newline())
                             }
                         }
+                        t = self.next_token();
+                    }
+                    if types.is_empty() && query.is_none() {
+                        return Err(Diagnostic::error(
+                            Some(ErrorId::new("GENRCPSR", 13)),
+                            "Expected a valid class name or query.",
+                            t.span,
+                        )
+                        .without_newline());
                     }
                     let span = Span::new(tok.span.start, self.last_end());
                     (var, MethodParam { name: self.var_name(var), types, query, span })

@@ -42,7 +42,7 @@ impl<'s> Parser<'s> {
     pub(super) fn atom_or_expression(
         &mut self,
         tok: Option<Token>,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Expr> {
         let tok = match tok {
             Some(t) => t,
@@ -56,7 +56,7 @@ impl<'s> Parser<'s> {
     }
 
     /// One argument of a call: `None` at the closing `)`.
-    pub(super) fn argument(&mut self, env: &dyn ParseEnv) -> PResult<Option<Expr>> {
+    pub(super) fn argument(&mut self, env: &mut dyn ParseEnv) -> PResult<Option<Expr>> {
         let tok = self.next_token();
         match tok.kind {
             TokenKind::RParen => Ok(None),
@@ -66,7 +66,7 @@ impl<'s> Parser<'s> {
     }
 
     /// A call whose `(` was just read: the name must be a symbol.
-    pub(super) fn call_after_lparen(&mut self, lparen: Token, env: &dyn ParseEnv) -> PResult<Expr> {
+    pub(super) fn call_after_lparen(&mut self, lparen: Token, env: &mut dyn ParseEnv) -> PResult<Expr> {
         let name = self.next_token();
         if name.kind != TokenKind::Symbol {
             return Err(Diagnostic::error(
@@ -86,7 +86,7 @@ impl<'s> Parser<'s> {
         &mut self,
         name: Token,
         start: u32,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Expr> {
         self.enter(name.span)?;
         let saved = (self.ctx_return, self.ctx_break);
@@ -102,7 +102,7 @@ impl<'s> Parser<'s> {
         name: Token,
         start: u32,
         outer: (bool, bool),
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Expr> {
         let text = self.text(name);
         let arity = self.lookup_function(text, env);
@@ -133,7 +133,7 @@ impl<'s> Parser<'s> {
     }
 
     /// The arity of a function, counting the deffunction being defined as known.
-    fn lookup_function(&self, name: &str, env: &dyn ParseEnv) -> Option<Arity> {
+    fn lookup_function(&self, name: &str, env: &mut dyn ParseEnv) -> Option<Arity> {
         match &self.defining {
             Some((defining, arity)) if defining == name => Some(*arity),
             _ => env.function_arity(name),
@@ -169,7 +169,7 @@ impl<'s> Parser<'s> {
     }
 
     /// The arguments of a call up to its `)`, spaced as CLIPS prints them.
-    pub(super) fn collect_arguments(&mut self, env: &dyn ParseEnv) -> PResult<(Vec<Expr>, Token)> {
+    pub(super) fn collect_arguments(&mut self, env: &mut dyn ParseEnv) -> PResult<(Vec<Expr>, Token)> {
         let mut args = Vec::new();
         loop {
             self.pp.save(" ");
@@ -192,7 +192,7 @@ impl<'s> Parser<'s> {
         &mut self,
         first: Option<Token>,
         end_word: Option<&str>,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Actions> {
         let mut exprs = Vec::new();
         let mut pending = first;

@@ -29,7 +29,7 @@ struct Declarations {
 
 impl<'s> Parser<'s> {
     /// The CEs of a rule, from `first` (the token after the name and comment) to `=>`.
-    pub(super) fn rule_lhs(&mut self, first: Token, env: &dyn ParseEnv) -> PResult<Lhs> {
+    pub(super) fn rule_lhs(&mut self, first: Token, env: &mut dyn ParseEnv) -> PResult<Lhs> {
         self.pp.set_indent(3);
         let mut conditions = Vec::new();
         let mut decls = Declarations::default();
@@ -46,7 +46,7 @@ impl<'s> Parser<'s> {
     }
 
     /// CEs one per line until the terminator; returns them and the terminator's span.
-    fn group_patterns(&mut self, end: Terminator, env: &dyn ParseEnv) -> PResult<(Vec<CondElem>, Span)> {
+    fn group_patterns(&mut self, end: Terminator, env: &mut dyn ParseEnv) -> PResult<(Vec<CondElem>, Span)> {
         let mut ces = Vec::new();
         loop {
             match self.lhs_pattern(None, end, None, env)? {
@@ -77,7 +77,7 @@ impl<'s> Parser<'s> {
         first: Option<Token>,
         end: Terminator,
         decls: Option<&mut Declarations>,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Option<CondElem>> {
         let tok = match first {
             Some(t) => t,
@@ -106,7 +106,7 @@ impl<'s> Parser<'s> {
         open: Token,
         head: Token,
         decls: Option<&mut Declarations>,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Option<CondElem>> {
         let word = self.text(head);
         if word == "declare" {
@@ -138,7 +138,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(and ...)`, `(or ...)`, `(not ...)`, `(exists ...)`, `(forall ...)`, `(logical ...)`.
-    fn connected_pattern(&mut self, head: Token, env: &dyn ParseEnv) -> PResult<CondElemKind> {
+    fn connected_pattern(&mut self, head: Token, env: &mut dyn ParseEnv) -> PResult<CondElemKind> {
         let word = self.text(head);
         self.pp.indent_by(5);
         match word {
@@ -188,7 +188,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `?f <- (pattern)`
-    fn assignment(&mut self, var: Token, env: &dyn ParseEnv) -> PResult<CondElem> {
+    fn assignment(&mut self, var: Token, env: &mut dyn ParseEnv) -> PResult<CondElem> {
         if self.within_not {
             return Err(Diagnostic::error(
                 Some(ErrorId::new("RULELHS", 2)),
@@ -214,7 +214,7 @@ impl<'s> Parser<'s> {
     }
 
     /// A pattern whose relation token `head` was just read.
-    fn simple_pattern(&mut self, head: Token, binding: Option<Name>, env: &dyn ParseEnv) -> PResult<Pattern> {
+    fn simple_pattern(&mut self, head: Token, binding: Option<Name>, env: &mut dyn ParseEnv) -> PResult<Pattern> {
         if head.kind != TokenKind::Symbol {
             return Err(self.syntax_error("the first field of a pattern", head, "a symbol"));
         }
@@ -237,7 +237,7 @@ impl<'s> Parser<'s> {
     }
 
     /// The fields of an ordered pattern after its relation.
-    fn ordered_pattern(&mut self, env: &dyn ParseEnv) -> PResult<Vec<PatternItem>> {
+    fn ordered_pattern(&mut self, env: &mut dyn ParseEnv) -> PResult<Vec<PatternItem>> {
         self.pp.save(" ");
         let tok = self.next_token();
         if matches!(tok.kind, TokenKind::Bar | TokenKind::Amp) {
@@ -264,7 +264,7 @@ impl<'s> Parser<'s> {
         &mut self,
         relation: &Name,
         slots: Option<&[super::SlotShape]>,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<Vec<PatternItem>> {
         const WHAT: &str = "deftemplate patterns";
         let mut items: Vec<PatternItem> = Vec::new();
@@ -346,7 +346,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(declare (salience <expr>) (auto-focus TRUE|FALSE))`
-    fn declaration(&mut self, decls: &mut Declarations, env: &dyn ParseEnv) -> PResult<()> {
+    fn declaration(&mut self, decls: &mut Declarations, env: &mut dyn ParseEnv) -> PResult<()> {
         const WHAT: &str = "declare statement";
         self.pp.save(" ");
         let open = self.next_token();
@@ -365,6 +365,7 @@ impl<'s> Parser<'s> {
                     }
                     self.pp.save(" ");
                     let value = self.atom_or_expression(None, env)?;
+                    check_salience_constant(&value)?;
                     env.check_salience(&value)?;
                     decls.salience = Some(value);
                 }
@@ -400,6 +401,26 @@ impl<'s> Parser<'s> {
                 _ => return Err(self.syntax_error(WHAT, next, "`(` or `)`")),
             }
         }
+    }
+}
+
+/// CLIPS evaluates the salience as soon as it is read: a constant must be an integer in
+/// -10000..=10000. (Expressions are evaluated by the environment's
+/// [`ParseEnv::check_salience`].)
+fn check_salience_constant(value: &Expr) -> PResult<()> {
+    match &value.kind {
+        ExprKind::Literal(Literal::Integer(i)) if !(-10000..=10000).contains(i) => Err(Diagnostic::error(
+            Some(ErrorId::new("PRNTUTIL", 9)),
+            "Salience value out of range -10000 to 10000.",
+            value.span,
+        )),
+        ExprKind::Literal(Literal::Integer(_)) => Ok(()),
+        ExprKind::Literal(_) => Err(Diagnostic::error(
+            Some(ErrorId::new("PRNTUTIL", 10)),
+            "Salience value must be an integer value.",
+            value.span,
+        )),
+        _ => Ok(()),
     }
 }
 

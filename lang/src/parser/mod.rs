@@ -18,6 +18,8 @@ mod constraint;
 mod construct;
 mod expr;
 mod lhs;
+mod scope;
+mod slot_check;
 mod special;
 mod template;
 
@@ -101,19 +103,60 @@ pub trait ParseEnv {
         TemplateShape::Unknown
     }
 
+    /// Whether a defglobal called `name` exists (`?*name*` references are checked when the
+    /// construct or command has been read).
+    fn global_exists(&self, name: &str) -> bool {
+        let _ = name;
+        true
+    }
+
+    /// Whether module `name` exports any construct (importing from one that exports nothing
+    /// is an error).
+    fn module_exports_constructs(&self, name: &str) -> bool {
+        let _ = name;
+        true
+    }
+
+    /// Whether a class called `name` exists (method parameter restrictions); the default
+    /// knows CLIPS's system classes.
+    fn class_exists(&self, name: &str) -> bool {
+        SYSTEM_CLASSES.contains(&name)
+    }
+
     /// Checks a rule's salience expression when it has been read (CLIPS evaluates it then).
-    fn check_salience(&self, salience: &Expr) -> Result<(), Diagnostic> {
+    fn check_salience(&mut self, salience: &Expr) -> Result<(), Diagnostic> {
         let _ = salience;
         Ok(())
     }
 
     /// Checks a deftemplate slot when it has been read (CLIPS checks its constraints and
     /// default value then).
-    fn check_slot(&self, slot: &SlotDef) -> Result<(), Diagnostic> {
+    fn check_slot(&mut self, slot: &SlotDef) -> Result<(), Diagnostic> {
         let _ = slot;
         Ok(())
     }
 }
+
+/// The classes every CLIPS environment has.
+pub const SYSTEM_CLASSES: [&str; 17] = [
+    "OBJECT",
+    "PRIMITIVE",
+    "NUMBER",
+    "INTEGER",
+    "FLOAT",
+    "LEXEME",
+    "SYMBOL",
+    "STRING",
+    "MULTIFIELD",
+    "ADDRESS",
+    "EXTERNAL-ADDRESS",
+    "FACT-ADDRESS",
+    "INSTANCE",
+    "INSTANCE-ADDRESS",
+    "INSTANCE-NAME",
+    "USER",
+    "INITIAL-OBJECT",
+];
 
 /// What the parser knows of a relation name.
 #[derive(Clone, Debug, PartialEq)]
@@ -241,7 +284,7 @@ impl<'s> Parser<'s> {
 
     /// The next construct of a file being loaded, skipping (and reporting once, with
     /// `[CSTRCPSR1]`) anything that is not a construct. `None` at the end of the file.
-    pub fn next_construct(&mut self, env: &dyn ParseEnv) -> Option<PResult<Construct>> {
+    pub fn next_construct(&mut self, env: &mut dyn ParseEnv) -> Option<PResult<Construct>> {
         if let Some(part) = self.continue_construct(env) {
             return Some(part);
         }
@@ -257,7 +300,7 @@ impl<'s> Parser<'s> {
 
     /// The next top-level form as a command (the console and `batch` read these): a
     /// construct, a function call, a variable or a constant. `None` at the end of the input.
-    pub fn next_command(&mut self, env: &dyn ParseEnv) -> Option<PResult<Item>> {
+    pub fn next_command(&mut self, env: &mut dyn ParseEnv) -> Option<PResult<Item>> {
         self.pp.clear();
         self.named = None;
         let first = self.next_token();
@@ -308,7 +351,7 @@ impl<'s> Parser<'s> {
 
     /// Reads every construct of the file, collecting the constructs and the diagnostics
     /// (`clipsx check`, and tests).
-    pub fn parse_constructs(&mut self, env: &dyn ParseEnv) -> (Vec<Construct>, Vec<Diagnostic>) {
+    pub fn parse_constructs(&mut self, env: &mut dyn ParseEnv) -> (Vec<Construct>, Vec<Diagnostic>) {
         let mut constructs = Vec::new();
         let mut diags = Vec::new();
         while let Some(result) = self.next_construct(env) {
@@ -357,7 +400,7 @@ impl<'s> Parser<'s> {
     }
 
     /// Parses the construct whose keyword was just read, filling in the echo on failure.
-    fn construct(&mut self, keyword: &'static str, env: &dyn ParseEnv) -> PResult<Construct> {
+    fn construct(&mut self, keyword: &'static str, env: &mut dyn ParseEnv) -> PResult<Construct> {
         self.pp.clear();
         self.named = None;
         self.defining = None;

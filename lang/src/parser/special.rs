@@ -15,7 +15,7 @@ pub(super) fn parse(
     name: Token,
     start: u32,
     outer: (bool, bool),
-    env: &dyn ParseEnv,
+    env: &mut dyn ParseEnv,
 ) -> PResult<Option<Expr>> {
     let word = p.text(name);
     let kind = match word {
@@ -39,7 +39,7 @@ pub(super) fn parse(
 
 impl<'s> Parser<'s> {
     /// `(if <expr> then <action>* [else <action>*])`
-    fn if_form(&mut self, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<If> {
+    fn if_form(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<If> {
         self.pp.save(" ");
         let condition = self.atom_or_expression(None, env)?;
         self.pp.indent_by(3);
@@ -74,7 +74,7 @@ impl<'s> Parser<'s> {
     }
 
     /// After a loop head: an optional `do`, then the body up to `)`.
-    fn loop_body(&mut self, what: &str, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Vec<Expr>> {
+    fn loop_body(&mut self, what: &str, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Vec<Expr>> {
         let tok = self.next_token();
         let first = if self.is_symbol(tok, "do") {
             self.pp.backup();
@@ -106,7 +106,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(while <expr> [do] <action>*)`
-    fn while_form(&mut self, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<While> {
+    fn while_form(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<While> {
         self.pp.save(" ");
         let condition = self.atom_or_expression(None, env)?;
         let body = self.loop_body("while function", outer, env)?;
@@ -114,7 +114,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(loop-for-count <end> [do] ...)`, `(loop-for-count (?i [<start>] <end>) [do] ...)`
-    fn loop_for_count(&mut self, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<LoopForCount> {
+    fn loop_for_count(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<LoopForCount> {
         const WHAT: &str = "loop-for-count function";
         self.pp.save(" ");
         let tok = self.next_token();
@@ -203,7 +203,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(switch <expr> (case <expr> then <action>*)* [(default <action>*)])`
-    fn switch_form(&mut self, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Switch> {
+    fn switch_form(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Switch> {
         const WHAT: &str = "switch function";
         self.pp.indent_by(3);
         self.pp.save(" ");
@@ -274,7 +274,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(progn <action>*)`, kept as an ordinary call.
-    fn progn(&mut self, name: Token, start: u32, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Expr> {
+    fn progn(&mut self, name: Token, start: u32, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Expr> {
         (self.ctx_return, self.ctx_break) = outer;
         self.pp.indent_by(3);
         self.pp.newline();
@@ -301,7 +301,7 @@ impl<'s> Parser<'s> {
     }
 
     /// The body of `progn$`/`foreach` after the list expression.
-    fn list_loop_body(&mut self, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Vec<Expr>> {
+    fn list_loop_body(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Vec<Expr>> {
         self.pp.indent_by(3);
         self.ctx_break = true;
         self.ctx_return = outer.0;
@@ -320,7 +320,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(progn$ <list> <action>*)` or `(progn$ (?x <list>) <action>*)`
-    fn progn_mf(&mut self, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Foreach> {
+    fn progn_mf(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Foreach> {
         const WHAT: &str = "progn$";
         self.pp.save(" ");
         let tok = self.next_token();
@@ -353,7 +353,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(foreach ?x <list> <action>*)`
-    fn foreach(&mut self, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Foreach> {
+    fn foreach(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Foreach> {
         const WHAT: &str = "foreach";
         self.pp.save(" ");
         let tok = self.next_token();
@@ -393,7 +393,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(bind ?x <expr>*)`
-    fn bind(&mut self, env: &dyn ParseEnv) -> PResult<Bind> {
+    fn bind(&mut self, env: &mut dyn ParseEnv) -> PResult<Bind> {
         self.pp.save(" ");
         let tok = self.next_token();
         let target = match tok.kind {
@@ -406,7 +406,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(return [<expr>])`
-    fn return_form(&mut self, name: Token, start: u32, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Expr> {
+    fn return_form(&mut self, name: Token, start: u32, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Expr> {
         if !outer.0 {
             return Err(Diagnostic::error(
                 Some(ErrorId::new("PRCDRPSR", 2)),
@@ -453,7 +453,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(do-for-fact ((?f t1 t2) (?g t3)) <query> <action>*)` and the other queries.
-    fn query(&mut self, kind: QueryKind, outer: (bool, bool), env: &dyn ParseEnv) -> PResult<Query> {
+    fn query(&mut self, kind: QueryKind, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Query> {
         let what = if kind.clips_name().contains("instance") {
             "instance-set query function"
         } else {

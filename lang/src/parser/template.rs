@@ -37,7 +37,7 @@ const TYPE_NAMES: [(&str, u16); 11] = [
 
 impl<'s> Parser<'s> {
     /// The slots of a deftemplate, starting at `tok` (the token after the name and comment).
-    pub(super) fn template_slots(&mut self, mut tok: Token, env: &dyn ParseEnv) -> PResult<Vec<SlotDef>> {
+    pub(super) fn template_slots(&mut self, mut tok: Token, env: &mut dyn ParseEnv) -> PResult<Vec<SlotDef>> {
         let mut slots: Vec<SlotDef> = Vec::new();
         while tok.kind != TokenKind::RParen {
             if tok.kind != TokenKind::LParen {
@@ -67,6 +67,9 @@ impl<'s> Parser<'s> {
             }
             let attributes = self.slot_attributes(multi, env)?;
             let slot = SlotDef { multi, name, attributes, span: Span::new(tok.span.start, self.last_end()) };
+            if let Some(diag) = super::slot_check::check_default(&slot, declared_types(&slot)) {
+                return Err(diag);
+            }
             env.check_slot(&slot)?;
             slots.push(slot);
             tok = self.next_token();
@@ -81,7 +84,7 @@ impl<'s> Parser<'s> {
         Ok(slots)
     }
 
-    fn slot_attributes(&mut self, multi: bool, env: &dyn ParseEnv) -> PResult<Vec<SlotAttribute>> {
+    fn slot_attributes(&mut self, multi: bool, env: &mut dyn ParseEnv) -> PResult<Vec<SlotAttribute>> {
         let mut seen = Seen::default();
         let mut attributes = Vec::new();
         let mut tok = self.next_token();
@@ -109,7 +112,7 @@ impl<'s> Parser<'s> {
         head: Token,
         multi: bool,
         seen: &mut Seen,
-        env: &dyn ParseEnv,
+        env: &mut dyn ParseEnv,
     ) -> PResult<SlotAttributeKind> {
         let word = self.text(head);
         let standard = ["type", "range", "cardinality"]
@@ -350,7 +353,7 @@ impl<'s> Parser<'s> {
     }
 
     /// `(default <expr>* | ?NONE | ?DERIVE)` or `(default-dynamic <expr>*)`.
-    fn default_attribute(&mut self, dynamic: bool, multi: bool, env: &dyn ParseEnv) -> PResult<SlotAttributeKind> {
+    fn default_attribute(&mut self, dynamic: bool, multi: bool, env: &mut dyn ParseEnv) -> PResult<SlotAttributeKind> {
         let what = if dynamic { "default-dynamic attribute" } else { "default attribute" };
         self.pp.save(" ");
         let mut exprs: Vec<Expr> = Vec::new();
@@ -404,6 +407,19 @@ impl<'s> Parser<'s> {
             Ok(SlotAttributeKind::Default(DefaultValue::Exprs(exprs)))
         }
     }
+}
+
+/// The type bits the slot's `type` attribute allows (0: any type).
+fn declared_types(slot: &SlotDef) -> u16 {
+    slot.attributes
+        .iter()
+        .filter_map(|a| match &a.kind {
+            SlotAttributeKind::Type(names) => Some(names),
+            _ => None,
+        })
+        .flatten()
+        .filter_map(|n| TYPE_NAMES.iter().find(|(t, _)| *t == n.text).map(|(_, bits)| *bits))
+        .fold(0, |acc, bits| acc | bits)
 }
 
 const ALLOWED_NAMES: [&str; 9] = [
