@@ -65,6 +65,7 @@ impl Environment {
                 if exports && !self.exporting_modules.contains(&name) {
                     self.exporting_modules.push(name.clone());
                 }
+                self.module_defs.define(&name, m, pretty);
                 match self.modules.iter().position(|x| *x == name) {
                     Some(i) => self.current_module = i,
                     None => {

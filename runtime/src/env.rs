@@ -130,6 +130,8 @@ pub struct Environment {
     pub(crate) generics: Table<clipsx_lang::ast::Defgeneric>,
     pub(crate) methods: Vec<Arc<clipsx_lang::ast::Defmethod>>,
     pub(crate) modules: Vec<String>,
+    /// The defmodule constructs read (MAIN has none unless redefined).
+    pub(crate) module_defs: Table<clipsx_lang::ast::Defmodule>,
     /// Modules with at least one `(export ...)` that exports something.
     pub(crate) exporting_modules: Vec<String>,
     pub(crate) current_module: usize,
@@ -154,6 +156,7 @@ impl Environment {
             methods: Vec::new(),
             modules: vec!["MAIN".to_string()],
             exporting_modules: Vec::new(),
+            module_defs: Table::default(),
             current_module: 0,
             loading: Vec::new(),
             call_depth: 0,
@@ -213,6 +216,18 @@ impl Environment {
 
     pub fn deffunctions(&self) -> &Table<Deffunction> {
         &self.deffunctions
+    }
+
+    pub fn globals(&self) -> &Globals {
+        &self.globals
+    }
+
+    pub fn module_defs(&self) -> &Table<clipsx_lang::ast::Defmodule> {
+        &self.module_defs
+    }
+
+    pub fn generics(&self) -> &Table<clipsx_lang::ast::Defgeneric> {
+        &self.generics
     }
 
     /// Prints a diagnostic as CLIPS does, naming the file when one is being loaded.
@@ -278,6 +293,10 @@ impl ParseEnv for EnvView<'_> {
 
     fn module_exports_constructs(&self, name: &str) -> bool {
         self.env.exporting_modules.iter().any(|m| m == name)
+    }
+
+    fn template_exists(&self, name: &str) -> bool {
+        self.env.templates.get(name).is_some()
     }
 
     fn global_exists(&self, name: &str) -> bool {

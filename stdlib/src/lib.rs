@@ -8,6 +8,7 @@
 
 mod args;
 mod console;
+mod constructs;
 mod control;
 mod io;
 mod math;
@@ -27,6 +28,7 @@ pub fn install(env: &mut Environment) {
     string::install(registry);
     multifield::install(registry);
     console::install(registry);
+    constructs::install(registry);
 }
 
 /// A new environment with the whole function library, writing to the process's streams.

@@ -156,9 +156,11 @@ impl<'s> Parser<'s> {
             self.pp.newline();
             tok = self.next_token();
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        if !facts.is_empty() {
+            self.pp.backup();
+            self.pp.backup();
+            self.pp.save(")");
+        }
         if let Some(var) = facts.iter().find_map(local_variable) {
             return Err(Diagnostic::error(
                 Some(ErrorId::new("PRNTUTIL", 6)),

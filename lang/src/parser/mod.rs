@@ -103,6 +103,13 @@ pub trait ParseEnv {
         TemplateShape::Unknown
     }
 
+    /// Whether a deftemplate (explicit or implied by earlier facts) called `name` exists, for
+    /// the fact-set query functions, which refuse unknown templates.
+    fn template_exists(&self, name: &str) -> bool {
+        let _ = name;
+        true
+    }
+
     /// Whether a defglobal called `name` exists (`?*name*` references are checked when the
     /// construct or command has been read).
     fn global_exists(&self, name: &str) -> bool {

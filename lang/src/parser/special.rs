@@ -488,12 +488,12 @@ impl<'s> Parser<'s> {
             self.pp.save(" ");
             let mut names = Vec::new();
             match self.argument(env)? {
-                Some(first) => names.push(first),
+                Some(first) => names.push(self.query_template(first, kind, env)?),
                 None => return Err(self.syntax_error(what, self.tokens[self.pos - 1], "a template name")),
             }
             self.pp.save(" ");
             while let Some(next) = self.argument(env)? {
-                names.push(next);
+                names.push(self.query_template(next, kind, env)?);
                 self.pp.save(" ");
             }
             self.pp.backup();
@@ -547,6 +547,24 @@ impl<'s> Parser<'s> {
             }
         }
         Ok(Query { kind, templates, query, actions })
+    }
+}
+
+impl Parser<'_> {
+    /// A template named in a fact-set query must exist (`[PRNTUTIL1]`).
+    fn query_template(&self, expr: Expr, kind: QueryKind, env: &mut dyn ParseEnv) -> PResult<Expr> {
+        if let ExprKind::Literal(Literal::Symbol(name)) = &expr.kind {
+            let facts = !kind.clips_name().contains("instance");
+            if facts && !env.template_exists(name) {
+                return Err(Diagnostic::error(
+                    Some(ErrorId::new("PRNTUTIL", 1)),
+                    format!("Unable to find deftemplate '{name}'."),
+                    expr.span,
+                )
+                .without_newline());
+            }
+        }
+        Ok(expr)
     }
 }
 
