@@ -291,6 +291,30 @@ impl ParseEnv for EnvView<'_> {
         self.env.modules.iter().any(|m| m == name)
     }
 
+    fn check_constant_arguments(&self, name: &str, args: &[Expr]) -> Option<Diagnostic> {
+        if self.env.deffunctions.get(name).is_some() {
+            return None;
+        }
+        let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
+        args.iter().enumerate().find_map(|(i, arg)| {
+            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else { return None };
+            let expected = builtin.arg_types.of(i);
+            let actual = crate::function::Types::of(&crate::eval::literal_value(lit));
+            (!expected.contains(actual)).then(|| {
+                Diagnostic::error(
+                    Some(ErrorId::new("ARGACCES", 2)),
+                    format!(
+                        "Function '{name}' expected argument #{} to be of type {}.",
+                        i + 1,
+                        expected.describe()
+                    ),
+                    arg.span,
+                )
+                .without_newline()
+            })
+        })
+    }
+
     fn module_exports_constructs(&self, name: &str) -> bool {
         self.env.exporting_modules.iter().any(|m| m == name)
     }

@@ -61,7 +61,10 @@ impl Environment {
             ExprKind::Literal(lit) => Ok(literal_value(lit)),
             ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {
                 Some(v) => Ok(v.clone()),
-                None => Err(self.error(ErrorId::new("EVALUATN", 1), format!("Variable ?{name} is unbound."))),
+                None => {
+                    let sigil = if matches!(expr.kind, ExprKind::MultiVariable(_)) { "$?" } else { "?" };
+                    Err(self.error(ErrorId::new("EVALUATN", 1), format!("Variable {sigil}{name} is unbound.")))
+                }
             },
             ExprKind::Global(name) | ExprKind::MultiGlobal(name) => match self.global(name) {
                 Some(v) => Ok(v.clone()),

@@ -26,10 +26,91 @@ pub enum Implementation {
     SpecialForm,
 }
 
+/// A set of CLIPS value types, for argument restrictions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Types(u16);
+
+impl Types {
+    pub const INTEGER: Types = Types(1);
+    pub const FLOAT: Types = Types(2);
+    pub const SYMBOL: Types = Types(4);
+    pub const STRING: Types = Types(8);
+    pub const INSTANCE_NAME: Types = Types(16);
+    pub const MULTIFIELD: Types = Types(32);
+    pub const NUMBER: Types = Types(1 | 2);
+    pub const LEXEME: Types = Types(4 | 8);
+    pub const ANY: Types = Types(u16::MAX);
+
+    pub const fn or(self, other: Types) -> Types {
+        Types(self.0 | other.0)
+    }
+
+    pub fn contains(self, other: Types) -> bool {
+        self.0 & other.0 != 0
+    }
+
+    /// The type of a value, as a one-element set.
+    pub fn of(value: &Value) -> Types {
+        match value {
+            Value::Integer(_) => Types::INTEGER,
+            Value::Float(_) => Types::FLOAT,
+            Value::Symbol(_) => Types::SYMBOL,
+            Value::String(_) => Types::STRING,
+            Value::InstanceName(_) => Types::INSTANCE_NAME,
+            Value::Multifield(_) => Types::MULTIFIELD,
+            Value::Void => Types(0),
+        }
+    }
+
+    /// CLIPS's wording: "integer or float", "integer, float, symbol, string, or instance name".
+    pub fn describe(self) -> String {
+        let names: Vec<&str> = [
+            (Types::INTEGER, "integer"),
+            (Types::FLOAT, "float"),
+            (Types::SYMBOL, "symbol"),
+            (Types::STRING, "string"),
+            (Types::INSTANCE_NAME, "instance name"),
+            (Types::MULTIFIELD, "multifield"),
+        ]
+        .into_iter()
+        .filter(|(t, _)| self.contains(*t))
+        .map(|(_, n)| n)
+        .collect();
+        match names.as_slice() {
+            [] => String::new(),
+            [one] => one.to_string(),
+            [a, b] => format!("{a} or {b}"),
+            [rest @ .., last] => format!("{}, or {last}", rest.join(", ")),
+        }
+    }
+}
+
+/// The types each argument of a builtin accepts.
+#[derive(Clone, Copy, Debug)]
+pub struct ArgTypes {
+    /// For every argument not listed in `each`.
+    pub default: Types,
+    /// The first arguments' own restrictions.
+    pub each: &'static [Types],
+}
+
+impl ArgTypes {
+    pub const ANY: ArgTypes = ArgTypes { default: Types::ANY, each: &[] };
+
+    pub const fn all(types: Types) -> ArgTypes {
+        ArgTypes { default: types, each: &[] }
+    }
+
+    pub fn of(&self, index: usize) -> Types {
+        self.each.get(index).copied().unwrap_or(self.default)
+    }
+}
+
 #[derive(Clone)]
 pub struct Builtin {
     pub name: &'static str,
     pub arity: Arity,
+    pub arg_types: ArgTypes,
     pub implementation: Implementation,
 }
 
@@ -53,15 +134,26 @@ impl Registry {
     }
 
     pub fn strict(&mut self, name: &'static str, arity: Arity, f: StrictFn) {
-        self.register(Builtin { name, arity, implementation: Implementation::Strict(f) });
+        self.strict_typed(name, arity, ArgTypes::ANY, f);
+    }
+
+    /// A builtin whose arguments are restricted to `arg_types`: constants of another type are
+    /// refused while reading, other values when the call is evaluated.
+    pub fn strict_typed(&mut self, name: &'static str, arity: Arity, arg_types: ArgTypes, f: StrictFn) {
+        self.register(Builtin { name, arity, arg_types, implementation: Implementation::Strict(f) });
     }
 
     pub fn lazy(&mut self, name: &'static str, arity: Arity, f: LazyFn) {
-        self.register(Builtin { name, arity, implementation: Implementation::Lazy(f) });
+        self.register(Builtin { name, arity, arg_types: ArgTypes::ANY, implementation: Implementation::Lazy(f) });
     }
 
     pub fn special_form(&mut self, name: &'static str) {
-        self.register(Builtin { name, arity: Arity::ANY, implementation: Implementation::SpecialForm });
+        self.register(Builtin {
+            name,
+            arity: Arity::ANY,
+            arg_types: ArgTypes::ANY,
+            implementation: Implementation::SpecialForm,
+        });
     }
 
     pub fn lookup(&self, name: &str) -> Option<FunctionId> {

@@ -14,6 +14,6 @@ pub mod value;
 
 pub use env::Environment;
 pub use eval::{Eval, Frame, Unwind};
-pub use function::{Args, Registry};
+pub use function::{ArgTypes, Args, Registry, Types};
 pub use load::BatchMode;
 pub use value::{Multifield, Value};

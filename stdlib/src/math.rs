@@ -1,22 +1,24 @@
 //! Arithmetic and numeric comparison.
 
-use crate::args::{integer, number, Number};
+use crate::args::{number, Number};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
-use clipsx_runtime::{Args, Environment, Eval, Registry, Value};
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
+
+const NUMBERS: ArgTypes = ArgTypes::all(Types::NUMBER);
 
 pub fn install(r: &mut Registry) {
-    r.strict("+", Arity::at_least(2), add);
-    r.strict("-", Arity::at_least(2), subtract);
-    r.strict("*", Arity::at_least(2), multiply);
-    r.strict("/", Arity::at_least(2), divide);
-    r.strict("div", Arity::at_least(2), integer_divide);
-    r.strict("=", Arity::at_least(2), |e, a| compare(e, a, |o| o == std::cmp::Ordering::Equal));
-    r.strict("<>", Arity::at_least(2), not_equal);
-    r.strict("<", Arity::at_least(2), |e, a| compare(e, a, |o| o == std::cmp::Ordering::Less));
-    r.strict("<=", Arity::at_least(2), |e, a| compare(e, a, |o| o != std::cmp::Ordering::Greater));
-    r.strict(">", Arity::at_least(2), |e, a| compare(e, a, |o| o == std::cmp::Ordering::Greater));
-    r.strict(">=", Arity::at_least(2), |e, a| compare(e, a, |o| o != std::cmp::Ordering::Less));
+    r.strict_typed("+", Arity::at_least(2), NUMBERS, add);
+    r.strict_typed("-", Arity::at_least(2), NUMBERS, subtract);
+    r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply);
+    r.strict_typed("/", Arity::at_least(2), NUMBERS, divide);
+    r.strict_typed("div", Arity::at_least(2), NUMBERS, integer_divide);
+    r.strict_typed("=", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o == std::cmp::Ordering::Equal));
+    r.strict_typed("<>", Arity::at_least(2), NUMBERS, not_equal);
+    r.strict_typed("<", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o == std::cmp::Ordering::Less));
+    r.strict_typed("<=", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o != std::cmp::Ordering::Greater));
+    r.strict_typed(">", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o == std::cmp::Ordering::Greater));
+    r.strict_typed(">=", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o != std::cmp::Ordering::Less));
 }
 
 /// Folds the arguments left to right; the result is an integer while every operand is one.
@@ -75,7 +77,6 @@ fn integer_divide(env: &mut Environment, args: &Args) -> Eval {
         }
         acc = acc.wrapping_div(d);
     }
-    let _ = integer;
     Ok(Value::Integer(acc))
 }
 

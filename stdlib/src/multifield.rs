@@ -2,12 +2,12 @@
 
 use crate::args::integer;
 use clipsx_lang::Arity;
-use clipsx_runtime::{Args, Environment, Eval, Multifield, Registry, Value};
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
     r.strict("create$", Arity::ANY, create);
-    r.strict("length$", Arity::exactly(1), length);
-    r.strict("nth$", Arity::exactly(2), nth);
+    r.strict_typed("length$", Arity::exactly(1), ArgTypes::all(Types::MULTIFIELD), length);
+    r.strict_typed("nth$", Arity::exactly(2), ArgTypes { default: Types::MULTIFIELD, each: &[Types::INTEGER] }, nth);
 }
 
 /// `(create$ ...)`: its arguments' fields, multifields spliced in.

@@ -2,14 +2,16 @@
 
 use crate::args::lexeme;
 use clipsx_lang::Arity;
-use clipsx_runtime::{Args, Environment, Eval, Registry, Value};
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
-    r.strict("str-cat", Arity::ANY, |e, a| concatenate(e, a).map(|s| Value::string(&s)));
-    r.strict("sym-cat", Arity::ANY, |e, a| concatenate(e, a).map(|s| Value::symbol(&s)));
-    r.strict("str-length", Arity::exactly(1), str_length);
-    r.strict("upcase", Arity::exactly(1), |e, a| case(e, a, str::to_uppercase));
-    r.strict("lowcase", Arity::exactly(1), |e, a| case(e, a, str::to_lowercase));
+    let lexeme = ArgTypes::all(Types::LEXEME.or(Types::INSTANCE_NAME));
+    let field = ArgTypes::all(Types::NUMBER.or(Types::LEXEME).or(Types::INSTANCE_NAME));
+    r.strict_typed("str-cat", Arity::ANY, field, |e, a| concatenate(e, a).map(|s| Value::string(&s)));
+    r.strict_typed("sym-cat", Arity::ANY, field, |e, a| concatenate(e, a).map(|s| Value::symbol(&s)));
+    r.strict_typed("str-length", Arity::exactly(1), lexeme, str_length);
+    r.strict_typed("upcase", Arity::exactly(1), lexeme, |e, a| case(e, a, str::to_uppercase));
+    r.strict_typed("lowcase", Arity::exactly(1), lexeme, |e, a| case(e, a, str::to_lowercase));
 }
 
 const CONCATENABLE: &str = "integer, float, symbol, string, or instance name";

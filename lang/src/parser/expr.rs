@@ -128,6 +128,9 @@ impl<'s> Parser<'s> {
         }
         let (args, close) = self.collect_arguments(env)?;
         self.check_arity(text, arity, args.len(), Span::new(start, close.span.end))?;
+        if let Some(diag) = env.check_constant_arguments(text, &args) {
+            return Err(diag);
+        }
         let span = Span::new(start, close.span.end);
         Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args }), span })
     }

@@ -91,6 +91,13 @@ pub trait ParseEnv {
         Some(Arity::ANY)
     }
 
+    /// Checks the constant arguments of a call to `name` against the function's argument
+    /// types (CLIPS does this while reading); returns the error for the first mismatch.
+    fn check_constant_arguments(&self, name: &str, args: &[Expr]) -> Option<Diagnostic> {
+        let _ = (name, args);
+        None
+    }
+
     /// Whether a module called `name` exists (for `MOD::name` construct names).
     fn module_exists(&self, name: &str) -> bool {
         let _ = name;

@@ -1,0 +1,10 @@
+; Errors in constructs given as commands: the ERROR: echo, without file and line.
+(deftemplate t1 (slot a) (slot))
+(defrule r1 (a ?x) => (printout t ?y crlf))
+(deffunction f1 (?a ?a) (+ ?a 1))
+(defglobal ?*g* = (/ 1 0))
+(defglobal ?*h* = 1 ?*i* 2)
+(printout t ?*h* crlf)
+(deffacts d1 (a 1) (b ?x))
+(defrule r2 (a) => (printout t "unclosed" crlf)
+(printout t "swallowed by the unclosed rule" crlf)

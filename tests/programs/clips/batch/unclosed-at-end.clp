@@ -1,0 +1,3 @@
+(printout t "before" crlf)
+(deffunction incomplete (?x)
+  (printout t ?x crlf)

@@ -1,0 +1,12 @@
+; Globals: definition, bind, and use in functions.
+(defglobal ?*counter* = 0 ?*name* = "clipsx")
+(deffunction bump () (bind ?*counter* (+ ?*counter* 1)))
+(bump)
+(bump)
+(printout t ?*counter* " " ?*name* crlf)
+(bind ?*name* "changed")
+(printout t ?*name* crlf)
+(defglobal ?*list* = (create$ 1 2 3))
+(printout t ?*list* " " (length$ ?*list*) crlf)
+(defglobal ?*counter* = 100)
+(printout t ?*counter* crlf)

@@ -1,0 +1,10 @@
+; Strings, symbols and multifields in printout and str-cat.
+(printout t "tab:" tab "|" crlf)
+(printout t (str-cat "a" b 1 2.5 [c]) crlf)
+(printout t (sym-cat a "-" 1) crlf)
+(printout t (create$ a "b c" 1.0 (create$ x y)) crlf)
+(printout t (str-length "hello") " " (upcase abc) " " (lowcase "ABC") crlf)
+(printout t (length$ (create$ 1 2 3)) " " (nth$ 2 (create$ a b c)) " " (nth$ 9 (create$ a)) crlf)
+(printout t "escaped \"quotes\" and \\ backslash" crlf)
+(printout t (eq a "a") (eq a a) (neq a b) (eq "x" "x") crlf)
+(printout t (type 1) (type 1.0) (type a) (type "a") (type (create$)) crlf)
