@@ -31,7 +31,7 @@ use crate::pretty::PrettyBuffer;
 use crate::source::{SourceFile, Span};
 
 /// The deepest nesting of parentheses the parser follows before it reports an error.
-pub const MAX_DEPTH: u32 = 400;
+pub const MAX_DEPTH: u32 = 200;
 
 /// The keywords that start a construct.
 pub const CONSTRUCT_KEYWORDS: [&str; 11] = [
