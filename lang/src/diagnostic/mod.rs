@@ -40,6 +40,9 @@ pub struct Diagnostic {
     /// CLIPS starts most error reports with an empty line; a few (warnings, `[COMMLINE1]`)
     /// start directly.
     pub newline_before: bool,
+    /// Further reports CLIPS prints for the same failure, before the echo (a query function
+    /// adds its own syntax error to the one of its failed action).
+    pub follow_up: Vec<Diagnostic>,
 }
 
 impl Diagnostic {
@@ -54,6 +57,7 @@ impl Diagnostic {
             help: None,
             echo: None,
             newline_before: true,
+            follow_up: Vec::new(),
         }
     }
 

@@ -41,6 +41,9 @@ pub fn render_clips(diag: &Diagnostic, location: ClipsLocation<'_>) -> String {
     }
     out.push_str(&diag.message);
     out.push('\n');
+    for next in &diag.follow_up {
+        out.push_str(&render_clips(next, location));
+    }
     if let Some(echo) = &diag.echo {
         out.push_str("\nERROR:\n");
         out.push_str(echo);
@@ -67,10 +70,8 @@ pub struct Report {
 
 impl Report {
     pub fn new(diag: Diagnostic, file: &SourceFile) -> Report {
-        let text = match diag.id {
-            Some(id) => format!("[{id}] {}", diag.message),
-            None => diag.message.clone(),
-        };
+        // miette prints the id (`code`) above the message.
+        let text = diag.message.trim_start().to_string();
         let source = miette::NamedSource::new(file.name(), file.text().to_string());
         Report { diag, source, text }
     }

@@ -209,6 +209,7 @@ impl<'s> Parser<'s> {
                     return Ok(Actions { exprs, end: tok });
                 }
             }
+            self.last_action_start = tok;
             let expr = match tok.kind {
                 TokenKind::LParen => self.call_after_lparen(tok, env)?,
                 kind if kind.is_constant() || kind.is_variable() => self.atom(tok)?,

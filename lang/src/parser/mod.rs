@@ -220,6 +220,9 @@ pub struct Parser<'s> {
     /// The keyword of the last construct whose name was read successfully.
     named: Option<&'static str>,
     completion_errors: bool,
+    /// The first token of the action `group_actions` read last (some CLIPS parsers rewrite
+    /// the echo with it when an action fails).
+    last_action_start: Token,
 }
 
 impl<'s> Parser<'s> {
@@ -246,6 +249,7 @@ impl<'s> Parser<'s> {
             defglobal_start_offset: 0,
             named: None,
             completion_errors: true,
+            last_action_start: Token { kind: TokenKind::Eof, span: Span::default() },
         }
     }
 

@@ -300,6 +300,16 @@ impl<'s> Parser<'s> {
         )
     }
 
+    /// CLIPS's `progn$`, `foreach` and query parsers rewrite the end of the echo before they
+    /// look at whether their actions failed: the last two pieces give way to the first token
+    /// of the failed action.
+    fn rewrite_echo_after_failed_action(&mut self) {
+        self.pp.backup();
+        self.pp.backup();
+        let form = self.print_form(self.last_action_start);
+        self.pp.save(&form);
+    }
+
     /// The body of `progn$`/`foreach` after the list expression.
     fn list_loop_body(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Vec<Expr>> {
         self.pp.indent_by(3);
@@ -308,7 +318,13 @@ impl<'s> Parser<'s> {
         self.pp.newline();
         let actions = self.group_actions(None, None, env);
         self.pp.outdent_by(3);
-        let actions = actions?;
+        let actions = match actions {
+            Ok(a) => a,
+            Err(e) => {
+                self.rewrite_echo_after_failed_action();
+                return Err(e);
+            }
+        };
         self.pp.backup();
         self.pp.backup();
         let form = self.print_form(actions.end);
@@ -530,7 +546,14 @@ impl<'s> Parser<'s> {
             self.ctx_break = true;
             let body = self.group_actions(None, None, env);
             self.pp.outdent_by(3);
-            let body = body?;
+            let body = match body {
+                Ok(b) => b,
+                Err(mut e) => {
+                    self.rewrite_echo_after_failed_action();
+                    e.follow_up.push(Diagnostic::syntax(what, e.span));
+                    return Err(e);
+                }
+            };
             self.pp.backup();
             self.pp.backup();
             let form = self.print_form(body.end);
