@@ -233,7 +233,7 @@ fn check_reads_commands_and_constructs_and_reports_every_form() {
 
 #[test]
 fn deep_nesting_is_an_error_not_a_stack_overflow() {
-    for depth in [1_000usize, 100_000] {
+    for depth in [1_500usize, 100_000] {
         let text = format!("(defrule r (a) => {}{})", "(f ".repeat(depth), ")".repeat(depth));
         let d = error(&text);
         assert!(d.message.contains("nested more than"), "{}", d.message);
@@ -269,4 +269,18 @@ fn every_construct_span_lies_in_the_input_and_in_order() {
         assert!(text[c.span.range()].starts_with('(') && text[c.span.range()].ends_with(')'));
         last = c.span.end;
     }
+}
+
+#[test]
+fn nesting_up_to_the_limit_is_fine_on_a_small_stack() {
+    // 900 nested calls, read on a thread with a 1 MiB stack: the reader grows its own stack.
+    let text = format!("(deffunction f () {}1{})", "(+ 1 ".repeat(900), ")".repeat(900));
+    let handle = std::thread::Builder::new()
+        .stack_size(1024 * 1024)
+        .spawn(move || {
+            let (constructs, diags) = parse(&text);
+            (constructs.len(), diags.len())
+        })
+        .unwrap();
+    assert_eq!(handle.join().unwrap(), (1, 0));
 }

@@ -57,6 +57,12 @@ impl Frame {
 
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
+        // Deep expressions and deffunction recursion continue on a fresh stack segment
+        // instead of overflowing the caller's thread.
+        stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame))
+    }
+
+    fn eval_here(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
         match &expr.kind {
             ExprKind::Literal(lit) => Ok(literal_value(lit)),
             ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {

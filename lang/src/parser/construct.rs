@@ -180,7 +180,7 @@ impl<'s> Parser<'s> {
             return Err(self.syntax_error("first field of a RHS pattern", head, "a relation name"));
         }
         self.enter(head.span)?;
-        let result = self.rhs_pattern_body(open, head, env);
+        let result = self.nested(|p| p.rhs_pattern_body(open, head, env));
         self.leave();
         result
     }

@@ -90,7 +90,7 @@ impl<'s> Parser<'s> {
     ) -> PResult<Expr> {
         self.enter(name.span)?;
         let saved = (self.ctx_return, self.ctx_break);
-        let result = self.call_body(name, start, saved, env);
+        let result = self.nested(|p| p.call_body(name, start, saved, env));
         self.ctx_return = saved.0;
         self.ctx_break = saved.1;
         self.leave();

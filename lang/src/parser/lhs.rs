@@ -90,7 +90,7 @@ impl<'s> Parser<'s> {
                     return Err(self.syntax_error("the first field of a pattern", head, "a symbol"));
                 }
                 self.enter(head.span)?;
-                let result = self.ce_after_head(tok, head, decls, env);
+                let result = self.nested(|p| p.ce_after_head(tok, head, decls, env));
                 self.leave();
                 result
             }

@@ -31,7 +31,12 @@ use crate::pretty::PrettyBuffer;
 use crate::source::{SourceFile, Span};
 
 /// The deepest nesting of parentheses the parser follows before it reports an error.
-pub const MAX_DEPTH: u32 = 200;
+pub const MAX_DEPTH: u32 = 1000;
+
+/// When less stack than this is left, nesting continues on a fresh segment of
+/// [`STACK_GROWTH`] bytes, so no input overflows the stack of the calling thread.
+const STACK_RED_ZONE: usize = 128 * 1024;
+const STACK_GROWTH: usize = 2 * 1024 * 1024;
 
 /// The keywords that start a construct.
 pub const CONSTRUCT_KEYWORDS: [&str; 11] = [
@@ -552,6 +557,11 @@ impl<'s> Parser<'s> {
 
     fn leave(&mut self) {
         self.depth -= 1;
+    }
+
+    /// Runs `f` (one level of nesting) with enough stack, whatever thread the parser is on.
+    fn nested<T>(&mut self, f: impl FnOnce(&mut Self) -> T) -> T {
+        stacker::maybe_grow(STACK_RED_ZONE, STACK_GROWTH, || f(self))
     }
 
     /// `[PRNTUTIL2]` at `tok`, with a label saying what was expected.

@@ -25,6 +25,10 @@ pub(super) fn undefined_variable(body: &[Expr], known: &HashSet<String>) -> Opti
 }
 
 fn first_undefined(e: &Expr, known: &HashSet<String>, scopes: &mut Vec<String>) -> Option<(String, Span)> {
+    stacker::maybe_grow(64 * 1024, 1024 * 1024, || first_undefined_here(e, known, scopes))
+}
+
+fn first_undefined_here(e: &Expr, known: &HashSet<String>, scopes: &mut Vec<String>) -> Option<(String, Span)> {
     let all = |list: &[Expr], scopes: &mut Vec<String>| list.iter().find_map(|x| first_undefined(x, known, scopes));
     match &e.kind {
         ExprKind::Variable(name) | ExprKind::MultiVariable(name) => {

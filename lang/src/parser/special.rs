@@ -610,6 +610,10 @@ fn find_bind(exprs: &[Expr], name: &str) -> Option<Span> {
 
 /// Calls `f` on `e` and every expression nested in it.
 pub fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    stacker::maybe_grow(64 * 1024, 1024 * 1024, || visit_here(e, f))
+}
+
+fn visit_here(e: &Expr, f: &mut dyn FnMut(&Expr)) {
     f(e);
     let all = |list: &[Expr], f: &mut dyn FnMut(&Expr)| list.iter().for_each(|x| visit(x, f));
     match &e.kind {
