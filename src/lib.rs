@@ -16,7 +16,7 @@ pub use clipsx_lang as lang;
 pub use clipsx_runtime as runtime;
 pub use clipsx_stdlib as stdlib;
 
-pub use clipsx_runtime::{Value, Environment as RawEnvironment};
+pub use clipsx_runtime::{Environment as RawEnvironment, Value};
 
 /// The front door: an environment with the whole function library installed.
 pub struct Environment;

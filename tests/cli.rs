@@ -13,7 +13,12 @@ fn clipsx(args: &[&str], dir: &std::path::Path, stdin: &str) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("clipsx runs");
-    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
     child.wait_with_output().unwrap()
 }
 
@@ -34,10 +39,16 @@ fn text(bytes: &[u8]) -> String {
 
 #[test]
 fn check_accepts_good_files_and_exits_zero() {
-    let dir = workspace("check-ok", &[
-        ("rules.clp", "(deftemplate t (slot a))\n(defrule r (t (a ?x)) => (printout t ?x crlf))\n"),
-        ("script.clp", "(load* rules.clp)\n(host-function 1 2)\n"),
-    ]);
+    let dir = workspace(
+        "check-ok",
+        &[
+            (
+                "rules.clp",
+                "(deftemplate t (slot a))\n(defrule r (t (a ?x)) => (printout t ?x crlf))\n",
+            ),
+            ("script.clp", "(load* rules.clp)\n(host-function 1 2)\n"),
+        ],
+    );
     let out = clipsx(&["check", "rules.clp", "script.clp"], &dir, "");
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("checked 2 files: 0 errors"));
@@ -53,7 +64,10 @@ fn check_reports_every_error_with_location_and_exits_one() {
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(err.contains("bad.clp:2:20"), "{err}");
-    assert!(err.contains("Check appropriate syntax for type attribute."), "{err}");
+    assert!(
+        err.contains("Check appropriate syntax for type attribute."),
+        "{err}"
+    );
     assert!(err.contains("PRNTUTIL2"), "{err}");
     assert!(err.contains("found `STRNG`"), "{err}");
     assert!(err.contains("checked 1 file: 2 errors"), "{err}");
@@ -61,10 +75,16 @@ fn check_reports_every_error_with_location_and_exits_one() {
 
 #[test]
 fn check_load_reports_what_load_reports() {
-    let dir = workspace("check-load", &[
-        ("a.clp", "(deffunction helper (?x) (* 2 ?x))\n"),
-        ("b.clp", "(deffunction uses () (helper 1))\n(deffunction broken () (nofn))\n"),
-    ]);
+    let dir = workspace(
+        "check-load",
+        &[
+            ("a.clp", "(deffunction helper (?x) (* 2 ?x))\n"),
+            (
+                "b.clp",
+                "(deffunction uses () (helper 1))\n(deffunction broken () (nofn))\n",
+            ),
+        ],
+    );
     let out = clipsx(&["check", "--load", "a.clp", "b.clp"], &dir, "");
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
@@ -77,10 +97,16 @@ fn check_load_reports_what_load_reports() {
 
 #[test]
 fn console_flags_run_in_order_and_exit_stops() {
-    let dir = workspace("flags", &[
-        ("lib.clp", "(deffunction twice (?x) (* 2 ?x))\n"),
-        ("main.clp", "(printout t (twice 21) crlf)\n(exit)\n(printout t \"not reached\" crlf)\n"),
-    ]);
+    let dir = workspace(
+        "flags",
+        &[
+            ("lib.clp", "(deffunction twice (?x) (* 2 ?x))\n"),
+            (
+                "main.clp",
+                "(printout t (twice 21) crlf)\n(exit)\n(printout t \"not reached\" crlf)\n",
+            ),
+        ],
+    );
     let out = clipsx(&["-l", "lib.clp", "-f2", "main.clp"], &dir, "");
     assert!(out.status.success());
     assert_eq!(text(&out.stdout), "42\n");
@@ -88,27 +114,48 @@ fn console_flags_run_in_order_and_exit_stops() {
 
 #[test]
 fn batch_with_echo_shows_prompts_commands_and_results() {
-    let dir = workspace("echo", &[("s.clp", "(+ 1 2)\n(printout t \"hi\" crlf)\n(exit)\n")]);
+    let dir = workspace(
+        "echo",
+        &[("s.clp", "(+ 1 2)\n(printout t \"hi\" crlf)\n(exit)\n")],
+    );
     let out = clipsx(&["-f", "s.clp"], &dir, "");
-    assert_eq!(text(&out.stdout), "CLIPS> (+ 1 2)\n3\nCLIPS> (printout t \"hi\" crlf)\nhi\nCLIPS> (exit)\n");
+    assert_eq!(
+        text(&out.stdout),
+        "CLIPS> (+ 1 2)\n3\nCLIPS> (printout t \"hi\" crlf)\nhi\nCLIPS> (exit)\n"
+    );
 }
 
 #[test]
 fn the_console_reads_commands_from_standard_input() {
     let dir = workspace("console", &[]);
-    let out = clipsx(&[], &dir, "(deffunction sq (?x)\n  (* ?x ?x))\n(sq 7)\n\"str\"\n(exit)\n");
+    let out = clipsx(
+        &[],
+        &dir,
+        "(deffunction sq (?x)\n  (* ?x ?x))\n(sq 7)\n\"str\"\n(exit)\n",
+    );
     assert!(out.status.success());
-    assert_eq!(text(&out.stdout), "CLIPS> CLIPS> 49\nCLIPS> \"str\"\nCLIPS> ");
+    assert_eq!(
+        text(&out.stdout),
+        "CLIPS> CLIPS> 49\nCLIPS> \"str\"\nCLIPS> "
+    );
 }
 
 #[test]
 fn run_loads_files_and_fails_on_errors() {
-    let dir = workspace("run", &[("ok.clp", "(defglobal ?*x* = (+ 1 2))\n"), ("bad.clp", "(defrule r (a) (b))\n")]);
+    let dir = workspace(
+        "run",
+        &[
+            ("ok.clp", "(defglobal ?*x* = (+ 1 2))\n"),
+            ("bad.clp", "(defrule r (a) (b))\n"),
+        ],
+    );
     let ok = clipsx(&["run", "ok.clp"], &dir, "");
     assert!(ok.status.success(), "{}", text(&ok.stderr));
     let bad = clipsx(&["run", "bad.clp"], &dir, "");
     assert_eq!(bad.status.code(), Some(1));
-    assert!(text(&bad.stderr).contains("[PRNTUTIL2] bad.clp, Line 1: Syntax Error:  Check appropriate syntax for defrule."));
+    assert!(text(&bad.stderr).contains(
+        "[PRNTUTIL2] bad.clp, Line 1: Syntax Error:  Check appropriate syntax for defrule."
+    ));
     let missing = clipsx(&["run", "missing.clp"], &dir, "");
     assert_eq!(missing.status.code(), Some(1));
 }
@@ -120,13 +167,18 @@ fn version_and_help() {
     assert!(text(&v.stdout).starts_with("clipsx "));
     let h = clipsx(&["--help"], &dir, "");
     let help = text(&h.stdout);
-    assert!(help.contains("Examples:") && help.contains("clipsx -f2 script.clp"), "{help}");
+    assert!(
+        help.contains("Examples:") && help.contains("clipsx -f2 script.clp"),
+        "{help}"
+    );
 }
 
 #[test]
 fn binary_garbage_is_an_error_not_a_crash() {
     let dir = workspace("garbage", &[]);
-    let bytes: Vec<u8> = (0..50_000u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 11) as u8).collect();
+    let bytes: Vec<u8> = (0..50_000u32)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 11) as u8)
+        .collect();
     std::fs::write(dir.join("g.bin"), &bytes).unwrap();
     let check = clipsx(&["check", "g.bin"], &dir, "");
     assert_eq!(check.status.code(), Some(1));

@@ -26,9 +26,17 @@ fn main() {
         collect_cases(&root.join(suite), &mut cases);
         cases.sort();
         for case in cases {
-            let name = case.strip_prefix(&root).unwrap().with_extension("").display().to_string();
+            let name = case
+                .strip_prefix(&root)
+                .unwrap()
+                .with_extension("")
+                .display()
+                .to_string();
             let from_clips = suite == "clips";
-            let reason = expected_failures.iter().find(|(c, _)| *c == name).map(|(_, r)| r.clone());
+            let reason = expected_failures
+                .iter()
+                .find(|(c, _)| *c == name)
+                .map(|(_, r)| r.clone());
             trials.push(Trial::test(name, move || match reason {
                 None => run_case(&case, from_clips),
                 Some(reason) => match run_case(&case, from_clips) {
@@ -58,7 +66,9 @@ fn expected_failures(root: &Path) -> Vec<(String, String)> {
 }
 
 fn collect_cases(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     for entry in entries.flatten() {
         let path = entry.path();
         if path.is_dir() {
@@ -73,7 +83,9 @@ fn collect_cases(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// Output of `command` with standard error merged into standard output, in order.
 fn merged_output(mut command: Command) -> Result<String, Failed> {
-    let output = command.output().map_err(|e| format!("cannot run {command:?}: {e}"))?;
+    let output = command
+        .output()
+        .map_err(|e| format!("cannot run {command:?}: {e}"))?;
     Ok(String::from_utf8_lossy(&output.stdout).into_owned())
 }
 
@@ -109,7 +121,11 @@ fn run_case(case: &Path, from_clips: bool) -> Result<(), Failed> {
     let bless = std::env::var_os("CLIPSX_BLESS").is_some();
     let expected = std::fs::read_to_string(&expected_path).ok();
     if bless {
-        let blessed = if from_clips { clips_reference(case)? } else { actual.clone() };
+        let blessed = if from_clips {
+            clips_reference(case)?
+        } else {
+            actual.clone()
+        };
         if expected.as_deref() != Some(blessed.as_str()) {
             std::fs::write(&expected_path, &blessed).map_err(|e| e.to_string())?;
         }
@@ -130,8 +146,15 @@ fn compare(expected: &str, actual: &str) -> Result<(), Failed> {
         return Ok(());
     }
     let mut report = String::from("output differs (- expected, + clipsx):\n");
-    let (e, a): (Vec<_>, Vec<_>) = (expected.split_inclusive('\n').collect(), actual.split_inclusive('\n').collect());
-    let first = e.iter().zip(&a).position(|(x, y)| x != y).unwrap_or(e.len().min(a.len()));
+    let (e, a): (Vec<_>, Vec<_>) = (
+        expected.split_inclusive('\n').collect(),
+        actual.split_inclusive('\n').collect(),
+    );
+    let first = e
+        .iter()
+        .zip(&a)
+        .position(|(x, y)| x != y)
+        .unwrap_or(e.len().min(a.len()));
     let from = first.saturating_sub(3);
     for line in &e[from..e.len().min(first + 8)] {
         report.push_str(&format!("- {}", line.escape_debug()));

@@ -104,7 +104,11 @@ impl CommandSplitter {
     }
 
     fn finish(&mut self) -> Option<Completion> {
-        let result = if self.error { Completion::CompleteWithError } else { Completion::Complete };
+        let result = if self.error {
+            Completion::CompleteWithError
+        } else {
+            Completion::Complete
+        };
         *self = CommandSplitter::default();
         Some(result)
     }
@@ -170,10 +174,18 @@ pub fn top_level_forms(tokens: &[Token]) -> Vec<FormExtent> {
                     break;
                 }
             }
-            out.push(FormExtent { first, end: i, closed });
+            out.push(FormExtent {
+                first,
+                end: i,
+                closed,
+            });
         } else {
             i += 1;
-            out.push(FormExtent { first, end: i, closed: true });
+            out.push(FormExtent {
+                first,
+                end: i,
+                closed: true,
+            });
         }
     }
     out
@@ -200,12 +212,18 @@ mod tests {
 
     #[test]
     fn atoms_strings_and_stray_parens_complete_at_end_of_line() {
-        assert_eq!(commands("foo (bar\n\"s\"\n)\n"), vec!["foo (bar\n", "\"s\"\n", ")\n"]);
+        assert_eq!(
+            commands("foo (bar\n\"s\"\n)\n"),
+            vec!["foo (bar\n", "\"s\"\n", ")\n"]
+        );
     }
 
     #[test]
     fn comments_and_blank_lines_do_not_make_commands() {
-        assert_eq!(commands("; (x\n\n   \n(a) ; c\n"), vec!["; (x\n\n   \n(a) ; c\n"]);
+        assert_eq!(
+            commands("; (x\n\n   \n(a) ; c\n"),
+            vec!["; (x\n\n   \n(a) ; c\n"]
+        );
     }
 
     #[test]
@@ -224,7 +242,10 @@ mod tests {
         let tokens = crate::lexer::tokenize("(a (b)) c ) (d");
         let forms = top_level_forms(&tokens);
         assert_eq!(forms.len(), 4);
-        assert_eq!((forms[0].first, forms[0].end, forms[0].closed), (0, 6, true));
+        assert_eq!(
+            (forms[0].first, forms[0].end, forms[0].closed),
+            (0, 6, true)
+        );
         assert_eq!((forms[1].first, forms[1].end), (6, 7));
         assert_eq!(forms[2].end, 8);
         assert!(!forms[3].closed);

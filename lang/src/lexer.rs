@@ -39,16 +39,34 @@ pub enum TokenKind {
     #[regex(r"[+-]?[0-9]+[eE][+-]?[0-9]+", priority = 20)]
     Float,
     /// `[name]`.
-    #[regex(r#"\[[^<"()&|~ ;\x00-\x20\x7f]+\]"#, priority = 20, allow_greedy = true)]
+    #[regex(
+        r#"\[[^<"()&|~ ;\x00-\x20\x7f]+\]"#,
+        priority = 20,
+        allow_greedy = true
+    )]
     InstanceName,
-    #[regex(r#"[^<"()&|~ ;\x00-\x20\x7f?$][^<"()&|~ ;\x00-\x20\x7f]*"#, priority = 2, allow_greedy = true)]
-    #[regex(r#"\$([^?<"()&|~ ;\x00-\x20\x7f][^<"()&|~ ;\x00-\x20\x7f]*)?"#, priority = 2, allow_greedy = true)]
+    #[regex(
+        r#"[^<"()&|~ ;\x00-\x20\x7f?$][^<"()&|~ ;\x00-\x20\x7f]*"#,
+        priority = 2,
+        allow_greedy = true
+    )]
+    #[regex(
+        r#"\$([^?<"()&|~ ;\x00-\x20\x7f][^<"()&|~ ;\x00-\x20\x7f]*)?"#,
+        priority = 2,
+        allow_greedy = true
+    )]
     #[regex(r#"<[^<"()&|~ ;\x00-\x20\x7f]*"#, priority = 2, allow_greedy = true)]
     Symbol,
     /// `?name`; also `?*name*`, which [`Token::classify`] turns into [`TokenKind::GlobalVar`].
-    #[regex(r#"\?([A-Za-z*]|[^\x00-\x7f])[^<"()&|~ ;\x00-\x20\x7f]*"#, allow_greedy = true)]
+    #[regex(
+        r#"\?([A-Za-z*]|[^\x00-\x7f])[^<"()&|~ ;\x00-\x20\x7f]*"#,
+        allow_greedy = true
+    )]
     SfVar,
-    #[regex(r#"\$\?([A-Za-z*]|[^\x00-\x7f])[^<"()&|~ ;\x00-\x20\x7f]*"#, allow_greedy = true)]
+    #[regex(
+        r#"\$\?([A-Za-z*]|[^\x00-\x7f])[^<"()&|~ ;\x00-\x20\x7f]*"#,
+        allow_greedy = true
+    )]
     MfVar,
     /// `?*name*`.
     GlobalVar,
@@ -118,19 +136,28 @@ pub fn tokenize_at(text: &str, base: u32) -> Vec<Token> {
             // inside a symbol it is part of the symbol.
             if kind == TokenKind::Symbol && text[start..].starts_with(INVALID) {
                 let after = start + INVALID.len_utf8();
-                tokens.push(Token { kind: TokenKind::Unknown, span: span(base, start, after) });
+                tokens.push(Token {
+                    kind: TokenKind::Unknown,
+                    span: span(base, start, after),
+                });
                 if after < end {
                     offset = after;
                     continue 'restart;
                 }
                 continue;
             }
-            tokens.push(Token { kind, span: span(base, start, end) });
+            tokens.push(Token {
+                kind,
+                span: span(base, start, end),
+            });
         }
         break;
     }
     let end = base + text.len() as u32;
-    tokens.push(Token { kind: TokenKind::Eof, span: Span::point(end) });
+    tokens.push(Token {
+        kind: TokenKind::Eof,
+        span: Span::point(end),
+    });
     tokens
 }
 
@@ -166,7 +193,10 @@ pub fn variable_name(kind: TokenKind, text: &str) -> &str {
 /// The contents of a string token: quotes removed, each `\c` replaced by `c`.
 pub fn unescape_string(text: &str) -> String {
     let body = text.strip_prefix('"').unwrap_or(text);
-    let body = body.strip_suffix('"').filter(|_| text.len() >= 2).unwrap_or(body);
+    let body = body
+        .strip_suffix('"')
+        .filter(|_| text.len() >= 2)
+        .unwrap_or(body);
     let mut out = String::with_capacity(body.len());
     let mut chars = body.chars();
     while let Some(c) = chars.next() {
@@ -186,7 +216,14 @@ pub fn unescape_string(text: &str) -> String {
 pub fn parse_integer(text: &str) -> (i64, bool) {
     match text.parse::<i64>() {
         Ok(v) => (v, false),
-        Err(_) => (if text.starts_with('-') { i64::MIN } else { i64::MAX }, true),
+        Err(_) => (
+            if text.starts_with('-') {
+                i64::MIN
+            } else {
+                i64::MAX
+            },
+            true,
+        ),
     }
 }
 
@@ -230,7 +267,9 @@ mod tests {
 
     #[test]
     fn number_lookalikes_are_symbols() {
-        for text in ["1e", "1.5.3", "-x", "+", "-", ".", "1abc", "+-5", "5e+", ".e5"] {
+        for text in [
+            "1e", "1.5.3", "-x", "+", "-", ".", "1abc", "+-5", "5e+", ".e5",
+        ] {
             assert_eq!(kinds(text), vec![(Symbol, text)], "{text}");
         }
         for text in ["1.", ".5", "1e5", "1.e5", "-1.5E-3", "+.5"] {
@@ -278,18 +317,24 @@ mod tests {
                 (Symbol, "=>"),
             ]
         );
-        assert_eq!(kinds(":(=(?f:slot"), vec![
-            (Symbol, ":"),
-            (LParen, "("),
-            (Symbol, "="),
-            (LParen, "("),
-            (SfVar, "?f:slot"),
-        ]);
+        assert_eq!(
+            kinds(":(=(?f:slot"),
+            vec![
+                (Symbol, ":"),
+                (LParen, "("),
+                (Symbol, "="),
+                (LParen, "("),
+                (SfVar, "?f:slot"),
+            ]
+        );
     }
 
     #[test]
     fn comments_and_whitespace_are_skipped() {
-        assert_eq!(kinds("a ; comment ( \"\n\tb\x0cc"), vec![(Symbol, "a"), (Symbol, "b"), (Symbol, "c")]);
+        assert_eq!(
+            kinds("a ; comment ( \"\n\tb\x0cc"),
+            vec![(Symbol, "a"), (Symbol, "b"), (Symbol, "c")]
+        );
     }
 
     #[test]
@@ -303,27 +348,32 @@ mod tests {
 
     #[test]
     fn control_characters_are_unknown_tokens() {
-        assert_eq!(kinds("a\x01b"), vec![(Symbol, "a"), (Unknown, "\x01"), (Symbol, "b")]);
+        assert_eq!(
+            kinds("a\x01b"),
+            vec![(Symbol, "a"), (Unknown, "\x01"), (Symbol, "b")]
+        );
         assert_eq!(kinds("\x0b"), vec![(Unknown, "\x0b")]);
     }
 
     #[test]
     fn unicode_symbols_and_instance_names() {
-        assert_eq!(kinds("é→x ?ñ [a]b [a]]"), vec![
-            (Symbol, "é→x"),
-            (SfVar, "?ñ"),
-            (Symbol, "[a]b"),
-            (InstanceName, "[a]]"),
-        ]);
+        assert_eq!(
+            kinds("é→x ?ñ [a]b [a]]"),
+            vec![
+                (Symbol, "é→x"),
+                (SfVar, "?ñ"),
+                (Symbol, "[a]b"),
+                (InstanceName, "[a]]"),
+            ]
+        );
     }
 
     #[test]
     fn replaced_bytes_cannot_start_a_token() {
-        assert_eq!(kinds("\u{FFFD}ab c\u{FFFD}"), vec![
-            (Unknown, "\u{FFFD}"),
-            (Symbol, "ab"),
-            (Symbol, "c\u{FFFD}"),
-        ]);
+        assert_eq!(
+            kinds("\u{FFFD}ab c\u{FFFD}"),
+            vec![(Unknown, "\u{FFFD}"), (Symbol, "ab"), (Symbol, "c\u{FFFD}"),]
+        );
     }
 
     #[test]

@@ -15,13 +15,21 @@ pub fn format_float(x: f64) -> String {
 fn format_g15(x: f64) -> String {
     const PRECISION: i32 = 15;
     if x.is_nan() {
-        return if x.is_sign_negative() { "-nan".into() } else { "nan".into() };
+        return if x.is_sign_negative() {
+            "-nan".into()
+        } else {
+            "nan".into()
+        };
     }
     if x.is_infinite() {
         return if x < 0.0 { "-inf".into() } else { "inf".into() };
     }
     if x == 0.0 {
-        return if x.is_sign_negative() { "-0".into() } else { "0".into() };
+        return if x.is_sign_negative() {
+            "-0".into()
+        } else {
+            "0".into()
+        };
     }
     // Round to 15 significant digits first: the exponent is that of the rounded value.
     let sci = format!("{:.*e}", (PRECISION - 1) as usize, x);

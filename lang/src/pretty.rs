@@ -18,7 +18,10 @@ pub struct PrettyBuffer {
 
 impl PrettyBuffer {
     pub fn new() -> PrettyBuffer {
-        PrettyBuffer { enabled: true, ..PrettyBuffer::default() }
+        PrettyBuffer {
+            enabled: true,
+            ..PrettyBuffer::default()
+        }
     }
 
     /// Empties the buffer and resets the indentation (the start of a new construct).
@@ -47,6 +50,14 @@ impl PrettyBuffer {
         }
         self.text.truncate(self.backup_once);
         self.backup_once = self.backup_twice;
+    }
+
+    /// Removes the last two saves and saves `s`: how CLIPS ends a list, where the space saved
+    /// for a next item and the token that turned out to end the list give way to the closer.
+    pub fn rewrite_tail(&mut self, s: &str) {
+        self.backup();
+        self.backup();
+        self.save(s);
     }
 
     /// A newline followed by the current indentation.

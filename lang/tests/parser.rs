@@ -12,7 +12,10 @@ fn parse(text: &str) -> (Vec<Construct>, Vec<Diagnostic>) {
 
 fn one(text: &str) -> ConstructKind {
     let (mut constructs, diags) = parse(text);
-    assert!(diags.is_empty(), "unexpected diagnostics for {text}: {diags:#?}");
+    assert!(
+        diags.is_empty(),
+        "unexpected diagnostics for {text}: {diags:#?}"
+    );
     assert_eq!(constructs.len(), 1, "{text}");
     constructs.remove(0).kind
 }
@@ -42,11 +45,26 @@ fn deftemplate_slots_and_attributes() {
     assert!(!t.slots[0].multi && t.slots[1].multi);
     assert_eq!(
         t.slots[0].attributes[1].kind,
-        SlotAttributeKind::Range { low: Some(Literal::Integer(0)), high: None }
+        SlotAttributeKind::Range {
+            low: Some(Literal::Integer(0)),
+            high: None
+        }
     );
-    assert!(matches!(t.slots[1].attributes[0].kind, SlotAttributeKind::Cardinality { low: Some(1), high: Some(3) }));
-    assert!(matches!(t.slots[2].attributes[1].kind, SlotAttributeKind::Default(DefaultValue::None)));
-    assert!(matches!(t.slots[3].attributes[0].kind, SlotAttributeKind::Default(DefaultValue::Derive)));
+    assert!(matches!(
+        t.slots[1].attributes[0].kind,
+        SlotAttributeKind::Cardinality {
+            low: Some(1),
+            high: Some(3)
+        }
+    ));
+    assert!(matches!(
+        t.slots[2].attributes[1].kind,
+        SlotAttributeKind::Default(DefaultValue::None)
+    ));
+    assert!(matches!(
+        t.slots[3].attributes[0].kind,
+        SlotAttributeKind::Default(DefaultValue::Derive)
+    ));
 }
 
 #[test]
@@ -58,7 +76,13 @@ fn defrule_conditional_elements() {
     ) else {
         panic!()
     };
-    assert_eq!(r.salience, Some(Expr { kind: ExprKind::Literal(Literal::Integer(5)), span: r.salience.as_ref().unwrap().span }));
+    assert_eq!(
+        r.salience,
+        Some(Expr {
+            kind: ExprKind::Literal(Literal::Integer(5)),
+            span: r.salience.as_ref().unwrap().span
+        })
+    );
     assert_eq!(r.auto_focus, Some(true));
     let kinds: Vec<&str> = r
         .conditions
@@ -74,19 +98,38 @@ fn defrule_conditional_elements() {
             CondElemKind::Test(_) => "test",
         })
         .collect();
-    assert_eq!(kinds, ["logical", "pattern", "not", "exists", "forall", "or", "test", "pattern"]);
-    let CondElemKind::Pattern(p) = &r.conditions[1].kind else { panic!() };
+    assert_eq!(
+        kinds,
+        ["logical", "pattern", "not", "exists", "forall", "or", "test", "pattern"]
+    );
+    let CondElemKind::Pattern(p) = &r.conditions[1].kind else {
+        panic!()
+    };
     assert_eq!(p.binding.as_ref().unwrap().text, "f");
-    let PatternItem::Field(c) = &p.items[0] else { panic!() };
+    let PatternItem::Field(c) = &p.items[0] else {
+        panic!()
+    };
     // ?x & ~b | c: two alternatives, the first a conjunction.
     assert_eq!(c.alternatives.len(), 2);
     assert_eq!(c.alternatives[0].len(), 2);
     assert!(c.alternatives[0][1].negated);
-    assert!(matches!(p.items[1], PatternItem::Field(Constraint { ref alternatives, .. }) if alternatives[0][0].kind == TermKind::MultiWildcard));
-    let CondElemKind::Pattern(t) = &r.conditions[7].kind else { panic!() };
-    let PatternItem::Slot(s) = &t.items[0] else { panic!("a parenthesised item is a slot") };
-    assert!(matches!(s.constraints[0].alternatives[0][0].kind, TermKind::Predicate(_)));
-    assert!(matches!(s.constraints[1].alternatives[0][0].kind, TermKind::ReturnValue(_)));
+    assert!(
+        matches!(p.items[1], PatternItem::Field(Constraint { ref alternatives, .. }) if alternatives[0][0].kind == TermKind::MultiWildcard)
+    );
+    let CondElemKind::Pattern(t) = &r.conditions[7].kind else {
+        panic!()
+    };
+    let PatternItem::Slot(s) = &t.items[0] else {
+        panic!("a parenthesised item is a slot")
+    };
+    assert!(matches!(
+        s.constraints[0].alternatives[0][0].kind,
+        TermKind::Predicate(_)
+    ));
+    assert!(matches!(
+        s.constraints[1].alternatives[0][0].kind,
+        TermKind::ReturnValue(_)
+    ));
     assert_eq!(r.actions.len(), 1);
 }
 
@@ -117,24 +160,42 @@ fn special_forms_are_typed_nodes() {
             _ => "other",
         })
         .collect();
-    assert_eq!(forms, ["if", "while", "loop", "switch", "foreach", "progn$", "bind", "query", "return"]);
+    assert_eq!(
+        forms,
+        ["if", "while", "loop", "switch", "foreach", "progn$", "bind", "query", "return"]
+    );
 }
 
 #[test]
 fn other_constructs() {
-    assert!(matches!(one("(deffacts d (a 1) (b (c 2)))"), ConstructKind::Deffacts(d) if d.facts.len() == 2));
-    let ConstructKind::Defmodule(m) = one("(defmodule M (import MAIN deftemplate a b) (export ?ALL))") else { panic!() };
+    assert!(
+        matches!(one("(deffacts d (a 1) (b (c 2)))"), ConstructKind::Deffacts(d) if d.facts.len() == 2)
+    );
+    let ConstructKind::Defmodule(m) =
+        one("(defmodule M (import MAIN deftemplate a b) (export ?ALL))")
+    else {
+        panic!()
+    };
     assert_eq!(m.ports.len(), 2);
     assert_eq!(m.ports[0].import_from.as_ref().unwrap().text, "MAIN");
     assert!(matches!(&m.ports[0].items, PortItems::Names(n) if n.len() == 2));
     assert!(matches!(m.ports[1].items, PortItems::All));
-    assert!(matches!(one("(defgeneric g)"), ConstructKind::Defgeneric(_)));
-    let ConstructKind::Defmethod(m) = one("(defmethod g 3 ((?a INTEGER FLOAT) (?b (> ?b 1)) $?r) ?a)") else { panic!() };
+    assert!(matches!(
+        one("(defgeneric g)"),
+        ConstructKind::Defgeneric(_)
+    ));
+    let ConstructKind::Defmethod(m) =
+        one("(defmethod g 3 ((?a INTEGER FLOAT) (?b (> ?b 1)) $?r) ?a)")
+    else {
+        panic!()
+    };
     assert_eq!(m.index, Some(3));
     assert_eq!(m.params[0].types.len(), 2);
     assert!(m.params[1].query.is_some());
     assert!(m.rest.is_some());
-    let ConstructKind::Defglobal(g) = one("(defglobal ?*x* = 1)") else { panic!() };
+    let ConstructKind::Defglobal(g) = one("(defglobal ?*x* = 1)") else {
+        panic!()
+    };
     assert_eq!(g.globals[0].name.text, "x");
 }
 
@@ -143,7 +204,10 @@ fn a_defglobal_yields_one_part_per_variable() {
     let (constructs, diags) = parse("(defglobal ?*a* = 1 ?*b* = 2)");
     assert!(diags.is_empty());
     let pretty: Vec<&str> = constructs.iter().map(|c| c.pretty.as_str()).collect();
-    assert_eq!(pretty, ["(defglobal MAIN ?*a* = 1)", "(defglobal MAIN ?*b* = 2)"]);
+    assert_eq!(
+        pretty,
+        ["(defglobal MAIN ?*a* = 1)", "(defglobal MAIN ?*b* = 2)"]
+    );
 }
 
 #[test]
@@ -156,8 +220,14 @@ fn error_ids_for_common_mistakes() {
         ("(deftemplate t (slot a) (slot a))", "PRNTUTIL5"),
         ("(deftemplate t (slot a (cardinality 1 2)))", "CSTRNPSR5"),
         ("(deftemplate t (slot a (range 5 1)))", "CSTRNPSR2"),
-        ("(deftemplate t (slot a (allowed-values 1) (allowed-integers 2)))", "CSTRNPSR3"),
-        ("(deftemplate t (slot a (type INTEGER) (default x)))", "CSTRNCHK1"),
+        (
+            "(deftemplate t (slot a (allowed-values 1) (allowed-integers 2)))",
+            "CSTRNPSR3",
+        ),
+        (
+            "(deftemplate t (slot a (type INTEGER) (default x)))",
+            "CSTRNCHK1",
+        ),
         ("(deftemplate t (slot a (default 1 2)))", "DEFAULT1"),
         ("(defrule r (declare (salience x)) =>)", "PRNTUTIL10"),
         ("(defrule r (declare (salience 20000)) =>)", "PRNTUTIL9"),
@@ -168,8 +238,14 @@ fn error_ids_for_common_mistakes() {
         ("(deffunction f (?a ?a))", "PRCCODE7"),
         ("(deffunction f ($?a ?b))", "PRCCODE8"),
         ("(deffunction f () (3))", "EXPRNPSR1"),
-        ("(deffunction f () (loop-for-count (?i 3) (bind ?i 1)))", "PRCDRPSR1"),
-        ("(deffunction f () (switch 1 (case 1 then) (case 1 then)))", "PRCDRPSR3"),
+        (
+            "(deffunction f () (loop-for-count (?i 3) (bind ?i 1)))",
+            "PRCDRPSR1",
+        ),
+        (
+            "(deffunction f () (switch 1 (case 1 then) (case 1 then)))",
+            "PRCDRPSR3",
+        ),
         ("(deffunction f () (break))", "PRCDRPSR2"),
         ("(deffacts d (a ?x))", "PRNTUTIL6"),
         ("(defgeneric g x)", "GENRCPSR1"),
@@ -185,9 +261,13 @@ fn error_ids_for_common_mistakes() {
 fn the_echo_stops_at_the_offending_token() {
     // As in CLIPS, the space written before the next field stays when that field is the end.
     let d = error("(defrule r (a ?x)\n  (b =>");
-    assert_eq!(d.echo.as_deref(), Some("(defrule MAIN::r\n   (a ?x)\n   (b => "));
+    assert_eq!(
+        d.echo.as_deref(),
+        Some("(defrule MAIN::r\n   (a ?x)\n   (b => ")
+    );
     let file = SourceFile::new("t.clp", "(defrule r (a ?x)\n  (b =>");
-    assert!(render_clips(&d, ClipsLocation::Loading(&file)).starts_with("\n[PRNTUTIL2] t.clp, Line 2: Syntax Error:"));
+    assert!(render_clips(&d, ClipsLocation::Loading(&file))
+        .starts_with("\n[PRNTUTIL2] t.clp, Line 2: Syntax Error:"));
 }
 
 #[test]
@@ -210,7 +290,8 @@ fn recovery_resumes_at_the_next_construct() {
 fn recovery_is_by_token_as_in_clips() {
     // The broken rule reads `(deffunction ok ...)` as a pattern and fails inside it, so the
     // deffunction is lost, as it is in CLIPS; the defglobal after it is found again.
-    let (constructs, diags) = parse("(defrule bad (a) (b)\n(deffunction ok () 1)\n(defglobal ?*g* = 1)");
+    let (constructs, diags) =
+        parse("(defrule bad (a) (b)\n(deffunction ok () 1)\n(defglobal ?*g* = 1)");
     assert_eq!(diags.len(), 1);
     let names: Vec<&str> = constructs.iter().map(|c| c.kind.keyword()).collect();
     assert_eq!(names, ["defglobal"]);
@@ -220,7 +301,13 @@ fn recovery_is_by_token_as_in_clips() {
 fn garbage_between_constructs_is_reported_once() {
     let (constructs, diags) = parse("foo bar (baz) 1 2 (defrule r =>) ) )");
     assert_eq!(constructs.len(), 1);
-    assert_eq!(diags.iter().filter(|d| d.message.starts_with("Expected the beginning")).count(), 2);
+    assert_eq!(
+        diags
+            .iter()
+            .filter(|d| d.message.starts_with("Expected the beginning"))
+            .count(),
+        2
+    );
 }
 
 #[test]
@@ -228,18 +315,31 @@ fn check_reads_commands_and_constructs_and_reports_every_form() {
     let file = SourceFile::new("t.clp", "(load* x.clp)\n(defrule a (b) =>)\n(printout t (foo))\n(deftemplate t (slot))\n(defrule c (d)");
     let diags = check_file(&file);
     assert_eq!(diags.len(), 2, "{diags:#?}");
-    assert!(diags[1].related.iter().any(|(_, note)| note.contains("never closed")));
+    assert!(diags[1]
+        .related
+        .iter()
+        .any(|(_, note)| note.contains("never closed")));
 }
 
 #[test]
 fn deep_nesting_is_an_error_not_a_stack_overflow() {
     for depth in [1_500usize, 100_000] {
-        let text = format!("(defrule r (a) => {}{})", "(f ".repeat(depth), ")".repeat(depth));
+        let text = format!(
+            "(defrule r (a) => {}{})",
+            "(f ".repeat(depth),
+            ")".repeat(depth)
+        );
         let d = error(&text);
         assert!(d.message.contains("nested more than"), "{}", d.message);
-        let lhs = format!("(defrule r {} =>)", "(not ".repeat(depth) + "(a)" + &")".repeat(depth));
+        let lhs = format!(
+            "(defrule r {} =>)",
+            "(not ".repeat(depth) + "(a)" + &")".repeat(depth)
+        );
         assert!(error(&lhs).message.contains("nested more than"));
-        let file = SourceFile::new("t.clp", format!("{}x{}", "(".repeat(depth), ")".repeat(depth)));
+        let file = SourceFile::new(
+            "t.clp",
+            format!("{}x{}", "(".repeat(depth), ")".repeat(depth)),
+        );
         let _ = check_file(&file);
     }
 }
@@ -250,7 +350,9 @@ fn huge_lines_and_binary_input_do_not_panic() {
     let (constructs, diags) = parse(&long);
     assert!(diags.is_empty());
     assert_eq!(constructs.len(), 1);
-    let garbage: Vec<u8> = (0..200_000u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
+    let garbage: Vec<u8> = (0..200_000u32)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
     let file = SourceFile::from_bytes("garbage.bin", &garbage);
     let _ = check_file(&file);
     let _ = parse_file(&file);
@@ -261,7 +363,11 @@ fn huge_lines_and_binary_input_do_not_panic() {
 
 #[test]
 fn every_construct_span_lies_in_the_input_and_in_order() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/programs/clips/pretty/actions.clp")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/programs/clips/pretty/actions.clp"
+    ))
+    .unwrap();
     let (constructs, _) = parse(&text);
     let mut last = 0;
     for c in &constructs {
@@ -274,7 +380,11 @@ fn every_construct_span_lies_in_the_input_and_in_order() {
 #[test]
 fn nesting_up_to_the_limit_is_fine_on_a_small_stack() {
     // 900 nested calls, read on a thread with a 1 MiB stack: the reader grows its own stack.
-    let text = format!("(deffunction f () {}1{})", "(+ 1 ".repeat(900), ")".repeat(900));
+    let text = format!(
+        "(deffunction f () {}1{})",
+        "(+ 1 ".repeat(900),
+        ")".repeat(900)
+    );
     let handle = std::thread::Builder::new()
         .stack_size(1024 * 1024)
         .spawn(move || {

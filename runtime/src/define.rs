@@ -81,7 +81,10 @@ impl Environment {
             ConstructKind::Defmethod(m) => {
                 let name = m.name.name.clone();
                 if self.generics.get(&name).is_none() {
-                    let generic = clipsx_lang::ast::Defgeneric { name: m.name.clone(), comment: None };
+                    let generic = clipsx_lang::ast::Defgeneric {
+                        name: m.name.clone(),
+                        comment: None,
+                    };
                     self.generics.define(&name, generic, String::new());
                 }
                 self.methods.push(std::sync::Arc::new(m));
@@ -102,5 +105,9 @@ impl Environment {
 }
 
 fn construct_keyword(pretty: &str) -> &str {
-    pretty.trim_start_matches('(').split(' ').next().unwrap_or("")
+    pretty
+        .trim_start_matches('(')
+        .split(' ')
+        .next()
+        .unwrap_or("")
 }

@@ -4,7 +4,7 @@
 use crate::function::{Args, Registry};
 use crate::router::{Output, Router, StdStreams};
 use crate::value::Value;
-use clipsx_lang::ast::{Deffunction, Defrule, Deffacts, Deftemplate, Expr};
+use clipsx_lang::ast::{Deffacts, Deffunction, Defrule, Deftemplate, Expr};
 use clipsx_lang::diagnostic::{render_clips, ClipsLocation, Diagnostic, ErrorId};
 use clipsx_lang::parser::{SlotShape, TemplateShape};
 use clipsx_lang::{Arity, ParseEnv, SourceFile, Span};
@@ -35,14 +35,21 @@ pub struct Table<T> {
 
 impl<T> Default for Table<T> {
     fn default() -> Self {
-        Table { items: Vec::new(), index: HashMap::new() }
+        Table {
+            items: Vec::new(),
+            index: HashMap::new(),
+        }
     }
 }
 
 impl<T> Table<T> {
     /// Adds `def`, replacing a construct of the same name in place.
     pub fn define(&mut self, name: &str, def: T, pretty: String) {
-        let named = Named { name: name.to_string(), def: Arc::new(def), pretty };
+        let named = Named {
+            name: name.to_string(),
+            def: Arc::new(def),
+            pretty,
+        };
         match self.index.get(name) {
             Some(&i) => self.items[i] = named,
             None => {
@@ -279,7 +286,11 @@ impl ParseEnv for EnvView<'_> {
     fn function_arity(&self, name: &str) -> Option<Arity> {
         if let Some(f) = self.env.deffunctions.get(name) {
             let n = f.def.params.len();
-            return Some(if f.def.rest.is_some() { Arity::at_least(n) } else { Arity::exactly(n) });
+            return Some(if f.def.rest.is_some() {
+                Arity::at_least(n)
+            } else {
+                Arity::exactly(n)
+            });
         }
         if let Some(id) = self.env.functions.lookup(name) {
             return Some(self.env.functions.get(id).arity);
@@ -297,7 +308,9 @@ impl ParseEnv for EnvView<'_> {
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
         args.iter().enumerate().find_map(|(i, arg)| {
-            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else { return None };
+            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else {
+                return None;
+            };
             let expected = builtin.arg_types.of(i);
             let actual = crate::function::Types::of(&crate::eval::literal_value(lit));
             (!expected.contains(actual)).then(|| {
@@ -363,7 +376,10 @@ impl ParseEnv for EnvView<'_> {
                 t.def
                     .slots
                     .iter()
-                    .map(|s| SlotShape { name: s.name.text.clone(), multi: s.multi })
+                    .map(|s| SlotShape {
+                        name: s.name.text.clone(),
+                        multi: s.multi,
+                    })
                     .collect(),
             ),
             None => TemplateShape::Ordered,

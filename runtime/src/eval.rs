@@ -37,7 +37,11 @@ impl Frame {
     }
 
     pub fn get(&self, name: &str) -> Option<&Value> {
-        self.locals.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v)
+        self.locals
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v)
     }
 
     pub fn set(&mut self, name: &str, value: Value) {
@@ -68,8 +72,15 @@ impl Environment {
             ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {
                 Some(v) => Ok(v.clone()),
                 None => {
-                    let sigil = if matches!(expr.kind, ExprKind::MultiVariable(_)) { "$?" } else { "?" };
-                    Err(self.error(ErrorId::new("EVALUATN", 1), format!("Variable {sigil}{name} is unbound.")))
+                    let sigil = if matches!(expr.kind, ExprKind::MultiVariable(_)) {
+                        "$?"
+                    } else {
+                        "?"
+                    };
+                    Err(self.error(
+                        ErrorId::new("EVALUATN", 1),
+                        format!("Variable {sigil}{name} is unbound."),
+                    ))
                 }
             },
             ExprKind::Global(name) | ExprKind::MultiGlobal(name) => match self.global(name) {
@@ -136,7 +147,13 @@ impl Environment {
         match self.functions.get(id).implementation {
             Implementation::Strict(f) => {
                 let values = self.eval_args(&call.args, frame)?;
-                f(self, &Args { function: name, values })
+                f(
+                    self,
+                    &Args {
+                        function: name,
+                        values,
+                    },
+                )
             }
             Implementation::Lazy(f) => f(self, frame, &call.args),
             Implementation::SpecialForm => self.special_call(name, &call.args, frame),
@@ -187,7 +204,10 @@ impl Environment {
             frame.set(&param.text, values.next().unwrap_or(Value::Void));
         }
         if let Some(rest) = &def.rest {
-            frame.set(&rest.text, Value::Multifield(Multifield::new(values.collect())));
+            frame.set(
+                &rest.text,
+                Value::Multifield(Multifield::new(values.collect())),
+            );
         }
         self.call_depth += 1;
         let result = self.eval_actions(&def.body, &mut frame);
@@ -205,12 +225,21 @@ impl Environment {
         }
     }
 
-    fn integer_of(&mut self, expr: &Expr, frame: &mut Frame, function: &str, index: usize) -> Eval<i64> {
+    fn integer_of(
+        &mut self,
+        expr: &Expr,
+        frame: &mut Frame,
+        function: &str,
+        index: usize,
+    ) -> Eval<i64> {
         match self.eval(expr, frame)? {
             Value::Integer(i) => Ok(i),
             Value::Float(f) => Ok(f as i64),
             _ => {
-                let args = Args { function, values: Vec::new() };
+                let args = Args {
+                    function,
+                    values: Vec::new(),
+                };
                 Err(self.type_error(&args, index, "integer"))
             }
         }

@@ -95,10 +95,16 @@ pub struct ArgTypes {
 }
 
 impl ArgTypes {
-    pub const ANY: ArgTypes = ArgTypes { default: Types::ANY, each: &[] };
+    pub const ANY: ArgTypes = ArgTypes {
+        default: Types::ANY,
+        each: &[],
+    };
 
     pub const fn all(types: Types) -> ArgTypes {
-        ArgTypes { default: types, each: &[] }
+        ArgTypes {
+            default: types,
+            each: &[],
+        }
     }
 
     pub fn of(&self, index: usize) -> Types {
@@ -139,12 +145,28 @@ impl Registry {
 
     /// A builtin whose arguments are restricted to `arg_types`: constants of another type are
     /// refused while reading, other values when the call is evaluated.
-    pub fn strict_typed(&mut self, name: &'static str, arity: Arity, arg_types: ArgTypes, f: StrictFn) {
-        self.register(Builtin { name, arity, arg_types, implementation: Implementation::Strict(f) });
+    pub fn strict_typed(
+        &mut self,
+        name: &'static str,
+        arity: Arity,
+        arg_types: ArgTypes,
+        f: StrictFn,
+    ) {
+        self.register(Builtin {
+            name,
+            arity,
+            arg_types,
+            implementation: Implementation::Strict(f),
+        });
     }
 
     pub fn lazy(&mut self, name: &'static str, arity: Arity, f: LazyFn) {
-        self.register(Builtin { name, arity, arg_types: ArgTypes::ANY, implementation: Implementation::Lazy(f) });
+        self.register(Builtin {
+            name,
+            arity,
+            arg_types: ArgTypes::ANY,
+            implementation: Implementation::Lazy(f),
+        });
     }
 
     pub fn special_form(&mut self, name: &'static str) {

@@ -33,7 +33,10 @@ impl Environment {
     pub fn load_source(&mut self, file: Arc<SourceFile>, progress: bool) -> bool {
         let mut ok = true;
         let mut parser = Parser::new(&file);
-        self.loading.push(Loading { file: Arc::clone(&file), at: Default::default() });
+        self.loading.push(Loading {
+            file: Arc::clone(&file),
+            at: Default::default(),
+        });
         loop {
             let result = {
                 let mut view = self.parse_env();
@@ -102,7 +105,12 @@ impl Environment {
 
     /// Runs the first form of `file[range]` as a console command; `print_result` prints
     /// its value as the interactive console does.
-    pub fn run_command(&mut self, file: &SourceFile, range: std::ops::Range<usize>, print_result: bool) {
+    pub fn run_command(
+        &mut self,
+        file: &SourceFile,
+        range: std::ops::Range<usize>,
+        print_result: bool,
+    ) {
         let mut parser = Parser::with_range(file, range);
         parser.set_completion_errors(false);
         let item = {

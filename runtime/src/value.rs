@@ -85,12 +85,18 @@ impl Value {
     /// The value as `printout` writes it: strings and symbols bare (multifields as in
     /// [`Value::print_form`]).
     pub fn display(&self) -> Display<'_> {
-        Display { value: self, style: Style::Raw }
+        Display {
+            value: self,
+            style: Style::Raw,
+        }
     }
 
     /// The value as the console prints a result: strings quoted, multifields parenthesised.
     pub fn print_form(&self) -> Display<'_> {
-        Display { value: self, style: Style::PrintForm }
+        Display {
+            value: self,
+            style: Style::PrintForm,
+        }
     }
 }
 

@@ -40,7 +40,12 @@ pub fn integer(env: &mut Environment, args: &Args, i: usize) -> Eval<i64> {
 }
 
 /// A symbol, string or instance name.
-pub fn lexeme<'a>(env: &mut Environment, args: &'a Args, i: usize, expected: &str) -> Eval<&'a str> {
+pub fn lexeme<'a>(
+    env: &mut Environment,
+    args: &'a Args,
+    i: usize,
+    expected: &str,
+) -> Eval<&'a str> {
     match args.get(i).lexeme() {
         Some(s) => Ok(s),
         None => Err(env.type_error(args, i, expected)),

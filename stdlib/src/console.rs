@@ -8,8 +8,12 @@ use clipsx_runtime::{Args, BatchMode, Environment, Eval, Registry, Value};
 pub fn install(r: &mut Registry) {
     r.strict("load", Arity::exactly(1), |e, a| load(e, a, true));
     r.strict("load*", Arity::exactly(1), |e, a| load(e, a, false));
-    r.strict("batch", Arity::exactly(1), |e, a| batch(e, a, BatchMode::Echo));
-    r.strict("batch*", Arity::exactly(1), |e, a| batch(e, a, BatchMode::Silent));
+    r.strict("batch", Arity::exactly(1), |e, a| {
+        batch(e, a, BatchMode::Echo)
+    });
+    r.strict("batch*", Arity::exactly(1), |e, a| {
+        batch(e, a, BatchMode::Silent)
+    });
     r.strict("exit", Arity::between(0, 1), exit);
 }
 

@@ -8,13 +8,27 @@ use clipsx_lang::Arity;
 use clipsx_runtime::{Args, Environment, Eval, Registry, Value};
 
 pub fn install(r: &mut Registry) {
-    r.strict("ppdeftemplate", Arity::between(1, 2), |e, a| pretty_print(e, a, "deftemplate"));
-    r.strict("ppdefrule", Arity::between(1, 2), |e, a| pretty_print(e, a, "defrule"));
-    r.strict("ppdeffacts", Arity::between(1, 2), |e, a| pretty_print(e, a, "deffacts"));
-    r.strict("ppdeffunction", Arity::between(1, 2), |e, a| pretty_print(e, a, "deffunction"));
-    r.strict("ppdefglobal", Arity::between(1, 2), |e, a| pretty_print(e, a, "defglobal"));
-    r.strict("ppdefmodule", Arity::between(1, 2), |e, a| pretty_print(e, a, "defmodule"));
-    r.strict("ppdefgeneric", Arity::between(1, 2), |e, a| pretty_print(e, a, "defgeneric"));
+    r.strict("ppdeftemplate", Arity::between(1, 2), |e, a| {
+        pretty_print(e, a, "deftemplate")
+    });
+    r.strict("ppdefrule", Arity::between(1, 2), |e, a| {
+        pretty_print(e, a, "defrule")
+    });
+    r.strict("ppdeffacts", Arity::between(1, 2), |e, a| {
+        pretty_print(e, a, "deffacts")
+    });
+    r.strict("ppdeffunction", Arity::between(1, 2), |e, a| {
+        pretty_print(e, a, "deffunction")
+    });
+    r.strict("ppdefglobal", Arity::between(1, 2), |e, a| {
+        pretty_print(e, a, "defglobal")
+    });
+    r.strict("ppdefmodule", Arity::between(1, 2), |e, a| {
+        pretty_print(e, a, "defmodule")
+    });
+    r.strict("ppdefgeneric", Arity::between(1, 2), |e, a| {
+        pretty_print(e, a, "defgeneric")
+    });
 }
 
 /// The stored text of the construct `kind` called `name` (a `MODULE::` prefix is allowed).
@@ -36,10 +50,17 @@ fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
     let name = lexeme(env, args, 0, "symbol, string, or instance name")?.to_string();
     match pretty_text(env, kind, &name) {
         Some(text) => {
-            let text = if text.ends_with('\n') { text } else { format!("{text}\n") };
+            let text = if text.ends_with('\n') {
+                text
+            } else {
+                format!("{text}\n")
+            };
             env.write("stdout", &text);
             Ok(Value::Void)
         }
-        None => Err(env.error(ErrorId::new("PRNTUTIL", 1), format!("Unable to find {kind} '{name}'."))),
+        None => Err(env.error(
+            ErrorId::new("PRNTUTIL", 1),
+            format!("Unable to find {kind} '{name}'."),
+        )),
     }
 }

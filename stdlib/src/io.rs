@@ -35,15 +35,16 @@ fn printout(env: &mut Environment, args: &Args) -> Eval {
         Value::Symbol(s) | Value::String(s) | Value::InstanceName(s) => s.to_string(),
         Value::Integer(i) => i.to_string(),
         Value::Float(f) => clipsx_lang::number::format_float(*f),
-        _ => return Err(env.type_error(args, 0, "symbol, string, instance name, integer, or float")),
+        _ => {
+            return Err(env.type_error(args, 0, "symbol, string, instance name, integer, or float"))
+        }
     };
     let text = output_text(&args.values[1..]);
     match name.as_str() {
         "nil" => {}
         "t" | "stdout" => env.write("stdout", &text),
-        "stderr" | "werror" | "wwarning" | "stdwrn" | "wdisplay" | "wtrace" | "wdialog" | "wprompt" => {
-            env.write(&name, &text)
-        }
+        "stderr" | "werror" | "wwarning" | "stdwrn" | "wdisplay" | "wtrace" | "wdialog"
+        | "wprompt" => env.write(&name, &text),
         _ => {
             return Err(env.error(
                 ErrorId::new("ROUTER", 1),

@@ -13,16 +13,31 @@ pub fn install(r: &mut Registry) {
     r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply);
     r.strict_typed("/", Arity::at_least(2), NUMBERS, divide);
     r.strict_typed("div", Arity::at_least(2), NUMBERS, integer_divide);
-    r.strict_typed("=", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o == std::cmp::Ordering::Equal));
+    r.strict_typed("=", Arity::at_least(2), NUMBERS, |e, a| {
+        compare(e, a, |o| o == std::cmp::Ordering::Equal)
+    });
     r.strict_typed("<>", Arity::at_least(2), NUMBERS, not_equal);
-    r.strict_typed("<", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o == std::cmp::Ordering::Less));
-    r.strict_typed("<=", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o != std::cmp::Ordering::Greater));
-    r.strict_typed(">", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o == std::cmp::Ordering::Greater));
-    r.strict_typed(">=", Arity::at_least(2), NUMBERS, |e, a| compare(e, a, |o| o != std::cmp::Ordering::Less));
+    r.strict_typed("<", Arity::at_least(2), NUMBERS, |e, a| {
+        compare(e, a, |o| o == std::cmp::Ordering::Less)
+    });
+    r.strict_typed("<=", Arity::at_least(2), NUMBERS, |e, a| {
+        compare(e, a, |o| o != std::cmp::Ordering::Greater)
+    });
+    r.strict_typed(">", Arity::at_least(2), NUMBERS, |e, a| {
+        compare(e, a, |o| o == std::cmp::Ordering::Greater)
+    });
+    r.strict_typed(">=", Arity::at_least(2), NUMBERS, |e, a| {
+        compare(e, a, |o| o != std::cmp::Ordering::Less)
+    });
 }
 
 /// Folds the arguments left to right; the result is an integer while every operand is one.
-fn fold(env: &mut Environment, args: &Args, int: fn(i64, i64) -> i64, float: fn(f64, f64) -> f64) -> Eval {
+fn fold(
+    env: &mut Environment,
+    args: &Args,
+    int: fn(i64, i64) -> i64,
+    float: fn(f64, f64) -> f64,
+) -> Eval {
     let mut acc = number(env, args, 0)?;
     for i in 1..args.len() {
         let next = number(env, args, i)?;
@@ -47,7 +62,10 @@ fn multiply(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn divide_by_zero(env: &mut Environment, function: &str) -> clipsx_runtime::Unwind {
-    env.error(ErrorId::new("PRNTUTIL", 7), format!("Attempt to divide by zero in '{function}' function."))
+    env.error(
+        ErrorId::new("PRNTUTIL", 7),
+        format!("Attempt to divide by zero in '{function}' function."),
+    )
 }
 
 /// `/` always gives a float.
@@ -83,7 +101,10 @@ fn integer_divide(env: &mut Environment, args: &Args) -> Eval {
 fn ordering(a: Number, b: Number) -> std::cmp::Ordering {
     match (a, b) {
         (Number::Integer(x), Number::Integer(y)) => x.cmp(&y),
-        (x, y) => x.as_f64().partial_cmp(&y.as_f64()).unwrap_or(std::cmp::Ordering::Equal),
+        (x, y) => x
+            .as_f64()
+            .partial_cmp(&y.as_f64())
+            .unwrap_or(std::cmp::Ordering::Equal),
     }
 }
 

@@ -6,8 +6,21 @@ use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Ty
 
 pub fn install(r: &mut Registry) {
     r.strict("create$", Arity::ANY, create);
-    r.strict_typed("length$", Arity::exactly(1), ArgTypes::all(Types::MULTIFIELD), length);
-    r.strict_typed("nth$", Arity::exactly(2), ArgTypes { default: Types::MULTIFIELD, each: &[Types::INTEGER] }, nth);
+    r.strict_typed(
+        "length$",
+        Arity::exactly(1),
+        ArgTypes::all(Types::MULTIFIELD),
+        length,
+    );
+    r.strict_typed(
+        "nth$",
+        Arity::exactly(2),
+        ArgTypes {
+            default: Types::MULTIFIELD,
+            each: &[Types::INTEGER],
+        },
+        nth,
+    );
 }
 
 /// `(create$ ...)`: its arguments' fields, multifields spliced in.
@@ -36,6 +49,9 @@ fn nth(env: &mut Environment, args: &Args) -> Eval {
     let Value::Multifield(m) = args.get(1) else {
         return Err(env.type_error(args, 1, "multifield"));
     };
-    let field = usize::try_from(index).ok().and_then(|i| i.checked_sub(1)).and_then(|i| m.as_slice().get(i));
+    let field = usize::try_from(index)
+        .ok()
+        .and_then(|i| i.checked_sub(1))
+        .and_then(|i| m.as_slice().get(i));
     Ok(field.cloned().unwrap_or_else(|| Value::symbol("nil")))
 }

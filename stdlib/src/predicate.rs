@@ -5,18 +5,48 @@ use clipsx_lang::Arity;
 use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Value};
 
 pub fn install(r: &mut Registry) {
-    r.strict("eq", Arity::at_least(2), |_, a| Ok(Value::boolean(a.values[1..].iter().all(|v| *v == a.values[0]))));
-    r.strict("neq", Arity::at_least(2), |_, a| Ok(Value::boolean(a.values[1..].iter().all(|v| *v != a.values[0]))));
-    r.strict("not", Arity::exactly(1), |_, a| Ok(Value::boolean(!a.get(0).is_true())));
+    r.strict("eq", Arity::at_least(2), |_, a| {
+        Ok(Value::boolean(
+            a.values[1..].iter().all(|v| *v == a.values[0]),
+        ))
+    });
+    r.strict("neq", Arity::at_least(2), |_, a| {
+        Ok(Value::boolean(
+            a.values[1..].iter().all(|v| *v != a.values[0]),
+        ))
+    });
+    r.strict("not", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(!a.get(0).is_true()))
+    });
     r.lazy("and", Arity::at_least(2), and);
     r.lazy("or", Arity::at_least(2), or);
-    r.strict("numberp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Integer(_) | Value::Float(_)))));
-    r.strict("integerp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Integer(_)))));
-    r.strict("floatp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Float(_)))));
-    r.strict("symbolp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Symbol(_)))));
-    r.strict("stringp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::String(_)))));
-    r.strict("lexemep", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Symbol(_) | Value::String(_)))));
-    r.strict("multifieldp", Arity::exactly(1), |_, a| Ok(Value::boolean(matches!(a.get(0), Value::Multifield(_)))));
+    r.strict("numberp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(
+            a.get(0),
+            Value::Integer(_) | Value::Float(_)
+        )))
+    });
+    r.strict("integerp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(a.get(0), Value::Integer(_))))
+    });
+    r.strict("floatp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(a.get(0), Value::Float(_))))
+    });
+    r.strict("symbolp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(a.get(0), Value::Symbol(_))))
+    });
+    r.strict("stringp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(a.get(0), Value::String(_))))
+    });
+    r.strict("lexemep", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(
+            a.get(0),
+            Value::Symbol(_) | Value::String(_)
+        )))
+    });
+    r.strict("multifieldp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(a.get(0), Value::Multifield(_))))
+    });
     r.strict("type", Arity::exactly(1), type_of);
 }
 

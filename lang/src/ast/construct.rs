@@ -80,16 +80,29 @@ pub enum SlotAttributeKind {
     /// `(type T+)`, or `(type ?VARIABLE)` (an empty list).
     Type(Vec<Name>),
     /// `(allowed-symbols ...)` and friends; `values` is `None` for `?VARIABLE`.
-    Allowed { kind: AllowedKind, values: Option<Vec<Literal>> },
+    Allowed {
+        kind: AllowedKind,
+        values: Option<Vec<Literal>>,
+    },
     /// `(range <lo> <hi>)`; `None` bounds are `?VARIABLE`.
-    Range { low: Option<Literal>, high: Option<Literal> },
+    Range {
+        low: Option<Literal>,
+        high: Option<Literal>,
+    },
     /// `(cardinality <lo> <hi>)`; `None` bounds are `?VARIABLE`.
-    Cardinality { low: Option<i64>, high: Option<i64> },
+    Cardinality {
+        low: Option<i64>,
+        high: Option<i64>,
+    },
     Default(DefaultValue),
     /// `(default-dynamic <expr>*)`.
     DefaultDynamic(Vec<Expr>),
     /// `(facet <name> <constant>)` or `(multifacet <name> <constant>*)` (COOL facets).
-    Facet { multi: bool, name: Name, values: Vec<Literal> },
+    Facet {
+        multi: bool,
+        name: Name,
+        values: Vec<Literal>,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -122,9 +135,19 @@ impl AllowedKind {
 
     pub fn from_name(name: &str) -> Option<AllowedKind> {
         use AllowedKind::*;
-        [Symbols, Strings, Lexemes, Integers, Floats, Numbers, InstanceNames, Classes, Values]
-            .into_iter()
-            .find(|k| k.clips_name() == name)
+        [
+            Symbols,
+            Strings,
+            Lexemes,
+            Integers,
+            Floats,
+            Numbers,
+            InstanceNames,
+            Classes,
+            Values,
+        ]
+        .into_iter()
+        .find(|k| k.clips_name() == name)
     }
 }
 

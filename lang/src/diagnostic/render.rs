@@ -55,7 +55,11 @@ pub fn render_clips(diag: &Diagnostic, location: ClipsLocation<'_>) -> String {
 /// CLIPS's line count at the moment it reported: the line of the last character of the token
 /// it stopped at.
 pub fn clips_line(file: &SourceFile, diag: &Diagnostic) -> u32 {
-    let at = if diag.span.is_empty() { diag.span.start } else { diag.span.end - 1 };
+    let at = if diag.span.is_empty() {
+        diag.span.start
+    } else {
+        diag.span.end - 1
+    };
     file.line_of(at)
 }
 
@@ -91,7 +95,9 @@ impl std::error::Error for Report {}
 
 impl miette::Diagnostic for Report {
     fn code<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
-        self.diag.id.map(|id| Box::new(id) as Box<dyn std::fmt::Display>)
+        self.diag
+            .id
+            .map(|id| Box::new(id) as Box<dyn std::fmt::Display>)
     }
 
     fn severity(&self) -> Option<miette::Severity> {
@@ -102,7 +108,10 @@ impl miette::Diagnostic for Report {
     }
 
     fn help<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
-        self.diag.help.as_ref().map(|h| Box::new(h) as Box<dyn std::fmt::Display>)
+        self.diag
+            .help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn std::fmt::Display>)
     }
 
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
@@ -114,11 +123,9 @@ impl miette::Diagnostic for Report {
             self.diag.label.clone(),
             self.diag.span.range(),
         );
-        let related = self
-            .diag
-            .related
-            .iter()
-            .map(|(span, note)| miette::LabeledSpan::new_with_span(Some(note.clone()), span.range()));
+        let related = self.diag.related.iter().map(|(span, note)| {
+            miette::LabeledSpan::new_with_span(Some(note.clone()), span.range())
+        });
         Some(Box::new(std::iter::once(primary).chain(related)))
     }
 }

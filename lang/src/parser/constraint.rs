@@ -24,8 +24,15 @@ impl<'s> Parser<'s> {
                     } else {
                         TermKind::MultiWildcard
                     };
-                    let term = Term { negated: false, kind, span: tok.span };
-                    let c = Constraint { alternatives: vec![vec![term]], span: tok.span };
+                    let term = Term {
+                        negated: false,
+                        kind,
+                        span: tok.span,
+                    };
+                    let c = Constraint {
+                        alternatives: vec![vec![term]],
+                        span: tok.span,
+                    };
                     tok = self.next_token();
                     c
                 }
@@ -36,10 +43,7 @@ impl<'s> Parser<'s> {
                 }
             };
             if tok.kind != TokenKind::RParen && multi {
-                self.pp.backup();
-                self.pp.save(" ");
-                let form = self.print_form(tok);
-                self.pp.save(&form);
+                self.respace(tok);
             }
             out.push(constraint);
             if !multi {
@@ -50,7 +54,11 @@ impl<'s> Parser<'s> {
     }
 
     /// `term (& term | '|' term)*`; returns the constraint and the token after it.
-    fn connected_constraint(&mut self, first: Token, env: &mut dyn ParseEnv) -> PResult<(Constraint, Token)> {
+    fn connected_constraint(
+        &mut self,
+        first: Token,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<(Constraint, Token)> {
         let start = first.span.start;
         let mut alternatives = vec![vec![self.term(first, env)?]];
         let mut tok = self.next_token();
@@ -65,8 +73,16 @@ impl<'s> Parser<'s> {
             }
             tok = self.next_token();
         }
-        let end = alternatives.iter().flatten().map(|t| t.span.end).max().unwrap_or(start);
-        let constraint = Constraint { alternatives, span: Span::new(start, end) };
+        let end = alternatives
+            .iter()
+            .flatten()
+            .map(|t| t.span.end)
+            .max()
+            .unwrap_or(start);
+        let constraint = Constraint {
+            alternatives,
+            span: Span::new(start, end),
+        };
         check_variable_mixing(&constraint)?;
         Ok((constraint, tok))
     }
@@ -96,7 +112,11 @@ impl<'s> Parser<'s> {
             kind if kind.is_constant() => TermKind::Literal(self.literal(tok)),
             _ => return Err(self.syntax_error("defrule", tok, "a field constraint")),
         };
-        Ok(Term { negated, kind, span: Span::new(start, self.last_end()) })
+        Ok(Term {
+            negated,
+            kind,
+            span: Span::new(start, self.last_end()),
+        })
     }
 }
 

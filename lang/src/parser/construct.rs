@@ -9,7 +9,12 @@ use crate::lexer::{Token, TokenKind};
 use crate::source::Span;
 
 /// Parses the construct whose keyword was just read; `start` is the offset of its `(`.
-pub(super) fn parse(p: &mut Parser<'_>, keyword: &'static str, start: u32, env: &mut dyn ParseEnv) -> PResult<Construct> {
+pub(super) fn parse(
+    p: &mut Parser<'_>,
+    keyword: &'static str,
+    start: u32,
+    env: &mut dyn ParseEnv,
+) -> PResult<Construct> {
     p.pp.save("(");
     p.pp.save(keyword);
     p.pp.save(" ");
@@ -24,7 +29,11 @@ pub(super) fn parse(p: &mut Parser<'_>, keyword: &'static str, start: u32, env: 
         "defmethod" => p.defmethod(env)?,
         _ => p.cool_construct(keyword)?,
     };
-    Ok(Construct { kind, span: Span::new(start, p.last_end()), pretty: p.pp.as_str().to_string() })
+    Ok(Construct {
+        kind,
+        span: Span::new(start, p.last_end()),
+        pretty: p.pp.as_str().to_string(),
+    })
 }
 
 impl<'s> Parser<'s> {
@@ -57,37 +66,33 @@ impl<'s> Parser<'s> {
                     return Err(self.syntax_error("construct name", tok, "`MODULE::name`"));
                 }
                 if !env.module_exists(module) {
-                    return Err(Diagnostic::error(
-                        Some(ErrorId::new("PRNTUTIL", 1)),
-                        format!("Unable to find defmodule '{module}'."),
-                        tok.span,
-                    )
-                    .without_newline());
+                    return Err(super::errors::unable_to_find("defmodule", module, tok.span));
                 }
                 if rest.contains("::") {
                     return Err(self.syntax_error("module specifier", tok, "one `::`"));
                 }
-                QualifiedName { module: Some(module.to_string()), name: rest.to_string(), span: tok.span }
+                QualifiedName {
+                    module: Some(module.to_string()),
+                    name: rest.to_string(),
+                    span: tok.span,
+                }
             }
             None => {
                 if qualify {
-                    self.pp.backup();
-                    let module = env.current_module().to_string();
-                    self.pp.save(&module);
-                    self.pp.save("::");
-                    self.pp.save(text);
+                    self.qualify_last_name(text, env);
                 }
-                QualifiedName { module: None, name: text.to_string(), span: tok.span }
+                QualifiedName {
+                    module: None,
+                    name: text.to_string(),
+                    span: tok.span,
+                }
             }
         };
         self.named = Some(keyword);
         let mut next = self.next_token();
         let mut comment = None;
         if matches!(next.kind, TokenKind::String | TokenKind::UnterminatedString) {
-            self.pp.backup();
-            self.pp.save(" ");
-            let form = self.print_form(next);
-            self.pp.save(&form);
+            self.respace(next);
             comment = Some(crate::lexer::unescape_string(self.text(next)));
             next = self.next_token();
         }
@@ -106,7 +111,11 @@ impl<'s> Parser<'s> {
             return Err(reserved_symbol(&name.name, "a deftemplate name", name.span));
         }
         let slots = self.template_slots(next, env)?;
-        Ok(ConstructKind::Deftemplate(Deftemplate { name, comment, slots }))
+        Ok(ConstructKind::Deftemplate(Deftemplate {
+            name,
+            comment,
+            slots,
+        }))
     }
 
     fn defrule(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
@@ -116,10 +125,7 @@ impl<'s> Parser<'s> {
         self.pp.set_indent(3);
         (self.ctx_return, self.ctx_break) = (true, false);
         let actions = self.group_actions(None, None, env)?;
-        self.pp.backup();
-        self.pp.backup();
-        let form = self.print_form(actions.end);
-        self.pp.save(&form);
+        self.end_with(actions.end);
         if actions.end.kind != TokenKind::RParen {
             return Err(self.syntax_error("defrule", actions.end, "an action or `)`"));
         }
@@ -127,7 +133,11 @@ impl<'s> Parser<'s> {
         let mut known = std::collections::HashSet::new();
         super::scope::lhs_bindings(&lhs.conditions, &mut known);
         if let Some((var, span)) = super::scope::undefined_variable(&actions.exprs, &known) {
-            return Err(super::scope::undefined_variable_error(&var, span, "RHS of defrule"));
+            return Err(super::scope::undefined_variable_error(
+                &var,
+                span,
+                "RHS of defrule",
+            ));
         }
         if let Some(diag) = super::scope::undefined_global(&actions.exprs, env) {
             return Err(diag);
@@ -157,9 +167,7 @@ impl<'s> Parser<'s> {
             tok = self.next_token();
         }
         if !facts.is_empty() {
-            self.pp.backup();
-            self.pp.backup();
-            self.pp.save(")");
+            self.pp.rewrite_tail(")");
         }
         if let Some(var) = facts.iter().find_map(local_variable) {
             return Err(Diagnostic::error(
@@ -169,7 +177,11 @@ impl<'s> Parser<'s> {
             ));
         }
         self.pp.save("\n");
-        Ok(ConstructKind::Deffacts(Deffacts { name, comment, facts }))
+        Ok(ConstructKind::Deffacts(Deffacts {
+            name,
+            comment,
+            facts,
+        }))
     }
 
     /// A fact written in a deffacts or an `assert`: `(relation field*)` or
@@ -185,10 +197,19 @@ impl<'s> Parser<'s> {
         result
     }
 
-    fn rhs_pattern_body(&mut self, open: Token, head: Token, env: &mut dyn ParseEnv) -> PResult<Expr> {
+    fn rhs_pattern_body(
+        &mut self,
+        open: Token,
+        head: Token,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Expr> {
         let relation = self.name(head);
         if is_reserved_relation(&relation.text) {
-            return Err(reserved_symbol(&relation.text, "a relation name", head.span));
+            return Err(reserved_symbol(
+                &relation.text,
+                "a relation name",
+                head.span,
+            ));
         }
         let template = env.template_shape(&relation.text);
         let args = match template {
@@ -201,34 +222,42 @@ impl<'s> Parser<'s> {
                     match tok.kind {
                         TokenKind::RParen => break,
                         TokenKind::LParen => fields.push(self.call_after_lparen(tok, env)?),
-                        kind if kind.is_constant() || kind.is_variable() => fields.push(self.atom(tok)?),
+                        kind if kind.is_constant() || kind.is_variable() => {
+                            fields.push(self.atom(tok)?)
+                        }
                         _ => return Err(self.syntax_error("RHS patterns", tok, "a field or `)`")),
                     }
                     self.pp.save(" ");
                 }
-                self.pp.backup();
-                self.pp.backup();
-                self.pp.save(")");
+                self.pp.rewrite_tail(")");
                 fields
             }
         };
         let span = Span::new(open.span.start, self.last_end());
-        Ok(Expr { kind: ExprKind::Call(Call { name: relation, args }), span })
+        Ok(Expr {
+            kind: ExprKind::Call(Call {
+                name: relation,
+                args,
+            }),
+            span,
+        })
     }
 
     /// The slots of a fact of a known template; each slot is kept as a call-shaped
     /// `(slot value*)`.
-    fn template_fact(&mut self, relation: &Name, slots: &[super::SlotShape], env: &mut dyn ParseEnv) -> PResult<Vec<Expr>> {
+    fn template_fact(
+        &mut self,
+        relation: &Name,
+        slots: &[super::SlotShape],
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Vec<Expr>> {
         let mut out: Vec<Expr> = Vec::new();
         loop {
             let tok = self.next_token();
             if tok.kind == TokenKind::RParen {
                 return Ok(out);
             }
-            self.pp.backup();
-            self.pp.save(" ");
-            let form = self.print_form(tok);
-            self.pp.save(&form);
+            self.respace(tok);
             if tok.kind != TokenKind::LParen {
                 return Err(self.syntax_error("deftemplate pattern", tok, "`(slot value...)`"));
             }
@@ -238,19 +267,18 @@ impl<'s> Parser<'s> {
             }
             let name = self.name(slot_tok);
             let Some(shape) = slots.iter().find(|s| s.name == name.text) else {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("TMPLTDEF", 1)),
-                    format!(
-                        "Invalid slot '{}' not defined in corresponding deftemplate '{}'.",
-                        name.text, relation.text
-                    ),
+                return Err(super::errors::invalid_slot(
+                    &name.text,
+                    &relation.text,
                     slot_tok.span,
                 ));
             };
-            if out.iter().any(|e| matches!(&e.kind, ExprKind::Call(c) if c.name.text == name.text)) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRNTUTIL", 5)),
-                    format!("The slot '{}' has already been parsed.", name.text),
+            if out
+                .iter()
+                .any(|e| matches!(&e.kind, ExprKind::Call(c) if c.name.text == name.text))
+            {
+                return Err(super::errors::already_parsed(
+                    &format!("slot '{}'", name.text),
                     slot_tok.span,
                 ));
             }
@@ -259,12 +287,22 @@ impl<'s> Parser<'s> {
                 let message = if values.is_empty() {
                     format!("The single field slot '{}' must have a value.", name.text)
                 } else {
-                    format!("The single field slot '{}' can only contain a single field value.", name.text)
+                    format!(
+                        "The single field slot '{}' can only contain a single field value.",
+                        name.text
+                    )
                 };
-                return Err(Diagnostic::error(Some(ErrorId::new("TMPLTRHS", 1)), message, close.span));
+                return Err(Diagnostic::error(
+                    Some(ErrorId::new("TMPLTRHS", 1)),
+                    message,
+                    close.span,
+                ));
             }
             let span = Span::new(tok.span.start, close.span.end);
-            out.push(Expr { kind: ExprKind::Call(Call { name, args: values }), span });
+            out.push(Expr {
+                kind: ExprKind::Call(Call { name, args: values }),
+                span,
+            });
         }
     }
 
@@ -279,12 +317,7 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error("defglobal", tok, "a module name"));
             }
             if !env.module_exists(text) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRNTUTIL", 1)),
-                    format!("Unable to find defmodule '{text}'."),
-                    tok.span,
-                )
-                .without_newline());
+                return Err(super::errors::unable_to_find("defmodule", text, tok.span));
             }
             self.pp.save(" ");
             Some(self.name(tok))
@@ -299,7 +332,11 @@ impl<'s> Parser<'s> {
         };
         self.named = Some("defglobal");
         let first = if module.is_some() { None } else { Some(tok) };
-        self.defglobal_module = Some(module.as_ref().map_or_else(|| env.current_module().to_string(), |m| m.text.clone()));
+        self.defglobal_module = Some(
+            module
+                .as_ref()
+                .map_or_else(|| env.current_module().to_string(), |m| m.text.clone()),
+        );
         self.global_definition(first, module, start, env)
     }
 
@@ -318,7 +355,10 @@ impl<'s> Parser<'s> {
         let done = |p: &mut Self, globals| {
             p.defglobal_module = None;
             Ok(Construct {
-                kind: ConstructKind::Defglobal(Defglobal { module: module.clone(), globals }),
+                kind: ConstructKind::Defglobal(Defglobal {
+                    module: module.clone(),
+                    globals,
+                }),
                 span: Span::new(start, p.last_end()),
                 pretty: String::new(),
             })
@@ -397,7 +437,14 @@ impl<'s> Parser<'s> {
         self.pp.set_indent(3);
         let (name, comment, open) = self.name_and_comment("deffunction", true, env)?;
         let (params, rest) = self.parameter_list(open)?;
-        let arity = Arity { min: params.len(), max: if rest.is_some() { None } else { Some(params.len()) } };
+        let arity = Arity {
+            min: params.len(),
+            max: if rest.is_some() {
+                None
+            } else {
+                Some(params.len())
+            },
+        };
         self.defining = Some((name.name.clone(), arity));
         self.pp.newline();
         (self.ctx_return, self.ctx_break) = (true, false);
@@ -405,18 +452,30 @@ impl<'s> Parser<'s> {
         if actions.end.kind != TokenKind::RParen {
             return Err(self.syntax_error("deffunction", actions.end, "an action or `)`"));
         }
-        let known = params.iter().chain(rest.iter()).map(|p| p.text.clone()).collect();
+        let known = params
+            .iter()
+            .chain(rest.iter())
+            .map(|p| p.text.clone())
+            .collect();
         if let Some((var, span)) = super::scope::undefined_variable(&actions.exprs, &known) {
-            return Err(super::scope::undefined_variable_error(&var, span, "deffunction"));
+            return Err(super::scope::undefined_variable_error(
+                &var,
+                span,
+                "deffunction",
+            ));
         }
         if let Some(diag) = super::scope::undefined_global(&actions.exprs, env) {
             return Err(diag);
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         self.pp.save("\n");
-        Ok(ConstructKind::Deffunction(Deffunction { name, comment, params, rest, body: actions.exprs }))
+        Ok(ConstructKind::Deffunction(Deffunction {
+            name,
+            comment,
+            params,
+            rest,
+            body: actions.exprs,
+        }))
     }
 
     /// `(?a ?b $?rest)`, starting at the `(` already read.
@@ -430,21 +489,15 @@ impl<'s> Parser<'s> {
         let mut any = false;
         while matches!(tok.kind, TokenKind::SfVar | TokenKind::MfVar) {
             let name = self.var_name(tok);
-            if params.iter().chain(rest.iter()).any(|p| p.text == name.text) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRCCODE", 7)),
-                    "Duplicate parameter names not allowed.",
-                    tok.span,
-                )
-                .without_newline());
+            if params
+                .iter()
+                .chain(rest.iter())
+                .any(|p| p.text == name.text)
+            {
+                return Err(super::errors::duplicate_parameter(tok.span));
             }
             if rest.is_some() {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRCCODE", 8)),
-                    "No parameters allowed after wildcard parameter.",
-                    tok.span,
-                )
-                .without_newline());
+                return Err(super::errors::parameter_after_wildcard(tok.span));
             }
             if tok.kind == TokenKind::MfVar {
                 rest = Some(name);
@@ -459,9 +512,7 @@ impl<'s> Parser<'s> {
             return Err(self.syntax_error("parameter list", tok, "a parameter variable or `)`"));
         }
         if any {
-            self.pp.backup();
-            self.pp.backup();
-            self.pp.save(")");
+            self.pp.rewrite_tail(")");
         }
         Ok((params, rest))
     }
@@ -469,11 +520,18 @@ impl<'s> Parser<'s> {
     fn defmodule(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let (qname, comment, mut tok) = self.name_and_comment("defmodule", false, env)?;
-        let name = Name { text: qname.name, span: qname.span };
+        let name = Name {
+            text: qname.name,
+            span: qname.span,
+        };
         let mut ports = Vec::new();
         while tok.kind != TokenKind::RParen {
             if tok.kind != TokenKind::LParen {
-                return Err(self.syntax_error("defmodule", tok, "`(import ...)` or `(export ...)`"));
+                return Err(self.syntax_error(
+                    "defmodule",
+                    tok,
+                    "`(import ...)` or `(export ...)`",
+                ));
             }
             let head = self.next_token();
             let import = match (head.kind, self.text(head)) {
@@ -485,18 +543,29 @@ impl<'s> Parser<'s> {
             self.pp.newline();
             tok = self.next_token();
             if tok.kind == TokenKind::RParen {
-                self.pp.backup();
-                self.pp.backup();
-                self.pp.save(")");
+                self.pp.rewrite_tail(")");
             }
         }
         self.pp.save("\n");
-        Ok(ConstructKind::Defmodule(Defmodule { name, comment, ports }))
+        Ok(ConstructKind::Defmodule(Defmodule {
+            name,
+            comment,
+            ports,
+        }))
     }
 
     /// The rest of `(import MODULE ...)` / `(export ...)` after its keyword.
-    fn port_spec(&mut self, open: Token, import: bool, env: &mut dyn ParseEnv) -> PResult<PortSpec> {
-        let what = if import { "defmodule import specification" } else { "defmodule export specification" };
+    fn port_spec(
+        &mut self,
+        open: Token,
+        import: bool,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<PortSpec> {
+        let what = if import {
+            "defmodule import specification"
+        } else {
+            "defmodule export specification"
+        };
         let mut import_from = None;
         if import {
             self.pp.save(" ");
@@ -505,17 +574,19 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error(what, module, "a module name"));
             }
             if !env.module_exists(self.text(module)) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRNTUTIL", 1)),
-                    format!("Unable to find defmodule '{}'.", self.text(module)),
+                return Err(super::errors::unable_to_find(
+                    "defmodule",
+                    self.text(module),
                     module.span,
-                )
-                .without_newline());
+                ));
             }
             if !env.module_exports_constructs(self.text(module)) {
                 return Err(Diagnostic::error(
                     Some(ErrorId::new("MODULPSR", 1)),
-                    format!("Module '{}' does not export any constructs.", self.text(module)),
+                    format!(
+                        "Module '{}' does not export any constructs.",
+                        self.text(module)
+                    ),
                     module.span,
                 ));
             }
@@ -526,10 +597,7 @@ impl<'s> Parser<'s> {
         let end_after = |p: &mut Self| -> PResult<()> {
             let close = p.next_token();
             if close.kind != TokenKind::RParen {
-                p.pp.backup();
-                p.pp.save(" ");
-                let form = p.print_form(close);
-                p.pp.save(&form);
+                p.respace(close);
                 return Err(p.syntax_error(what, close, "`)`"));
             }
             Ok(())
@@ -545,9 +613,20 @@ impl<'s> Parser<'s> {
             };
             end_after(self)?;
             let span = Span::new(open.span.start, self.last_end());
-            return Ok(PortSpec { import_from, construct: None, items, span });
+            return Ok(PortSpec {
+                import_from,
+                construct: None,
+                items,
+                span,
+            });
         }
-        const TYPES: [&str; 5] = ["deftemplate", "defclass", "deffunction", "defgeneric", "defglobal"];
+        const TYPES: [&str; 5] = [
+            "deftemplate",
+            "defclass",
+            "deffunction",
+            "defgeneric",
+            "defglobal",
+        ];
         if tok.kind != TokenKind::Symbol || !TYPES.contains(&self.text(tok)) {
             return Err(self.syntax_error(what, tok, "?ALL, ?NONE or a construct type"));
         }
@@ -568,13 +647,16 @@ impl<'s> Parser<'s> {
             if t.kind != TokenKind::RParen || names.is_empty() {
                 return Err(self.syntax_error(what, t, "construct names and `)`"));
             }
-            self.pp.backup();
-            self.pp.backup();
-            self.pp.save(")");
+            self.pp.rewrite_tail(")");
             PortItems::Names(names)
         };
         let span = Span::new(open.span.start, self.last_end());
-        Ok(PortSpec { import_from, construct, items, span })
+        Ok(PortSpec {
+            import_from,
+            construct,
+            items,
+            span,
+        })
     }
 
     fn defgeneric(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
@@ -604,24 +686,25 @@ impl<'s> Parser<'s> {
         }
         let text = self.text(tok);
         let name = match text.split_once("::") {
-            Some((m, n)) => QualifiedName { module: Some(m.to_string()), name: n.to_string(), span: tok.span },
+            Some((m, n)) => QualifiedName {
+                module: Some(m.to_string()),
+                name: n.to_string(),
+                span: tok.span,
+            },
             None => {
-                self.pp.backup();
-                let module = env.current_module().to_string();
-                self.pp.save(&module);
-                self.pp.save("::");
-                self.pp.save(text);
-                QualifiedName { module: None, name: text.to_string(), span: tok.span }
+                self.qualify_last_name(text, env);
+                QualifiedName {
+                    module: None,
+                    name: text.to_string(),
+                    span: tok.span,
+                }
             }
         };
         self.named = Some("defmethod");
         let mut next = self.next_token();
         let mut index = None;
         if next.kind == TokenKind::Integer {
-            self.pp.backup();
-            self.pp.save(" ");
-            let form = self.print_form(next);
-            self.pp.save(&form);
+            self.respace(next);
             if let Literal::Integer(i) = self.literal(next) {
                 index = Some(i);
             }
@@ -629,10 +712,7 @@ impl<'s> Parser<'s> {
         }
         let mut comment = None;
         if matches!(next.kind, TokenKind::String | TokenKind::UnterminatedString) {
-            self.pp.backup();
-            self.pp.save(" ");
-            let form = self.print_form(next);
-            self.pp.save(&form);
+            self.respace(next);
             comment = Some(crate::lexer::unescape_string(self.text(next)));
             next = self.next_token();
         }
@@ -649,7 +729,14 @@ impl<'s> Parser<'s> {
             .without_newline());
         }
         let (params, rest) = self.method_params(env)?;
-        let arity = Arity { min: params.len(), max: if rest.is_some() { None } else { Some(params.len()) } };
+        let arity = Arity {
+            min: params.len(),
+            max: if rest.is_some() {
+                None
+            } else {
+                Some(params.len())
+            },
+        };
         self.defining = Some((name.name.clone(), arity));
         self.pp.newline();
         (self.ctx_return, self.ctx_break) = (true, false);
@@ -657,15 +744,23 @@ impl<'s> Parser<'s> {
         if actions.end.kind != TokenKind::RParen {
             return Err(self.syntax_error("defmethod", actions.end, "an action or `)`"));
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         self.pp.save("\n");
-        Ok(ConstructKind::Defmethod(Defmethod { name, index, comment, params, rest, body: actions.exprs }))
+        Ok(ConstructKind::Defmethod(Defmethod {
+            name,
+            index,
+            comment,
+            params,
+            rest,
+            body: actions.exprs,
+        }))
     }
 
     /// Method parameters after the list's `(`: `?x`, `(?x TYPE* [query])`, `$?r`, `($?r ...)`.
-    fn method_params(&mut self, env: &mut dyn ParseEnv) -> PResult<(Vec<MethodParam>, Option<MethodParam>)> {
+    fn method_params(
+        &mut self,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<(Vec<MethodParam>, Option<MethodParam>)> {
         let mut params: Vec<MethodParam> = Vec::new();
         let mut rest: Option<MethodParam> = None;
         let mut first = true;
@@ -684,30 +779,32 @@ impl<'s> Parser<'s> {
             }
             first = false;
             if rest.is_some() {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRCCODE", 8)),
-                    "No parameters allowed after wildcard parameter.",
-                    tok.span,
-                )
-                .without_newline());
+                return Err(super::errors::parameter_after_wildcard(tok.span));
             }
             let (var, param) = match tok.kind {
-                TokenKind::SfVar | TokenKind::MfVar => {
-                    (tok, MethodParam { name: self.var_name(tok), types: Vec::new(), query: None, span: tok.span })
-                }
+                TokenKind::SfVar | TokenKind::MfVar => (
+                    tok,
+                    MethodParam {
+                        name: self.var_name(tok),
+                        types: Vec::new(),
+                        query: None,
+                        span: tok.span,
+                    },
+                ),
                 TokenKind::LParen => {
                     let var = self.next_token();
                     if !matches!(var.kind, TokenKind::SfVar | TokenKind::MfVar) {
-                        return Err(self.syntax_error("method parameter", var, "a parameter variable"));
+                        return Err(self.syntax_error(
+                            "method parameter",
+                            var,
+                            "a parameter variable",
+                        ));
                     }
                     let mut types = Vec::new();
                     let mut query = None;
                     let mut t = self.next_token();
                     while t.kind != TokenKind::RParen {
-                        self.pp.backup();
-                        self.pp.save(" ");
-                        let form = self.print_form(t);
-                        self.pp.save(&form);
+                        self.respace(t);
                         if query.is_some() {
                             return Err(Diagnostic::error(
                                 Some(ErrorId::new("GENRCPSR", 10)),
@@ -750,17 +847,24 @@ impl<'s> Parser<'s> {
                         .without_newline());
                     }
                     let span = Span::new(tok.span.start, self.last_end());
-                    (var, MethodParam { name: self.var_name(var), types, query, span })
+                    (
+                        var,
+                        MethodParam {
+                            name: self.var_name(var),
+                            types,
+                            query,
+                            span,
+                        },
+                    )
                 }
                 _ => return Err(self.syntax_error("parameter list", tok, "a parameter")),
             };
-            if params.iter().chain(rest.iter()).any(|p| p.name.text == param.name.text) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRCCODE", 7)),
-                    "Duplicate parameter names not allowed.",
-                    var.span,
-                )
-                .without_newline());
+            if params
+                .iter()
+                .chain(rest.iter())
+                .any(|p| p.name.text == param.name.text)
+            {
+                return Err(super::errors::duplicate_parameter(var.span));
             }
             if var.kind == TokenKind::MfVar {
                 rest = Some(param);
@@ -790,7 +894,10 @@ impl<'s> Parser<'s> {
             self.pp.save(" ");
             tok = self.next_token();
         }
-        Ok(ConstructKind::Cool(CoolConstruct { keyword: keyword.to_string(), name }))
+        Ok(ConstructKind::Cool(CoolConstruct {
+            keyword: keyword.to_string(),
+            name,
+        }))
     }
 }
 
@@ -806,7 +913,11 @@ fn check_logical_placement(ces: &[CondElem], at: Span) -> PResult<()> {
             } else {
                 (1, "Logical CEs must be placed first in a rule")
             };
-            return Err(Diagnostic::error(Some(ErrorId::new("RULEPSR", id)), msg, at));
+            return Err(Diagnostic::error(
+                Some(ErrorId::new("RULEPSR", id)),
+                msg,
+                at,
+            ));
         }
         seen_logical |= logical;
         seen_other |= !logical;
@@ -816,7 +927,10 @@ fn check_logical_placement(ces: &[CondElem], at: Span) -> PResult<()> {
 
 /// The words that cannot name a relation or template (they are CE keywords).
 fn is_reserved_relation(name: &str) -> bool {
-    matches!(name, "and" | "or" | "not" | "test" | "exists" | "forall" | "logical" | "object" | "declare")
+    matches!(
+        name,
+        "and" | "or" | "not" | "test" | "exists" | "forall" | "logical" | "object" | "declare"
+    )
 }
 
 fn reserved_symbol(name: &str, what: &str, span: Span) -> Diagnostic {

@@ -24,11 +24,18 @@ impl<'s> Parser<'s> {
             kind if kind.is_constant() => ExprKind::Literal(self.literal(tok)),
             _ => return Err(self.expected_expression(tok)),
         };
-        Ok(Expr { kind, span: tok.span })
+        Ok(Expr {
+            kind,
+            span: tok.span,
+        })
     }
 
     fn expected_expression(&self, tok: Token) -> Diagnostic {
-        let found = if tok.kind == TokenKind::Eof { "the end of the input".into() } else { format!("`{}`", self.text(tok)) };
+        let found = if tok.kind == TokenKind::Eof {
+            "the end of the input".into()
+        } else {
+            format!("`{}`", self.text(tok))
+        };
         Diagnostic::error(
             Some(ErrorId::EXPRNPSR2),
             "Expected a constant, variable, or expression.",
@@ -66,7 +73,11 @@ impl<'s> Parser<'s> {
     }
 
     /// A call whose `(` was just read: the name must be a symbol.
-    pub(super) fn call_after_lparen(&mut self, lparen: Token, env: &mut dyn ParseEnv) -> PResult<Expr> {
+    pub(super) fn call_after_lparen(
+        &mut self,
+        lparen: Token,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Expr> {
         let name = self.next_token();
         if name.kind != TokenKind::Symbol {
             return Err(Diagnostic::error(
@@ -132,7 +143,13 @@ impl<'s> Parser<'s> {
             return Err(diag);
         }
         let span = Span::new(start, close.span.end);
-        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args }), span })
+        Ok(Expr {
+            kind: ExprKind::Call(Call {
+                name: self.name(name),
+                args,
+            }),
+            span,
+        })
     }
 
     /// The arity of a function, counting the deffunction being defined as known.
@@ -143,7 +160,13 @@ impl<'s> Parser<'s> {
         }
     }
 
-    pub(super) fn check_arity(&self, name: &str, arity: Arity, count: usize, span: Span) -> PResult<()> {
+    pub(super) fn check_arity(
+        &self,
+        name: &str,
+        arity: Arity,
+        count: usize,
+        span: Span,
+    ) -> PResult<()> {
         let message = if count < arity.min {
             if arity.max == Some(arity.min) {
                 Some(format!("exactly {}", plural_arguments(arity.min)))
@@ -172,16 +195,17 @@ impl<'s> Parser<'s> {
     }
 
     /// The arguments of a call up to its `)`, spaced as CLIPS prints them.
-    pub(super) fn collect_arguments(&mut self, env: &mut dyn ParseEnv) -> PResult<(Vec<Expr>, Token)> {
+    pub(super) fn collect_arguments(
+        &mut self,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<(Vec<Expr>, Token)> {
         let mut args = Vec::new();
         loop {
             self.pp.save(" ");
             match self.argument(env)? {
                 Some(arg) => args.push(arg),
                 None => {
-                    self.pp.backup();
-                    self.pp.backup();
-                    self.pp.save(")");
+                    self.pp.rewrite_tail(")");
                     let close = self.tokens[self.pos - 1];
                     return Ok((args, close));
                 }

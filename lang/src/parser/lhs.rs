@@ -34,7 +34,12 @@ impl<'s> Parser<'s> {
         let mut conditions = Vec::new();
         let mut decls = Declarations::default();
         if self.is_symbol(first, "=>") {
-            return Ok(Lhs { conditions, salience: None, auto_focus: None, arrow: first.span });
+            return Ok(Lhs {
+                conditions,
+                salience: None,
+                auto_focus: None,
+                arrow: first.span,
+            });
         }
         if let Some(ce) = self.lhs_pattern(Some(first), Terminator::Arrow, Some(&mut decls), env)? {
             conditions.push(ce);
@@ -42,11 +47,20 @@ impl<'s> Parser<'s> {
         self.pp.newline();
         let (mut rest, arrow) = self.group_patterns(Terminator::Arrow, env)?;
         conditions.append(&mut rest);
-        Ok(Lhs { conditions, salience: decls.salience, auto_focus: decls.auto_focus, arrow })
+        Ok(Lhs {
+            conditions,
+            salience: decls.salience,
+            auto_focus: decls.auto_focus,
+            arrow,
+        })
     }
 
     /// CEs one per line until the terminator; returns them and the terminator's span.
-    fn group_patterns(&mut self, end: Terminator, env: &mut dyn ParseEnv) -> PResult<(Vec<CondElem>, Span)> {
+    fn group_patterns(
+        &mut self,
+        end: Terminator,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<(Vec<CondElem>, Span)> {
         let mut ces = Vec::new();
         loop {
             match self.lhs_pattern(None, end, None, env)? {
@@ -87,7 +101,11 @@ impl<'s> Parser<'s> {
             TokenKind::LParen => {
                 let head = self.next_token();
                 if head.kind != TokenKind::Symbol {
-                    return Err(self.syntax_error("the first field of a pattern", head, "a symbol"));
+                    return Err(self.syntax_error(
+                        "the first field of a pattern",
+                        head,
+                        "a symbol",
+                    ));
                 }
                 self.enter(head.span)?;
                 let result = self.nested(|p| p.ce_after_head(tok, head, decls, env));
@@ -134,7 +152,10 @@ impl<'s> Parser<'s> {
             }
             _ => CondElemKind::Pattern(self.simple_pattern(head, None, env)?),
         };
-        Ok(Some(CondElem { kind, span: Span::new(open.span.start, self.last_end()) }))
+        Ok(Some(CondElem {
+            kind,
+            span: Span::new(open.span.start, self.last_end()),
+        }))
     }
 
     /// `(and ...)`, `(or ...)`, `(not ...)`, `(exists ...)`, `(forall ...)`, `(logical ...)`.
@@ -163,20 +184,31 @@ impl<'s> Parser<'s> {
         self.within_not = outer_not;
         self.pp.outdent_by(5);
         let (mut ces, close) = group?;
-        let close_tok = Token { kind: TokenKind::RParen, span: close };
+        let close_tok = Token {
+            kind: TokenKind::RParen,
+            span: close,
+        };
         if ces.is_empty() {
             return Err(self.syntax_error(&error_ce, close_tok, "a conditional element"));
         }
         Ok(match word {
             "not" => {
                 if ces.len() > 1 {
-                    return Err(self.syntax_error(&error_ce, close_tok, "exactly one conditional element"));
+                    return Err(self.syntax_error(
+                        &error_ce,
+                        close_tok,
+                        "exactly one conditional element",
+                    ));
                 }
                 CondElemKind::Not(Box::new(ces.remove(0)))
             }
             "forall" => {
                 if ces.len() < 2 {
-                    return Err(self.syntax_error(&error_ce, close_tok, "at least two conditional elements"));
+                    return Err(self.syntax_error(
+                        &error_ce,
+                        close_tok,
+                        "at least two conditional elements",
+                    ));
                 }
                 CondElemKind::Forall(ces)
             }
@@ -210,11 +242,19 @@ impl<'s> Parser<'s> {
         self.enter(head.span)?;
         let pattern = self.simple_pattern(head, Some(self.var_name(var)), env);
         self.leave();
-        Ok(CondElem { kind: CondElemKind::Pattern(pattern?), span: Span::new(var.span.start, self.last_end()) })
+        Ok(CondElem {
+            kind: CondElemKind::Pattern(pattern?),
+            span: Span::new(var.span.start, self.last_end()),
+        })
     }
 
     /// A pattern whose relation token `head` was just read.
-    fn simple_pattern(&mut self, head: Token, binding: Option<Name>, env: &mut dyn ParseEnv) -> PResult<Pattern> {
+    fn simple_pattern(
+        &mut self,
+        head: Token,
+        binding: Option<Name>,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Pattern> {
         if head.kind != TokenKind::Symbol {
             return Err(self.syntax_error("the first field of a pattern", head, "a symbol"));
         }
@@ -233,7 +273,11 @@ impl<'s> Parser<'s> {
                 }
             }
         };
-        Ok(Pattern { binding, relation, items })
+        Ok(Pattern {
+            binding,
+            relation,
+            items,
+        })
     }
 
     /// The fields of an ordered pattern after its relation.
@@ -241,20 +285,19 @@ impl<'s> Parser<'s> {
         self.pp.save(" ");
         let tok = self.next_token();
         if matches!(tok.kind, TokenKind::Bar | TokenKind::Amp) {
-            return Err(self.syntax_error("the first field of a pattern", tok, "a field constraint"));
+            return Err(self.syntax_error(
+                "the first field of a pattern",
+                tok,
+                "a field constraint",
+            ));
         }
         let (constraints, end) = self.restrictions(tok, true, env)?;
         if end.kind != TokenKind::RParen {
-            self.pp.backup();
-            self.pp.save(" ");
-            let form = self.print_form(end);
-            self.pp.save(&form);
+            self.respace(end);
             return Err(self.syntax_error("fact patterns", end, "a field constraint or `)`"));
         }
         if constraints.is_empty() {
-            self.pp.backup();
-            self.pp.backup();
-            self.pp.save(")");
+            self.pp.rewrite_tail(")");
         }
         Ok(constraints.into_iter().map(PatternItem::Field).collect())
     }
@@ -273,10 +316,7 @@ impl<'s> Parser<'s> {
             return Err(self.syntax_error(WHAT, tok, "a slot"));
         }
         while tok.kind != TokenKind::RParen {
-            self.pp.backup();
-            self.pp.save(" ");
-            let form = self.print_form(tok);
-            self.pp.save(&form);
+            self.respace(tok);
             if tok.kind != TokenKind::LParen {
                 return Err(self.syntax_error(WHAT, tok, "`(slot ...)`"));
             }
@@ -289,22 +329,21 @@ impl<'s> Parser<'s> {
                 Some(slots) => match slots.iter().find(|s| s.name == name.text) {
                     Some(s) => Some(s.multi),
                     None => {
-                        return Err(Diagnostic::error(
-                            Some(ErrorId::new("TMPLTDEF", 1)),
-                            format!(
-                                "Invalid slot '{}' not defined in corresponding deftemplate '{}'.",
-                                name.text, relation.text
-                            ),
+                        return Err(super::errors::invalid_slot(
+                            &name.text,
+                            &relation.text,
                             slot_tok.span,
                         ))
                     }
                 },
                 None => None,
             };
-            if items.iter().any(|i| matches!(i, PatternItem::Slot(s) if s.name.text == name.text)) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRNTUTIL", 5)),
-                    format!("The slot '{}' has already been parsed.", name.text),
+            if items
+                .iter()
+                .any(|i| matches!(i, PatternItem::Slot(s) if s.name.text == name.text))
+            {
+                return Err(super::errors::already_parsed(
+                    &format!("slot '{}'", name.text),
                     slot_tok.span,
                 ));
             }
@@ -316,30 +355,35 @@ impl<'s> Parser<'s> {
                 if constraints.is_empty() {
                     return Err(self.syntax_error("defrule", end, "a field constraint"));
                 }
-                if constraints[0].alternatives.iter().flatten().any(|t| {
-                    matches!(t.kind, TermKind::MultiVariable(_) | TermKind::MultiWildcard)
-                }) {
+                if constraints[0]
+                    .alternatives
+                    .iter()
+                    .flatten()
+                    .any(|t| matches!(t.kind, TermKind::MultiVariable(_) | TermKind::MultiWildcard))
+                {
                     return Err(Diagnostic::error(
                         Some(ErrorId::new("TMPLTDEF", 2)),
-                        format!("The single field slot '{}' can only contain a single field value.", name.text),
+                        format!(
+                            "The single field slot '{}' can only contain a single field value.",
+                            name.text
+                        ),
                         constraints[0].span,
                     ));
                 }
             }
             if end.kind != TokenKind::RParen {
-                self.pp.backup();
-                self.pp.save(" ");
-                let form = self.print_form(end);
-                self.pp.save(&form);
+                self.respace(end);
                 return Err(self.syntax_error(WHAT, end, "`)`"));
             }
             if constraints.is_empty() && is_multi {
-                self.pp.backup();
-                self.pp.backup();
-                self.pp.save(")");
+                self.pp.rewrite_tail(")");
             }
             let span = Span::new(tok.span.start, end.span.end);
-            items.push(PatternItem::Slot(SlotPattern { name, constraints, span }));
+            items.push(PatternItem::Slot(SlotPattern {
+                name,
+                constraints,
+                span,
+            }));
             tok = self.next_token();
         }
         Ok(items)
@@ -378,17 +422,20 @@ impl<'s> Parser<'s> {
                     decls.auto_focus = Some(match (value.kind, self.text(value)) {
                         (TokenKind::Symbol, "TRUE") => true,
                         (TokenKind::Symbol, "FALSE") => false,
-                        _ => return Err(self.syntax_error("auto-focus statement", value, "TRUE or FALSE")),
+                        _ => {
+                            return Err(self.syntax_error(
+                                "auto-focus statement",
+                                value,
+                                "TRUE or FALSE",
+                            ))
+                        }
                     });
                 }
                 _ => return Err(self.syntax_error(WHAT, item, "`salience` or `auto-focus`")),
             }
             let close = self.next_token();
             if close.kind != TokenKind::RParen {
-                self.pp.backup();
-                self.pp.save(" ");
-                let form = self.print_form(close);
-                self.pp.save(&form);
+                self.respace(close);
                 return Err(self.syntax_error(WHAT, close, "`)`"));
             }
             let next = self.next_token();
@@ -409,11 +456,13 @@ impl<'s> Parser<'s> {
 /// [`ParseEnv::check_salience`].)
 fn check_salience_constant(value: &Expr) -> PResult<()> {
     match &value.kind {
-        ExprKind::Literal(Literal::Integer(i)) if !(-10000..=10000).contains(i) => Err(Diagnostic::error(
-            Some(ErrorId::new("PRNTUTIL", 9)),
-            "Salience value out of range -10000 to 10000.",
-            value.span,
-        )),
+        ExprKind::Literal(Literal::Integer(i)) if !(-10000..=10000).contains(i) => {
+            Err(Diagnostic::error(
+                Some(ErrorId::new("PRNTUTIL", 9)),
+                "Salience value out of range -10000 to 10000.",
+                value.span,
+            ))
+        }
         ExprKind::Literal(Literal::Integer(_)) => Ok(()),
         ExprKind::Literal(_) => Err(Diagnostic::error(
             Some(ErrorId::new("PRNTUTIL", 10)),
@@ -425,9 +474,5 @@ fn check_salience_constant(value: &Expr) -> PResult<()> {
 }
 
 fn already_parsed(what: &str, span: Span) -> Diagnostic {
-    Diagnostic::error(
-        Some(ErrorId::new("PRNTUTIL", 5)),
-        format!("The {what} has already been parsed."),
-        span,
-    )
+    super::errors::already_parsed(what, span)
 }

@@ -16,6 +16,7 @@
 
 mod constraint;
 mod construct;
+mod errors;
 mod expr;
 mod lhs;
 mod scope;
@@ -69,7 +70,10 @@ impl Arity {
     pub const ANY: Arity = Arity { min: 0, max: None };
 
     pub const fn exactly(n: usize) -> Arity {
-        Arity { min: n, max: Some(n) }
+        Arity {
+            min: n,
+            max: Some(n),
+        }
     }
 
     pub const fn at_least(n: usize) -> Arity {
@@ -77,7 +81,10 @@ impl Arity {
     }
 
     pub const fn between(min: usize, max: usize) -> Arity {
-        Arity { min, max: Some(max) }
+        Arity {
+            min,
+            max: Some(max),
+        }
     }
 }
 
@@ -254,7 +261,10 @@ impl<'s> Parser<'s> {
             defglobal_start_offset: 0,
             named: None,
             completion_errors: true,
-            last_action_start: Token { kind: TokenKind::Eof, span: Span::default() },
+            last_action_start: Token {
+                kind: TokenKind::Eof,
+                span: Span::default(),
+            },
         }
     }
 
@@ -271,7 +281,9 @@ impl<'s> Parser<'s> {
 
     /// Moves the cursor to the first token that starts at or after byte `offset`.
     pub fn seek(&mut self, offset: u32) {
-        self.pos = self.tokens.partition_point(|t| t.span.start < offset && t.kind != TokenKind::Eof);
+        self.pos = self
+            .tokens
+            .partition_point(|t| t.span.start < offset && t.kind != TokenKind::Eof);
     }
 
     /// Byte offset where the next token starts (the length of the text at the end).
@@ -343,7 +355,8 @@ impl<'s> Parser<'s> {
                 if let Some(keyword) = CONSTRUCT_KEYWORDS.iter().find(|k| **k == word) {
                     self.construct(keyword, env).map(Item::Construct)
                 } else {
-                    self.call_after_name(head, first.span.start, env).map(Item::Expr)
+                    self.call_after_name(head, first.span.start, env)
+                        .map(Item::Expr)
                 }
             }
             kind if kind.is_constant() || kind.is_variable() => self.atom(first).map(Item::Expr),
@@ -374,7 +387,10 @@ impl<'s> Parser<'s> {
 
     /// Reads every construct of the file, collecting the constructs and the diagnostics
     /// (`clipsx check`, and tests).
-    pub fn parse_constructs(&mut self, env: &mut dyn ParseEnv) -> (Vec<Construct>, Vec<Diagnostic>) {
+    pub fn parse_constructs(
+        &mut self,
+        env: &mut dyn ParseEnv,
+    ) -> (Vec<Construct>, Vec<Diagnostic>) {
         let mut constructs = Vec::new();
         let mut diags = Vec::new();
         while let Some(result) = self.next_construct(env) {
@@ -488,16 +504,46 @@ impl<'s> Parser<'s> {
     }
 
     fn name(&self, tok: Token) -> Name {
-        Name { text: self.text(tok).to_string(), span: tok.span }
+        Name {
+            text: self.text(tok).to_string(),
+            span: tok.span,
+        }
     }
 
     /// The variable's name without sigils.
     fn var_name(&self, tok: Token) -> Name {
-        Name { text: lexer::variable_name(tok.kind, self.text(tok)).to_string(), span: tok.span }
+        Name {
+            text: lexer::variable_name(tok.kind, self.text(tok)).to_string(),
+            span: tok.span,
+        }
     }
 
     fn is_symbol(&self, tok: Token, word: &str) -> bool {
         tok.kind == TokenKind::Symbol && self.text(tok) == word
+    }
+
+    /// Replaces the text saved for `tok` (just read) by a space and the text again, as CLIPS
+    /// does to put exactly one space between items.
+    fn respace(&mut self, tok: Token) {
+        self.pp.backup();
+        self.pp.save(" ");
+        let form = self.print_form(tok);
+        self.pp.save(&form);
+    }
+
+    /// Ends a list with `tok`'s text in place of the last two saves.
+    fn end_with(&mut self, tok: Token) {
+        let form = self.print_form(tok);
+        self.pp.rewrite_tail(&form);
+    }
+
+    /// Replaces the construct name just saved by its module-qualified form (`MAIN::r1`).
+    fn qualify_last_name(&mut self, name: &str, env: &dyn ParseEnv) {
+        self.pp.backup();
+        let module = env.current_module().to_string();
+        self.pp.save(&module);
+        self.pp.save("::");
+        self.pp.save(name);
     }
 
     /// The text CLIPS records for a token: numbers normalised, strings re-quoted.
@@ -573,4 +619,3 @@ impl<'s> Parser<'s> {
         Diagnostic::syntax(what, tok.span).with_label(format!("expected {expected}, found {found}"))
     }
 }
-

@@ -21,19 +21,33 @@ pub(super) fn undefined_variable(body: &[Expr], known: &HashSet<String>) -> Opti
         });
     }
     let mut scopes: Vec<String> = Vec::new();
-    body.iter().find_map(|e| first_undefined(e, &known, &mut scopes))
+    body.iter()
+        .find_map(|e| first_undefined(e, &known, &mut scopes))
 }
 
-fn first_undefined(e: &Expr, known: &HashSet<String>, scopes: &mut Vec<String>) -> Option<(String, Span)> {
-    stacker::maybe_grow(64 * 1024, 1024 * 1024, || first_undefined_here(e, known, scopes))
+fn first_undefined(
+    e: &Expr,
+    known: &HashSet<String>,
+    scopes: &mut Vec<String>,
+) -> Option<(String, Span)> {
+    stacker::maybe_grow(64 * 1024, 1024 * 1024, || {
+        first_undefined_here(e, known, scopes)
+    })
 }
 
-fn first_undefined_here(e: &Expr, known: &HashSet<String>, scopes: &mut Vec<String>) -> Option<(String, Span)> {
-    let all = |list: &[Expr], scopes: &mut Vec<String>| list.iter().find_map(|x| first_undefined(x, known, scopes));
+fn first_undefined_here(
+    e: &Expr,
+    known: &HashSet<String>,
+    scopes: &mut Vec<String>,
+) -> Option<(String, Span)> {
+    let all = |list: &[Expr], scopes: &mut Vec<String>| {
+        list.iter().find_map(|x| first_undefined(x, known, scopes))
+    };
     match &e.kind {
         ExprKind::Variable(name) | ExprKind::MultiVariable(name) => {
             let base = name.split_once(':').map_or(name.as_str(), |(b, _)| b);
-            let defined = known.contains(name.as_str()) || scopes.iter().any(|s| s == name || s == base);
+            let defined =
+                known.contains(name.as_str()) || scopes.iter().any(|s| s == name || s == base);
             (!defined).then(|| (name.clone(), e.span))
         }
         ExprKind::Literal(_) | ExprKind::Global(_) | ExprKind::MultiGlobal(_) => None,
@@ -41,29 +55,45 @@ fn first_undefined_here(e: &Expr, known: &HashSet<String>, scopes: &mut Vec<Stri
         ExprKind::If(i) => first_undefined(&i.condition, known, scopes)
             .or_else(|| all(&i.then_actions, scopes))
             .or_else(|| i.else_actions.as_deref().and_then(|a| all(a, scopes))),
-        ExprKind::While(w) => first_undefined(&w.condition, known, scopes).or_else(|| all(&w.body, scopes)),
+        ExprKind::While(w) => {
+            first_undefined(&w.condition, known, scopes).or_else(|| all(&w.body, scopes))
+        }
         ExprKind::LoopForCount(l) => {
             let head = l
                 .start
                 .as_ref()
                 .and_then(|s| first_undefined(s, known, scopes))
                 .or_else(|| first_undefined(&l.end, known, scopes));
-            head.or_else(|| with_scope(scopes, l.variable.iter().map(|v| v.text.clone()).collect(), |s| all(&l.body, s)))
+            head.or_else(|| {
+                with_scope(
+                    scopes,
+                    l.variable.iter().map(|v| v.text.clone()).collect(),
+                    |s| all(&l.body, s),
+                )
+            })
         }
         ExprKind::Switch(s) => first_undefined(&s.subject, known, scopes)
             .or_else(|| {
-                s.cases
-                    .iter()
-                    .find_map(|c| first_undefined(&c.value, known, scopes).or_else(|| all(&c.actions, scopes)))
+                s.cases.iter().find_map(|c| {
+                    first_undefined(&c.value, known, scopes).or_else(|| all(&c.actions, scopes))
+                })
             })
             .or_else(|| s.default.as_deref().and_then(|d| all(d, scopes))),
         ExprKind::Foreach(f) => first_undefined(&f.list, known, scopes).or_else(|| {
-            let names = f.variable.iter().flat_map(|v| [v.text.clone(), format!("{}-index", v.text)]).collect();
+            let names = f
+                .variable
+                .iter()
+                .flat_map(|v| [v.text.clone(), format!("{}-index", v.text)])
+                .collect();
             with_scope(scopes, names, |s| all(&f.body, s))
         }),
         ExprKind::Bind(b) => all(&b.values, scopes),
         ExprKind::Query(q) => {
-            let names = q.templates.iter().map(|t| t.variable.text.clone()).collect();
+            let names = q
+                .templates
+                .iter()
+                .map(|t| t.variable.text.clone())
+                .collect();
             with_scope(scopes, names, |s| {
                 first_undefined(&q.query, known, s).or_else(|| all(&q.actions, s))
             })
@@ -71,7 +101,11 @@ fn first_undefined_here(e: &Expr, known: &HashSet<String>, scopes: &mut Vec<Stri
     }
 }
 
-fn with_scope<T>(scopes: &mut Vec<String>, names: Vec<String>, f: impl FnOnce(&mut Vec<String>) -> T) -> T {
+fn with_scope<T>(
+    scopes: &mut Vec<String>,
+    names: Vec<String>,
+    f: impl FnOnce(&mut Vec<String>) -> T,
+) -> T {
     let depth = scopes.len();
     scopes.extend(names);
     let result = f(scopes);
@@ -103,15 +137,25 @@ pub(super) fn lhs_bindings(ces: &[CondElem], out: &mut HashSet<String>) {
                         PatternItem::Field(c) => std::slice::from_ref(c),
                         PatternItem::Slot(s) => s.constraints.as_slice(),
                     };
-                    for term in constraints.iter().flat_map(|c| c.alternatives.iter().flatten()) {
-                        if let (false, TermKind::Variable(v) | TermKind::MultiVariable(v)) = (term.negated, &term.kind) {
+                    for term in constraints
+                        .iter()
+                        .flat_map(|c| c.alternatives.iter().flatten())
+                    {
+                        if let (false, TermKind::Variable(v) | TermKind::MultiVariable(v)) =
+                            (term.negated, &term.kind)
+                        {
                             out.insert(v.clone());
                         }
                     }
                 }
             }
-            CondElemKind::And(list) | CondElemKind::Or(list) | CondElemKind::Logical(list) => lhs_bindings(list, out),
-            CondElemKind::Not(_) | CondElemKind::Exists(_) | CondElemKind::Forall(_) | CondElemKind::Test(_) => {}
+            CondElemKind::And(list) | CondElemKind::Or(list) | CondElemKind::Logical(list) => {
+                lhs_bindings(list, out)
+            }
+            CondElemKind::Not(_)
+            | CondElemKind::Exists(_)
+            | CondElemKind::Forall(_)
+            | CondElemKind::Test(_) => {}
         }
     }
 }

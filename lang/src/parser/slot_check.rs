@@ -67,7 +67,10 @@ pub(super) fn check_default(slot: &SlotDef, type_bits: u16) -> Option<Diagnostic
     let problem = problem(slot, &literals, type_bits)?;
     Some(Diagnostic::error(
         Some(ErrorId::new("CSTRNCHK", 1)),
-        format!("An expression found in {attribute} {problem} for slot '{}'.", slot.name.text),
+        format!(
+            "An expression found in {attribute} {problem} for slot '{}'.",
+            slot.name.text
+        ),
         slot.span,
     ))
 }
@@ -87,7 +90,10 @@ fn problem(slot: &SlotDef, literals: &[&Literal], type_bits: u16) -> Option<Stri
         }
         for a in &slot.attributes {
             match &a.kind {
-                SlotAttributeKind::Allowed { kind, values: Some(values) } if allowed_applies(*kind, lit) => {
+                SlotAttributeKind::Allowed {
+                    kind,
+                    values: Some(values),
+                } if allowed_applies(*kind, lit) => {
                     if !values.contains(lit) {
                         return Some("does not match the allowed values".into());
                     }

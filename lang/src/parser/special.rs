@@ -34,7 +34,10 @@ pub(super) fn parse(
             None => return Ok(None),
         },
     };
-    Ok(Some(Expr { kind, span: Span::new(start, p.last_end()) }))
+    Ok(Some(Expr {
+        kind,
+        span: Span::new(start, p.last_end()),
+    }))
 }
 
 impl<'s> Parser<'s> {
@@ -53,28 +56,41 @@ impl<'s> Parser<'s> {
         let then_part = self.group_actions(None, Some("else"), env)?;
         if then_part.end.kind == TokenKind::RParen {
             self.pp.outdent_by(3);
-            self.pp.backup();
-            self.pp.backup();
-            self.pp.save(")");
-            return Ok(If { condition, then_actions: then_part.exprs, else_actions: None });
+            self.pp.rewrite_tail(")");
+            return Ok(If {
+                condition,
+                then_actions: then_part.exprs,
+                else_actions: None,
+            });
         }
         if !self.is_symbol(then_part.end, "else") {
-            return Err(self.syntax_error("if function", then_part.end, "an action, `else` or `)`"));
+            return Err(self.syntax_error(
+                "if function",
+                then_part.end,
+                "an action, `else` or `)`",
+            ));
         }
         self.pp.newline();
         let else_part = self.group_actions(None, None, env)?;
         if else_part.end.kind != TokenKind::RParen {
             return Err(self.syntax_error("if function", else_part.end, "an action or `)`"));
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         self.pp.outdent_by(3);
-        Ok(If { condition, then_actions: then_part.exprs, else_actions: Some(else_part.exprs) })
+        Ok(If {
+            condition,
+            then_actions: then_part.exprs,
+            else_actions: Some(else_part.exprs),
+        })
     }
 
     /// After a loop head: an optional `do`, then the body up to `)`.
-    fn loop_body(&mut self, what: &str, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Vec<Expr>> {
+    fn loop_body(
+        &mut self,
+        what: &str,
+        outer: (bool, bool),
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Vec<Expr>> {
         let tok = self.next_token();
         let first = if self.is_symbol(tok, "do") {
             self.pp.backup();
@@ -94,10 +110,7 @@ impl<'s> Parser<'s> {
         self.ctx_return = outer.0;
         self.ctx_break = true;
         let body = self.group_actions(first, None, env)?;
-        self.pp.backup();
-        self.pp.backup();
-        let form = self.print_form(body.end);
-        self.pp.save(&form);
+        self.end_with(body.end);
         if body.end.kind != TokenKind::RParen {
             return Err(self.syntax_error(what, body.end, "an action or `)`"));
         }
@@ -114,7 +127,11 @@ impl<'s> Parser<'s> {
     }
 
     /// `(loop-for-count <end> [do] ...)`, `(loop-for-count (?i [<start>] <end>) [do] ...)`
-    fn loop_for_count(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<LoopForCount> {
+    fn loop_for_count(
+        &mut self,
+        outer: (bool, bool),
+        env: &mut dyn ParseEnv,
+    ) -> PResult<LoopForCount> {
         const WHAT: &str = "loop-for-count function";
         self.pp.save(" ");
         let tok = self.next_token();
@@ -131,9 +148,7 @@ impl<'s> Parser<'s> {
                     self.pp.save(" ");
                     let tok = self.next_token();
                     let range = if tok.kind == TokenKind::RParen {
-                        self.pp.backup();
-                        self.pp.backup();
-                        self.pp.save(")");
+                        self.pp.rewrite_tail(")");
                         (Some(var), None, first)
                     } else {
                         let end = self.atom_or_expression(Some(tok), env)?;
@@ -180,15 +195,17 @@ impl<'s> Parser<'s> {
                 ));
             }
         }
-        self.pp.backup();
-        self.pp.backup();
-        let form = self.print_form(body.end);
-        self.pp.save(&form);
+        self.end_with(body.end);
         if body.end.kind != TokenKind::RParen {
             return Err(self.syntax_error(WHAT, body.end, "an action or `)`"));
         }
         self.pp.outdent_by(3);
-        Ok(LoopForCount { variable, start, end, body: body.exprs })
+        Ok(LoopForCount {
+            variable,
+            start,
+            end,
+            body: body.exprs,
+        })
     }
 
     /// A constant where CLIPS requires an integer is rejected while reading.
@@ -255,13 +272,14 @@ impl<'s> Parser<'s> {
             self.ctx_return = false;
             self.ctx_break = false;
             let actions = actions?;
-            self.pp.backup();
-            self.pp.backup();
-            let form = self.print_form(actions.end);
-            self.pp.save(&form);
+            self.end_with(actions.end);
             let span = Span::new(tok.span.start, actions.end.span.end);
             match value {
-                Some(value) => cases.push(SwitchCase { value, actions: actions.exprs, span }),
+                Some(value) => cases.push(SwitchCase {
+                    value,
+                    actions: actions.exprs,
+                    span,
+                }),
                 None => default = Some(actions.exprs),
             }
             if actions.end.kind != TokenKind::RParen {
@@ -270,26 +288,39 @@ impl<'s> Parser<'s> {
             tok = self.next_token();
         }
         self.pp.outdent_by(3);
-        Ok(Switch { subject, cases, default })
+        Ok(Switch {
+            subject,
+            cases,
+            default,
+        })
     }
 
     /// `(progn <action>*)`, kept as an ordinary call.
-    fn progn(&mut self, name: Token, start: u32, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Expr> {
+    fn progn(
+        &mut self,
+        name: Token,
+        start: u32,
+        outer: (bool, bool),
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Expr> {
         (self.ctx_return, self.ctx_break) = outer;
         self.pp.indent_by(3);
         self.pp.newline();
         let actions = self.group_actions(None, None, env);
         self.pp.outdent_by(3);
         let actions = actions?;
-        self.pp.backup();
-        self.pp.backup();
-        let form = self.print_form(actions.end);
-        self.pp.save(&form);
+        self.end_with(actions.end);
         if actions.end.kind != TokenKind::RParen {
             return Err(self.expected_action_or_close(actions.end));
         }
         let span = Span::new(start, actions.end.span.end);
-        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args: actions.exprs }), span })
+        Ok(Expr {
+            kind: ExprKind::Call(Call {
+                name: self.name(name),
+                args: actions.exprs,
+            }),
+            span,
+        })
     }
 
     fn expected_action_or_close(&self, tok: Token) -> Diagnostic {
@@ -304,14 +335,15 @@ impl<'s> Parser<'s> {
     /// look at whether their actions failed: the last two pieces give way to the first token
     /// of the failed action.
     fn rewrite_echo_after_failed_action(&mut self) {
-        self.pp.backup();
-        self.pp.backup();
-        let form = self.print_form(self.last_action_start);
-        self.pp.save(&form);
+        self.end_with(self.last_action_start);
     }
 
     /// The body of `progn$`/`foreach` after the list expression.
-    fn list_loop_body(&mut self, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Vec<Expr>> {
+    fn list_loop_body(
+        &mut self,
+        outer: (bool, bool),
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Vec<Expr>> {
         self.pp.indent_by(3);
         self.ctx_break = true;
         self.ctx_return = outer.0;
@@ -325,10 +357,7 @@ impl<'s> Parser<'s> {
                 return Err(e);
             }
         };
-        self.pp.backup();
-        self.pp.backup();
-        let form = self.print_form(actions.end);
-        self.pp.save(&form);
+        self.end_with(actions.end);
         if actions.end.kind != TokenKind::RParen {
             return Err(self.expected_action_or_close(actions.end));
         }
@@ -365,7 +394,12 @@ impl<'s> Parser<'s> {
         self.check_multifield_argument(&list, WHAT)?;
         let body = self.list_loop_body(outer, env)?;
         self.check_field_rebind(&variable, &body, "progn$")?;
-        Ok(Foreach { form: ForeachForm::Progn, variable, list, body })
+        Ok(Foreach {
+            form: ForeachForm::Progn,
+            variable,
+            list,
+            body,
+        })
     }
 
     /// `(foreach ?x <list> <action>*)`
@@ -382,7 +416,12 @@ impl<'s> Parser<'s> {
         self.check_multifield_argument(&list, WHAT)?;
         let body = self.list_loop_body(outer, env)?;
         self.check_field_rebind(&variable, &body, "foreach")?;
-        Ok(Foreach { form: ForeachForm::Foreach, variable, list, body })
+        Ok(Foreach {
+            form: ForeachForm::Foreach,
+            variable,
+            list,
+            body,
+        })
     }
 
     fn check_multifield_argument(&self, expr: &Expr, what: &str) -> PResult<()> {
@@ -394,7 +433,12 @@ impl<'s> Parser<'s> {
         }
     }
 
-    fn check_field_rebind(&self, variable: &Option<Name>, body: &[Expr], function: &str) -> PResult<()> {
+    fn check_field_rebind(
+        &self,
+        variable: &Option<Name>,
+        body: &[Expr],
+        function: &str,
+    ) -> PResult<()> {
         if let Some(var) = variable {
             if let Some(at) = find_bind(body, &var.text) {
                 return Err(Diagnostic::error(
@@ -422,7 +466,13 @@ impl<'s> Parser<'s> {
     }
 
     /// `(return [<expr>])`
-    fn return_form(&mut self, name: Token, start: u32, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Expr> {
+    fn return_form(
+        &mut self,
+        name: Token,
+        start: u32,
+        outer: (bool, bool),
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Expr> {
         if !outer.0 {
             return Err(Diagnostic::error(
                 Some(ErrorId::new("PRCDRPSR", 2)),
@@ -440,11 +490,15 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error("return function", close, "`)`"));
             }
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         let span = Span::new(start, self.last_end());
-        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args }), span })
+        Ok(Expr {
+            kind: ExprKind::Call(Call {
+                name: self.name(name),
+                args,
+            }),
+            span,
+        })
     }
 
     /// `(break)`
@@ -461,15 +515,24 @@ impl<'s> Parser<'s> {
         if close.kind != TokenKind::RParen {
             return Err(self.syntax_error("break function", close, "`)`"));
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         let span = Span::new(start, close.span.end);
-        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args: Vec::new() }), span })
+        Ok(Expr {
+            kind: ExprKind::Call(Call {
+                name: self.name(name),
+                args: Vec::new(),
+            }),
+            span,
+        })
     }
 
     /// `(do-for-fact ((?f t1 t2) (?g t3)) <query> <action>*)` and the other queries.
-    fn query(&mut self, kind: QueryKind, outer: (bool, bool), env: &mut dyn ParseEnv) -> PResult<Query> {
+    fn query(
+        &mut self,
+        kind: QueryKind,
+        outer: (bool, bool),
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Query> {
         let what = if kind.clips_name().contains("instance") {
             "instance-set query function"
         } else {
@@ -492,11 +555,22 @@ impl<'s> Parser<'s> {
             }
             let variable = self.var_name(var);
             if templates.iter().any(|t| t.variable.text == variable.text) {
-                let member = if what.starts_with("fact") { "fact" } else { "instance" };
-                let module = if what.starts_with("fact") { "FACTQPSR" } else { "INSQYPSR" };
+                let member = if what.starts_with("fact") {
+                    "fact"
+                } else {
+                    "instance"
+                };
+                let module = if what.starts_with("fact") {
+                    "FACTQPSR"
+                } else {
+                    "INSQYPSR"
+                };
                 return Err(Diagnostic::error(
                     Some(ErrorId::new(module, 1)),
-                    format!("Duplicate {member} member variable name in function {}.", kind.clips_name()),
+                    format!(
+                        "Duplicate {member} member variable name in function {}.",
+                        kind.clips_name()
+                    ),
                     var.span,
                 )
                 .without_newline());
@@ -505,34 +579,44 @@ impl<'s> Parser<'s> {
             let mut names = Vec::new();
             match self.argument(env)? {
                 Some(first) => names.push(self.query_template(first, kind, env)?),
-                None => return Err(self.syntax_error(what, self.tokens[self.pos - 1], "a template name")),
+                None => {
+                    return Err(self.syntax_error(
+                        what,
+                        self.tokens[self.pos - 1],
+                        "a template name",
+                    ))
+                }
             }
             self.pp.save(" ");
             while let Some(next) = self.argument(env)? {
                 names.push(self.query_template(next, kind, env)?);
                 self.pp.save(" ");
             }
-            self.pp.backup();
-            self.pp.backup();
-            self.pp.save(")");
+            self.pp.rewrite_tail(")");
             let span = Span::new(tok.span.start, self.last_end());
-            templates.push(QueryTemplate { variable, templates: names, span });
+            templates.push(QueryTemplate {
+                variable,
+                templates: names,
+                span,
+            });
             self.pp.save(" ");
             tok = self.next_token();
         }
         if tok.kind != TokenKind::RParen {
             return Err(self.syntax_error(what, tok, "`(?var template)` or `)`"));
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         self.pp.indent_by(3);
         self.pp.newline();
         let query = match self.argument(env) {
             Ok(Some(q)) => q,
             Ok(None) => {
                 self.pp.outdent_by(3);
-                return Err(self.syntax_error(what, self.tokens[self.pos - 1], "a query expression"));
+                return Err(self.syntax_error(
+                    what,
+                    self.tokens[self.pos - 1],
+                    "a query expression",
+                ));
             }
             Err(e) => {
                 self.pp.outdent_by(3);
@@ -554,10 +638,7 @@ impl<'s> Parser<'s> {
                     return Err(e);
                 }
             };
-            self.pp.backup();
-            self.pp.backup();
-            let form = self.print_form(body.end);
-            self.pp.save(&form);
+            self.end_with(body.end);
             if body.end.kind != TokenKind::RParen {
                 return Err(self.syntax_error(what, body.end, "an action or `)`"));
             }
@@ -569,7 +650,12 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error(what, close, "`)`"));
             }
         }
-        Ok(Query { kind, templates, query, actions })
+        Ok(Query {
+            kind,
+            templates,
+            query,
+            actions,
+        })
     }
 }
 
@@ -579,12 +665,11 @@ impl Parser<'_> {
         if let ExprKind::Literal(Literal::Symbol(name)) = &expr.kind {
             let facts = !kind.clips_name().contains("instance");
             if facts && !env.template_exists(name) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRNTUTIL", 1)),
-                    format!("Unable to find deftemplate '{name}'."),
+                return Err(super::errors::unable_to_find(
+                    "deftemplate",
+                    name,
                     expr.span,
-                )
-                .without_newline());
+                ));
             }
         }
         Ok(expr)

@@ -37,11 +37,19 @@ const TYPE_NAMES: [(&str, u16); 11] = [
 
 impl<'s> Parser<'s> {
     /// The slots of a deftemplate, starting at `tok` (the token after the name and comment).
-    pub(super) fn template_slots(&mut self, mut tok: Token, env: &mut dyn ParseEnv) -> PResult<Vec<SlotDef>> {
+    pub(super) fn template_slots(
+        &mut self,
+        mut tok: Token,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Vec<SlotDef>> {
         let mut slots: Vec<SlotDef> = Vec::new();
         while tok.kind != TokenKind::RParen {
             if tok.kind != TokenKind::LParen {
-                return Err(self.syntax_error("deftemplate", tok, "`(slot ...)` or `(multislot ...)`"));
+                return Err(self.syntax_error(
+                    "deftemplate",
+                    tok,
+                    "`(slot ...)` or `(multislot ...)`",
+                ));
             }
             let kw = self.next_token();
             if kw.kind != TokenKind::Symbol {
@@ -59,14 +67,18 @@ impl<'s> Parser<'s> {
             }
             let name = self.name(name_tok);
             if slots.iter().any(|s| s.name.text == name.text) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRNTUTIL", 5)),
-                    format!("The slot '{}' has already been parsed.", name.text),
+                return Err(super::errors::already_parsed(
+                    &format!("slot '{}'", name.text),
                     name_tok.span,
                 ));
             }
             let attributes = self.slot_attributes(multi, env)?;
-            let slot = SlotDef { multi, name, attributes, span: Span::new(tok.span.start, self.last_end()) };
+            let slot = SlotDef {
+                multi,
+                name,
+                attributes,
+                span: Span::new(tok.span.start, self.last_end()),
+            };
             if let Some(diag) = super::slot_check::check_default(&slot, declared_types(&slot)) {
                 return Err(diag);
             }
@@ -84,15 +96,16 @@ impl<'s> Parser<'s> {
         Ok(slots)
     }
 
-    fn slot_attributes(&mut self, multi: bool, env: &mut dyn ParseEnv) -> PResult<Vec<SlotAttribute>> {
+    fn slot_attributes(
+        &mut self,
+        multi: bool,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<Vec<SlotAttribute>> {
         let mut seen = Seen::default();
         let mut attributes = Vec::new();
         let mut tok = self.next_token();
         while tok.kind != TokenKind::RParen {
-            self.pp.backup();
-            self.pp.save(" ");
-            let form = self.print_form(tok);
-            self.pp.save(&form);
+            self.respace(tok);
             if tok.kind != TokenKind::LParen {
                 return Err(self.syntax_error("deftemplate", tok, "a slot attribute"));
             }
@@ -101,7 +114,10 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error("deftemplate", head, "a slot attribute name"));
             }
             let kind = self.slot_attribute(head, multi, &mut seen, env)?;
-            attributes.push(SlotAttribute { kind, span: Span::new(tok.span.start, self.last_end()) });
+            attributes.push(SlotAttribute {
+                kind,
+                span: Span::new(tok.span.start, self.last_end()),
+            });
             tok = self.next_token();
         }
         Ok(attributes)
@@ -121,9 +137,8 @@ impl<'s> Parser<'s> {
             .find(|n| *n == word);
         if let Some(name) = standard {
             if seen.has(name) {
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("PRNTUTIL", 5)),
-                    format!("The attribute '{name}' has already been parsed."),
+                return Err(super::errors::already_parsed(
+                    &format!("attribute '{name}'"),
                     head.span,
                 ));
             }
@@ -138,9 +153,8 @@ impl<'s> Parser<'s> {
         match word {
             "default" | "default-dynamic" => {
                 if seen.default {
-                    return Err(Diagnostic::error(
-                        Some(ErrorId::new("PRNTUTIL", 5)),
-                        "The default attribute has already been parsed.",
+                    return Err(super::errors::already_parsed(
+                        "default attribute",
                         head.span,
                     ));
                 }
@@ -154,7 +168,11 @@ impl<'s> Parser<'s> {
 
     /// `(facet <name> <constant>)` / `(multifacet <name> <constant>*)`.
     fn facet_attribute(&mut self, multi: bool, seen: &mut Seen) -> PResult<SlotAttributeKind> {
-        let what = if multi { "multifacet attribute" } else { "facet attribute" };
+        let what = if multi {
+            "multifacet attribute"
+        } else {
+            "facet attribute"
+        };
         self.pp.save(" ");
         let name_tok = self.next_token();
         if name_tok.kind != TokenKind::Symbol {
@@ -163,9 +181,8 @@ impl<'s> Parser<'s> {
         let name = self.name(name_tok);
         if seen.facets.contains(&name.text) {
             let kind = if multi { "multifacet" } else { "facet" };
-            return Err(Diagnostic::error(
-                Some(ErrorId::new("PRNTUTIL", 5)),
-                format!("The {kind} '{}' has already been parsed.", name.text),
+            return Err(super::errors::already_parsed(
+                &format!("{kind} '{}'", name.text),
                 name_tok.span,
             ));
         }
@@ -184,13 +201,15 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error("facet attribute", tok, "`)`"));
             }
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         if !multi && values.is_empty() {
             return Err(self.syntax_error("facet attribute", tok, "a value"));
         }
-        Ok(SlotAttributeKind::Facet { multi, name, values })
+        Ok(SlotAttributeKind::Facet {
+            multi,
+            name,
+            values,
+        })
     }
 
     /// `(type T+)` or `(type ?VARIABLE)`.
@@ -211,8 +230,13 @@ impl<'s> Parser<'s> {
                     if variable {
                         return Err(self.syntax_error(WHAT, tok, "nothing after ?VARIABLE"));
                     }
-                    let Some((_, bits)) = TYPE_NAMES.iter().find(|(n, _)| *n == self.text(tok)) else {
-                        return Err(self.syntax_error(WHAT, tok, "a type name such as INTEGER or SYMBOL"));
+                    let Some((_, bits)) = TYPE_NAMES.iter().find(|(n, _)| *n == self.text(tok))
+                    else {
+                        return Err(self.syntax_error(
+                            WHAT,
+                            tok,
+                            "a type name such as INTEGER or SYMBOL",
+                        ));
                     };
                     if allowed & bits != 0 {
                         return Err(self.syntax_error(WHAT, tok, "each type once"));
@@ -229,9 +253,7 @@ impl<'s> Parser<'s> {
                 _ => return Err(self.syntax_error(WHAT, tok, "a type name")),
             }
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         if names.is_empty() && !variable {
             let close = self.tokens[self.pos - 1];
             return Err(self.syntax_error(WHAT, close, "a type name"));
@@ -240,7 +262,12 @@ impl<'s> Parser<'s> {
     }
 
     /// `(allowed-symbols v+)` and the other `allowed-*` attributes.
-    fn allowed_attribute(&mut self, name: &'static str, seen: &Seen, head: Token) -> PResult<SlotAttributeKind> {
+    fn allowed_attribute(
+        &mut self,
+        name: &'static str,
+        seen: &Seen,
+        head: Token,
+    ) -> PResult<SlotAttributeKind> {
         let kind = AllowedKind::from_name(name).expect("caller passes an allowed-* name");
         if let Some(other) = allowed_conflict(name, seen) {
             return Err(no_conjunctive_use(name, other, head.span));
@@ -264,7 +291,9 @@ impl<'s> Parser<'s> {
                 if !allowed_accepts(kind, tok.kind) {
                     return Err(Diagnostic::error(
                         Some(ErrorId::new("CSTRNPSR", 4)),
-                        format!("Value does not match the expected type for the '{name}' attribute."),
+                        format!(
+                            "Value does not match the expected type for the '{name}' attribute."
+                        ),
                         tok.span,
                     ));
                 }
@@ -280,14 +309,21 @@ impl<'s> Parser<'s> {
             let close = self.tokens[self.pos - 1];
             return Err(self.syntax_error(&what, close, "at least one value"));
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
-        Ok(SlotAttributeKind::Allowed { kind, values: if variable { None } else { Some(values) } })
+        self.pp.rewrite_tail(")");
+        Ok(SlotAttributeKind::Allowed {
+            kind,
+            values: if variable { None } else { Some(values) },
+        })
     }
 
     /// `(range lo hi)` or `(cardinality lo hi)`, each bound a number or ?VARIABLE.
-    fn range_attribute(&mut self, name: &str, multi: bool, seen: &Seen, head: Token) -> PResult<SlotAttributeKind> {
+    fn range_attribute(
+        &mut self,
+        name: &str,
+        multi: bool,
+        seen: &Seen,
+        head: Token,
+    ) -> PResult<SlotAttributeKind> {
         let range = name == "range";
         if !range && !multi {
             return Err(Diagnostic::error(
@@ -297,9 +333,14 @@ impl<'s> Parser<'s> {
             ));
         }
         if range {
-            let conflict = ["allowed-values", "allowed-integers", "allowed-floats", "allowed-numbers"]
-                .into_iter()
-                .find(|a| seen.has(a));
+            let conflict = [
+                "allowed-values",
+                "allowed-integers",
+                "allowed-floats",
+                "allowed-numbers",
+            ]
+            .into_iter()
+            .find(|a| seen.has(a));
             if let Some(other) = conflict {
                 return Err(no_conjunctive_use("range", other, head.span));
             }
@@ -348,20 +389,34 @@ impl<'s> Parser<'s> {
                 Some(Literal::Integer(v)) => Some(v),
                 _ => None,
             };
-            Ok(SlotAttributeKind::Cardinality { low: int(low), high: int(high) })
+            Ok(SlotAttributeKind::Cardinality {
+                low: int(low),
+                high: int(high),
+            })
         }
     }
 
     /// `(default <expr>* | ?NONE | ?DERIVE)` or `(default-dynamic <expr>*)`.
-    fn default_attribute(&mut self, dynamic: bool, multi: bool, env: &mut dyn ParseEnv) -> PResult<SlotAttributeKind> {
-        let what = if dynamic { "default-dynamic attribute" } else { "default attribute" };
+    fn default_attribute(
+        &mut self,
+        dynamic: bool,
+        multi: bool,
+        env: &mut dyn ParseEnv,
+    ) -> PResult<SlotAttributeKind> {
+        let what = if dynamic {
+            "default-dynamic attribute"
+        } else {
+            "default attribute"
+        };
         self.pp.save(" ");
         let mut exprs: Vec<Expr> = Vec::new();
         let mut tok = self.next_token();
         while tok.kind != TokenKind::RParen {
             let expr = self.atom_or_expression(Some(tok), env)?;
             let special = match &expr.kind {
-                ExprKind::Variable(v) | ExprKind::MultiVariable(v) => Some((v.as_str(), matches!(expr.kind, ExprKind::MultiVariable(_)))),
+                ExprKind::Variable(v) | ExprKind::MultiVariable(v) => {
+                    Some((v.as_str(), matches!(expr.kind, ExprKind::MultiVariable(_))))
+                }
                 _ => None,
             };
             if let Some((var, is_multi)) = special {
@@ -376,24 +431,20 @@ impl<'s> Parser<'s> {
                 let close = self.next_token();
                 if close.kind != TokenKind::RParen {
                     let d = Diagnostic::syntax(what, close.span);
-                    self.pp.backup();
-                    self.pp.save(" ");
-                    let form = self.print_form(close);
-                    self.pp.save(&form);
+                    self.respace(close);
                     return Err(d);
                 }
                 return Ok(SlotAttributeKind::Default(value));
             }
             if contains_local_variable(&expr) {
-                return Err(Diagnostic::syntax(what, expr.span).with_label("a default cannot use variables"));
+                return Err(Diagnostic::syntax(what, expr.span)
+                    .with_label("a default cannot use variables"));
             }
             exprs.push(expr);
             self.pp.save(" ");
             tok = self.next_token();
         }
-        self.pp.backup();
-        self.pp.backup();
-        self.pp.save(")");
+        self.pp.rewrite_tail(")");
         if !multi && exprs.len() != 1 {
             return Err(Diagnostic::error(
                 Some(ErrorId::new("DEFAULT", 1)),
@@ -418,7 +469,12 @@ fn declared_types(slot: &SlotDef) -> u16 {
             _ => None,
         })
         .flatten()
-        .filter_map(|n| TYPE_NAMES.iter().find(|(t, _)| *t == n.text).map(|(_, bits)| *bits))
+        .filter_map(|n| {
+            TYPE_NAMES
+                .iter()
+                .find(|(t, _)| *t == n.text)
+                .map(|(_, bits)| *bits)
+        })
         .fold(0, |acc, bits| acc | bits)
 }
 
@@ -449,11 +505,17 @@ fn allowed_conflict(name: &str, seen: &Seen) -> Option<&'static str> {
         ])
         .or_else(|| first(&["range"])),
         _ if seen.has("allowed-values") && name != "allowed-classes" => Some("allowed-values"),
-        "allowed-numbers" | "allowed-integers" | "allowed-floats" if seen.has("range") => Some("range"),
+        "allowed-numbers" | "allowed-integers" | "allowed-floats" if seen.has("range") => {
+            Some("range")
+        }
         "allowed-numbers" => first(&["allowed-floats", "allowed-integers"]),
-        "allowed-integers" | "allowed-floats" if seen.has("allowed-numbers") => Some("allowed-number"),
+        "allowed-integers" | "allowed-floats" if seen.has("allowed-numbers") => {
+            Some("allowed-number")
+        }
         "allowed-lexemes" => first(&["allowed-symbols", "allowed-strings"]),
-        "allowed-symbols" | "allowed-strings" if seen.has("allowed-lexemes") => Some("allowed-lexemes"),
+        "allowed-symbols" | "allowed-strings" if seen.has("allowed-lexemes") => {
+            Some("allowed-lexemes")
+        }
         _ => None,
     }
 }
@@ -472,7 +534,10 @@ fn allowed_accepts(kind: AllowedKind, tok: TokenKind) -> bool {
         Values => true,
         Symbols | Classes => tok == TokenKind::Symbol,
         Strings => matches!(tok, TokenKind::String | TokenKind::UnterminatedString),
-        Lexemes => matches!(tok, TokenKind::Symbol | TokenKind::String | TokenKind::UnterminatedString),
+        Lexemes => matches!(
+            tok,
+            TokenKind::Symbol | TokenKind::String | TokenKind::UnterminatedString
+        ),
         Integers => tok == TokenKind::Integer,
         Floats => tok == TokenKind::Float,
         Numbers => matches!(tok, TokenKind::Integer | TokenKind::Float),

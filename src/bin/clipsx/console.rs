@@ -102,7 +102,13 @@ pub fn repl(files: &[String]) -> ExitCode {
 fn command_loop(env: &mut Environment) -> ExitCode {
     let interactive = std::io::stdin().is_terminal();
     if interactive {
-        env.write("stdout", &format!("         clipsx {} (CLIPS 6.4 compatible)\n", env!("CARGO_PKG_VERSION")));
+        env.write(
+            "stdout",
+            &format!(
+                "         clipsx {} (CLIPS 6.4 compatible)\n",
+                env!("CARGO_PKG_VERSION")
+            ),
+        );
     }
     let stdin = std::io::stdin();
     let mut pending = String::new();
@@ -113,7 +119,10 @@ fn command_loop(env: &mut Environment) -> ExitCode {
         let Ok(line) = line else { break };
         pending.push_str(&line);
         pending.push('\n');
-        let complete = line.chars().chain(['\n']).any(|c| splitter.push(c).is_some());
+        let complete = line
+            .chars()
+            .chain(['\n'])
+            .any(|c| splitter.push(c).is_some());
         if !complete {
             continue;
         }
