@@ -16,6 +16,8 @@ fuzz_target!(|data: &[u8]| {
     }
     let mut env = clipsx_stdlib::environment();
     env.set_output(Box::new(Capture::default()));
+    // Fuzzed programs may loop forever; the step limit bounds them.
+    env.set_step_limit(Some(200_000));
     env.load_source(Arc::clone(&file), true);
     env.batch_source(file, BatchMode::Silent);
 });

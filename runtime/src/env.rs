@@ -145,6 +145,9 @@ pub struct Environment {
     pub(crate) loading: Vec<Loading>,
     pub(crate) call_depth: usize,
     pub(crate) exit_code: Option<i32>,
+    /// Evaluation steps taken so far, and the most a host allows (`None`: no limit).
+    pub(crate) steps: u64,
+    pub(crate) step_limit: Option<u64>,
 }
 
 impl Environment {
@@ -168,6 +171,8 @@ impl Environment {
             loading: Vec::new(),
             call_depth: 0,
             exit_code: None,
+            steps: 0,
+            step_limit: None,
         }
     }
 
@@ -190,6 +195,14 @@ impl Environment {
 
     pub fn flush(&mut self) {
         self.router.flush();
+    }
+
+    /// Limits the evaluation steps (expressions evaluated) from now on: past the limit,
+    /// evaluation stops with an error, so a runaway loop cannot hang the host. `None` lifts
+    /// the limit.
+    pub fn set_step_limit(&mut self, limit: Option<u64>) {
+        self.steps = 0;
+        self.step_limit = limit;
     }
 
     /// Set by `(exit)`; the console stops reading commands.

@@ -61,6 +61,15 @@ impl Frame {
 
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
+        self.steps += 1;
+        if let Some(limit) = self.step_limit {
+            if self.steps > limit {
+                return Err(self.error(
+                    ErrorId::new("CLIPSX", 4),
+                    format!("Evaluation stopped after {limit} steps (the host's step limit)."),
+                ));
+            }
+        }
         // Deep expressions and deffunction recursion continue on a fresh stack segment
         // instead of overflowing the caller's thread.
         stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame))
@@ -382,5 +391,32 @@ pub fn literal_value(lit: &Literal) -> Value {
         Literal::Integer(i) => Value::Integer(*i),
         Literal::Float(f) => Value::Float(*f),
         Literal::InstanceName(s) => Value::InstanceName(s.as_str().into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::router::SharedCapture;
+    use crate::Environment;
+    use clipsx_lang::ast::{Expr, ExprKind, Literal, While};
+
+    #[test]
+    fn the_step_limit_stops_a_runaway_loop_and_the_environment_stays_usable() {
+        let mut env = Environment::new_raw();
+        let out = SharedCapture::default();
+        env.set_output(Box::new(out.clone()));
+        env.set_step_limit(Some(1000));
+        let forever = Expr {
+            kind: ExprKind::While(Box::new(While {
+                condition: Expr { kind: ExprKind::Literal(Literal::Symbol("TRUE".into())), span: Default::default() },
+                body: Vec::new(),
+            })),
+            span: Default::default(),
+        };
+        assert!(env.eval(&forever, &mut super::Frame::new()).is_err());
+        assert!(out.take().contains("[CLIPSX4]"));
+        env.set_step_limit(None);
+        let one = Expr { kind: ExprKind::Literal(Literal::Integer(1)), span: Default::default() };
+        assert_eq!(env.eval(&one, &mut super::Frame::new()), Ok(crate::Value::Integer(1)));
     }
 }
