@@ -15,10 +15,7 @@ impl Environment {
     pub fn define(&mut self, construct: Construct) -> Result<(), DefineFailed> {
         let pretty = construct.pretty;
         match construct.kind {
-            ConstructKind::Deftemplate(t) => {
-                let name = t.name.name.clone();
-                self.templates.define(&name, t, pretty);
-            }
+            ConstructKind::Deftemplate(t) => self.define_template(t, pretty)?,
             ConstructKind::Defrule(r) => {
                 let name = r.name.name.clone();
                 self.rules.define(&name, r, pretty);

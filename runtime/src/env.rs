@@ -1,10 +1,11 @@
 //! The environment: one independent CLIPS world (its constructs, globals, functions and
 //! router). Several can live in one process; nothing is global.
 
+use crate::facts::{FactStore, Templates};
 use crate::function::{Args, Registry};
 use crate::router::{Output, Router, StdStreams};
 use crate::value::Value;
-use clipsx_lang::ast::{Deffacts, Deffunction, Defrule, Deftemplate, Expr};
+use clipsx_lang::ast::{Deffacts, Deffunction, Defrule, Expr};
 use clipsx_lang::diagnostic::{render_clips, ClipsLocation, Diagnostic, ErrorId};
 use clipsx_lang::parser::{SlotShape, TemplateShape};
 use clipsx_lang::{Arity, ParseEnv, SourceFile, Span};
@@ -118,6 +119,19 @@ impl Globals {
     }
 }
 
+/// Which traces `(watch ...)` has turned on.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Watch {
+    pub facts: bool,
+    pub rules: bool,
+    pub activations: bool,
+    pub globals: bool,
+    pub deffunctions: bool,
+    pub compilations: bool,
+    pub statistics: bool,
+    pub focus: bool,
+}
+
 /// What is being loaded, so that messages can name the file (as CLIPS does during `load`).
 pub(crate) struct Loading {
     pub file: Arc<SourceFile>,
@@ -129,7 +143,9 @@ pub struct Environment {
     pub(crate) router: Router,
     pub(crate) functions: Registry,
     pub(crate) deffunctions: Table<Deffunction>,
-    pub(crate) templates: Table<Deftemplate>,
+    pub(crate) templates: Templates,
+    pub(crate) facts: FactStore,
+    pub(crate) watch: Watch,
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
     pub(crate) globals: Globals,
@@ -158,7 +174,9 @@ impl Environment {
             router: Router::new(Box::new(StdStreams)),
             functions: Registry::default(),
             deffunctions: Table::default(),
-            templates: Table::default(),
+            templates: Templates::default(),
+            facts: FactStore::new(),
+            watch: Watch::default(),
             rules: Table::default(),
             deffacts: Table::default(),
             globals: Globals::default(),
@@ -222,8 +240,16 @@ impl Environment {
         self.globals.get(name).map(|g| &g.value)
     }
 
-    pub fn templates(&self) -> &Table<Deftemplate> {
+    pub fn templates(&self) -> &Templates {
         &self.templates
+    }
+
+    pub fn facts(&self) -> &FactStore {
+        &self.facts
+    }
+
+    pub fn watch_mut(&mut self) -> &mut Watch {
+        &mut self.watch
     }
 
     pub fn rules(&self) -> &Table<Defrule> {
@@ -346,7 +372,7 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn template_exists(&self, name: &str) -> bool {
-        self.env.templates.get(name).is_some()
+        self.env.templates.lookup(name).is_some()
     }
 
     fn global_exists(&self, name: &str) -> bool {
@@ -383,19 +409,44 @@ impl ParseEnv for EnvView<'_> {
         }
     }
 
+    fn check_fact(&self, fact: &Expr, _context: &str) -> Option<Diagnostic> {
+        let clipsx_lang::ast::ExprKind::Call(call) = &fact.kind else { return None };
+        let template = self.env.templates.by_name(&call.name.text).filter(|t| !t.implied)?;
+        let given = |name: &str| {
+            call.args.iter().any(|a| matches!(&a.kind, clipsx_lang::ast::ExprKind::Call(c) if c.name.text == name))
+        };
+        let missing = template
+            .slots
+            .iter()
+            .find(|s| s.default == crate::facts::SlotDefault::Required && !given(&s.name))?;
+        Some(Diagnostic::error(
+            Some(ErrorId::new("TMPLTRHS", 1)),
+            format!("Slot '{}' requires a value because of its (default ?NONE) attribute.", missing.name),
+            fact.span,
+        ))
+    }
+
+    fn check_fact_slot(&self, relation: &str, slot: &Expr) -> Option<Diagnostic> {
+        let clipsx_lang::ast::ExprKind::Call(call) = &slot.kind else { return None };
+        let template = self.env.templates.by_name(relation).filter(|t| !t.implied)?;
+        let spec = &template.slots[template.slot_index(&call.name.text)?];
+        let problem = call.args.iter().find_map(|arg| {
+            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else { return None };
+            crate::facts::template::violation(&spec.constraints, &crate::eval::literal_value(lit))
+        })?;
+        Some(Diagnostic::error(
+            Some(ErrorId::new("CSTRNCHK", 1)),
+            format!("A literal slot value found in the 'assert' command {problem} for slot '{}'.", spec.name),
+            slot.span,
+        ))
+    }
+
     fn template_shape(&self, name: &str) -> TemplateShape {
-        match self.env.templates.get(name) {
-            Some(t) => TemplateShape::Slots(
-                t.def
-                    .slots
-                    .iter()
-                    .map(|s| SlotShape {
-                        name: s.name.text.clone(),
-                        multi: s.multi,
-                    })
-                    .collect(),
+        match self.env.templates.by_name(name) {
+            Some(t) if !t.implied => TemplateShape::Slots(
+                t.slots.iter().map(|s| SlotShape { name: s.name.clone(), multi: s.multi }).collect(),
             ),
-            None => TemplateShape::Ordered,
+            _ => TemplateShape::Ordered,
         }
     }
 }

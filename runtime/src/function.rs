@@ -37,6 +37,7 @@ impl Types {
     pub const STRING: Types = Types(8);
     pub const INSTANCE_NAME: Types = Types(16);
     pub const MULTIFIELD: Types = Types(32);
+    pub const FACT_ADDRESS: Types = Types(64);
     pub const NUMBER: Types = Types(1 | 2);
     pub const LEXEME: Types = Types(4 | 8);
     pub const ANY: Types = Types(u16::MAX);
@@ -58,6 +59,7 @@ impl Types {
             Value::String(_) => Types::STRING,
             Value::InstanceName(_) => Types::INSTANCE_NAME,
             Value::Multifield(_) => Types::MULTIFIELD,
+            Value::Fact(_) | Value::DummyFact => Types::FACT_ADDRESS,
             Value::Void => Types(0),
         }
     }
@@ -71,6 +73,7 @@ impl Types {
             (Types::STRING, "string"),
             (Types::INSTANCE_NAME, "instance name"),
             (Types::MULTIFIELD, "multifield"),
+            (Types::FACT_ADDRESS, "fact address"),
         ]
         .into_iter()
         .filter(|(t, _)| self.contains(*t))

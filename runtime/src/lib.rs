@@ -7,6 +7,7 @@
 pub mod define;
 pub mod env;
 pub mod eval;
+pub mod facts;
 pub mod function;
 pub mod load;
 pub mod router;

@@ -19,6 +19,10 @@ pub enum Value {
     Integer(i64),
     Float(f64),
     Multifield(Multifield),
+    /// A fact address, `<Fact-3>` (it stays valid as a value after the fact is retracted).
+    Fact(crate::facts::FactId),
+    /// The placeholder fact address a FACT-ADDRESS slot gets by default, `<Dummy Fact>`.
+    DummyFact,
 }
 
 /// An immutable sequence of single-field values.
@@ -71,6 +75,33 @@ impl Value {
             Value::Integer(_) => "INTEGER",
             Value::Float(_) => "FLOAT",
             Value::Multifield(_) => "MULTIFIELD",
+            Value::Fact(_) | Value::DummyFact => "FACT-ADDRESS",
+        }
+    }
+
+    /// Exact identity, as the duplicate-fact check needs: same type and same value, floats
+    /// compared by their bits.
+    pub fn same(&self, other: &Value) -> bool {
+        match (self, other) {
+            (Value::Float(a), Value::Float(b)) => a.to_bits() == b.to_bits(),
+            (Value::Multifield(a), Value::Multifield(b)) => {
+                a.len() == b.len() && a.as_slice().iter().zip(b.as_slice()).all(|(x, y)| x.same(y))
+            }
+            (a, b) => a == b,
+        }
+    }
+
+    /// Feeds the value to a hasher, consistently with [`Value::same`].
+    pub fn hash_into<H: std::hash::Hasher>(&self, state: &mut H) {
+        use std::hash::Hash;
+        std::mem::discriminant(self).hash(state);
+        match self {
+            Value::Symbol(s) | Value::String(s) | Value::InstanceName(s) => s.hash(state),
+            Value::Integer(i) => i.hash(state),
+            Value::Float(f) => f.to_bits().hash(state),
+            Value::Multifield(m) => m.as_slice().iter().for_each(|v| v.hash_into(state)),
+            Value::Fact(id) => id.hash(state),
+            Value::Void | Value::DummyFact => {}
         }
     }
 
@@ -122,6 +153,8 @@ impl fmt::Display for Display<'_> {
             (Value::InstanceName(s), _) => write!(f, "[{s}]"),
             (Value::Integer(i), _) => write!(f, "{i}"),
             (Value::Float(x), _) => f.write_str(&format_float(*x)),
+            (Value::Fact(id), _) => write!(f, "<Fact-{}>", id.0),
+            (Value::DummyFact, _) => f.write_str("<Dummy Fact>"),
             (Value::Multifield(m), _) => {
                 f.write_str("(")?;
                 write_fields(f, m.as_slice())?;

@@ -35,7 +35,7 @@ pub fn install(r: &mut Registry) {
 fn pretty_text(env: &Environment, kind: &str, name: &str) -> Option<String> {
     let bare = name.rsplit_once("::").map_or(name, |(_, n)| n);
     match kind {
-        "deftemplate" => env.templates().get(bare).map(|c| c.pretty.clone()),
+        "deftemplate" => env.templates().by_name(bare).filter(|t| !t.implied).map(|t| t.pretty.clone()),
         "defrule" => env.rules().get(bare).map(|c| c.pretty.clone()),
         "deffacts" => env.deffacts().get(bare).map(|c| c.pretty.clone()),
         "deffunction" => env.deffunctions().get(bare).map(|c| c.pretty.clone()),

@@ -10,6 +10,7 @@ mod args;
 mod console;
 mod constructs;
 mod control;
+mod facts;
 mod io;
 mod math;
 mod multifield;
@@ -22,6 +23,7 @@ use clipsx_runtime::Environment;
 pub fn install(env: &mut Environment) {
     let registry = env.functions_mut();
     control::install(registry);
+    facts::install(registry);
     io::install(registry);
     math::install(registry);
     predicate::install(registry);

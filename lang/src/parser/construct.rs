@@ -162,7 +162,11 @@ impl<'s> Parser<'s> {
             if tok.kind != TokenKind::LParen {
                 return Err(self.syntax_error("RHS patterns", tok, "a fact"));
             }
-            facts.push(self.rhs_pattern(tok, env)?);
+            let fact = self.rhs_pattern(tok, env)?;
+            if let Some(diag) = env.check_fact(&fact, "deffacts") {
+                return Err(diag);
+            }
+            facts.push(fact);
             self.pp.newline();
             tok = self.next_token();
         }
@@ -282,27 +286,38 @@ impl<'s> Parser<'s> {
                     slot_tok.span,
                 ));
             }
-            let (values, close) = self.collect_arguments(env)?;
-            if !shape.multi && values.len() != 1 {
-                let message = if values.is_empty() {
-                    format!("The single field slot '{}' must have a value.", name.text)
-                } else {
-                    format!(
-                        "The single field slot '{}' can only contain a single field value.",
-                        name.text
-                    )
-                };
-                return Err(Diagnostic::error(
-                    Some(ErrorId::new("TMPLTRHS", 1)),
-                    message,
-                    close.span,
-                ));
+            let single_error = |span: Span| {
+                Diagnostic::error(
+                    Some(ErrorId::new("TMPLTDEF", 2)),
+                    format!("The single field slot '{}' can only contain a single field value.", name.text),
+                    span,
+                )
+            };
+            let mut values = Vec::new();
+            let close = loop {
+                self.pp.save(" ");
+                match self.argument(env)? {
+                    Some(value) => {
+                        if !shape.multi && !values.is_empty() {
+                            return Err(single_error(value.span));
+                        }
+                        values.push(value);
+                    }
+                    None => {
+                        self.pp.rewrite_tail(")");
+                        break self.tokens[self.pos - 1];
+                    }
+                }
+            };
+            if !shape.multi && values.is_empty() {
+                return Err(single_error(close.span));
             }
             let span = Span::new(tok.span.start, close.span.end);
-            out.push(Expr {
-                kind: ExprKind::Call(Call { name, args: values }),
-                span,
-            });
+            let slot = Expr { kind: ExprKind::Call(Call { name, args: values }), span };
+            if let Some(diag) = env.check_fact_slot(&relation.text, &slot) {
+                return Err(diag);
+            }
+            out.push(slot);
         }
     }
 

@@ -110,6 +110,20 @@ pub trait ParseEnv {
         None
     }
 
+    /// Checks a fact written in an `assert` or a deffacts (`context`) against its template
+    /// once it has been read: every `(default ?NONE)` slot must be given.
+    fn check_fact(&self, fact: &Expr, context: &str) -> Option<Diagnostic> {
+        let _ = (fact, context);
+        None
+    }
+
+    /// Checks one slot of a template fact (call-shaped `(slot value*)`) when it has been
+    /// read: constant values against the slot's constraints.
+    fn check_fact_slot(&self, relation: &str, slot: &Expr) -> Option<Diagnostic> {
+        let _ = (relation, slot);
+        None
+    }
+
     /// Whether a module called `name` exists (for `MOD::name` construct names).
     fn module_exists(&self, name: &str) -> bool {
         let _ = name;

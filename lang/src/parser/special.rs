@@ -28,6 +28,8 @@ pub(super) fn parse(
         "foreach" => ExprKind::Foreach(Box::new(p.foreach(outer, env)?)),
         "bind" => ExprKind::Bind(Box::new(p.bind(env)?)),
         "return" => return p.return_form(name, start, outer, env).map(Some),
+        "assert" => return p.assert_form(name, start, env).map(Some),
+        "modify" | "duplicate" => return p.modify_form(name, start, env).map(Some),
         "break" => return p.break_form(name, start, outer).map(Some),
         _ => match QueryKind::from_name(word) {
             Some(kind) => ExprKind::Query(Box::new(p.query(kind, outer, env)?)),
@@ -499,6 +501,70 @@ impl<'s> Parser<'s> {
             }),
             span,
         })
+    }
+
+    /// `(assert <fact>+)`: each fact as in a deffacts, further facts on their own lines.
+    fn assert_form(&mut self, name: Token, start: u32, env: &mut dyn ParseEnv) -> PResult<Expr> {
+        self.pp.save(" ");
+        self.pp.indent_by(8);
+        let mut facts = Vec::new();
+        let result = loop {
+            let tok = self.next_token();
+            match tok.kind {
+                TokenKind::RParen => break Ok(()),
+                TokenKind::LParen => match self.rhs_pattern(tok, env) {
+                    Ok(fact) => {
+                        if let Some(diag) = env.check_fact(&fact, "assert") {
+                            break Err(diag);
+                        }
+                        facts.push(fact);
+                        self.pp.newline();
+                    }
+                    Err(e) => break Err(e),
+                },
+                _ => break Err(self.syntax_error("RHS patterns", tok, "a fact `(relation ...)`")),
+            }
+        };
+        self.pp.outdent_by(8);
+        result?;
+        if facts.is_empty() {
+            return Err(self.syntax_error("RHS patterns", self.tokens[self.pos - 1], "a fact"));
+        }
+        self.pp.rewrite_tail(")");
+        let span = Span::new(start, self.last_end());
+        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args: facts }), span })
+    }
+
+    /// `(modify <fact> (<slot> <expr>*)*)` and `duplicate`: the slot changes are kept as
+    /// call-shaped `(slot value*)` arguments after the fact.
+    fn modify_form(&mut self, name: Token, start: u32, env: &mut dyn ParseEnv) -> PResult<Expr> {
+        let function = self.text(name);
+        let what = format!("{function} function");
+        self.pp.save(" ");
+        let target = match self.argument(env)? {
+            Some(t) => t,
+            None => return Err(self.syntax_error(&what, self.tokens[self.pos - 1], "a fact address or index")),
+        };
+        let mut args = vec![target];
+        loop {
+            self.pp.save(" ");
+            let open = self.next_token();
+            match open.kind {
+                TokenKind::RParen => break,
+                TokenKind::LParen => {}
+                _ => return Err(self.syntax_error(&what, open, "`(slot value...)`")),
+            }
+            let slot = self.next_token();
+            if slot.kind != TokenKind::Symbol {
+                return Err(self.syntax_error(&what, slot, "a slot name"));
+            }
+            let (values, close) = self.collect_arguments(env)?;
+            let span = Span::new(open.span.start, close.span.end);
+            args.push(Expr { kind: ExprKind::Call(Call { name: self.name(slot), args: values }), span });
+        }
+        self.pp.rewrite_tail(")");
+        let span = Span::new(start, self.last_end());
+        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args }), span })
     }
 
     /// `(break)`

@@ -1,0 +1,80 @@
+//! The fact base: templates (explicit and implied), facts with their indices and time tags,
+//! and CLIPS's printed forms of both.
+
+mod ops;
+mod store;
+pub mod template;
+
+pub use store::{FactStore, Modified};
+pub use template::{Constraints, Slot, SlotDefault, Template, TemplateId, Templates};
+
+use crate::value::Value;
+use std::fmt::Write;
+
+/// A fact's index, as CLIPS shows it (`f-3`, `<Fact-3>`). Indices start at 1 after each
+/// `(reset)` or `(clear)` and are never reused before that.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FactId(pub u64);
+
+impl std::fmt::Display for FactId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "f-{}", self.0)
+    }
+}
+
+/// One fact. Ordered facts have a single (multifield) field; template facts one per slot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fact {
+    pub id: FactId,
+    pub template: TemplateId,
+    pub fields: Vec<Value>,
+    /// Increases with every assertion and modification; recency for the agenda.
+    pub timetag: u64,
+}
+
+impl Fact {
+    /// `(person (name bob) (kids))` or `(list a b c)`; with `only`, the slots not in it are
+    /// shown as `...` (CLIPS's watch output for `modify`).
+    pub fn print(&self, template: &Template, only: Option<&[usize]>) -> String {
+        let mut out = String::from("(");
+        out.push_str(&template.name);
+        if template.implied {
+            if let Some(Value::Multifield(m)) = self.fields.first() {
+                for v in m.as_slice() {
+                    let _ = write!(out, " {}", v.print_form());
+                }
+            }
+        } else {
+            let mut elided = false;
+            for (i, (slot, value)) in template.slots.iter().zip(&self.fields).enumerate() {
+                if only.is_some_and(|o| !o.contains(&i)) {
+                    elided = true;
+                    continue;
+                }
+                out.push_str(" (");
+                out.push_str(&slot.name);
+                match value {
+                    Value::Multifield(m) => {
+                        for v in m.as_slice() {
+                            let _ = write!(out, " {}", v.print_form());
+                        }
+                    }
+                    v => {
+                        let _ = write!(out, " {}", v.print_form());
+                    }
+                }
+                out.push(')');
+            }
+            if elided {
+                out.push_str(" ...");
+            }
+        }
+        out.push(')');
+        out
+    }
+
+    /// The line `(facts)` and the watch trace print: `f-1     (a b)`.
+    pub fn listing(&self, template: &Template, only: Option<&[usize]>) -> String {
+        format!("f-{:<5} {}", self.id.0, self.print(template, only))
+    }
+}

@@ -1,0 +1,293 @@
+//! Fact-base operations of an environment: defining templates, assert, retract, modify,
+//! duplicate, `(facts)`, `reset` and `clear`, with CLIPS's watch traces and messages.
+
+use super::template::{constraints_of, derived_default};
+use super::{FactId, Modified, Slot, SlotDefault, Template, TemplateId};
+use crate::define::DefineFailed;
+use crate::env::Environment;
+use crate::eval::{Eval, Frame, Unwind};
+use crate::value::{Multifield, Value};
+use clipsx_lang::ast::{Call, DefaultValue, Deftemplate, Expr, ExprKind, SlotAttributeKind};
+use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
+use std::sync::Arc;
+
+impl Environment {
+    /// Defines (or redefines) a deftemplate, evaluating its static defaults.
+    pub(crate) fn define_template(&mut self, def: Deftemplate, pretty: String) -> Result<(), DefineFailed> {
+        let name = def.name.name.clone();
+        if let Some(id) = self.templates.lookup(&name) {
+            if self.facts.iter().any(|f| f.template == id) {
+                let diag = Diagnostic::error(
+                    Some(ErrorId::new("CSTRCPSR", 4)),
+                    format!("Cannot redefine deftemplate '{name}' while it is in use."),
+                    def.name.span,
+                );
+                self.report(&diag);
+                return Err(DefineFailed);
+            }
+        }
+        let mut slots = Vec::with_capacity(def.slots.len());
+        for s in &def.slots {
+            let constraints = constraints_of(&s.attributes);
+            let mut default = SlotDefault::Value(derived_default(s.multi, &constraints));
+            for a in &s.attributes {
+                match &a.kind {
+                    SlotAttributeKind::Default(DefaultValue::None) => default = SlotDefault::Required,
+                    SlotAttributeKind::Default(DefaultValue::Exprs(exprs)) => {
+                        let values = self.eval_args(exprs, &mut Frame::new()).map_err(|_| DefineFailed)?;
+                        default = SlotDefault::Value(slot_value(s.multi, values));
+                    }
+                    SlotAttributeKind::DefaultDynamic(exprs) => default = SlotDefault::Dynamic(exprs.clone()),
+                    _ => {}
+                }
+            }
+            slots.push(Slot { name: s.name.text.clone(), multi: s.multi, default, constraints });
+        }
+        self.templates.define(Template {
+            id: TemplateId(0),
+            name,
+            implied: false,
+            slots,
+            def: Some(Arc::new(def)),
+            pretty,
+        });
+        Ok(())
+    }
+
+    /// Asserts a fact; an identical fact already present is returned instead (CLIPS's fact
+    /// duplication is off by default).
+    pub fn assert_fact(&mut self, template: TemplateId, fields: Vec<Value>) -> FactId {
+        if let Some(existing) = self.facts.find(template, &fields) {
+            return existing;
+        }
+        let fact = self.facts.insert(template, fields);
+        if self.watch.facts {
+            let line = format!("==> {}\n", fact.listing(self.templates.get(template), None));
+            self.write("wtrace", &line);
+        }
+        fact.id
+    }
+
+    /// Retracts a fact; false if there is none with that index.
+    pub fn retract_fact(&mut self, id: FactId) -> bool {
+        let Some(fact) = self.facts.remove(id) else { return false };
+        if self.watch.facts {
+            let line = format!("<== {}\n", fact.listing(self.templates.get(fact.template), None));
+            self.write("wtrace", &line);
+        }
+        true
+    }
+
+    /// Changes slots of a fact in place (CLIPS 6.4: same index, new time tag; nothing happens
+    /// when no value changes). `None` if the fact does not exist.
+    pub fn modify_fact(&mut self, id: FactId, updates: &[(usize, Value)]) -> Option<FactId> {
+        let fact = Arc::clone(self.facts.get(id)?);
+        let mut fields = fact.fields.clone();
+        for (slot, value) in updates {
+            fields[*slot] = value.clone();
+        }
+        if let Modified::Changed { old, slots } = self.facts.modify(id, fields)? {
+            if self.watch.facts {
+                let template = self.templates.get(old.template);
+                let new = self.facts.get(id).expect("just modified");
+                let text = format!(
+                    "<== {}\n==> {}\n",
+                    old.listing(template, Some(&slots)),
+                    new.listing(template, Some(&slots))
+                );
+                self.write("wtrace", &text);
+            }
+        }
+        Some(id)
+    }
+
+    /// A copy of a fact with some slots changed, asserted as a new fact.
+    pub fn duplicate_fact(&mut self, id: FactId, updates: &[(usize, Value)]) -> Option<FactId> {
+        let fact = Arc::clone(self.facts.get(id)?);
+        let mut fields = fact.fields.clone();
+        for (slot, value) in updates {
+            fields[*slot] = value.clone();
+        }
+        Some(self.assert_fact(fact.template, fields))
+    }
+
+    /// `(facts [start [end [max]]])`.
+    pub fn print_facts(&mut self, start: Option<i64>, end: Option<i64>, max: Option<i64>) {
+        let mut text = String::new();
+        let mut count = 0usize;
+        for fact in self.facts.iter() {
+            let index = fact.id.0 as i64;
+            if start.is_some_and(|s| index < s) || end.is_some_and(|e| index > e) {
+                continue;
+            }
+            if max.is_some_and(|m| count as i64 >= m) {
+                break;
+            }
+            text.push_str(&fact.listing(self.templates.get(fact.template), None));
+            text.push('\n');
+            count += 1;
+        }
+        // CLIPS prints nothing at all when no fact is listed.
+        if count > 0 {
+            let plural = if count == 1 { "" } else { "s" };
+            text.push_str(&format!("For a total of {count} fact{plural}.\n"));
+        }
+        self.write("stdout", &text);
+    }
+
+    /// `(reset)`: every fact retracted, globals back to their initial values, the deffacts
+    /// asserted again in definition order; fact indices start at 1 again.
+    pub fn reset(&mut self) {
+        let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();
+        for id in ids {
+            self.retract_fact(id);
+        }
+        self.facts.clear();
+        self.reset_globals();
+        let deffacts: Vec<_> = self.deffacts.iter().map(|d| Arc::clone(&d.def)).collect();
+        for d in deffacts {
+            for fact in &d.facts {
+                if let Ok((template, fields)) = self.eval_fact_form(fact, &mut Frame::new()) {
+                    self.assert_fact(template, fields);
+                }
+            }
+        }
+        self.current_module = 0;
+    }
+
+    fn reset_globals(&mut self) {
+        let initial: Vec<(String, Expr)> =
+            self.globals.iter().map(|g| (g.name.clone(), g.initial.clone())).collect();
+        for (name, expr) in initial {
+            if let Ok(v) = self.eval(&expr, &mut Frame::new()) {
+                self.set_global(&name, v);
+            }
+        }
+    }
+
+    /// `(clear)`: every construct, fact and global removed.
+    pub fn clear(&mut self) {
+        self.facts.clear();
+        self.templates.clear();
+        self.rules.clear();
+        self.deffacts.clear();
+        self.deffunctions.clear();
+        self.globals.clear();
+        self.generics.clear();
+        self.methods.clear();
+        self.module_defs.clear();
+        self.modules.truncate(1);
+        self.exporting_modules.clear();
+        self.current_module = 0;
+    }
+
+    /// Evaluates a fact written in call shape (`(relation field*)` or `(template (slot v*)*)`)
+    /// to its template and field values.
+    pub fn eval_fact_form(&mut self, form: &Expr, frame: &mut Frame) -> Eval<(TemplateId, Vec<Value>)> {
+        let ExprKind::Call(call) = &form.kind else {
+            return Err(self.error(ErrorId::new("CLIPSX", 5), "A fact must be written as (relation ...)."));
+        };
+        let relation = call.name.text.as_str();
+        match self.templates.lookup(relation) {
+            Some(id) if !self.templates.get(id).implied => {
+                let fields = self.template_fields(id, call, frame)?;
+                Ok((id, fields))
+            }
+            _ => {
+                let values = self.eval_args(&call.args, frame)?;
+                let fields = flatten(values);
+                let id = self.templates.implied(relation);
+                Ok((id, vec![Value::Multifield(Multifield::new(fields))]))
+            }
+        }
+    }
+
+    /// The slot values of a template fact: the given ones, the defaults for the rest.
+    fn template_fields(&mut self, id: TemplateId, call: &Call, frame: &mut Frame) -> Eval<Vec<Value>> {
+        let slot_count = self.templates.get(id).slots.len();
+        let mut fields: Vec<Option<Value>> = vec![None; slot_count];
+        for arg in &call.args {
+            let ExprKind::Call(slot) = &arg.kind else { continue };
+            let template = self.templates.get(id);
+            let Some(index) = template.slot_index(&slot.name.text) else {
+                let message = format!(
+                    "Invalid slot '{}' not defined in corresponding deftemplate '{}'.",
+                    slot.name.text, template.name
+                );
+                let diag = Diagnostic::error(Some(ErrorId::new("TMPLTDEF", 1)), message, slot.name.span);
+                self.report(&diag);
+                return Err(Unwind::Error);
+            };
+            let multi = template.slots[index].multi;
+            let values = self.eval_args(&slot.args, frame)?;
+            fields[index] = Some(self.slot_value_for(id, index, multi, values)?);
+        }
+        let mut out = Vec::with_capacity(slot_count);
+        for (i, given) in fields.into_iter().enumerate() {
+            let value = match given {
+                Some(v) => v,
+                None => self.slot_default(id, i, frame)?,
+            };
+            out.push(value);
+        }
+        Ok(out)
+    }
+
+    /// A slot's value from its evaluated expressions; a single-field slot takes exactly one.
+    pub fn slot_value_for(&mut self, id: TemplateId, index: usize, multi: bool, values: Vec<Value>) -> Eval<Value> {
+        if multi {
+            return Ok(Value::Multifield(Multifield::new(flatten(values))));
+        }
+        let single: Vec<Value> = values;
+        if single.len() == 1 && !matches!(single[0], Value::Multifield(_)) {
+            return Ok(single.into_iter().next().expect("one value"));
+        }
+        let template = self.templates.get(id);
+        let message = format!(
+            "Attempted to assert a multifield value into the single field slot '{}' of deftemplate '{}'.",
+            template.slots[index].name, template.name
+        );
+        Err(self.error(ErrorId::new("TMPLTFUN", 1), message))
+    }
+
+    fn slot_default(&mut self, id: TemplateId, index: usize, frame: &mut Frame) -> Eval<Value> {
+        let slot = &self.templates.get(id).slots[index];
+        let multi = slot.multi;
+        match slot.default.clone() {
+            SlotDefault::Value(v) => Ok(v),
+            SlotDefault::Dynamic(exprs) => {
+                let values = self.eval_args(&exprs, frame)?;
+                Ok(slot_value(multi, values))
+            }
+            SlotDefault::Required => {
+                let name = slot.name.clone();
+                Err(self.error(
+                    ErrorId::new("TMPLTRHS", 1),
+                    format!("Slot '{name}' requires a value because of its (default ?NONE) attribute."),
+                ))
+            }
+        }
+    }
+}
+
+/// Multifield values spliced into a flat list of fields.
+fn flatten(values: Vec<Value>) -> Vec<Value> {
+    let mut out = Vec::with_capacity(values.len());
+    for v in values {
+        match v {
+            Value::Multifield(m) => out.extend(m.as_slice().iter().cloned()),
+            Value::Void => {}
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// The value a slot holds for these evaluated expressions.
+fn slot_value(multi: bool, values: Vec<Value>) -> Value {
+    if multi {
+        Value::Multifield(Multifield::new(flatten(values)))
+    } else {
+        values.into_iter().next().unwrap_or_else(|| Value::symbol("nil"))
+    }
+}

@@ -1,0 +1,121 @@
+//! The facts of an environment, in index order, with CLIPS's duplicate check.
+
+use super::{Fact, FactId, TemplateId};
+use crate::value::Value;
+use std::collections::{BTreeMap, HashMap};
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+
+/// What `modify` did.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Modified {
+    /// The new values equal the old ones: nothing happened (CLIPS 6.4).
+    Unchanged,
+    /// The fact changed in place (same index, new time tag); `slots` are the changed ones.
+    Changed { old: Arc<Fact>, slots: Vec<usize> },
+}
+
+/// A fact's identity for the duplicate check: its template and its values, compared exactly
+/// (floats by their bits).
+#[derive(Clone, Debug)]
+struct Key(TemplateId, Vec<Value>);
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Key) -> bool {
+        self.0 == other.0 && self.1.len() == other.1.len() && self.1.iter().zip(&other.1).all(|(a, b)| a.same(b))
+    }
+}
+
+impl Eq for Key {}
+
+impl Hash for Key {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self.0.hash(state);
+        for v in &self.1 {
+            v.hash_into(state);
+        }
+    }
+}
+
+#[derive(Default)]
+pub struct FactStore {
+    facts: BTreeMap<u64, Arc<Fact>>,
+    by_key: HashMap<Key, u64>,
+    next_index: u64,
+    next_timetag: u64,
+}
+
+impl FactStore {
+    pub fn new() -> FactStore {
+        FactStore { next_index: 1, next_timetag: 1, ..FactStore::default() }
+    }
+
+    pub fn get(&self, id: FactId) -> Option<&Arc<Fact>> {
+        self.facts.get(&id.0)
+    }
+
+    /// Facts in index order.
+    pub fn iter(&self) -> impl Iterator<Item = &Arc<Fact>> {
+        self.facts.values()
+    }
+
+    pub fn len(&self) -> usize {
+        self.facts.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.facts.is_empty()
+    }
+
+    /// The existing fact with these values, if any.
+    pub fn find(&self, template: TemplateId, fields: &[Value]) -> Option<FactId> {
+        self.by_key.get(&Key(template, fields.to_vec())).map(|&i| FactId(i))
+    }
+
+    /// Adds a new fact (the caller has checked for duplicates when that matters).
+    pub fn insert(&mut self, template: TemplateId, fields: Vec<Value>) -> Arc<Fact> {
+        let id = FactId(self.next_index);
+        self.next_index += 1;
+        let fact = Arc::new(Fact { id, template, fields, timetag: self.tick() });
+        self.by_key.insert(Key(template, fact.fields.clone()), id.0);
+        self.facts.insert(id.0, Arc::clone(&fact));
+        fact
+    }
+
+    fn tick(&mut self) -> u64 {
+        let t = self.next_timetag;
+        self.next_timetag += 1;
+        t
+    }
+
+    pub fn remove(&mut self, id: FactId) -> Option<Arc<Fact>> {
+        let fact = self.facts.remove(&id.0)?;
+        let key = Key(fact.template, fact.fields.clone());
+        if self.by_key.get(&key) == Some(&id.0) {
+            self.by_key.remove(&key);
+        }
+        Some(fact)
+    }
+
+    /// Replaces a fact's values in place, keeping its index.
+    pub fn modify(&mut self, id: FactId, fields: Vec<Value>) -> Option<Modified> {
+        let old = Arc::clone(self.facts.get(&id.0)?);
+        let slots: Vec<usize> =
+            (0..fields.len()).filter(|&i| !old.fields.get(i).is_some_and(|v| v.same(&fields[i]))).collect();
+        if slots.is_empty() {
+            return Some(Modified::Unchanged);
+        }
+        self.remove(id);
+        let fact = Arc::new(Fact { id, template: old.template, fields, timetag: self.tick() });
+        self.by_key.insert(Key(fact.template, fact.fields.clone()), id.0);
+        self.facts.insert(id.0, fact);
+        Some(Modified::Changed { old, slots })
+    }
+
+    /// Removes every fact and starts the indices at 1 again (`reset`, `clear`).
+    pub fn clear(&mut self) {
+        self.facts.clear();
+        self.by_key.clear();
+        self.next_index = 1;
+    }
+}

@@ -1,0 +1,242 @@
+//! Fact functions and commands: `assert`, `retract`, `modify`, `duplicate`, `facts`,
+//! `reset`, `clear`, `fact-index`, `fact-existp`, `fact-relation`, `fact-slot-value`,
+//! `fact-slot-names`, `watch`, `unwatch`.
+
+use clipsx_lang::ast::{Expr, ExprKind};
+use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
+use clipsx_lang::Arity;
+use clipsx_runtime::facts::FactId;
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value};
+
+const FACT_THEN_SLOT: [Types; 1] = [Types::INTEGER.or(Types::FACT_ADDRESS)];
+
+pub fn install(r: &mut Registry) {
+    let fact_or_index = ArgTypes::all(Types::INTEGER.or(Types::FACT_ADDRESS));
+    r.lazy("assert", Arity::at_least(1), assert);
+    r.strict_typed(
+        "retract",
+        Arity::at_least(1),
+        ArgTypes::all(Types::INTEGER.or(Types::FACT_ADDRESS).or(Types::SYMBOL)),
+        retract,
+    );
+    r.lazy("modify", Arity::at_least(1), |e, f, a| change(e, f, a, "modify"));
+    r.lazy("duplicate", Arity::at_least(1), |e, f, a| change(e, f, a, "duplicate"));
+    r.strict_typed("facts", Arity::between(0, 4), ArgTypes::all(Types::INTEGER.or(Types::SYMBOL)), facts);
+    r.strict("reset", Arity::exactly(0), |e, _| {
+        e.reset();
+        Ok(Value::Void)
+    });
+    r.strict("clear", Arity::exactly(0), |e, _| {
+        e.clear();
+        Ok(Value::Void)
+    });
+    r.strict_typed("fact-index", Arity::exactly(1), ArgTypes::all(Types::FACT_ADDRESS), fact_index);
+    r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp);
+    r.strict_typed("fact-relation", Arity::exactly(1), fact_or_index, fact_relation);
+    r.strict_typed(
+        "fact-slot-value",
+        Arity::exactly(2),
+        ArgTypes { default: Types::SYMBOL, each: &FACT_THEN_SLOT },
+        fact_slot_value,
+    );
+    r.strict_typed("fact-slot-names", Arity::exactly(1), fact_or_index, fact_slot_names);
+    r.strict_typed("watch", Arity::at_least(1), ArgTypes::all(Types::SYMBOL), |e, a| watch(e, a, true));
+    r.strict_typed("unwatch", Arity::at_least(1), ArgTypes::all(Types::SYMBOL), |e, a| watch(e, a, false));
+}
+
+/// `(assert <fact>+)`: the address of the last fact (an identical fact already present is
+/// returned instead of a new one).
+fn assert(env: &mut Environment, frame: &mut Frame, facts: &[Expr]) -> Eval {
+    let mut last = Value::boolean(false);
+    for fact in facts {
+        let (template, fields) = env.eval_fact_form(fact, frame)?;
+        last = Value::Fact(env.assert_fact(template, fields));
+    }
+    Ok(last)
+}
+
+/// The fact an argument names: a fact address or an index.
+fn fact_id(value: &Value) -> Option<FactId> {
+    match value {
+        Value::Fact(id) => Some(*id),
+        Value::Integer(i) if *i > 0 => Some(FactId(*i as u64)),
+        _ => None,
+    }
+}
+
+fn unable_to_find(env: &mut Environment, value: &Value) {
+    let index = match value {
+        Value::Fact(id) => id.0 as i64,
+        Value::Integer(i) => *i,
+        _ => 0,
+    };
+    env.error(ErrorId::new("PRNTUTIL", 1), format!("Unable to find fact f-{index}."));
+}
+
+/// `(retract <fact-or-index>+)` or `(retract *)`.
+fn retract(env: &mut Environment, args: &Args) -> Eval {
+    for (i, value) in args.values.iter().enumerate() {
+        match value {
+            Value::Symbol(s) if &**s == "*" => {
+                let ids: Vec<FactId> = env.facts().iter().map(|f| f.id).collect();
+                for id in ids {
+                    env.retract_fact(id);
+                }
+            }
+            Value::Symbol(_) => return Err(env.type_error(args, i, "integer or fact address")),
+            other => {
+                let found = fact_id(other).is_some_and(|id| env.retract_fact(id));
+                if !found && !matches!(other, Value::Fact(_)) {
+                    unable_to_find(env, other);
+                }
+            }
+        }
+    }
+    Ok(Value::Void)
+}
+
+/// `(modify <fact> (<slot> <value>*)*)` and `duplicate`.
+fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &str) -> Eval {
+    let target = match env.eval(&args[0], frame) {
+        Ok(v) => v,
+        Err(Unwind::Error) => {
+            // CLIPS goes on to check the (missing) value's type, and says so too.
+            let call = Args { function, values: vec![Value::Void] };
+            return Err(env.type_error(&call, 0, "integer or fact address"));
+        }
+        Err(other) => return Err(other),
+    };
+    let Some(id) = fact_id(&target).filter(|id| env.facts().get(*id).is_some()) else {
+        if !matches!(target, Value::Integer(_) | Value::Fact(_)) {
+            let call = Args { function, values: vec![target] };
+            return Err(env.type_error(&call, 0, "integer or fact address"));
+        }
+        unable_to_find(env, &target);
+        return Ok(Value::boolean(false));
+    };
+    let template_id = env.facts().get(id).expect("checked").template;
+    let mut updates = Vec::new();
+    for arg in &args[1..] {
+        let ExprKind::Call(slot) = &arg.kind else { continue };
+        let template = env.templates().get(template_id);
+        let Some(index) = template.slot_index(&slot.name.text).filter(|_| !template.implied) else {
+            let message = format!(
+                "Invalid slot '{}' not defined in corresponding deftemplate '{}'.",
+                slot.name.text, template.name
+            );
+            env.report(&Diagnostic::error(Some(ErrorId::new("TMPLTDEF", 1)), message, slot.name.span));
+            return Err(Unwind::Error);
+        };
+        let multi = template.slots[index].multi;
+        let values = env.eval_args(&slot.args, frame)?;
+        let value = env.slot_value_for(template_id, index, multi, values)?;
+        updates.push((index, value));
+    }
+    let result = if function == "modify" {
+        env.modify_fact(id, &updates)
+    } else {
+        env.duplicate_fact(id, &updates)
+    };
+    Ok(result.map_or(Value::boolean(false), Value::Fact))
+}
+
+/// `(facts [<start> [<end> [<max>]]])` (a leading module name is accepted and ignored: there
+/// is one fact list).
+fn facts(env: &mut Environment, args: &Args) -> Eval {
+    let numbers: Vec<i64> = args
+        .values
+        .iter()
+        .filter_map(|v| match v {
+            Value::Integer(i) => Some(*i),
+            _ => None,
+        })
+        .collect();
+    env.print_facts(numbers.first().copied(), numbers.get(1).copied(), numbers.get(2).copied());
+    Ok(Value::Void)
+}
+
+fn fact_index(_: &mut Environment, args: &Args) -> Eval {
+    match args.get(0) {
+        Value::Fact(id) => Ok(Value::Integer(id.0 as i64)),
+        _ => Ok(Value::Integer(-1)),
+    }
+}
+
+fn fact_existp(env: &mut Environment, args: &Args) -> Eval {
+    Ok(Value::boolean(fact_id(args.get(0)).is_some_and(|id| env.facts().get(id).is_some())))
+}
+
+/// The fact named by argument 0, reporting `[PRNTUTIL1]` when there is none.
+fn existing(env: &mut Environment, args: &Args) -> Option<FactId> {
+    let found = fact_id(args.get(0)).filter(|id| env.facts().get(*id).is_some());
+    if found.is_none() {
+        unable_to_find(env, args.get(0));
+    }
+    found
+}
+
+fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
+    let Some(id) = existing(env, args) else { return Ok(Value::boolean(false)) };
+    let template = env.facts().get(id).expect("exists").template;
+    Ok(Value::symbol(&env.templates().get(template).name))
+}
+
+fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
+    let Some(id) = existing(env, args) else { return Ok(Value::boolean(false)) };
+    let fact = env.facts().get(id).expect("exists").clone();
+    let template = env.templates().get(fact.template);
+    let slot = args.get(1).lexeme().unwrap_or("");
+    match template.slot_index(slot) {
+        Some(i) => Ok(fact.fields[i].clone()),
+        None => {
+            let message = format!(
+                "Invalid slot '{slot}' not defined in corresponding deftemplate '{}'.",
+                template.name
+            );
+            Err(env.error(ErrorId::new("TMPLTDEF", 1), message))
+        }
+    }
+}
+
+fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
+    let Some(id) = existing(env, args) else { return Ok(Value::boolean(false)) };
+    let template = env.facts().get(id).expect("exists").template;
+    let names = env.templates().get(template).slots.iter().map(|s| Value::symbol(&s.name)).collect();
+    Ok(Value::Multifield(Multifield::new(names)))
+}
+
+/// `(watch <item>+)` / `(unwatch <item>+)`.
+fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
+    for (i, value) in args.values.iter().enumerate() {
+        let item = value.lexeme().unwrap_or("");
+        let w = env.watch_mut();
+        match item {
+            "facts" => w.facts = on,
+            "rules" => w.rules = on,
+            "activations" => w.activations = on,
+            "globals" => w.globals = on,
+            "deffunctions" => w.deffunctions = on,
+            "compilations" => w.compilations = on,
+            "statistics" => w.statistics = on,
+            "focus" => w.focus = on,
+            "all" => {
+                *w = clipsx_runtime::env::Watch {
+                    facts: on,
+                    rules: on,
+                    activations: on,
+                    globals: on,
+                    deffunctions: on,
+                    compilations: on,
+                    statistics: on,
+                    focus: on,
+                }
+            }
+            _ => {
+                let function = args.function;
+                let message = format!("Function '{function}' expected argument #{} to be a watchable item.", i + 1);
+                return Err(env.error(ErrorId::new("ARGACCES", 2), message));
+            }
+        }
+    }
+    Ok(Value::Void)
+}
