@@ -3,6 +3,7 @@
 //! unwind the evaluation with [`Unwind::Error`].
 
 use crate::env::Environment;
+use crate::facts::FactId;
 use crate::function::{Args, Implementation};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
@@ -80,6 +81,7 @@ impl Environment {
             ExprKind::Literal(lit) => Ok(literal_value(lit)),
             ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {
                 Some(v) => Ok(v.clone()),
+                None if name.contains(':') => self.member_slot(name, frame),
                 None => {
                     let sigil = if matches!(expr.kind, ExprKind::MultiVariable(_)) {
                         "$?"
@@ -254,6 +256,27 @@ impl Environment {
         }
     }
 
+    /// `?f:slot` inside a fact-set query: the slot of the fact bound to `?f`.
+    fn member_slot(&mut self, name: &str, frame: &Frame) -> Eval {
+        let (var, slot) = name.split_once(':').expect("caller checked");
+        let fact = match frame.get(var) {
+            Some(Value::Fact(id)) => self.facts.get(*id).cloned(),
+            _ => None,
+        };
+        let Some(fact) = fact else {
+            return Err(self.error(ErrorId::new("EVALUATN", 1), format!("Variable ?{name} is unbound.")));
+        };
+        let template = self.templates.get(fact.template);
+        match template.slot_index(slot) {
+            Some(i) => Ok(fact.fields[i].clone()),
+            None => {
+                let message =
+                    format!("Invalid slot '{slot}' not defined in corresponding deftemplate '{}'.", template.name);
+                Err(self.error(ErrorId::new("TMPLTDEF", 1), message))
+            }
+        }
+    }
+
     fn loop_for_count(&mut self, form: &LoopForCount, frame: &mut Frame) -> Eval {
         let start = match &form.start {
             Some(e) => self.integer_of(e, frame, "loop-for-count", 0)?,
@@ -359,17 +382,101 @@ impl Environment {
         }
     }
 
-    /// The fact-set queries. There is no fact base yet (see the engine issue), so every
-    /// query ranges over no facts: nothing matches and no action runs.
-    fn query(&mut self, query: &Query, _frame: &mut Frame) -> Eval {
-        Ok(match query.kind {
-            QueryKind::AnyFact | QueryKind::AnyInstance => Value::boolean(false),
-            QueryKind::FindFact
-            | QueryKind::FindAllFacts
-            | QueryKind::FindInstance
-            | QueryKind::FindAllInstances => Value::Multifield(Multifield::default()),
-            _ => Value::boolean(false),
-        })
+    /// The fact-set queries: every combination of facts of the member variables' templates
+    /// (the first variable varying slowest, facts in index order) is tried against the query.
+    fn query(&mut self, query: &Query, frame: &mut Frame) -> Eval {
+        let mut candidates: Vec<Vec<FactId>> = Vec::with_capacity(query.templates.len());
+        for member in &query.templates {
+            let mut ids = Vec::new();
+            for t in &member.templates {
+                let name = match self.eval(t, frame)? {
+                    Value::Symbol(s) => s,
+                    _ => continue,
+                };
+                if let Some(template) = self.templates.lookup(&name) {
+                    ids.extend(self.facts.iter().filter(|f| f.template == template).map(|f| f.id));
+                }
+            }
+            ids.sort();
+            candidates.push(ids);
+        }
+        let names: Vec<&str> = query.templates.iter().map(|t| t.variable.text.as_str()).collect();
+        let saved: Vec<Option<Value>> = names.iter().map(|n| frame.get(n).cloned()).collect();
+        let result = self.query_combinations(query, &names, &candidates, frame);
+        for (name, old) in names.iter().zip(saved) {
+            match old {
+                Some(v) => frame.set(name, v),
+                None => frame.unset(name),
+            }
+        }
+        result
+    }
+
+    fn query_combinations(
+        &mut self,
+        query: &Query,
+        names: &[&str],
+        candidates: &[Vec<FactId>],
+        frame: &mut Frame,
+    ) -> Eval {
+        let mut found: Vec<Vec<FactId>> = Vec::new();
+        let mut last = Value::boolean(false);
+        let mut choice = vec![0usize; candidates.len()];
+        if candidates.iter().any(|c| c.is_empty()) {
+            return Ok(query_result(query.kind, &found, last));
+        }
+        'combinations: loop {
+            let combination: Vec<FactId> = choice.iter().zip(candidates).map(|(&i, c)| c[i]).collect();
+            if combination.iter().all(|id| self.facts.get(*id).is_some()) {
+                for (name, id) in names.iter().zip(&combination) {
+                    frame.set(name, Value::Fact(*id));
+                }
+                if self.eval(&query.query, frame)?.is_true() {
+                    match query.kind {
+                        QueryKind::AnyFact | QueryKind::FindFact => {
+                            found.push(combination);
+                            break 'combinations;
+                        }
+                        QueryKind::DoForFact => {
+                            last = self.eval_actions(&query.actions, frame)?;
+                            break 'combinations;
+                        }
+                        QueryKind::DoForAllFacts => match self.eval_actions(&query.actions, frame) {
+                            Ok(v) => last = v,
+                            Err(Unwind::Break) => break 'combinations,
+                            Err(e) => return Err(e),
+                        },
+                        _ => found.push(combination),
+                    }
+                }
+            }
+            // The next combination: the last variable varies fastest.
+            let mut k = choice.len();
+            loop {
+                if k == 0 {
+                    break 'combinations;
+                }
+                k -= 1;
+                choice[k] += 1;
+                if choice[k] < candidates[k].len() {
+                    break;
+                }
+                choice[k] = 0;
+            }
+        }
+        if query.kind == QueryKind::DelayedDoForAllFacts {
+            for combination in &found {
+                for (name, id) in names.iter().zip(combination) {
+                    frame.set(name, Value::Fact(*id));
+                }
+                match self.eval_actions(&query.actions, frame) {
+                    Ok(v) => last = v,
+                    Err(Unwind::Break) => break,
+                    Err(e) => return Err(e),
+                }
+            }
+        }
+        Ok(query_result(query.kind, &found, last))
     }
 
     /// Sets a defined global; false if there is none of that name.
@@ -381,6 +488,20 @@ impl Environment {
             }
             None => false,
         }
+    }
+}
+
+/// What a query function returns once its combinations have been tried.
+fn query_result(kind: QueryKind, found: &[Vec<FactId>], last: Value) -> Value {
+    let facts = |sets: &[Vec<FactId>]| {
+        Value::Multifield(Multifield::new(sets.iter().flatten().map(|id| Value::Fact(*id)).collect()))
+    };
+    match kind {
+        QueryKind::AnyFact | QueryKind::AnyInstance => Value::boolean(!found.is_empty()),
+        QueryKind::FindFact | QueryKind::FindAllFacts | QueryKind::FindInstance | QueryKind::FindAllInstances => {
+            facts(found)
+        }
+        _ => last,
     }
 }
 
