@@ -16,10 +16,7 @@ impl Environment {
         let pretty = construct.pretty;
         match construct.kind {
             ConstructKind::Deftemplate(t) => self.define_template(t, pretty)?,
-            ConstructKind::Defrule(r) => {
-                let name = r.name.name.clone();
-                self.rules.define(&name, r, pretty);
-            }
+            ConstructKind::Defrule(r) => self.define_rule(r, pretty)?,
             ConstructKind::Deffacts(d) => {
                 let name = d.name.name.clone();
                 self.deffacts.define(&name, d, pretty);

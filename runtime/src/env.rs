@@ -145,6 +145,9 @@ pub struct Environment {
     pub(crate) deffunctions: Table<Deffunction>,
     pub(crate) templates: Templates,
     pub(crate) facts: FactStore,
+    pub(crate) matcher: crate::rete::Matcher,
+    /// Set by `(halt)`: the running `run` stops after the current rule.
+    pub(crate) halted: bool,
     pub(crate) watch: Watch,
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
@@ -176,6 +179,8 @@ impl Environment {
             deffunctions: Table::default(),
             templates: Templates::default(),
             facts: FactStore::new(),
+            matcher: crate::rete::Matcher::default(),
+            halted: false,
             watch: Watch::default(),
             rules: Table::default(),
             deffacts: Table::default(),

@@ -4,12 +4,15 @@
 //! The runtime has no functions of its own; the function library (`clipsx-stdlib`) installs
 //! them. The fact base, the Rete matcher and the agenda come with the engine issue.
 
+pub mod agenda;
 pub mod define;
+pub mod engine;
 pub mod env;
 pub mod eval;
 pub mod facts;
 pub mod function;
 pub mod load;
+pub mod rete;
 pub mod router;
 pub mod value;
 

@@ -240,3 +240,34 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
     }
     Ok(Value::Void)
 }
+
+/// The agenda commands: `run`, `halt`, `agenda`, `set-strategy`, `get-strategy`.
+pub fn install_agenda(r: &mut Registry) {
+    r.strict_typed("run", Arity::between(0, 1), ArgTypes::all(Types::INTEGER), |e, a| {
+        let limit = match a.values.first() {
+            Some(Value::Integer(i)) => Some(*i),
+            _ => None,
+        };
+        e.run(limit);
+        Ok(Value::Void)
+    });
+    r.strict("halt", Arity::exactly(0), |e, _| {
+        e.halt();
+        Ok(Value::Void)
+    });
+    r.strict("agenda", Arity::between(0, 1), |e, _| {
+        e.print_agenda();
+        Ok(Value::Void)
+    });
+    r.strict_typed("set-strategy", Arity::exactly(1), ArgTypes::all(Types::SYMBOL), |e, a| {
+        let old = e.agenda().strategy();
+        match a.get(0).lexeme().and_then(clipsx_runtime::agenda::Strategy::from_name) {
+            Some(s) => {
+                e.agenda_mut().set_strategy(s);
+                Ok(Value::symbol(old.name()))
+            }
+            None => Err(e.type_error(a, 0, "symbol")),
+        }
+    });
+    r.strict("get-strategy", Arity::exactly(0), |e, _| Ok(Value::symbol(e.agenda().strategy().name())));
+}

@@ -24,6 +24,7 @@ pub fn install(env: &mut Environment) {
     let registry = env.functions_mut();
     control::install(registry);
     facts::install(registry);
+    facts::install_agenda(registry);
     io::install(registry);
     math::install(registry);
     predicate::install(registry);

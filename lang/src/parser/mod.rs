@@ -22,6 +22,7 @@ mod lhs;
 mod scope;
 mod slot_check;
 mod special;
+pub use special::visit;
 mod template;
 
 use crate::ast::{Construct, Expr, Item, Literal, Name, SlotDef};

@@ -65,6 +65,7 @@ impl Environment {
             let line = format!("==> {}\n", fact.listing(self.templates.get(template), None));
             self.write("wtrace", &line);
         }
+        self.match_assert(&fact);
         fact.id
     }
 
@@ -75,6 +76,7 @@ impl Environment {
             let line = format!("<== {}\n", fact.listing(self.templates.get(fact.template), None));
             self.write("wtrace", &line);
         }
+        self.match_retract(id);
         true
     }
 
@@ -87,16 +89,18 @@ impl Environment {
             fields[*slot] = value.clone();
         }
         if let Modified::Changed { old, slots } = self.facts.modify(id, fields)? {
+            let template = old.template;
             if self.watch.facts {
-                let template = self.templates.get(old.template);
-                let new = self.facts.get(id).expect("just modified");
-                let text = format!(
-                    "<== {}\n==> {}\n",
-                    old.listing(template, Some(&slots)),
-                    new.listing(template, Some(&slots))
-                );
-                self.write("wtrace", &text);
+                let line = format!("<== {}\n", old.listing(self.templates.get(template), Some(&slots)));
+                self.write("wtrace", &line);
             }
+            self.match_retract(id);
+            let new = Arc::clone(self.facts.get(id).expect("just modified"));
+            if self.watch.facts {
+                let line = format!("==> {}\n", new.listing(self.templates.get(template), Some(&slots)));
+                self.write("wtrace", &line);
+            }
+            self.match_assert(&new);
         }
         Some(id)
     }
@@ -138,12 +142,14 @@ impl Environment {
     /// `(reset)`: every fact retracted, globals back to their initial values, the deffacts
     /// asserted again in definition order; fact indices start at 1 again.
     pub fn reset(&mut self) {
+        self.unprime_roots();
         let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();
         for id in ids {
             self.retract_fact(id);
         }
         self.facts.clear();
         self.reset_globals();
+        self.rematch_roots();
         let deffacts: Vec<_> = self.deffacts.iter().map(|d| Arc::clone(&d.def)).collect();
         for d in deffacts {
             for fact in &d.facts {
@@ -168,6 +174,7 @@ impl Environment {
     /// `(clear)`: every construct, fact and global removed.
     pub fn clear(&mut self) {
         self.facts.clear();
+        self.matcher = crate::rete::Matcher::default();
         self.templates.clear();
         self.rules.clear();
         self.deffacts.clear();

@@ -1,0 +1,125 @@
+//! Rules at run time: defining a rule into the matcher, the agenda, and firing (`run`).
+
+use crate::define::DefineFailed;
+use crate::env::Environment;
+use crate::eval::{Frame, Unwind};
+use crate::rete::compile::{self, Unsupported};
+use crate::value::Value;
+use clipsx_lang::ast::{Defrule, Expr};
+use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
+use std::sync::Arc;
+
+impl Environment {
+    /// Defines (or redefines) a rule: its disjuncts go into the matcher, which matches them
+    /// against the facts present.
+    pub(crate) fn define_rule(&mut self, rule: Defrule, pretty: String) -> Result<(), DefineFailed> {
+        let name = rule.name.name.clone();
+        let templates = &self.templates;
+        let lookup = |relation: &str| {
+            templates
+                .by_name(relation)
+                .filter(|t| !t.implied)
+                .map(|t| t.slots.iter().map(|s| (s.name.clone(), s.multi)).collect())
+        };
+        let plan = match compile::plan(&rule.conditions, &lookup) {
+            Ok(p) => p,
+            Err(Unsupported(what)) => {
+                let diag = Diagnostic::error(
+                    Some(ErrorId::new("CLIPSX", 6)),
+                    format!("Rule '{name}' uses {what}, which the matcher does not support yet."),
+                    rule.name.span,
+                );
+                self.report(&diag);
+                return Err(DefineFailed);
+            }
+        };
+        let salience = match &rule.salience {
+            None => 0,
+            Some(expr) => match self.eval(expr, &mut Frame::new()) {
+                Ok(Value::Integer(i)) => i,
+                _ => 0,
+            },
+        };
+        // Patterns on relations no deftemplate declares imply ordered templates.
+        for steps in &plan {
+            for step in steps {
+                if let compile::Step::Pattern(p) | compile::Step::Not(p) | compile::Step::Exists(p) = step {
+                    if self.templates.lookup(&p.alpha.relation).is_none() {
+                        self.templates.implied(&p.alpha.relation);
+                    }
+                }
+            }
+        }
+        self.remove_rule_nets(&name);
+        let actions = Arc::new(rule.actions.clone());
+        self.rules.define(&name, rule, pretty);
+        self.add_rule_nets(Arc::from(name.as_str()), salience, actions, plan);
+        Ok(())
+    }
+
+    /// `(run [limit])`: fires activations until the agenda is empty, `limit` rules have
+    /// fired, or `(halt)`. Returns how many fired.
+    pub fn run(&mut self, limit: Option<i64>) -> i64 {
+        self.halted = false;
+        let mut fired = 0i64;
+        while limit.is_none_or(|l| l < 0 || fired < l) {
+            let Some(activation) = self.matcher.agenda.pop() else { break };
+            fired += 1;
+            if let Some(token) = self.matcher_token_mut(activation.token) {
+                *token = None;
+            }
+            if self.watch.rules {
+                let line = format!("FIRE {fired:>4} {}: {}\n", activation.rule, activation.basis);
+                self.write("wtrace", &line);
+            }
+            let mut frame = self.token_frame(activation.token, None);
+            let net = &self.matcher.nets[net_index(&activation)];
+            let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
+            match self.eval_actions(&actions, &mut frame) {
+                Ok(_) | Err(Unwind::Return(_)) | Err(Unwind::Break) => {}
+                Err(Unwind::Error) => {
+                    let message = format!("Execution halted during the actions of defrule '{}'.", activation.rule);
+                    self.error(ErrorId::new("PRCCODE", 4), message);
+                    self.halted = true;
+                }
+            }
+            if self.halted || self.exit_code.is_some() {
+                break;
+            }
+        }
+        fired
+    }
+
+    /// `(halt)`: the current `run` stops after this rule.
+    pub fn halt(&mut self) {
+        self.halted = true;
+    }
+
+    /// `(agenda)`: the activations in firing order.
+    pub fn print_agenda(&mut self) {
+        let mut text = String::new();
+        let mut count = 0;
+        for a in self.matcher.agenda.iter() {
+            text.push_str(&a.line());
+            text.push('\n');
+            count += 1;
+        }
+        if count > 0 {
+            let plural = if count == 1 { "" } else { "s" };
+            text.push_str(&format!("For a total of {count} activation{plural}.\n"));
+        }
+        self.write("stdout", &text);
+    }
+
+    pub fn agenda(&self) -> &crate::agenda::Agenda {
+        &self.matcher.agenda
+    }
+
+    pub fn agenda_mut(&mut self) -> &mut crate::agenda::Agenda {
+        &mut self.matcher.agenda
+    }
+}
+
+fn net_index(a: &crate::agenda::Activation) -> usize {
+    a.net.index()
+}

@@ -1,0 +1,340 @@
+//! From a rule's conditional elements to the matcher's plan: `or` split into disjuncts,
+//! `exists` and `forall` rewritten, each pattern's tests divided between the alpha level
+//! (this fact alone) and the join level (tests against variables of earlier patterns).
+
+use clipsx_lang::ast::*;
+use std::collections::HashSet;
+
+/// One test of a field's value made at the alpha level.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FieldTest {
+    /// The field equals (or, negated, differs from) the constant.
+    Constant(Literal, bool),
+    /// Any value.
+    Any,
+    /// The field equals (negated: differs from) the value captured at `capture`.
+    SameAs(usize, bool),
+    /// `:(expr)`, using only this pattern's own variables.
+    Predicate(Expr, bool),
+    /// `=(expr)`, using only this pattern's own variables.
+    ReturnValue(Expr, bool),
+}
+
+/// One field constraint: tests that must all pass, then alternatives (`|`) of conjunctions
+/// (`&`) of tests, one of which must pass (none: no further test). The matched value is
+/// recorded at `capture`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldConstraint {
+    pub multi: bool,
+    pub require: Vec<FieldTest>,
+    pub alternatives: Vec<Vec<FieldTest>>,
+    pub capture: usize,
+}
+
+/// The constraints on one slot of a template fact (slot 0 for an ordered fact's fields).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlotMatch {
+    pub slot: usize,
+    /// A multislot (or an ordered fact's fields): constraints match a sequence of fields.
+    pub multi_slot: bool,
+    pub constraints: Vec<FieldConstraint>,
+}
+
+/// A pattern as the alpha level matches it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AlphaPattern {
+    pub relation: String,
+    pub slots: Vec<SlotMatch>,
+    /// How many values one match records.
+    pub captures: usize,
+    /// Names of this pattern's own variables and where they are captured, for alpha-level
+    /// predicates.
+    pub locals: Vec<(String, usize)>,
+}
+
+/// A test made when a match joins the partial match before it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JoinTest {
+    /// Capture `capture` equals (negated: differs from) the earlier variable `var`.
+    Equal { capture: usize, var: String, negated: bool },
+    /// The whole field constraint at `capture`, which uses earlier variables.
+    Field { capture: usize, multi: bool, alternatives: Vec<Vec<Term>> },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatternStep {
+    pub alpha: AlphaPattern,
+    pub joins: Vec<JoinTest>,
+    /// `?f <-`.
+    pub address: Option<String>,
+    /// The variables this pattern binds for later steps and the actions.
+    pub binds: Vec<(String, usize)>,
+    /// Inside a `logical` CE.
+    pub logical: bool,
+}
+
+/// One step of a rule's plan, in the order the rule's CEs are written.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Step {
+    Pattern(PatternStep),
+    /// `(not <pattern>)`: passes while no fact matches.
+    Not(PatternStep),
+    /// `(exists <pattern>)`: passes once while some fact matches.
+    Exists(PatternStep),
+    /// `(test <expr>)`.
+    Test(Expr),
+    /// Opens a negated conjunction (`not (and ...)`, `forall`, `exists (and ...)`): the steps
+    /// up to `end` form a sub-chain, and the partial match passes while the sub-chain has no
+    /// complete match.
+    NotAllBegin { end: usize },
+    /// Closes the negated conjunction opened at `begin`.
+    NotAllEnd { begin: usize },
+}
+
+/// Why a rule cannot be planned yet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unsupported(pub &'static str);
+
+/// The slots (name, multislot?) of the deftemplate `relation`; `None` for an ordered relation.
+pub type SlotLookup<'a> = dyn Fn(&str) -> Option<Vec<(String, bool)>> + 'a;
+
+/// Splits the LHS into disjuncts (one per combination of `or` alternatives) and plans each.
+pub fn plan(conditions: &[CondElem], slots: &SlotLookup<'_>) -> Result<Vec<Vec<Step>>, Unsupported> {
+    disjuncts(conditions)
+        .into_iter()
+        .map(|ces| {
+            let mut bound = HashSet::new();
+            let mut steps = Vec::new();
+            plan_ces(&ces, &mut bound, false, slots, &mut steps)?;
+            Ok(steps)
+        })
+        .collect()
+}
+
+/// Every way of choosing one alternative of each `or`, as flat CE lists.
+fn disjuncts(ces: &[CondElem]) -> Vec<Vec<CondElem>> {
+    let mut out: Vec<Vec<CondElem>> = vec![Vec::new()];
+    for ce in ces {
+        let options: Vec<Vec<CondElem>> = match &ce.kind {
+            CondElemKind::Or(alts) => alts.iter().flat_map(|a| disjuncts(std::slice::from_ref(a))).collect(),
+            CondElemKind::And(inner) => disjuncts(inner),
+            CondElemKind::Logical(inner) => disjuncts(inner)
+                .into_iter()
+                .map(|d| vec![CondElem { kind: CondElemKind::Logical(d), span: ce.span }])
+                .collect(),
+            _ => vec![vec![ce.clone()]],
+        };
+        out = out
+            .into_iter()
+            .flat_map(|prefix| {
+                options.iter().map(move |o| {
+                    let mut p = prefix.clone();
+                    p.extend(o.iter().cloned());
+                    p
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+fn plan_ces(
+    ces: &[CondElem],
+    bound: &mut HashSet<String>,
+    logical: bool,
+    slots: &SlotLookup<'_>,
+    steps: &mut Vec<Step>,
+) -> Result<(), Unsupported> {
+    for ce in ces {
+        match &ce.kind {
+            CondElemKind::Pattern(p) => steps.push(Step::Pattern(plan_pattern(p, bound, logical, slots))),
+            CondElemKind::Logical(inner) => plan_ces(inner, bound, true, slots, steps)?,
+            CondElemKind::And(inner) => plan_ces(inner, bound, logical, slots, steps)?,
+            CondElemKind::Test(e) => steps.push(Step::Test(e.clone())),
+            CondElemKind::Not(inner) => match &inner.kind {
+                CondElemKind::Pattern(p) => {
+                    let mut local = bound.clone();
+                    steps.push(Step::Not(plan_pattern(p, &mut local, logical, slots)));
+                }
+                _ => {
+                    let mut local = bound.clone();
+                    not_all(steps, |s| plan_ces(std::slice::from_ref(inner), &mut local, logical, slots, s))?;
+                }
+            },
+            CondElemKind::Exists(inner) => match inner.as_slice() {
+                [CondElem { kind: CondElemKind::Pattern(p), .. }] => {
+                    let mut local = bound.clone();
+                    steps.push(Step::Exists(plan_pattern(p, &mut local, logical, slots)));
+                }
+                _ => {
+                    // (exists A B) is (not (not (and A B))).
+                    let mut local = bound.clone();
+                    not_all(steps, |s| not_all(s, |s2| plan_ces(inner, &mut local, logical, slots, s2)))?;
+                }
+            },
+            CondElemKind::Forall(inner) => {
+                // (forall A B...) is (not (and A (not (and B...)))).
+                let mut local = bound.clone();
+                not_all(steps, |s| {
+                    plan_ces(&inner[..1], &mut local, logical, slots, s)?;
+                    not_all(s, |s2| plan_ces(&inner[1..], &mut local, logical, slots, s2))
+                })?;
+            }
+            CondElemKind::Or(_) => unreachable!("disjuncts() removed every or"),
+        }
+    }
+    Ok(())
+}
+
+/// Emits a negated conjunction whose sub-chain `inner` plans.
+fn not_all(
+    steps: &mut Vec<Step>,
+    inner: impl FnOnce(&mut Vec<Step>) -> Result<(), Unsupported>,
+) -> Result<(), Unsupported> {
+    let begin = steps.len();
+    steps.push(Step::NotAllBegin { end: 0 });
+    inner(steps)?;
+    let end = steps.len();
+    steps.push(Step::NotAllEnd { begin });
+    steps[begin] = Step::NotAllBegin { end };
+    Ok(())
+}
+
+/// Variables a pattern can see while it is matched.
+struct PatternCx<'b> {
+    /// Bound by earlier steps.
+    outer: &'b HashSet<String>,
+    /// Bound by this pattern so far: name and capture.
+    local: Vec<(String, usize)>,
+    captures: usize,
+    joins: Vec<JoinTest>,
+}
+
+impl PatternCx<'_> {
+    fn local(&self, name: &str) -> Option<usize> {
+        self.local.iter().find(|(n, _)| n == name).map(|(_, c)| *c)
+    }
+
+    /// True when `expr` uses only variables of this pattern (so the alpha level can test it).
+    fn expr_is_local(&self, expr: &Expr) -> bool {
+        let mut local = true;
+        clipsx_lang::parser::visit(expr, &mut |e| {
+            if let ExprKind::Variable(v) | ExprKind::MultiVariable(v) = &e.kind {
+                if self.local(v).is_none() {
+                    local = false;
+                }
+            }
+        });
+        local
+    }
+
+    fn field(&mut self, c: &Constraint) -> FieldConstraint {
+        let capture = self.captures;
+        self.captures += 1;
+        let multi = c
+            .alternatives
+            .iter()
+            .flatten()
+            .any(|t| matches!(t.kind, TermKind::MultiVariable(_) | TermKind::MultiWildcard));
+        let mut alternatives = c.alternatives.clone();
+        let mut require = Vec::new();
+        // A leading variable followed by `&` (or alone) binds the whole field; bound before,
+        // it is an equality test instead.
+        let first = &alternatives[0][0];
+        let binding = match (&first.kind, first.negated) {
+            (TermKind::Variable(v) | TermKind::MultiVariable(v), false)
+                if alternatives.len() == 1 || alternatives[0].len() > 1 =>
+            {
+                Some(v.clone())
+            }
+            _ => None,
+        };
+        if let Some(var) = binding {
+            alternatives[0].remove(0);
+            if alternatives[0].is_empty() {
+                alternatives.remove(0);
+            }
+            if let Some(earlier) = self.local(&var) {
+                require.push(FieldTest::SameAs(earlier, false));
+            } else if self.outer.contains(&var) {
+                self.joins.push(JoinTest::Equal { capture, var, negated: false });
+            } else {
+                self.local.push((var, capture));
+            }
+        }
+        if alternatives.iter().flatten().any(|t| self.term_needs_join(t)) {
+            self.joins.push(JoinTest::Field { capture, multi, alternatives });
+            return FieldConstraint { multi, require, alternatives: Vec::new(), capture };
+        }
+        let alternatives =
+            alternatives.iter().map(|alt| alt.iter().map(|t| self.alpha_test(t)).collect()).collect();
+        FieldConstraint { multi, require, alternatives, capture }
+    }
+
+    fn term_needs_join(&self, t: &Term) -> bool {
+        match &t.kind {
+            TermKind::Variable(v) | TermKind::MultiVariable(v) => self.local(v).is_none() && self.outer.contains(v),
+            TermKind::Predicate(e) | TermKind::ReturnValue(e) => !self.expr_is_local(e),
+            _ => false,
+        }
+    }
+
+    fn alpha_test(&self, t: &Term) -> FieldTest {
+        match &t.kind {
+            TermKind::Literal(l) => FieldTest::Constant(l.clone(), t.negated),
+            TermKind::Wildcard | TermKind::MultiWildcard => FieldTest::Any,
+            TermKind::Variable(v) | TermKind::MultiVariable(v) => match self.local(v) {
+                Some(c) => FieldTest::SameAs(c, t.negated),
+                // A variable neither bound before nor in binding position matches anything.
+                None => FieldTest::Any,
+            },
+            TermKind::Predicate(e) => FieldTest::Predicate(e.clone(), t.negated),
+            TermKind::ReturnValue(e) => FieldTest::ReturnValue(e.clone(), t.negated),
+        }
+    }
+}
+
+/// Plans one pattern; `bound` holds the variables bound by earlier steps and gains this
+/// pattern's.
+fn plan_pattern(p: &Pattern, bound: &mut HashSet<String>, logical: bool, slots: &SlotLookup<'_>) -> PatternStep {
+    let mut cx = PatternCx { outer: bound, local: Vec::new(), captures: 0, joins: Vec::new() };
+    let mut matches = Vec::new();
+    let template_slots = slots(&p.relation.text);
+    if template_slots.is_none() {
+        let constraints = p
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                PatternItem::Field(c) => Some(cx.field(c)),
+                _ => None,
+            })
+            .collect();
+        matches.push(SlotMatch { slot: 0, multi_slot: true, constraints });
+    } else {
+        for item in &p.items {
+            if let PatternItem::Slot(s) = item {
+                let known = template_slots.as_deref().unwrap_or(&[]);
+                let (slot, multi_slot) = known
+                    .iter()
+                    .position(|(n, _)| *n == s.name.text)
+                    .map_or((0, true), |i| (i, known[i].1));
+                let constraints = s.constraints.iter().map(|c| cx.field(c)).collect();
+                matches.push(SlotMatch { slot, multi_slot, constraints });
+            }
+        }
+    }
+    let PatternCx { local, captures, joins, .. } = cx;
+    for (name, _) in &local {
+        bound.insert(name.clone());
+    }
+    if let Some(b) = &p.binding {
+        bound.insert(b.text.clone());
+    }
+    PatternStep {
+        alpha: AlphaPattern { relation: p.relation.text.clone(), slots: matches, captures, locals: local.clone() },
+        joins,
+        address: p.binding.as_ref().map(|b| b.text.clone()),
+        binds: local,
+        logical,
+    }
+}

@@ -1,0 +1,21 @@
+; Joins on shared variables, tests across patterns, not and exists, retraction.
+(deftemplate person (slot name) (slot age) (multislot likes))
+(deftemplate pair (slot a) (slot b))
+(defrule older (person (name ?a) (age ?x)) (person (name ?b&~?a) (age ?y&:(> ?x ?y))) =>
+   (printout t ?a " is older than " ?b crlf))
+(defrule shared-like (person (name ?a) (likes $? ?l $?)) (person (name ?b&~?a) (likes $? ?l $?)) (test (neq ?a ?b)) =>
+   (printout t ?a " and " ?b " both like " ?l crlf))
+(defrule lonely (person (name ?n)) (not (pair (a ?n))) => (printout t ?n " has no pair" crlf))
+(defrule paired (person (name ?n)) (exists (pair (a ?n))) => (printout t ?n " has a pair" crlf))
+(assert (person (name ann) (age 30) (likes tea jazz)))
+(assert (person (name bob) (age 25) (likes jazz)))
+(run)
+(assert (pair (a ann) (b bob)))
+(run)
+(assert (pair (a ann) (b cid)))
+(run)
+(retract 3)
+(run)
+(retract 4)
+(agenda)
+(run)

@@ -1,0 +1,13 @@
+; Activation order among equal-salience rules that share alpha nodes and joins.
+(defrule ra (x ?) =>)
+(defrule rb (x ?) =>)
+(defrule rc (x 1) =>)
+(defrule rd (y) (x ?) =>)
+(defrule re (x ?) (y) =>)
+(assert (y))
+(assert (x 1))
+(agenda)
+(assert (x 2) (x 3))
+(agenda)
+(set-strategy breadth)
+(agenda)
