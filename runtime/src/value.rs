@@ -175,6 +175,24 @@ pub fn write_fields(f: &mut impl fmt::Write, values: &[Value]) -> fmt::Result {
     Ok(())
 }
 
+/// A value usable as a hash-map key, compared exactly ([`Value::same`]).
+#[derive(Clone, Debug)]
+pub struct ValueKey(pub Value);
+
+impl PartialEq for ValueKey {
+    fn eq(&self, other: &ValueKey) -> bool {
+        self.0.same(&other.0)
+    }
+}
+
+impl Eq for ValueKey {}
+
+impl std::hash::Hash for ValueKey {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.0.hash_into(state);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

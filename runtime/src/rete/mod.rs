@@ -7,13 +7,16 @@
 //! is empty, is matched like any other.
 
 pub mod compile;
+mod order;
 pub mod pattern;
+
+use order::InsertionOrder;
 
 use crate::agenda::{ActivationId, Agenda};
 use crate::env::Environment;
 use crate::eval::Frame;
 use crate::facts::{Fact, FactId};
-use crate::value::Value;
+use crate::value::{Value, ValueKey};
 use clipsx_lang::ast::{Expr, Term, TermKind};
 use compile::{AlphaPattern, JoinTest, PatternStep, Step};
 use std::collections::HashMap;
@@ -49,8 +52,8 @@ struct AlphaMatch {
 }
 
 struct Alpha {
-    pattern: AlphaPattern,
-    matches: Vec<MatchId>,
+    pattern: Arc<AlphaPattern>,
+    matches: InsertionOrder<MatchId>,
     /// The rule steps fed by this memory: (net, step index).
     users: Vec<(NetId, usize)>,
 }
@@ -91,14 +94,36 @@ pub struct Net {
     pub rule: Arc<str>,
     pub salience: i64,
     pub actions: Arc<Vec<Expr>>,
-    steps: Vec<Step>,
+    steps: Arc<Vec<Step>>,
     /// For each step with a pattern, its alpha memory.
     alphas: Vec<Option<AlphaId>>,
     root: TokenId,
     /// Tokens that completed each step, in creation order.
-    level: Vec<Vec<TokenId>>,
+    level: Vec<InsertionOrder<TokenId>>,
     /// Undefined or redefined: kept so ids stay valid, never matched again.
     removed: bool,
+    /// For pattern steps joined on an equality with an earlier variable: the step's alpha
+    /// matches by the value of that capture, so a partial match finds its partners directly.
+    index: Vec<Option<StepIndex>>,
+}
+
+/// Alpha matches by the value they captured for an equality join.
+struct StepIndex {
+    capture: usize,
+    var: String,
+    by_value: HashMap<ValueKey, InsertionOrder<MatchId>>,
+}
+
+impl StepIndex {
+    fn for_step(step: &Step) -> Option<StepIndex> {
+        let Step::Pattern(p) = step else { return None };
+        p.joins.iter().find_map(|j| match j {
+            JoinTest::Equal { capture, var, negated: false } => {
+                Some(StepIndex { capture: *capture, var: var.clone(), by_value: HashMap::new() })
+            }
+            _ => None,
+        })
+    }
 }
 
 #[derive(Default)]
@@ -151,10 +176,36 @@ impl Matcher {
             return (id, false);
         }
         let id = AlphaId(self.alphas.len() as u32);
-        self.alphas.push(Alpha { pattern: pattern.clone(), matches: Vec::new(), users: Vec::new() });
+        self.alphas.push(Alpha {
+            pattern: Arc::new(pattern.clone()),
+            matches: InsertionOrder::default(),
+            users: Vec::new(),
+        });
         self.alpha_by_pattern.insert(key, id);
         self.alphas_by_relation.entry(pattern.relation.clone()).or_default().push(id);
         (id, true)
+    }
+
+    fn index_insert(&mut self, net: NetId, step: usize, m: MatchId) {
+        let value = match (&self.nets[net.0 as usize].index[step], &self.matches[m.0 as usize]) {
+            (Some(ix), Some(record)) => record.captures[ix.capture].clone(),
+            _ => return,
+        };
+        if let Some(ix) = self.nets[net.0 as usize].index[step].as_mut() {
+            ix.by_value.entry(ValueKey(value)).or_default().push(m);
+        }
+    }
+
+    fn index_remove(&mut self, net: NetId, step: usize, m: MatchId, captures: &[Value]) {
+        if let Some(ix) = self.nets[net.0 as usize].index[step].as_mut() {
+            let key = ValueKey(captures[ix.capture].clone());
+            if let Some(set) = ix.by_value.get_mut(&key) {
+                set.remove(m);
+                if set.is_empty() {
+                    ix.by_value.remove(&key);
+                }
+            }
+        }
     }
 
     /// The names of the rules the matcher holds, in definition order.
@@ -211,16 +262,27 @@ impl Environment {
                 conjunction_matches: Vec::new(),
             });
             let levels = steps.len();
+            let index = steps.iter().map(StepIndex::for_step).collect();
             m.nets.push(Net {
                 rule: Arc::clone(&rule),
                 salience,
                 actions: Arc::clone(&actions),
-                steps,
+                steps: Arc::new(steps),
                 alphas,
                 root,
-                level: vec![Vec::new(); levels],
+                level: vec![InsertionOrder::default(); levels],
                 removed: false,
+                index,
             });
+            // An index of a step whose memory already holds matches starts from them.
+            let n = m.nets.len() - 1;
+            for (step, alpha) in m.nets[n].alphas.clone().into_iter().enumerate() {
+                let Some(alpha) = alpha else { continue };
+                let existing: Vec<MatchId> = m.alphas[alpha.0 as usize].matches.iter().collect();
+                for id in existing {
+                    m.index_insert(NetId(n as u32), step, id);
+                }
+            }
             self.matcher = m;
             // Fill new alpha memories from the facts already present.
             for alpha in new_alphas {
@@ -245,7 +307,7 @@ impl Environment {
 
     /// Adds `fact`'s matches to an alpha memory; with `propagate`, sends them to the rules.
     fn alpha_insert(&mut self, alpha: AlphaId, fact: &Fact, propagate: bool) {
-        let pattern = self.matcher.alphas[alpha.0 as usize].pattern.clone();
+        let pattern = Arc::clone(&self.matcher.alphas[alpha.0 as usize].pattern);
         for captures in pattern::match_fact(self, &pattern, fact) {
             let m = &mut self.matcher;
             let record = AlphaMatch { fact: fact.id, captures: captures.into(), alpha, tokens: Vec::new(), blocking: Vec::new() };
@@ -261,8 +323,11 @@ impl Environment {
             };
             m.alphas[alpha.0 as usize].matches.push(id);
             m.matches_by_fact.entry(fact.id).or_default().push(id);
+            let users = m.alphas[alpha.0 as usize].users.clone();
+            for &(net, step) in &users {
+                m.index_insert(net, step, id);
+            }
             if propagate {
-                let users = m.alphas[alpha.0 as usize].users.clone();
                 for (net, step) in users {
                     self.right_activate(net, step, id);
                 }
@@ -278,7 +343,11 @@ impl Environment {
             let record = self.matcher.matches[id.0 as usize].take().expect("live match");
             self.matcher.free_matches.push(id);
             let alpha = &mut self.matcher.alphas[record.alpha.0 as usize];
-            alpha.matches.retain(|m| *m != id);
+            alpha.matches.remove(id);
+            let users = alpha.users.clone();
+            for (net, step) in users {
+                self.matcher.index_remove(net, step, id, &record.captures);
+            }
             for token in record.tokens {
                 self.remove_token(token);
             }
@@ -295,18 +364,19 @@ impl Environment {
         match feeding_level(&n.steps, step) {
             None => vec![n.root],
             // Left memories are walked newest partial match first, as CLIPS does.
-            Some(level) => n.level[level].iter().rev().copied().collect(),
+            Some(level) => n.level[level].iter().rev().collect(),
         }
     }
 
     /// A new match reaches step `step` of `net` from its alpha memory.
     fn right_activate(&mut self, net: NetId, step: usize, m: MatchId) {
-        let kind = self.matcher.nets[net.0 as usize].steps[step].clone();
+        let steps = Arc::clone(&self.matcher.nets[net.0 as usize].steps);
+        let kind = &steps[step];
         for parent in self.left_tokens(net, step) {
             if self.matcher.tokens[parent.0 as usize].is_none() {
                 continue;
             }
-            match &kind {
+            match kind {
                 Step::Pattern(p) => {
                     if self.joins(parent, p, m) {
                         self.extend(parent, step, Some(m));
@@ -380,11 +450,22 @@ impl Environment {
             self.activate(net, token);
             return;
         }
-        let kind = n.steps[step].clone();
+        let steps = Arc::clone(&n.steps);
+        let kind = &steps[step];
         let alpha = n.alphas[step];
-        match &kind {
+        match kind {
             Step::Pattern(p) => {
-                let candidates = self.matcher.alphas[alpha.expect("pattern step").0 as usize].matches.clone();
+                let indexed = self.matcher.nets[net.0 as usize].index[step].as_ref().map(|ix| ix.var.clone());
+                let candidates: Vec<MatchId> = match indexed {
+                    Some(var) => match self.binding(token, &var) {
+                        Some(v) => {
+                            let ix = self.matcher.nets[net.0 as usize].index[step].as_ref().expect("indexed");
+                            ix.by_value.get(&ValueKey(v)).map(|s| s.iter().collect()).unwrap_or_default()
+                        }
+                        None => Vec::new(),
+                    },
+                    None => self.matcher.alphas[alpha.expect("pattern step").0 as usize].matches.iter().collect(),
+                };
                 for m in candidates {
                     if self.matcher.matches[m.0 as usize].is_some() && self.joins(token, p, m) {
                         self.extend(token, step, Some(m));
@@ -392,7 +473,8 @@ impl Environment {
                 }
             }
             Step::Not(p) | Step::Exists(p) => {
-                let candidates = self.matcher.alphas[alpha.expect("pattern step").0 as usize].matches.clone();
+                let candidates: Vec<MatchId> =
+                    self.matcher.alphas[alpha.expect("pattern step").0 as usize].matches.iter().collect();
                 let mut count = 0;
                 let mut blocked_by = Vec::new();
                 for m in candidates {
@@ -537,7 +619,7 @@ impl Environment {
         }
         let n = &mut self.matcher.nets[token.net.0 as usize];
         if let Some(step) = token.step {
-            n.level[step].retain(|t| *t != id);
+            n.level[step].remove(id);
         }
         if let Some(parent) = token.parent {
             if let Some(p) = self.matcher.tokens[parent.0 as usize].as_mut() {
