@@ -65,14 +65,12 @@ impl Environment {
         while limit.is_none_or(|l| l < 0 || fired < l) {
             let Some(activation) = self.matcher.agenda.pop() else { break };
             fired += 1;
-            if let Some(token) = self.matcher_token_mut(activation.token) {
-                *token = None;
-            }
+            self.fired(activation.token, activation.id);
             if self.watch.rules {
                 let line = format!("FIRE {fired:>4} {}: {}\n", activation.rule, activation.basis);
                 self.write("wtrace", &line);
             }
-            let mut frame = self.token_frame(activation.token, None);
+            let mut frame = self.token_frame(activation.token);
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             match self.eval_actions(&actions, &mut frame) {

@@ -40,6 +40,36 @@ pub struct SlotMatch {
     pub constraints: Vec<FieldConstraint>,
 }
 
+impl AlphaPattern {
+    /// What CLIPS's pattern network would make of this pattern: its tests in written order,
+    /// without the variables that only bind. Patterns with the same signature share one CLIPS
+    /// pattern node, which decides the order facts reach rules in.
+    pub fn signature(&self) -> String {
+        let mut sig = self.relation.clone();
+        for slot in &self.slots {
+            let tests: Vec<String> = slot
+                .constraints
+                .iter()
+                .map(|c| {
+                    let mut t = String::new();
+                    for test in c.require.iter().chain(c.alternatives.iter().flatten()) {
+                        if *test != FieldTest::Any {
+                            t.push_str(&format!("{test:?}"));
+                        }
+                    }
+                    format!("{}{}", if c.multi { "$" } else { "" }, t)
+                })
+                .collect();
+            if slot.multi_slot {
+                sig.push_str(&format!(" [{}:{}]", slot.slot, tests.join(",")));
+            } else if tests.iter().any(|t| !t.is_empty()) {
+                sig.push_str(&format!(" ({}:{})", slot.slot, tests.join(",")));
+            }
+        }
+        sig
+    }
+}
+
 /// A pattern as the alpha level matches it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AlphaPattern {

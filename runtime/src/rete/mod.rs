@@ -1,16 +1,20 @@
-//! The matcher: alpha memories (facts matched against single patterns) shared between rules,
-//! and for each rule (each `or` disjunct) a chain of joins whose partial matches (tokens)
-//! refer to facts, never copy them. Retracting a fact walks the tokens built from its
-//! matches.
+//! The matcher, a Rete network organised as CLIPS organises its own, so that activations are
+//! created in CLIPS's order (docs/research/clips-activation-order.md):
 //!
-//! Every rule has a root token, so a rule whose left-hand side starts with `not` or `test`, or
-//! is empty, is matched like any other.
+//! * **Alpha memories** hold the matches of facts against single patterns, shared by every
+//!   identical pattern; oldest match first.
+//! * **Joins** form a tree: rules share the joins of a common prefix of conditional elements.
+//!   Each join keeps the partial matches (tokens) that passed it; a token refers to its parent
+//!   token and to one alpha match, never to copies of facts.
+//! * Every list of successors (a join's children, an alpha memory's entry joins) is newest
+//!   first; a left memory is walked newest token first, an alpha memory oldest match first.
+//!
+//! The root token (no CE matched yet) feeds every rule's first join, so rules whose left-hand
+//! side starts with `not` or `test`, or is empty, are matched like any other.
 
 pub mod compile;
 mod order;
 pub mod pattern;
-
-use order::InsertionOrder;
 
 use crate::agenda::{ActivationId, Agenda};
 use crate::env::Environment;
@@ -19,92 +23,102 @@ use crate::facts::{Fact, FactId};
 use crate::value::{Value, ValueKey};
 use clipsx_lang::ast::{Expr, Term, TermKind};
 use compile::{AlphaPattern, JoinTest, PatternStep, Step};
+use order::InsertionOrder;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct AlphaId(u32);
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct NetId(u32);
-
-impl NetId {
-    pub fn index(self) -> usize {
-        self.0 as usize
-    }
+macro_rules! id_type {
+    ($($name:ident),*) => {$(
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub struct $name(u32);
+        impl $name {
+            pub fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+    )*};
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct TokenId(u32);
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct MatchId(u32);
+id_type!(AlphaId, JoinId, NetId, TokenId, MatchId);
 
 /// One match of a fact against an alpha pattern.
 struct AlphaMatch {
     fact: FactId,
     captures: Arc<[Value]>,
     alpha: AlphaId,
-    /// Tokens built on this match (positive steps).
+    /// Tokens built on this match.
     tokens: Vec<TokenId>,
-    /// Tokens whose not/exists step this match satisfies.
-    blocking: Vec<TokenId>,
+    /// (token, join) pairs whose not/exists join this match satisfies.
+    blocking: Vec<(TokenId, JoinId)>,
 }
 
 struct Alpha {
     pattern: Arc<AlphaPattern>,
+    /// Alphas whose patterns CLIPS would test with one pattern node share a group.
+    group: usize,
     matches: InsertionOrder<MatchId>,
-    /// The rule steps fed by this memory: (net, step index).
-    users: Vec<(NetId, usize)>,
+    /// The joins fed by this memory, newest first.
+    entries: Vec<JoinId>,
 }
 
-/// A partial match: the root (no step matched), or a step's match on top of its parent.
+/// What a join does.
+enum JoinKind {
+    Positive(PatternStep),
+    Not(PatternStep),
+    Exists(PatternStep),
+    Test(Expr),
+    /// Closes a negated conjunction: its right input is the sub-chain ending at `last`.
+    NotAll,
+}
+
+/// Where a join sends the tokens that pass it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Child {
+    Join(JoinId),
+    /// A rule's terminal: an activation per token.
+    Terminal(NetId),
+    /// The end of a negated conjunction's sub-chain: the token blocks its owner at this
+    /// closing join.
+    Closes(JoinId),
+}
+
+struct Join {
+    parent: Option<JoinId>,
+    kind: Arc<JoinKind>,
+    alpha: Option<AlphaId>,
+    /// Newest first.
+    children: Vec<Child>,
+    /// Tokens that passed this join, oldest first.
+    memory: InsertionOrder<TokenId>,
+    /// Alpha matches by the value of an equality join's capture.
+    index: Option<StepIndex>,
+    /// For not, exists and negated conjunctions: per left token, how many matches satisfy it.
+    counts: HashMap<TokenId, u32>,
+    /// What makes two joins the same (for sharing).
+    key: String,
+}
+
+/// A partial match: the root, or a join passed on top of its parent token.
 struct Token {
     parent: Option<TokenId>,
-    /// The step this token completes (`None` for the root).
-    step: Option<usize>,
+    join: Option<JoinId>,
     matched: Option<MatchId>,
-    net: NetId,
     children: Vec<TokenId>,
-    /// For the token a not/exists step tests: how many matches satisfy the step.
-    blockers: u32,
-    /// The matches counted in `blockers`.
-    blocked_by: Vec<MatchId>,
-    activation: Option<ActivationId>,
-    /// For a complete match of a negated conjunction's sub-chain: the token it blocks and
-    /// the index of the conjunction's closing step.
-    counts_for: Option<(TokenId, usize)>,
-    /// For a token entering negated conjunctions: for each (by the index of its opening
-    /// step), how many complete matches its sub-chain has.
-    conjunction_matches: Vec<(usize, u32)>,
+    /// The not/exists matches counted for this token, with their join.
+    blocked_by: Vec<(MatchId, JoinId)>,
+    activations: Vec<ActivationId>,
+    /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join).
+    counts_for: Option<(TokenId, JoinId)>,
 }
 
-impl Token {
-    fn conjunction_count(&mut self, begin: usize) -> &mut u32 {
-        if let Some(i) = self.conjunction_matches.iter().position(|(b, _)| *b == begin) {
-            return &mut self.conjunction_matches[i].1;
-        }
-        self.conjunction_matches.push((begin, 0));
-        &mut self.conjunction_matches.last_mut().expect("just pushed").1
-    }
-}
-
-/// The compiled form of one rule disjunct.
+/// One rule disjunct.
 pub struct Net {
     pub rule: Arc<str>,
     pub salience: i64,
     pub actions: Arc<Vec<Expr>>,
-    steps: Arc<Vec<Step>>,
-    /// For each step with a pattern, its alpha memory.
-    alphas: Vec<Option<AlphaId>>,
-    root: TokenId,
-    /// Tokens that completed each step, in creation order.
-    level: Vec<InsertionOrder<TokenId>>,
-    /// Undefined or redefined: kept so ids stay valid, never matched again.
+    /// The join the terminal hangs from (`None`: the root).
+    last: Option<JoinId>,
     removed: bool,
-    /// For pattern steps joined on an equality with an earlier variable: the step's alpha
-    /// matches by the value of that capture, so a partial match finds its partners directly.
-    index: Vec<Option<StepIndex>>,
 }
 
 /// Alpha matches by the value they captured for an equality join.
@@ -114,90 +128,165 @@ struct StepIndex {
     by_value: HashMap<ValueKey, InsertionOrder<MatchId>>,
 }
 
-impl StepIndex {
-    fn for_step(step: &Step) -> Option<StepIndex> {
-        let Step::Pattern(p) = step else { return None };
-        p.joins.iter().find_map(|j| match j {
-            JoinTest::Equal { capture, var, negated: false } => {
-                Some(StepIndex { capture: *capture, var: var.clone(), by_value: HashMap::new() })
-            }
-            _ => None,
-        })
-    }
-}
-
-#[derive(Default)]
 pub struct Matcher {
     alphas: Vec<Alpha>,
     alpha_by_pattern: HashMap<String, AlphaId>,
     alphas_by_relation: HashMap<String, Vec<AlphaId>>,
+    /// Pattern-node groups by signature, numbered in creation order.
+    groups: HashMap<String, usize>,
     matches: Vec<Option<AlphaMatch>>,
     free_matches: Vec<MatchId>,
     matches_by_fact: HashMap<FactId, Vec<MatchId>>,
+    joins: Vec<Join>,
+    /// The root's children: first joins and the terminals of rules without CEs.
+    root_children: Vec<Child>,
     tokens: Vec<Option<Token>>,
     free_tokens: Vec<TokenId>,
+    root: TokenId,
     pub(crate) nets: Vec<Net>,
     pub(crate) agenda: Agenda,
-    /// While whole subtrees are dropped (reset, rule removal), a negated conjunction that
-    /// loses its matches must not pass again.
+    /// While subtrees are dropped wholesale (reset, rule removal), negated conjunctions that
+    /// lose their matches do not pass again.
     dropping: bool,
+}
+
+impl Default for Matcher {
+    fn default() -> Matcher {
+        let root = Token {
+            parent: None,
+            join: None,
+            matched: None,
+            children: Vec::new(),
+            blocked_by: Vec::new(),
+            activations: Vec::new(),
+            counts_for: None,
+        };
+        Matcher {
+            alphas: Vec::new(),
+            alpha_by_pattern: HashMap::new(),
+            alphas_by_relation: HashMap::new(),
+            groups: HashMap::new(),
+            matches: Vec::new(),
+            free_matches: Vec::new(),
+            matches_by_fact: HashMap::new(),
+            joins: Vec::new(),
+            root_children: Vec::new(),
+            tokens: vec![Some(root)],
+            free_tokens: Vec::new(),
+            root: TokenId(0),
+            nets: Vec::new(),
+            agenda: Agenda::default(),
+            dropping: false,
+        }
+    }
 }
 
 impl Matcher {
     fn token(&self, id: TokenId) -> &Token {
-        self.tokens[id.0 as usize].as_ref().expect("live token")
+        self.tokens[id.index()].as_ref().expect("live token")
     }
 
     fn token_mut(&mut self, id: TokenId) -> &mut Token {
-        self.tokens[id.0 as usize].as_mut().expect("live token")
+        self.tokens[id.index()].as_mut().expect("live token")
     }
 
-    fn new_token(&mut self, t: Token) -> TokenId {
-        match self.free_tokens.pop() {
-            Some(id) => {
-                self.tokens[id.0 as usize] = Some(t);
-                id
-            }
-            None => {
-                self.tokens.push(Some(t));
-                TokenId(self.tokens.len() as u32 - 1)
-            }
-        }
+    fn live(&self, id: TokenId) -> bool {
+        self.tokens[id.index()].is_some()
     }
 
     fn alpha_match(&self, id: MatchId) -> &AlphaMatch {
-        self.matches[id.0 as usize].as_ref().expect("live match")
+        self.matches[id.index()].as_ref().expect("live match")
     }
 
-    /// The alpha memory for `pattern`, shared with every identical pattern.
-    fn alpha_for(&mut self, pattern: &AlphaPattern) -> (AlphaId, bool) {
+    /// The alpha memory for `pattern`, shared with every identical pattern. `group` is the
+    /// signature of the CLIPS pattern node it stands for.
+    fn alpha_for(&mut self, pattern: &AlphaPattern, group: String) -> AlphaId {
         let key = format!("{pattern:?}");
         if let Some(&id) = self.alpha_by_pattern.get(&key) {
-            return (id, false);
+            return id;
         }
         let id = AlphaId(self.alphas.len() as u32);
+        let next_group = self.groups.len();
+        let group = *self.groups.entry(group).or_insert(next_group);
         self.alphas.push(Alpha {
             pattern: Arc::new(pattern.clone()),
+            group,
             matches: InsertionOrder::default(),
-            users: Vec::new(),
+            entries: Vec::new(),
         });
         self.alpha_by_pattern.insert(key, id);
         self.alphas_by_relation.entry(pattern.relation.clone()).or_default().push(id);
+        id
+    }
+
+    fn children_of(&mut self, parent: Option<JoinId>) -> &mut Vec<Child> {
+        match parent {
+            Some(j) => &mut self.joins[j.index()].children,
+            None => &mut self.root_children,
+        }
+    }
+
+    /// The join `kind` under `parent`: an existing one when `share` and one is the same,
+    /// else a new one put first among the parent's children (or at position `at`).
+    fn join_for(&mut self, parent: Option<JoinId>, kind: JoinKind, alpha: Option<AlphaId>, share: bool, at: Option<usize>) -> (JoinId, bool) {
+        let key = match &kind {
+            JoinKind::Positive(p) => format!("P{p:?}"),
+            JoinKind::Not(p) => format!("N{p:?}"),
+            JoinKind::Exists(p) => format!("E{p:?}"),
+            JoinKind::Test(e) => format!("T{e:?}"),
+            JoinKind::NotAll => String::from("NAND"),
+        };
+        if share && !matches!(kind, JoinKind::NotAll) {
+            // The newest matching child is reused.
+            let candidates: Vec<JoinId> = self
+                .children_of(parent)
+                .iter()
+                .filter_map(|c| if let Child::Join(j) = c { Some(*j) } else { None })
+                .collect();
+            if let Some(j) = candidates.into_iter().find(|j| self.joins[j.index()].key == key) {
+                return (j, false);
+            }
+        }
+        let index = match &kind {
+            JoinKind::Positive(p) => StepIndex::for_pattern(p),
+            _ => None,
+        };
+        let id = JoinId(self.joins.len() as u32);
+        self.joins.push(Join {
+            parent,
+            kind: Arc::new(kind),
+            alpha,
+            children: Vec::new(),
+            memory: InsertionOrder::default(),
+            index,
+            counts: HashMap::new(),
+            key,
+        });
+        let children = self.children_of(parent);
+        let at = at.unwrap_or(0).min(children.len());
+        children.insert(at, Child::Join(id));
+        if let Some(a) = alpha {
+            self.alphas[a.index()].entries.insert(0, id);
+            let existing: Vec<MatchId> = self.alphas[a.index()].matches.iter().collect();
+            for m in existing {
+                self.index_insert(id, m);
+            }
+        }
         (id, true)
     }
 
-    fn index_insert(&mut self, net: NetId, step: usize, m: MatchId) {
-        let value = match (&self.nets[net.0 as usize].index[step], &self.matches[m.0 as usize]) {
+    fn index_insert(&mut self, join: JoinId, m: MatchId) {
+        let value = match (&self.joins[join.index()].index, &self.matches[m.index()]) {
             (Some(ix), Some(record)) => record.captures[ix.capture].clone(),
             _ => return,
         };
-        if let Some(ix) = self.nets[net.0 as usize].index[step].as_mut() {
+        if let Some(ix) = self.joins[join.index()].index.as_mut() {
             ix.by_value.entry(ValueKey(value)).or_default().push(m);
         }
     }
 
-    fn index_remove(&mut self, net: NetId, step: usize, m: MatchId, captures: &[Value]) {
-        if let Some(ix) = self.nets[net.0 as usize].index[step].as_mut() {
+    fn index_remove(&mut self, join: JoinId, m: MatchId, captures: &[Value]) {
+        if let Some(ix) = self.joins[join.index()].index.as_mut() {
             let key = ValueKey(captures[ix.capture].clone());
             if let Some(set) = ix.by_value.get_mut(&key) {
                 set.remove(m);
@@ -220,100 +309,183 @@ impl Matcher {
     }
 }
 
-impl Environment {
-    /// The activation field of a token that is about to fire (cleared so that removing the
-    /// token later does not touch the agenda).
-    pub(crate) fn matcher_token_mut(&mut self, token: TokenId) -> Option<&mut Option<ActivationId>> {
-        self.matcher.tokens[token.0 as usize].as_mut().map(|t| &mut t.activation)
+impl StepIndex {
+    fn for_pattern(p: &PatternStep) -> Option<StepIndex> {
+        p.joins.iter().find_map(|j| match j {
+            JoinTest::Equal { capture, var, negated: false } => {
+                Some(StepIndex { capture: *capture, var: var.clone(), by_value: HashMap::new() })
+            }
+            _ => None,
+        })
     }
+}
 
-    /// Adds a rule's disjuncts to the matcher and matches them against the facts present.
+impl Environment {
+    /// Adds a rule's disjuncts to the network, sharing the joins of common prefixes, and
+    /// matches the new joins against what the network already holds.
     pub(crate) fn add_rule_nets(&mut self, rule: Arc<str>, salience: i64, actions: Arc<Vec<Expr>>, disjuncts: Vec<Vec<Step>>) {
         for steps in disjuncts {
-            let mut m = std::mem::take(&mut self.matcher);
-            let net = NetId(m.nets.len() as u32);
-            let mut alphas = Vec::with_capacity(steps.len());
+            let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
-            for (i, step) in steps.iter().enumerate() {
-                let pattern = match step {
-                    Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => Some(&p.alpha),
-                    _ => None,
-                };
-                alphas.push(pattern.map(|p| {
-                    let (id, new) = m.alpha_for(p);
-                    // A new rule's steps are tried before the older rules' of the same memory.
-                    m.alphas[id.0 as usize].users.insert(0, (net, i));
-                    if new {
-                        new_alphas.push(id);
-                    }
-                    id
-                }));
-            }
-            let root = m.new_token(Token {
-                parent: None,
-                step: None,
-                matched: None,
-                net,
-                children: Vec::new(),
-                blockers: 0,
-                blocked_by: Vec::new(),
-                activation: None,
-                counts_for: None,
-                conjunction_matches: Vec::new(),
-            });
-            let levels = steps.len();
-            let index = steps.iter().map(StepIndex::for_step).collect();
-            m.nets.push(Net {
-                rule: Arc::clone(&rule),
-                salience,
-                actions: Arc::clone(&actions),
-                steps: Arc::new(steps),
-                alphas,
-                root,
-                level: vec![InsertionOrder::default(); levels],
-                removed: false,
-                index,
-            });
-            // An index of a step whose memory already holds matches starts from them.
-            let n = m.nets.len() - 1;
-            for (step, alpha) in m.nets[n].alphas.clone().into_iter().enumerate() {
-                let Some(alpha) = alpha else { continue };
-                let existing: Vec<MatchId> = m.alphas[alpha.0 as usize].matches.iter().collect();
-                for id in existing {
-                    m.index_insert(NetId(n as u32), step, id);
-                }
-            }
-            self.matcher = m;
-            // Fill new alpha memories from the facts already present.
+            let (last, _) = self.build(&steps, 0..steps.len(), None, true, &mut new_joins, &mut new_alphas);
+            let net = NetId(self.matcher.nets.len() as u32);
+            self.matcher.nets.push(Net { rule: Arc::clone(&rule), salience, actions: Arc::clone(&actions), last, removed: false });
+            self.matcher.children_of(last).insert(0, Child::Terminal(net));
+            // Fill what is new from the facts and tokens already there.
             for alpha in new_alphas {
                 let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
                 for fact in facts {
                     self.alpha_insert(alpha, &fact, false);
                 }
             }
-            self.left_activate(root, 0);
+            self.prime_new(net, &new_joins);
         }
     }
 
-    /// Matches a new fact against every alpha memory of its relation and propagates.
+    /// Builds the joins for `steps[range]` under `parent`; returns the last join and whether
+    /// every join was shared.
+    fn build(
+        &mut self,
+        steps: &[Step],
+        range: std::ops::Range<usize>,
+        mut parent: Option<JoinId>,
+        mut share: bool,
+        new_joins: &mut Vec<JoinId>,
+        new_alphas: &mut Vec<AlphaId>,
+    ) -> (Option<JoinId>, bool) {
+        let mut i = range.start;
+        while i < range.end {
+            let (kind, alpha) = match &steps[i] {
+                Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => {
+                    let known = self.matcher.alpha_by_pattern.contains_key(&format!("{:?}", p.alpha));
+                    // A pattern joined to earlier ones by tests gets a pattern node of its own
+                    // in CLIPS (its alpha memory is hashed for the join).
+                    let mut group = p.alpha.signature();
+                    if !p.joins.is_empty() {
+                        group.push_str(&format!(" |{:?}", p.joins));
+                    }
+                    let a = self.matcher.alpha_for(&p.alpha, group);
+                    if !known {
+                        new_alphas.push(a);
+                    }
+                    let kind = match &steps[i] {
+                        Step::Pattern(_) => JoinKind::Positive(p.clone()),
+                        Step::Not(_) => JoinKind::Not(p.clone()),
+                        _ => JoinKind::Exists(p.clone()),
+                    };
+                    (kind, Some(a))
+                }
+                Step::Test(e) => (JoinKind::Test(e.clone()), None),
+                Step::NotAllBegin { end } => {
+                    // The sub-chain hangs from `parent`; the closing join comes right after the
+                    // joins the group added to the parent's children (so a nested group's
+                    // closing join is visited before the outer one's).
+                    let before = self.matcher.children_of(parent).len();
+                    let (last, _) = self.build(steps, i + 1..*end, parent, false, new_joins, new_alphas);
+                    let added = self.matcher.children_of(parent).len() - before;
+                    let (close, _) = self.matcher.join_for(parent, JoinKind::NotAll, None, false, Some(added));
+                    new_joins.push(close);
+                    if let Some(l) = last {
+                        self.matcher.joins[l.index()].children.insert(0, Child::Closes(close));
+                    }
+                    parent = Some(close);
+                    share = false;
+                    i = *end + 1;
+                    continue;
+                }
+                Step::NotAllEnd { .. } => unreachable!("consumed with its opening"),
+            };
+            let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
+            if new {
+                new_joins.push(join);
+                share = false;
+            }
+            parent = Some(join);
+            i += 1;
+        }
+        (parent, share)
+    }
+
+    /// Matches a new net: new joins are driven from their parents' tokens, and the terminal
+    /// from the tokens of the join it hangs from.
+    fn prime_new(&mut self, net: NetId, new_joins: &[JoinId]) {
+        let last = self.matcher.nets[net.index()].last;
+        let terminal_on_old_join = last.is_none_or(|l| !new_joins.contains(&l));
+        for &j in new_joins {
+            let parent = self.matcher.joins[j.index()].parent;
+            if parent.is_some_and(|p| new_joins.contains(&p)) {
+                continue;
+            }
+            for token in self.parent_tokens(parent) {
+                self.left_activate(j, token);
+            }
+        }
+        if terminal_on_old_join {
+            let tokens: Vec<TokenId> = match last {
+                Some(l) => self.matcher.joins[l.index()].memory.iter().collect(),
+                None => vec![self.matcher.root],
+            };
+            for t in tokens {
+                self.activate(net, t);
+            }
+        }
+    }
+
+    /// The tokens a join's parent holds, newest first (the root for a first join).
+    fn parent_tokens(&self, parent: Option<JoinId>) -> Vec<TokenId> {
+        match parent {
+            Some(p) => self.matcher.joins[p.index()].memory.iter().rev().collect(),
+            None => vec![self.matcher.root],
+        }
+    }
+
+    /// Matches a new fact against the alpha memories of its relation. As in CLIPS's pattern
+    /// network, newer pattern nodes come first; the alphas of one node (same tests) feed
+    /// their entry joins together, newest join first.
     pub(crate) fn match_assert(&mut self, fact: &Fact) {
         let relation = self.templates.get(fact.template).name.clone();
         let alphas = self.matcher.alphas_by_relation.get(&relation).cloned().unwrap_or_default();
-        // Newer pattern nodes are visited first.
-        for alpha in alphas.into_iter().rev() {
-            self.alpha_insert(alpha, fact, true);
+        let mut groups: Vec<(usize, Vec<AlphaId>)> = Vec::new();
+        for a in alphas {
+            let g = self.matcher.alphas[a.index()].group;
+            match groups.iter_mut().find(|(gg, _)| *gg == g) {
+                Some((_, list)) => list.push(a),
+                None => groups.push((g, vec![a])),
+            }
+        }
+        groups.sort_by(|x, y| y.0.cmp(&x.0));
+        for (_, members) in groups {
+            if let [only] = members.as_slice() {
+                self.alpha_insert(*only, fact, true);
+                continue;
+            }
+            let mut fed: Vec<(JoinId, MatchId)> = Vec::new();
+            for a in members {
+                for m in self.alpha_insert(a, fact, false) {
+                    for &j in &self.matcher.alphas[a.index()].entries {
+                        fed.push((j, m));
+                    }
+                }
+            }
+            // Newest join first; a join's matches in the order they were found.
+            fed.sort_by(|x, y| y.0.cmp(&x.0));
+            for (j, m) in fed {
+                self.right_activate(j, m);
+            }
         }
     }
 
-    /// Adds `fact`'s matches to an alpha memory; with `propagate`, sends them to the rules.
-    fn alpha_insert(&mut self, alpha: AlphaId, fact: &Fact, propagate: bool) {
-        let pattern = Arc::clone(&self.matcher.alphas[alpha.0 as usize].pattern);
+    /// Adds `fact`'s matches to an alpha memory; with `propagate`, sends each into the
+    /// memory's entry joins. Returns the new matches.
+    fn alpha_insert(&mut self, alpha: AlphaId, fact: &Fact, propagate: bool) -> Vec<MatchId> {
+        let pattern = Arc::clone(&self.matcher.alphas[alpha.index()].pattern);
+        let mut created = Vec::new();
         for captures in pattern::match_fact(self, &pattern, fact) {
             let m = &mut self.matcher;
             let record = AlphaMatch { fact: fact.id, captures: captures.into(), alpha, tokens: Vec::new(), blocking: Vec::new() };
             let id = match m.free_matches.pop() {
                 Some(id) => {
-                    m.matches[id.0 as usize] = Some(record);
+                    m.matches[id.index()] = Some(record);
                     id
                 }
                 None => {
@@ -321,78 +493,68 @@ impl Environment {
                     MatchId(m.matches.len() as u32 - 1)
                 }
             };
-            m.alphas[alpha.0 as usize].matches.push(id);
+            m.alphas[alpha.index()].matches.push(id);
             m.matches_by_fact.entry(fact.id).or_default().push(id);
-            let users = m.alphas[alpha.0 as usize].users.clone();
-            for &(net, step) in &users {
-                m.index_insert(net, step, id);
+            let entries = m.alphas[alpha.index()].entries.clone();
+            for &j in &entries {
+                m.index_insert(j, id);
             }
+            created.push(id);
             if propagate {
-                for (net, step) in users {
-                    self.right_activate(net, step, id);
+                for j in entries {
+                    self.right_activate(j, id);
                 }
             }
         }
+        created
     }
 
-    /// Removes a retracted fact's matches, the tokens built on them, and lets the tokens
-    /// they blocked through.
+    /// Removes a retracted fact's matches, the tokens built on them, and lets through the
+    /// tokens they blocked.
     pub(crate) fn match_retract(&mut self, fact: FactId) {
         let Some(ids) = self.matcher.matches_by_fact.remove(&fact) else { return };
         for id in ids {
-            let record = self.matcher.matches[id.0 as usize].take().expect("live match");
+            let record = self.matcher.matches[id.index()].take().expect("live match");
             self.matcher.free_matches.push(id);
-            let alpha = &mut self.matcher.alphas[record.alpha.0 as usize];
+            let alpha = &mut self.matcher.alphas[record.alpha.index()];
             alpha.matches.remove(id);
-            let users = alpha.users.clone();
-            for (net, step) in users {
-                self.matcher.index_remove(net, step, id, &record.captures);
+            for j in alpha.entries.clone() {
+                self.matcher.index_remove(j, id, &record.captures);
             }
             for token in record.tokens {
                 self.remove_token(token);
             }
-            for token in record.blocking {
-                self.unblock(token, id);
+            for (token, join) in record.blocking {
+                self.unblock(token, join, id);
             }
         }
     }
 
-    /// The tokens that feed `step` of `net`: those of the step before it (skipping the
-    /// opening of a negated conjunction), or the root.
-    fn left_tokens(&self, net: NetId, step: usize) -> Vec<TokenId> {
-        let n = &self.matcher.nets[net.0 as usize];
-        match feeding_level(&n.steps, step) {
-            None => vec![n.root],
-            // Left memories are walked newest partial match first, as CLIPS does.
-            Some(level) => n.level[level].iter().rev().collect(),
-        }
-    }
-
-    /// A new match reaches step `step` of `net` from its alpha memory.
-    fn right_activate(&mut self, net: NetId, step: usize, m: MatchId) {
-        let steps = Arc::clone(&self.matcher.nets[net.0 as usize].steps);
-        let kind = &steps[step];
-        for parent in self.left_tokens(net, step) {
-            if self.matcher.tokens[parent.0 as usize].is_none() {
+    /// A new alpha match reaches join `j` from the right.
+    fn right_activate(&mut self, j: JoinId, m: MatchId) {
+        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
+        let parent = self.matcher.joins[j.index()].parent;
+        for left in self.parent_tokens(parent) {
+            if !self.matcher.live(left) || self.matcher.matches[m.index()].is_none() {
                 continue;
             }
-            match kind {
-                Step::Pattern(p) => {
-                    if self.joins(parent, p, m) {
-                        self.extend(parent, step, Some(m));
+            match &*kind {
+                JoinKind::Positive(p) => {
+                    if self.joins(left, p, m) {
+                        self.pass(j, left, Some(m));
                     }
                 }
-                Step::Not(p) | Step::Exists(p) => {
-                    if self.joins(parent, p, m) {
-                        self.matcher.matches[m.0 as usize].as_mut().expect("live").blocking.push(parent);
-                        let t = self.matcher.token_mut(parent);
-                        t.blocked_by.push(m);
-                        t.blockers += 1;
-                        if t.blockers == 1 {
-                            match kind {
-                                Step::Not(_) => self.remove_child_at(parent, step),
+                JoinKind::Not(p) | JoinKind::Exists(p) => {
+                    if self.joins(left, p, m) {
+                        self.matcher.matches[m.index()].as_mut().expect("live").blocking.push((left, j));
+                        self.matcher.token_mut(left).blocked_by.push((m, j));
+                        let count = self.matcher.joins[j.index()].counts.entry(left).or_insert(0);
+                        *count += 1;
+                        if *count == 1 {
+                            match &*kind {
+                                JoinKind::Not(_) => self.remove_child_at(left, j),
                                 _ => {
-                                    self.extend(parent, step, None);
+                                    self.pass(j, left, None);
                                 }
                             }
                         }
@@ -403,33 +565,193 @@ impl Environment {
         }
     }
 
-    /// Removes the root-level matches of the rules CLIPS primes at `(reset)` (no pattern, a
-    /// leading `test`, a leading `not`), as the first step of a reset.
-    pub(crate) fn unprime_roots(&mut self) {
-        for i in 0..self.matcher.nets.len() {
-            let n = &self.matcher.nets[i];
-            if n.removed || !primed_at_reset(&n.steps) {
-                continue;
+    /// Token `left` (which passed `j`'s parent) reaches join `j`.
+    fn left_activate(&mut self, j: JoinId, left: TokenId) {
+        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
+        match &*kind {
+            JoinKind::Positive(p) => {
+                for m in self.candidates(j, left) {
+                    if self.matcher.matches[m.index()].is_some() && self.joins(left, p, m) {
+                        self.pass(j, left, Some(m));
+                    }
+                }
             }
-            let root = n.root;
-            self.drop_children(root);
+            JoinKind::Not(p) | JoinKind::Exists(p) => {
+                let mut count = 0;
+                for m in self.candidates(j, left) {
+                    if self.joins(left, p, m) {
+                        self.matcher.matches[m.index()].as_mut().expect("live").blocking.push((left, j));
+                        self.matcher.token_mut(left).blocked_by.push((m, j));
+                        count += 1;
+                    }
+                }
+                self.matcher.joins[j.index()].counts.insert(left, count);
+                let passes = match &*kind {
+                    JoinKind::Not(_) => count == 0,
+                    _ => count > 0,
+                };
+                if passes {
+                    self.pass(j, left, None);
+                }
+            }
+            JoinKind::Test(expr) => {
+                let mut frame = self.token_frame(left);
+                if self.eval(expr, &mut frame).map(|v| v.is_true()).unwrap_or(false) {
+                    self.pass(j, left, None);
+                }
+            }
+            JoinKind::NotAll => {
+                // The sub-chain ran first (it comes first among the parent's children).
+                let count = self.matcher.joins[j.index()].counts.get(&left).copied().unwrap_or(0);
+                if count == 0 {
+                    self.pass(j, left, None);
+                }
+            }
         }
     }
 
-    /// Removes every descendant of `token` without letting negated conjunctions pass again.
-    fn drop_children(&mut self, token: TokenId) {
-        self.matcher.dropping = true;
-        let children = self.matcher.token(token).children.clone();
+    /// The alpha matches worth testing for `left` at join `j`: by the equality index when
+    /// there is one, else the whole memory, oldest first.
+    fn candidates(&self, j: JoinId, left: TokenId) -> Vec<MatchId> {
+        let join = &self.matcher.joins[j.index()];
+        if let Some(ix) = &join.index {
+            return match self.binding(left, &ix.var) {
+                Some(v) => ix.by_value.get(&ValueKey(v)).map(|s| s.iter().collect()).unwrap_or_default(),
+                None => Vec::new(),
+            };
+        }
+        self.matcher.alphas[join.alpha.expect("pattern join").index()].matches.iter().collect()
+    }
+
+    /// `left` passed join `j` (with `matched` for a positive join): the new token goes into
+    /// the join's memory and on to each child.
+    fn pass(&mut self, j: JoinId, left: TokenId, matched: Option<MatchId>) {
+        let token = self.new_token(Token {
+            parent: Some(left),
+            join: Some(j),
+            matched,
+            children: Vec::new(),
+            blocked_by: Vec::new(),
+            activations: Vec::new(),
+            counts_for: None,
+        });
+        self.matcher.token_mut(left).children.push(token);
+        self.matcher.joins[j.index()].memory.push(token);
+        if let Some(m) = matched {
+            self.matcher.matches[m.index()].as_mut().expect("live").tokens.push(token);
+        }
+        let children = self.matcher.joins[j.index()].children.clone();
+        for child in children {
+            if !self.matcher.live(token) {
+                break;
+            }
+            match child {
+                Child::Join(c) => self.left_activate(c, token),
+                Child::Terminal(net) => self.activate(net, token),
+                Child::Closes(c) => self.closes(c, token),
+            }
+        }
+    }
+
+    fn new_token(&mut self, t: Token) -> TokenId {
+        match self.matcher.free_tokens.pop() {
+            Some(id) => {
+                self.matcher.tokens[id.index()] = Some(t);
+                id
+            }
+            None => {
+                self.matcher.tokens.push(Some(t));
+                TokenId(self.matcher.tokens.len() as u32 - 1)
+            }
+        }
+    }
+
+    /// `sub` completed the sub-chain of the negated conjunction closed by `c`: it blocks the
+    /// token that entered the conjunction.
+    fn closes(&mut self, c: JoinId, sub: TokenId) {
+        let level = self.matcher.joins[c.index()].parent;
+        let mut owner = sub;
+        while self.matcher.token(owner).join != level {
+            owner = self.matcher.token(owner).parent.expect("the owner is an ancestor");
+        }
+        self.matcher.token_mut(sub).counts_for = Some((owner, c));
+        let count = self.matcher.joins[c.index()].counts.entry(owner).or_insert(0);
+        *count += 1;
+        if *count == 1 {
+            self.remove_child_at(owner, c);
+        }
+    }
+
+    /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
+    /// negated conjunction whose state changed).
+    fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
+        let children = self.matcher.token(parent).children.clone();
         for c in children {
-            self.remove_token(c);
+            if self.matcher.tokens[c.index()].as_ref().is_some_and(|t| t.join == Some(j)) {
+                self.remove_token(c);
+            }
         }
-        let t = self.matcher.token_mut(token);
-        t.conjunction_matches.clear();
-        // A rule with no steps is activated by its root itself.
-        if let Some(a) = t.activation.take() {
-            self.deactivate(a);
+    }
+
+    /// Match `m`, which satisfied `token`'s not/exists join `j`, is gone.
+    fn unblock(&mut self, token: TokenId, j: JoinId, m: MatchId) {
+        let Some(t) = self.matcher.tokens[token.index()].as_mut() else { return };
+        t.blocked_by.retain(|b| *b != (m, j));
+        let count = self.matcher.joins[j.index()].counts.entry(token).or_insert(0);
+        *count = count.saturating_sub(1);
+        if *count > 0 {
+            return;
         }
-        self.matcher.dropping = false;
+        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
+        match &*kind {
+            JoinKind::Not(_) => {
+                self.pass(j, token, None);
+            }
+            JoinKind::Exists(_) => self.remove_child_at(token, j),
+            _ => {}
+        }
+    }
+
+    /// Removes a token, its descendants and their activations.
+    fn remove_token(&mut self, id: TokenId) {
+        let Some(token) = self.matcher.tokens[id.index()].take() else { return };
+        self.matcher.free_tokens.push(id);
+        for child in &token.children {
+            self.remove_token(*child);
+        }
+        for a in &token.activations {
+            self.deactivate(*a);
+        }
+        if let Some(j) = token.join {
+            let join = &mut self.matcher.joins[j.index()];
+            join.memory.remove(id);
+            join.counts.remove(&id);
+        }
+        if let Some(parent) = token.parent {
+            if let Some(p) = self.matcher.tokens[parent.index()].as_mut() {
+                p.children.retain(|c| *c != id);
+            }
+        }
+        if let Some(m) = token.matched {
+            if let Some(record) = self.matcher.matches[m.index()].as_mut() {
+                record.tokens.retain(|t| *t != id);
+            }
+        }
+        for (m, j) in &token.blocked_by {
+            if let Some(record) = self.matcher.matches[m.index()].as_mut() {
+                record.blocking.retain(|b| *b != (id, *j));
+            }
+        }
+        if let (Some((owner, c)), false) = (token.counts_for, self.matcher.dropping) {
+            // A complete match of a negated conjunction is gone: its owner may pass again.
+            if self.matcher.live(owner) {
+                let count = self.matcher.joins[c.index()].counts.entry(owner).or_insert(0);
+                *count = count.saturating_sub(1);
+                if *count == 0 {
+                    self.pass(c, owner, None);
+                }
+            }
+        }
     }
 
     /// Takes an activation off the agenda, with the watch trace.
@@ -442,203 +764,7 @@ impl Environment {
         }
     }
 
-    /// A token that completed step `step - 1` (or the root) tries step `step`.
-    fn left_activate(&mut self, token: TokenId, step: usize) {
-        let net = self.matcher.token(token).net;
-        let n = &self.matcher.nets[net.0 as usize];
-        if step == n.steps.len() {
-            self.activate(net, token);
-            return;
-        }
-        let steps = Arc::clone(&n.steps);
-        let kind = &steps[step];
-        let alpha = n.alphas[step];
-        match kind {
-            Step::Pattern(p) => {
-                let indexed = self.matcher.nets[net.0 as usize].index[step].as_ref().map(|ix| ix.var.clone());
-                let candidates: Vec<MatchId> = match indexed {
-                    Some(var) => match self.binding(token, &var) {
-                        Some(v) => {
-                            let ix = self.matcher.nets[net.0 as usize].index[step].as_ref().expect("indexed");
-                            ix.by_value.get(&ValueKey(v)).map(|s| s.iter().collect()).unwrap_or_default()
-                        }
-                        None => Vec::new(),
-                    },
-                    None => self.matcher.alphas[alpha.expect("pattern step").0 as usize].matches.iter().collect(),
-                };
-                for m in candidates {
-                    if self.matcher.matches[m.0 as usize].is_some() && self.joins(token, p, m) {
-                        self.extend(token, step, Some(m));
-                    }
-                }
-            }
-            Step::Not(p) | Step::Exists(p) => {
-                let candidates: Vec<MatchId> =
-                    self.matcher.alphas[alpha.expect("pattern step").0 as usize].matches.iter().collect();
-                let mut count = 0;
-                let mut blocked_by = Vec::new();
-                for m in candidates {
-                    if self.joins(token, p, m) {
-                        self.matcher.matches[m.0 as usize].as_mut().expect("live").blocking.push(token);
-                        blocked_by.push(m);
-                        count += 1;
-                    }
-                }
-                let t = self.matcher.token_mut(token);
-                t.blockers = count;
-                t.blocked_by = blocked_by;
-                let passes = match kind {
-                    Step::Not(_) => count == 0,
-                    _ => count > 0,
-                };
-                if passes {
-                    self.extend(token, step, None);
-                }
-            }
-            Step::Test(expr) => {
-                let mut frame = self.token_frame(token, None);
-                if self.eval(expr, &mut frame).map(|v| v.is_true()).unwrap_or(false) {
-                    self.extend(token, step, None);
-                }
-            }
-            Step::NotAllBegin { end } => {
-                // The sub-chain runs first; the token passes if it found no complete match.
-                let end = *end;
-                self.left_activate(token, step + 1);
-                let unmatched = self.matcher.tokens[token.0 as usize]
-                    .as_mut()
-                    .is_some_and(|t| *t.conjunction_count(step) == 0);
-                if unmatched {
-                    self.extend(token, end, None);
-                }
-            }
-            Step::NotAllEnd { begin } => {
-                // `token` is a complete match of the sub-chain: it blocks its owner.
-                let owner = self.owner(token, *begin);
-                self.matcher.token_mut(token).counts_for = Some((owner, *begin));
-                let count = self.matcher.token_mut(owner).conjunction_count(*begin);
-                *count += 1;
-                if *count == 1 {
-                    self.remove_child_at(owner, step);
-                }
-            }
-        }
-    }
-
-    /// The token that entered the negated conjunction opened at `begin`, above `token`.
-    fn owner(&self, token: TokenId, begin: usize) -> TokenId {
-        let net = self.matcher.token(token).net;
-        let level = feeding_level(&self.matcher.nets[net.0 as usize].steps, begin);
-        let mut current = token;
-        loop {
-            let t = self.matcher.token(current);
-            if t.step == level {
-                return current;
-            }
-            current = t.parent.expect("the owner is an ancestor");
-        }
-    }
-
-    /// Creates the token for `step` on top of `parent` and passes it on.
-    fn extend(&mut self, parent: TokenId, step: usize, matched: Option<MatchId>) -> TokenId {
-        let net = self.matcher.token(parent).net;
-        let child = self.matcher.new_token(Token {
-            parent: Some(parent),
-            step: Some(step),
-            matched,
-            net,
-            children: Vec::new(),
-            blockers: 0,
-            blocked_by: Vec::new(),
-            activation: None,
-            counts_for: None,
-            conjunction_matches: Vec::new(),
-        });
-        self.matcher.token_mut(parent).children.push(child);
-        self.matcher.nets[net.0 as usize].level[step].push(child);
-        if let Some(m) = matched {
-            self.matcher.matches[m.0 as usize].as_mut().expect("live").tokens.push(child);
-        }
-        self.left_activate(child, step + 1);
-        child
-    }
-
-    /// Removes `parent`'s child for step `step` (a not step that became blocked, an exists
-    /// step that lost its last match).
-    fn remove_child_at(&mut self, parent: TokenId, step: usize) {
-        let children = self.matcher.token(parent).children.clone();
-        for c in children {
-            if self.matcher.tokens[c.0 as usize].as_ref().is_some_and(|t| t.step == Some(step)) {
-                self.remove_token(c);
-            }
-        }
-    }
-
-    /// Match `m`, which satisfied `token`'s not/exists step, is gone.
-    fn unblock(&mut self, token: TokenId, m: MatchId) {
-        let Some(t) = self.matcher.tokens[token.0 as usize].as_mut() else { return };
-        t.blocked_by.retain(|b| *b != m);
-        t.blockers = t.blockers.saturating_sub(1);
-        if t.blockers > 0 {
-            return;
-        }
-        let net = t.net;
-        let step = t.step.map_or(0, |s| s + 1);
-        match self.matcher.nets[net.0 as usize].steps[step] {
-            Step::Not(_) => {
-                self.extend(token, step, None);
-            }
-            Step::Exists(_) => self.remove_child_at(token, step),
-            _ => {}
-        }
-    }
-
-    /// Removes a token, its descendants and their activations.
-    fn remove_token(&mut self, id: TokenId) {
-        let Some(token) = self.matcher.tokens[id.0 as usize].take() else { return };
-        self.matcher.free_tokens.push(id);
-        if let (Some((owner, begin)), false) = (token.counts_for, self.matcher.dropping) {
-            // A complete match of a negated conjunction is gone: its owner may pass again.
-            if let Some(o) = self.matcher.tokens[owner.0 as usize].as_mut() {
-                let count = o.conjunction_count(begin);
-                *count = count.saturating_sub(1);
-                if *count == 0 {
-                    let end = match self.matcher.nets[token.net.0 as usize].steps[begin] {
-                        Step::NotAllBegin { end } => end,
-                        _ => unreachable!("counts_for names an opening step"),
-                    };
-                    self.extend(owner, end, None);
-                }
-            }
-        }
-        for child in token.children {
-            self.remove_token(child);
-        }
-        if let Some(a) = token.activation {
-            self.deactivate(a);
-        }
-        let n = &mut self.matcher.nets[token.net.0 as usize];
-        if let Some(step) = token.step {
-            n.level[step].remove(id);
-        }
-        if let Some(parent) = token.parent {
-            if let Some(p) = self.matcher.tokens[parent.0 as usize].as_mut() {
-                p.children.retain(|c| *c != id);
-            }
-        }
-        if let Some(m) = token.matched {
-            if let Some(record) = self.matcher.matches[m.0 as usize].as_mut() {
-                record.tokens.retain(|t| *t != id);
-            }
-        }
-        for m in token.blocked_by {
-            if let Some(record) = self.matcher.matches[m.0 as usize].as_mut() {
-                record.blocking.retain(|t| *t != id);
-            }
-        }
-    }
-
-    /// Whether match `m` passes the join tests of pattern step `p` against `token`.
+    /// Whether match `m` passes the join tests of pattern `p` against `token`.
     fn joins(&mut self, token: TokenId, p: &PatternStep, m: MatchId) -> bool {
         if p.joins.is_empty() {
             return true;
@@ -654,28 +780,18 @@ impl Environment {
                     }
                 }
                 JoinTest::Field { capture, alternatives, .. } => {
-                    let frame = frame.get_or_insert_with(|| {
-                        let mut f = self.token_frame(token, None);
+                    if frame.is_none() {
+                        let mut f = self.token_frame(token);
                         for (name, c) in &p.alpha.locals {
                             f.set(name, captures[*c].clone());
                         }
-                        f
-                    });
-                    let value = &captures[*capture];
-                    let mut ok = false;
-                    for alt in alternatives {
-                        let mut all = true;
-                        for term in alt {
-                            if !term_matches(self, term, value, frame) {
-                                all = false;
-                                break;
-                            }
-                        }
-                        if all {
-                            ok = true;
-                            break;
-                        }
+                        frame = Some(f);
                     }
+                    let frame = frame.as_mut().expect("just made");
+                    let value = &captures[*capture];
+                    let ok = alternatives
+                        .iter()
+                        .any(|alt| alt.iter().all(|term| term_matches(self, term, value, frame)));
                     if !ok {
                         return false;
                     }
@@ -685,14 +801,13 @@ impl Environment {
         true
     }
 
-    /// The value of variable `var` bound by the steps of `token`'s chain.
+    /// The value of variable `var` bound by `token`'s chain.
     fn binding(&self, token: TokenId, var: &str) -> Option<Value> {
         let mut current = Some(token);
         while let Some(id) = current {
             let t = self.matcher.token(id);
-            if let (Some(step), Some(m)) = (t.step, t.matched) {
-                let net = &self.matcher.nets[t.net.0 as usize];
-                if let Step::Pattern(p) = &net.steps[step] {
+            if let (Some(j), Some(m)) = (t.join, t.matched) {
+                if let JoinKind::Positive(p) = &*self.matcher.joins[j.index()].kind {
                     let record = self.matcher.alpha_match(m);
                     if p.address.as_deref() == Some(var) {
                         return Some(Value::Fact(record.fact));
@@ -708,57 +823,60 @@ impl Environment {
     }
 
     /// A frame with every variable `token`'s chain binds (for tests and the actions).
-    pub(crate) fn token_frame(&self, token: TokenId, _extra: Option<()>) -> Frame {
+    pub(crate) fn token_frame(&self, token: TokenId) -> Frame {
         let mut frame = Frame::new();
-        let mut chain = Vec::new();
         let mut current = Some(token);
         while let Some(id) = current {
-            chain.push(id);
-            current = self.matcher.token(id).parent;
-        }
-        for id in chain.into_iter().rev() {
             let t = self.matcher.token(id);
-            if let (Some(step), Some(m)) = (t.step, t.matched) {
-                let net = &self.matcher.nets[t.net.0 as usize];
-                if let Step::Pattern(p) = &net.steps[step] {
+            if let (Some(j), Some(m)) = (t.join, t.matched) {
+                if let JoinKind::Positive(p) = &*self.matcher.joins[j.index()].kind {
                     let record = self.matcher.alpha_match(m);
+                    // Walking up, an earlier pattern's binding replaces a later one's: the
+                    // first binding of a variable is the one that counts.
                     for (name, c) in &p.binds {
-                        if frame.get(name).is_none() {
-                            frame.set(name, record.captures[*c].clone());
-                        }
+                        frame.set(name, record.captures[*c].clone());
                     }
                     if let Some(a) = &p.address {
                         frame.set(a, Value::Fact(record.fact));
                     }
                 }
             }
+            current = t.parent;
         }
         frame
     }
 
-    /// A complete match: an activation on the agenda.
+    /// A complete match of rule disjunct `net`: an activation on the agenda.
     fn activate(&mut self, net: NetId, token: TokenId) {
         let basis = self.basis(token);
-        let n = &self.matcher.nets[net.0 as usize];
+        let n = &self.matcher.nets[net.index()];
         let (rule, salience) = (Arc::clone(&n.rule), n.salience);
         let activation = self.matcher.agenda.add(net, token, rule, salience, basis);
-        self.matcher.token_mut(token).activation = Some(activation.id);
+        self.matcher.token_mut(token).activations.push(activation.id);
         if self.watch.activations {
             let line = format!("==> Activation {}\n", activation.line());
             self.write("wtrace", &line);
         }
     }
 
-    /// `f-1,f-2,*`: the facts of a match in step order, `*` for not and exists steps.
+    /// An activation left the agenda to fire; its token no longer refers to it.
+    pub(crate) fn fired(&mut self, token: TokenId, activation: ActivationId) {
+        if let Some(t) = self.matcher.tokens[token.index()].as_mut() {
+            t.activations.retain(|a| *a != activation);
+        }
+    }
+
+    /// `f-1,f-2,*`: the facts of a match in CE order, `*` for not, exists and negated
+    /// conjunctions.
     fn basis(&self, token: TokenId) -> String {
         let mut parts = Vec::new();
         let mut current = Some(token);
         while let Some(id) = current {
             let t = self.matcher.token(id);
-            if let Some(step) = t.step {
-                match (&self.matcher.nets[t.net.0 as usize].steps[step], t.matched) {
-                    (Step::Pattern(_), Some(m)) => parts.push(format!("f-{}", self.matcher.alpha_match(m).fact.0)),
-                    (Step::Not(_) | Step::Exists(_) | Step::NotAllEnd { .. }, _) => parts.push("*".to_string()),
+            if let Some(j) = t.join {
+                match (&*self.matcher.joins[j.index()].kind, t.matched) {
+                    (JoinKind::Positive(_), Some(m)) => parts.push(format!("f-{}", self.matcher.alpha_match(m).fact.0)),
+                    (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll, _) => parts.push("*".to_string()),
                     _ => {}
                 }
             }
@@ -773,67 +891,83 @@ impl Environment {
 
     /// Takes a rule out of the matcher (before it is redefined or undefined).
     pub(crate) fn remove_rule_nets(&mut self, rule: &str) {
-        let nets: Vec<usize> = (0..self.matcher.nets.len()).filter(|&i| &*self.matcher.nets[i].rule == rule && !self.matcher.nets[i].removed).collect();
-        for i in nets {
-            let root = self.matcher.nets[i].root;
-            self.drop_children(root);
+        for i in 0..self.matcher.nets.len() {
+            let n = &self.matcher.nets[i];
+            if n.removed || &*n.rule != rule {
+                continue;
+            }
             let net = NetId(i as u32);
-            for alpha in &mut self.matcher.alphas {
-                alpha.users.retain(|(n, _)| *n != net);
+            let last = n.last;
+            self.matcher.children_of(last).retain(|c| *c != Child::Terminal(net));
+            let on_agenda: Vec<_> = self.matcher.agenda.iter().filter(|a| a.net == net).map(|a| (a.id, a.token)).collect();
+            for (a, token) in on_agenda {
+                self.fired(token, a);
+                self.matcher.agenda.remove(a);
             }
             self.matcher.nets[i].removed = true;
         }
     }
 
-    /// Drops every token and activation and matches every rule again from its root (after
-    /// the fact base was emptied by `reset` or `clear`).
-    pub(crate) fn rematch_roots(&mut self) {
-        let roots: Vec<TokenId> = self.matcher.nets.iter().filter(|n| !n.removed).map(|n| n.root).collect();
-        for root in &roots {
-            self.drop_children(*root);
-            let r = self.matcher.token_mut(*root);
-            r.blockers = 0;
-            r.conjunction_matches.clear();
-            for m in std::mem::take(&mut r.blocked_by) {
-                if let Some(record) = self.matcher.matches[m.0 as usize].as_mut() {
-                    record.blocking.retain(|t| t != root);
-                }
+    /// The first step of `(reset)`: the root-level matches of the rules CLIPS primes (no
+    /// pattern, a leading `test`, a leading `not`) are dropped.
+    pub(crate) fn unprime_roots(&mut self) {
+        self.matcher.dropping = true;
+        let root = self.matcher.root;
+        let children = self.matcher.token(root).children.clone();
+        for c in children {
+            let primed = self.matcher.tokens[c.index()]
+                .as_ref()
+                .and_then(|t| t.join)
+                .is_some_and(|j| !matches!(*self.matcher.joins[j.index()].kind, JoinKind::Positive(_) | JoinKind::Exists(_)));
+            if primed {
+                self.remove_token(c);
             }
         }
-        // CLIPS primes rules with no pattern (or a leading test) first, then rules that start
-        // with `not`, each group newest rule first; the others wait for facts.
-        let nets = &self.matcher.nets;
-        let live = || (0..nets.len()).rev().filter(|&i| !nets[i].removed);
-        let no_pattern: Vec<usize> =
-            live().filter(|&i| matches!(nets[i].steps.first(), None | Some(Step::Test(_)))).collect();
-        let leading_not: Vec<usize> = live()
-            .filter(|&i| matches!(nets[i].steps.first(), Some(Step::Not(_) | Step::NotAllBegin { .. })))
-            .collect();
-        for i in no_pattern.into_iter().chain(leading_not) {
-            let root = self.matcher.nets[i].root;
-            self.left_activate(root, 0);
+        for a in std::mem::take(&mut self.matcher.token_mut(root).activations) {
+            self.deactivate(a);
         }
-        let _ = roots;
+        self.matcher.dropping = false;
     }
-}
 
-/// Rules with no pattern, a leading `test` or a leading `not`: matched from their root when
-/// defined and at every `(reset)`.
-fn primed_at_reset(steps: &[Step]) -> bool {
-    matches!(steps.first(), None | Some(Step::Test(_) | Step::Not(_) | Step::NotAllBegin { .. }))
-}
-
-/// The level whose tokens feed `step` (`None`: the root), skipping the openings of negated
-/// conjunctions, whose first sub-step is fed by the token entering them.
-fn feeding_level(steps: &[Step], step: usize) -> Option<usize> {
-    let mut s = step;
-    loop {
-        if s == 0 {
-            return None;
+    /// After the facts are gone: the root's counts are reset and the rules CLIPS primes are
+    /// matched from the root again, those with no pattern (or a leading `test`) first, then
+    /// those with a leading `not`, newest first within each.
+    pub(crate) fn rematch_roots(&mut self) {
+        self.matcher.dropping = true;
+        let root = self.matcher.root;
+        for c in self.matcher.token(root).children.clone() {
+            self.remove_token(c);
         }
-        match steps[s - 1] {
-            Step::NotAllBegin { .. } => s -= 1,
-            _ => return Some(s - 1),
+        for j in &mut self.matcher.joins {
+            j.counts.clear();
+        }
+        self.matcher.dropping = false;
+        let children = self.matcher.root_children.clone();
+        let no_pattern = |m: &Matcher, c: &Child| match c {
+            Child::Terminal(_) => true,
+            Child::Join(j) => matches!(*m.joins[j.index()].kind, JoinKind::Test(_)),
+            Child::Closes(_) => false,
+        };
+        for pass in [true, false] {
+            for c in &children {
+                if no_pattern(&self.matcher, c) != pass {
+                    continue;
+                }
+                match *c {
+                    Child::Terminal(net) => {
+                        if !self.matcher.nets[net.index()].removed {
+                            self.activate(net, root);
+                        }
+                    }
+                    Child::Join(j) => {
+                        let leading_not = matches!(*self.matcher.joins[j.index()].kind, JoinKind::Not(_) | JoinKind::NotAll);
+                        if pass || leading_not {
+                            self.left_activate(j, root);
+                        }
+                    }
+                    Child::Closes(_) => {}
+                }
+            }
         }
     }
 }
