@@ -6,30 +6,51 @@ use std::collections::{BTreeMap, HashMap};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ActivationId(pub u64);
 
-/// CLIPS's conflict-resolution strategies (those implemented so far).
+/// CLIPS's conflict-resolution strategies: how activations of equal salience are ordered.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Strategy {
-    /// Newest activation first among equal salience (CLIPS's default).
+    /// Newest activation first (CLIPS's default).
     #[default]
     Depth,
-    /// Oldest activation first among equal salience.
+    /// Oldest activation first.
     Breadth,
+    /// By the recency of all the matched facts (OPS5's LEX).
+    Lex,
+    /// By the recency of the fact matching the first CE, then as LEX (OPS5's MEA).
+    Mea,
+    /// More complex rules first.
+    Complexity,
+    /// Simpler rules first.
+    Simplicity,
+    /// By a random number drawn when the activation was made.
+    Random,
 }
 
 impl Strategy {
+    pub const ALL: [Strategy; 7] = [
+        Strategy::Depth,
+        Strategy::Breadth,
+        Strategy::Lex,
+        Strategy::Mea,
+        Strategy::Complexity,
+        Strategy::Simplicity,
+        Strategy::Random,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Strategy::Depth => "depth",
             Strategy::Breadth => "breadth",
+            Strategy::Lex => "lex",
+            Strategy::Mea => "mea",
+            Strategy::Complexity => "complexity",
+            Strategy::Simplicity => "simplicity",
+            Strategy::Random => "random",
         }
     }
 
     pub fn from_name(name: &str) -> Option<Strategy> {
-        match name {
-            "depth" => Some(Strategy::Depth),
-            "breadth" => Some(Strategy::Breadth),
-            _ => None,
-        }
+        Strategy::ALL.into_iter().find(|s| s.name() == name)
     }
 }
 
@@ -45,6 +66,24 @@ pub struct Activation {
     pub timetag: u64,
     /// The facts of the match as CLIPS lists them: `f-1,f-2`, `*` for not/exists.
     pub basis: String,
+    /// The time tags of the basis facts, CE by CE (0 for a `*` slot): LEX and MEA.
+    pub fact_timetags: Vec<u64>,
+    /// The rule's complexity: the complexity and simplicity strategies.
+    pub complexity: u32,
+    /// The C `rand()` drawn when the activation was made: the random strategy.
+    pub random_id: i32,
+}
+
+/// What an activation is made of, before the agenda gives it its id and time tag.
+pub struct NewActivation {
+    pub net: NetId,
+    pub token: TokenId,
+    pub rule: std::sync::Arc<str>,
+    pub salience: i64,
+    pub basis: String,
+    pub fact_timetags: Vec<u64>,
+    pub complexity: u32,
+    pub random_id: i32,
 }
 
 impl Activation {
@@ -54,7 +93,8 @@ impl Activation {
     }
 }
 
-type Key = (i64, i64, u64);
+/// Salience (negated), then the strategy's key: ascending order is firing order.
+type Key = (i64, Vec<i64>, u64);
 
 #[derive(Default)]
 pub struct Agenda {
@@ -67,20 +107,50 @@ pub struct Agenda {
 
 impl Agenda {
     fn key(&self, a: &Activation) -> Key {
-        let order = match self.strategy {
-            Strategy::Depth => -(a.timetag as i64),
-            Strategy::Breadth => a.timetag as i64,
+        let t = a.timetag as i64;
+        let lex = |k: &mut Vec<i64>| {
+            // Most recent fact first; a longer key wins over its own prefix.
+            let mut tags = a.fact_timetags.clone();
+            tags.sort_unstable_by(|x, y| y.cmp(x));
+            k.extend(tags.iter().map(|x| -(*x as i64)));
+            k.push(i64::MAX);
+            k.push(-(a.complexity as i64));
+            k.push(t);
         };
-        (-a.salience, order, a.id.0)
+        let mut k = Vec::new();
+        match self.strategy {
+            Strategy::Depth => k.push(-t),
+            Strategy::Breadth => k.push(t),
+            Strategy::Lex => lex(&mut k),
+            Strategy::Mea => {
+                k.push(-(a.fact_timetags.first().copied().unwrap_or(0) as i64));
+                lex(&mut k);
+            }
+            Strategy::Complexity => k.extend([-(a.complexity as i64), t]),
+            Strategy::Simplicity => k.extend([a.complexity as i64, t]),
+            Strategy::Random => k.extend([a.random_id as i64, t]),
+        }
+        (-a.salience, k, a.id.0)
     }
 
     /// Adds an activation; returns it (with its id and time tag).
-    pub fn add(&mut self, net: NetId, token: TokenId, rule: std::sync::Arc<str>, salience: i64, basis: String) -> Activation {
+    pub fn add(&mut self, new: NewActivation) -> Activation {
         self.next_id += 1;
         self.next_timetag += 1;
-        let a = Activation { id: ActivationId(self.next_id), net, token, rule, salience, timetag: self.next_timetag, basis };
+        let a = Activation {
+            id: ActivationId(self.next_id),
+            net: new.net,
+            token: new.token,
+            rule: new.rule,
+            salience: new.salience,
+            timetag: self.next_timetag,
+            basis: new.basis,
+            fact_timetags: new.fact_timetags,
+            complexity: new.complexity,
+            random_id: new.random_id,
+        };
         let key = self.key(&a);
-        self.keys.insert(a.id, key);
+        self.keys.insert(a.id, key.clone());
         self.ordered.insert(key, a.clone());
         a
     }
@@ -88,6 +158,11 @@ impl Agenda {
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {
         let key = self.keys.remove(&id)?;
         self.ordered.remove(&key)
+    }
+
+    /// CLIPS's activation time tag counter restarts at `(clear)`.
+    pub fn restart_timetags(&mut self) {
+        self.next_timetag = 0;
     }
 
     /// The activation that fires next, removed from the agenda.
@@ -120,7 +195,7 @@ impl Agenda {
         self.keys.clear();
         for a in all {
             let key = self.key(&a);
-            self.keys.insert(a.id, key);
+            self.keys.insert(a.id, key.clone());
             self.ordered.insert(key, a);
         }
     }

@@ -148,6 +148,8 @@ pub struct Environment {
     pub(crate) matcher: crate::rete::Matcher,
     /// Set by `(halt)`: the running `run` stops after the current rule.
     pub(crate) halted: bool,
+    /// The C `rand()` stream `(random)`, `(seed)` and the random strategy share.
+    pub rand: crate::random::CRand,
     pub(crate) watch: Watch,
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
@@ -181,6 +183,7 @@ impl Environment {
             facts: FactStore::new(),
             matcher: crate::rete::Matcher::default(),
             halted: false,
+            rand: crate::random::CRand::default(),
             watch: Watch::default(),
             rules: Table::default(),
             deffacts: Table::default(),

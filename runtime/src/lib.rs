@@ -12,6 +12,7 @@ pub mod eval;
 pub mod facts;
 pub mod function;
 pub mod load;
+pub mod random;
 pub mod rete;
 pub mod router;
 pub mod value;

@@ -8,6 +8,8 @@ use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 const NUMBERS: ArgTypes = ArgTypes::all(Types::NUMBER);
 
 pub fn install(r: &mut Registry) {
+    r.strict_typed("random", Arity::between(0, 2), ArgTypes::all(Types::INTEGER), random);
+    r.strict_typed("seed", Arity::exactly(1), ArgTypes::all(Types::INTEGER), seed);
     r.strict_typed("+", Arity::at_least(2), NUMBERS, add);
     r.strict_typed("-", Arity::at_least(2), NUMBERS, subtract);
     r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply);
@@ -129,4 +131,30 @@ fn not_equal(env: &mut Environment, args: &Args) -> Eval {
         result &= ordering(first, next) != std::cmp::Ordering::Equal;
     }
     Ok(Value::boolean(result))
+}
+
+/// `(random [<start> <end>])`: C's `rand()`, or `start + rand() % (end - start + 1)`.
+fn random(env: &mut Environment, args: &Args) -> Eval {
+    let r = env.rand.next() as i64;
+    match args.values.as_slice() {
+        [Value::Integer(lo), Value::Integer(hi)] => {
+            if hi < lo {
+                return Err(env.error(
+                    ErrorId::new("ARGACCES", 3),
+                    "Function 'random' expected argument #1 to be less than or equal to argument #2.",
+                ));
+            }
+            Ok(Value::Integer(lo + r % (hi - lo + 1)))
+        }
+        [] => Ok(Value::Integer(r)),
+        _ => Err(env.error(ErrorId::new("ARGACCES", 1), "Function 'random' expected exactly 0 or 2 arguments.")),
+    }
+}
+
+/// `(seed <n>)`: C's `srand(n)`.
+fn seed(env: &mut Environment, args: &Args) -> Eval {
+    if let Value::Integer(n) = args.get(0) {
+        env.rand = clipsx_runtime::random::CRand::new(*n as u32);
+    }
+    Ok(Value::Void)
 }

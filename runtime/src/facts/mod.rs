@@ -45,12 +45,17 @@ impl Fact {
                 }
             }
         } else {
-            let mut elided = false;
+            // With `only`, each run of slots left out shows as one ` ...`, where it is.
+            let mut in_elision = false;
             for (i, (slot, value)) in template.slots.iter().zip(&self.fields).enumerate() {
                 if only.is_some_and(|o| !o.contains(&i)) {
-                    elided = true;
+                    if !in_elision {
+                        out.push_str(" ...");
+                        in_elision = true;
+                    }
                     continue;
                 }
+                in_elision = false;
                 out.push_str(" (");
                 out.push_str(&slot.name);
                 match value {
@@ -64,9 +69,6 @@ impl Fact {
                     }
                 }
                 out.push(')');
-            }
-            if elided {
-                out.push_str(" ...");
             }
         }
         out.push(')');

@@ -117,5 +117,6 @@ impl FactStore {
         self.facts.clear();
         self.by_key.clear();
         self.next_index = 1;
+        self.next_timetag = 1;
     }
 }

@@ -216,6 +216,63 @@ fn plan_ces(
     Ok(())
 }
 
+/// A rule disjunct's complexity, as the complexity, simplicity and lex strategies use it: one
+/// per pattern, constant test, compared variable and top-level call in a test.
+pub fn complexity(steps: &[Step]) -> u32 {
+    let mut total = 0;
+    for (i, step) in steps.iter().enumerate() {
+        match step {
+            Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => total += pattern_complexity(p),
+            Step::Test(e) => total += calls(e) + u32::from(i == 0),
+            Step::NotAllBegin { .. } | Step::NotAllEnd { .. } => {}
+        }
+    }
+    total
+}
+
+fn pattern_complexity(p: &PatternStep) -> u32 {
+    let mut total = 1;
+    for slot in &p.alpha.slots {
+        for c in &slot.constraints {
+            for t in c.require.iter().chain(c.alternatives.iter().flatten()) {
+                total += match t {
+                    FieldTest::Constant(..) | FieldTest::SameAs(..) => 1,
+                    FieldTest::Predicate(e, _) | FieldTest::ReturnValue(e, _) => calls(e),
+                    FieldTest::Any => 0,
+                };
+            }
+        }
+    }
+    for j in &p.joins {
+        total += match j {
+            JoinTest::Equal { .. } => 1,
+            JoinTest::Field { alternatives, .. } => alternatives
+                .iter()
+                .flatten()
+                .map(|t| match &t.kind {
+                    TermKind::Literal(_) | TermKind::Variable(_) | TermKind::MultiVariable(_) => 1,
+                    TermKind::Predicate(e) | TermKind::ReturnValue(e) => calls(e),
+                    _ => 0,
+                })
+                .sum(),
+        };
+    }
+    total
+}
+
+/// Top-level calls of an expression; `and`, `or` and `not` count their arguments instead.
+fn calls(e: &Expr) -> u32 {
+    match &e.kind {
+        ExprKind::Call(c) if matches!(c.name.text.as_str(), "and" | "or" | "not") => c.args.iter().map(calls).sum(),
+        ExprKind::Literal(_)
+        | ExprKind::Variable(_)
+        | ExprKind::MultiVariable(_)
+        | ExprKind::Global(_)
+        | ExprKind::MultiGlobal(_) => 0,
+        _ => 1,
+    }
+}
+
 /// Emits a negated conjunction whose sub-chain `inner` plans.
 fn not_all(
     steps: &mut Vec<Step>,

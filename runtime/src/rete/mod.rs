@@ -115,6 +115,7 @@ struct Token {
 pub struct Net {
     pub rule: Arc<str>,
     pub salience: i64,
+    pub complexity: u32,
     pub actions: Arc<Vec<Expr>>,
     /// The join the terminal hangs from (`None`: the root).
     last: Option<JoinId>,
@@ -329,11 +330,21 @@ impl Environment {
             let mut new_alphas = Vec::new();
             let (last, _) = self.build(&steps, 0..steps.len(), None, true, &mut new_joins, &mut new_alphas);
             let net = NetId(self.matcher.nets.len() as u32);
-            self.matcher.nets.push(Net { rule: Arc::clone(&rule), salience, actions: Arc::clone(&actions), last, removed: false });
+            let complexity = compile::complexity(&steps);
+            self.matcher.nets.push(Net {
+                rule: Arc::clone(&rule),
+                salience,
+                complexity,
+                actions: Arc::clone(&actions),
+                last,
+                removed: false,
+            });
             self.matcher.children_of(last).insert(0, Child::Terminal(net));
             // Fill what is new from the facts and tokens already there.
             for alpha in new_alphas {
-                let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
+                let relation = self.matcher.alphas[alpha.index()].pattern.relation.clone();
+                let Some(template) = self.templates.lookup(&relation) else { continue };
+                let facts: Vec<Arc<Fact>> = self.facts.iter().filter(|f| f.template == template).cloned().collect();
                 for fact in facts {
                     self.alpha_insert(alpha, &fact, false);
                 }
@@ -524,7 +535,8 @@ impl Environment {
             for token in record.tokens {
                 self.remove_token(token);
             }
-            for (token, join) in record.blocking {
+            // The most recently blocked first, as CLIPS takes them.
+            for (token, join) in record.blocking.into_iter().rev() {
                 self.unblock(token, join, id);
             }
         }
@@ -848,10 +860,19 @@ impl Environment {
 
     /// A complete match of rule disjunct `net`: an activation on the agenda.
     fn activate(&mut self, net: NetId, token: TokenId) {
-        let basis = self.basis(token);
+        let (basis, fact_timetags) = self.basis(token);
         let n = &self.matcher.nets[net.index()];
-        let (rule, salience) = (Arc::clone(&n.rule), n.salience);
-        let activation = self.matcher.agenda.add(net, token, rule, salience, basis);
+        let new = crate::agenda::NewActivation {
+            net,
+            token,
+            rule: Arc::clone(&n.rule),
+            salience: n.salience,
+            basis,
+            fact_timetags,
+            complexity: n.complexity,
+            random_id: self.rand.next(),
+        };
+        let activation = self.matcher.agenda.add(new);
         self.matcher.token_mut(token).activations.push(activation.id);
         if self.watch.activations {
             let line = format!("==> Activation {}\n", activation.line());
@@ -866,27 +887,41 @@ impl Environment {
         }
     }
 
-    /// `f-1,f-2,*`: the facts of a match in CE order, `*` for not, exists and negated
-    /// conjunctions.
-    fn basis(&self, token: TokenId) -> String {
+    /// `f-1,f-2,*`: the facts of a match in CE order, `*` for not, exists, negated
+    /// conjunctions and a leading test; with the facts' time tags (0 for `*`).
+    fn basis(&self, token: TokenId) -> (String, Vec<u64>) {
         let mut parts = Vec::new();
+        let mut tags = Vec::new();
         let mut current = Some(token);
         while let Some(id) = current {
             let t = self.matcher.token(id);
             if let Some(j) = t.join {
-                match (&*self.matcher.joins[j.index()].kind, t.matched) {
-                    (JoinKind::Positive(_), Some(m)) => parts.push(format!("f-{}", self.matcher.alpha_match(m).fact.0)),
-                    (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll, _) => parts.push("*".to_string()),
+                let join = &self.matcher.joins[j.index()];
+                match (&*join.kind, t.matched) {
+                    (JoinKind::Positive(_), Some(m)) => {
+                        let fact = self.matcher.alpha_match(m).fact;
+                        parts.push(format!("f-{}", fact.0));
+                        tags.push(self.facts.get(fact).map_or(0, |f| f.timetag));
+                    }
+                    (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll, _) => {
+                        parts.push("*".to_string());
+                        tags.push(0);
+                    }
+                    (JoinKind::Test(_), _) if join.parent.is_none() => {
+                        parts.push("*".to_string());
+                        tags.push(0);
+                    }
                     _ => {}
                 }
             }
             current = t.parent;
         }
         if parts.is_empty() {
-            return "*".to_string();
+            return ("*".to_string(), vec![0]);
         }
         parts.reverse();
-        parts.join(",")
+        tags.reverse();
+        (parts.join(","), tags)
     }
 
     /// Takes a rule out of the matcher (before it is redefined or undefined).

@@ -1,0 +1,7 @@
+(defrule r (x ?) (x ?) =>)
+(assert (x 1))
+(assert (x 2))
+(assert (x 3))
+(agenda)
+(set-strategy breadth)
+(agenda)

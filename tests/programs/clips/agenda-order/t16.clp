@@ -1,0 +1,5 @@
+(defrule r (a ?x) =>)
+(set-strategy random)
+(assert (a 1) (a 2) (a 3) (a 4))
+(agenda)
+(printout t (random) crlf)

@@ -1,0 +1,7 @@
+(defrule m (x $?a $?b) => (printout t ?a " | " ?b crlf))
+(assert (x 1 2 3))
+(agenda)
+(run)
+(facts)
+(reset)
+(facts)

@@ -1,0 +1,8 @@
+(set-strategy breadth)
+(assert (a 5) (a 3) (a 20) (a 5 x) (b 0))
+(defrule q (a ?x $?) (b ?x $?) =>)
+(defrule q3 (a ? $?) (b ? $?) =>)
+(agenda)
+(assert (a foo) (a bar))
+(defrule q4 (a ? $?) (b ? $?) =>)
+(agenda)

@@ -1,0 +1,5 @@
+(set-strategy breadth)
+(assert (a 3) (a foo) (a bar) (a 5) (b 0))
+(defrule q (a ?x $?) (b ?x $?) =>)
+(defrule q3 (a ? $?) (b ? $?) =>)
+(agenda)

@@ -1,0 +1,8 @@
+(defrule old (a ?) =>)
+(assert (a 1) (a 2) (a 3))
+(defrule new1 (a ?x) =>)
+(defrule new2 (b ?x) =>)
+(assert (b 1) (b 2) (b 3))
+(defrule new3 (b ?) =>)
+(defrule new4 (b ?) (test (> 1 0)) =>)
+(agenda)

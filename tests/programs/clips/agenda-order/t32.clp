@@ -1,0 +1,6 @@
+(defrule A (p ?x) (q) (r) =>)
+(defrule B (p ?x) (q) (s) =>)
+(set-strategy breadth)
+(assert (p 1) (p 2) (r) (s))
+(assert (q))
+(agenda)

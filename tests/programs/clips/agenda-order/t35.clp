@@ -1,0 +1,7 @@
+(defrule P2 (a ?x) (b ?x) =>)
+(defrule Q (b 1) =>)
+(defrule P1 (b ?) =>)
+(set-strategy breadth)
+(assert (a 1))
+(assert (b 1))
+(agenda)

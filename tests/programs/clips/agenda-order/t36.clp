@@ -1,0 +1,8 @@
+(deftemplate t (slot s) (slot u))
+(defrule R1 (z ?) (t (s 1)) =>)
+(assert (t (s 1) (u 2)))
+(defrule R2 (t (s 1) (u 2)) =>)
+(assert (z 1))
+(agenda)
+(retract 1)
+(agenda)

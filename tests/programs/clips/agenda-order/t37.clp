@@ -1,0 +1,6 @@
+(defrule r (a ?) =>)
+(assert (a 1))
+(assert (a 1))
+(assert (a 2))
+(agenda)
+(facts)

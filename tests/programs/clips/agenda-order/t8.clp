@@ -1,0 +1,8 @@
+(set-strategy breadth)
+(assert (a 1) (b 1) (a 2) (b 2) (b 1 x) (a 1 y))
+(defrule q (a ?x $?) (b ?x $?) =>)
+(agenda)
+(defrule q2 (b ?x $?) (a ?x $?) =>)
+(agenda)
+(defrule q3 (a ? $?) (b ? $?) =>)
+(agenda)
