@@ -61,7 +61,7 @@ pub fn run_compat(actions: Vec<Action>) -> ExitCode {
     command_loop(&mut env)
 }
 
-/// `clipsx run`: load every file, then reset and run.
+/// `clipsx run`: load every file (as `load*`), then `(reset)` and `(run)`.
 pub fn run_files(files: &[String]) -> ExitCode {
     let mut env = environment();
     let mut ok = true;
@@ -75,7 +75,8 @@ pub fn run_files(files: &[String]) -> ExitCode {
             }
         }
     }
-    // The fact base and agenda arrive with the engine; `reset` and `run` then follow here.
+    env.reset();
+    env.run(None);
     env.flush();
     if let Some(code) = env.exit_code() {
         return exit_code(code);

@@ -1,0 +1,3 @@
+(load* "../../../../examples/family.clp")
+(reset)
+(run)
