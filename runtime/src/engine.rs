@@ -88,6 +88,24 @@ impl Environment {
         fired
     }
 
+    /// `(undefrule name)`: removes the rule and its activations; false if there is none.
+    pub fn undefine_rule(&mut self, name: &str) -> bool {
+        if !self.rules.remove(name) {
+            return false;
+        }
+        self.remove_rule_nets(name);
+        true
+    }
+
+    /// `(refresh name)`: the rule's complete matches that already fired are activated again.
+    pub fn refresh_rule(&mut self, name: &str) -> bool {
+        if self.rules.get(name).is_none() {
+            return false;
+        }
+        self.reactivate(name);
+        true
+    }
+
     /// `(halt)`: the current `run` stops after this rule.
     pub fn halt(&mut self) {
         self.halted = true;

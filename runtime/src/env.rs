@@ -72,6 +72,16 @@ impl<T> Table<T> {
         self.items.len()
     }
 
+    /// Removes the construct called `name`; false if there is none.
+    pub fn remove(&mut self, name: &str) -> bool {
+        let Some(i) = self.index.remove(name) else { return false };
+        self.items.remove(i);
+        for (j, item) in self.items.iter().enumerate().skip(i) {
+            self.index.insert(item.name.clone(), j);
+        }
+        true
+    }
+
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
     }

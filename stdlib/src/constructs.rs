@@ -5,9 +5,22 @@
 use crate::args::lexeme;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
-use clipsx_runtime::{Args, Environment, Eval, Registry, Value};
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
+    r.strict_typed("undefrule", Arity::exactly(1), ArgTypes::all(Types::SYMBOL), undefrule);
+    r.strict_typed("refresh", Arity::exactly(1), ArgTypes::all(Types::SYMBOL), refresh);
+    r.strict("rules", Arity::between(0, 1), |e, _| list(e, "defrule"));
+    r.strict("list-defrules", Arity::between(0, 1), |e, _| list(e, "defrule"));
+    r.strict("list-deftemplates", Arity::between(0, 1), |e, _| list(e, "deftemplate"));
+    r.strict("list-deffacts", Arity::between(0, 1), |e, _| list(e, "deffacts"));
+    r.strict("list-deffunctions", Arity::between(0, 1), |e, _| list(e, "deffunction"));
+    r.strict("list-defglobals", Arity::between(0, 1), |e, _| list(e, "defglobal"));
+    r.strict("get-defrule-list", Arity::between(0, 1), |e, _| names_value(e, "defrule"));
+    r.strict("get-deftemplate-list", Arity::between(0, 1), |e, _| names_value(e, "deftemplate"));
+    r.strict("get-deffacts-list", Arity::between(0, 1), |e, _| names_value(e, "deffacts"));
+    r.strict("get-deffunction-list", Arity::between(0, 1), |e, _| names_value(e, "deffunction"));
+    r.strict("get-defglobal-list", Arity::between(0, 1), |e, _| names_value(e, "defglobal"));
     r.strict("ppdeftemplate", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "deftemplate")
     });
@@ -63,4 +76,58 @@ fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
             format!("Unable to find {kind} '{name}'."),
         )),
     }
+}
+
+/// The names of the constructs of one kind, in definition order (templates include the
+/// implied ones of ordered facts, as CLIPS lists them).
+fn names(env: &Environment, kind: &str) -> Vec<String> {
+    match kind {
+        "defrule" => env.rules().iter().map(|c| c.name.clone()).collect(),
+        "deftemplate" => env.templates().all().map(|t| t.name.clone()).collect(),
+        "deffacts" => env.deffacts().iter().map(|c| c.name.clone()).collect(),
+        "deffunction" => env.deffunctions().iter().map(|c| c.name.clone()).collect(),
+        "defglobal" => env.globals().iter().map(|g| g.name.clone()).collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// `(list-defrules)` and friends: one name a line, then the count (nothing when empty).
+fn list(env: &mut Environment, kind: &str) -> Eval {
+    let names = names(env, kind);
+    if !names.is_empty() {
+        let mut text: String = names.iter().map(|n| format!("{n}\n")).collect();
+        let plural = if names.len() == 1 { "" } else { "s" };
+        text.push_str(&format!("For a total of {} {kind}{plural}.\n", names.len()));
+        env.write("stdout", &text);
+    }
+    Ok(Value::Void)
+}
+
+fn names_value(env: &mut Environment, kind: &str) -> Eval {
+    let values = names(env, kind).iter().map(|n| Value::symbol(n)).collect();
+    Ok(Value::Multifield(Multifield::new(values)))
+}
+
+/// `(undefrule <name>)` or `(undefrule *)`.
+fn undefrule(env: &mut Environment, args: &Args) -> Eval {
+    let name = args.get(0).lexeme().unwrap_or("").to_string();
+    if name == "*" {
+        for rule in names(env, "defrule") {
+            env.undefine_rule(&rule);
+        }
+        return Ok(Value::Void);
+    }
+    if !env.undefine_rule(&name) {
+        return Err(env.error(ErrorId::new("PRNTUTIL", 1), format!("Unable to find defrule '{name}'.")));
+    }
+    Ok(Value::Void)
+}
+
+/// `(refresh <rule>)`.
+fn refresh(env: &mut Environment, args: &Args) -> Eval {
+    let name = args.get(0).lexeme().unwrap_or("").to_string();
+    if !env.refresh_rule(&name) {
+        return Err(env.error(ErrorId::new("PRNTUTIL", 1), format!("Unable to find defrule '{name}'.")));
+    }
+    Ok(Value::Void)
 }

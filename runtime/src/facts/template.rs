@@ -282,6 +282,11 @@ impl Templates {
         })
     }
 
+    /// Every template, explicit and implied, in definition order.
+    pub fn all(&self) -> impl Iterator<Item = &Template> {
+        self.list.iter()
+    }
+
     /// Explicit templates, in definition order.
     pub fn explicit(&self) -> impl Iterator<Item = &Template> {
         self.list.iter().filter(|t| !t.implied)

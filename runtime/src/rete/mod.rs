@@ -924,6 +924,29 @@ impl Environment {
         (parts.join(","), tags)
     }
 
+    /// Activates again every complete match of `rule` that has no activation (`refresh`).
+    pub(crate) fn reactivate(&mut self, rule: &str) {
+        for i in 0..self.matcher.nets.len() {
+            let n = &self.matcher.nets[i];
+            if n.removed || &*n.rule != rule {
+                continue;
+            }
+            let net = NetId(i as u32);
+            let tokens: Vec<TokenId> = match n.last {
+                Some(l) => self.matcher.joins[l.index()].memory.iter().collect(),
+                None => vec![self.matcher.root],
+            };
+            for t in tokens {
+                let active = self.matcher.token(t).activations.iter().any(|a| {
+                    self.matcher.agenda.iter().any(|x| x.id == *a && x.net == net)
+                });
+                if !active {
+                    self.activate(net, t);
+                }
+            }
+        }
+    }
+
     /// Takes a rule out of the matcher (before it is redefined or undefined).
     pub(crate) fn remove_rule_nets(&mut self, rule: &str) {
         for i in 0..self.matcher.nets.len() {
