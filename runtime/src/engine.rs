@@ -71,6 +71,7 @@ impl Environment {
                 self.write("wtrace", &line);
             }
             let mut frame = self.token_frame(activation.token);
+            self.tms.current = self.logical_support(activation.net, activation.token);
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             match self.eval_actions(&actions, &mut frame) {
@@ -81,6 +82,7 @@ impl Environment {
                     self.halted = true;
                 }
             }
+            self.tms.current = None;
             if self.halted || self.exit_code.is_some() {
                 break;
             }

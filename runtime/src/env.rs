@@ -156,6 +156,7 @@ pub struct Environment {
     pub(crate) templates: Templates,
     pub(crate) facts: FactStore,
     pub(crate) matcher: crate::rete::Matcher,
+    pub(crate) tms: crate::tms::Tms,
     /// Set by `(halt)`: the running `run` stops after the current rule.
     pub(crate) halted: bool,
     /// The C `rand()` stream `(random)`, `(seed)` and the random strategy share.
@@ -192,6 +193,7 @@ impl Environment {
             templates: Templates::default(),
             facts: FactStore::new(),
             matcher: crate::rete::Matcher::default(),
+            tms: crate::tms::Tms::default(),
             halted: false,
             rand: crate::random::CRand::default(),
             watch: Watch::default(),

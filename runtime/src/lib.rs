@@ -14,6 +14,7 @@ pub mod function;
 pub mod load;
 pub mod random;
 pub mod rete;
+pub mod tms;
 pub mod router;
 pub mod value;
 

@@ -58,6 +58,7 @@ impl Environment {
     /// duplication is off by default).
     pub fn assert_fact(&mut self, template: TemplateId, fields: Vec<Value>) -> FactId {
         if let Some(existing) = self.facts.find(template, &fields) {
+            self.tms_asserted(existing, false);
             return existing;
         }
         let fact = self.facts.insert(template, fields);
@@ -65,7 +66,9 @@ impl Environment {
             let line = format!("==> {}\n", fact.listing(self.templates.get(template), None));
             self.write("wtrace", &line);
         }
+        self.tms_asserted(fact.id, true);
         self.match_assert(&fact);
+        self.tms_flush();
         fact.id
     }
 
@@ -76,7 +79,9 @@ impl Environment {
             let line = format!("<== {}\n", fact.listing(self.templates.get(fact.template), None));
             self.write("wtrace", &line);
         }
+        self.tms_retracted(id);
         self.match_retract(id);
+        self.tms_flush();
         true
     }
 
@@ -101,6 +106,7 @@ impl Environment {
                 self.write("wtrace", &line);
             }
             self.match_assert(&new);
+            self.tms_flush();
         }
         Some(id)
     }
@@ -173,6 +179,7 @@ impl Environment {
 
     /// `(clear)`: every construct, fact and global removed.
     pub fn clear(&mut self) {
+        self.tms.clear();
         self.facts.clear();
         self.matcher = crate::rete::Matcher::default();
         self.templates.clear();

@@ -113,6 +113,8 @@ struct Token {
 
 /// One rule disjunct.
 pub struct Net {
+    /// How many joins, from the first, the rule's `logical` CEs span (0: none).
+    pub logical: usize,
     pub rule: Arc<str>,
     pub salience: i64,
     pub complexity: u32,
@@ -331,7 +333,12 @@ impl Environment {
             let (last, _) = self.build(&steps, 0..steps.len(), None, true, &mut new_joins, &mut new_alphas);
             let net = NetId(self.matcher.nets.len() as u32);
             let complexity = compile::complexity(&steps);
+            let logical = steps
+                .iter()
+                .take_while(|s| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical))
+                .count();
             self.matcher.nets.push(Net {
+                logical,
                 rule: Arc::clone(&rule),
                 salience,
                 complexity,
@@ -728,6 +735,7 @@ impl Environment {
     fn remove_token(&mut self, id: TokenId) {
         let Some(token) = self.matcher.tokens[id.index()].take() else { return };
         self.matcher.free_tokens.push(id);
+        self.tms_token_removed(id);
         for child in &token.children {
             self.remove_token(*child);
         }
@@ -878,6 +886,24 @@ impl Environment {
             let line = format!("==> Activation {}\n", activation.line());
             self.write("wtrace", &line);
         }
+    }
+
+    /// The partial match of `net`'s logical CEs within `token` (the support of what its
+    /// firing asserts), or `None` if the rule has no logical CEs.
+    pub(crate) fn logical_support(&self, net: NetId, token: TokenId) -> Option<TokenId> {
+        let depth = self.matcher.nets[net.index()].logical;
+        if depth == 0 {
+            return None;
+        }
+        let mut chain = Vec::new();
+        let mut current = Some(token);
+        while let Some(id) = current {
+            chain.push(id);
+            current = self.matcher.token(id).parent;
+        }
+        chain.reverse();
+        // chain[0] is the root; chain[depth] has passed the last logical join.
+        chain.get(depth).copied()
     }
 
     /// An activation left the agenda to fire; its token no longer refers to it.
