@@ -12,7 +12,11 @@ use std::sync::Arc;
 impl Environment {
     /// Defines (or redefines) a rule: its disjuncts go into the matcher, which matches them
     /// against the facts present.
-    pub(crate) fn define_rule(&mut self, rule: Defrule, pretty: String) -> Result<(), DefineFailed> {
+    pub(crate) fn define_rule(
+        &mut self,
+        rule: Defrule,
+        pretty: String,
+    ) -> Result<(), DefineFailed> {
         let name = rule.name.name.clone();
         let templates = &self.templates;
         let lookup = |relation: &str| {
@@ -43,7 +47,10 @@ impl Environment {
         // Patterns on relations no deftemplate declares imply ordered templates.
         for steps in &plan {
             for step in steps {
-                if let compile::Step::Pattern(p) | compile::Step::Not(p) | compile::Step::Exists(p) = step {
+                if let compile::Step::Pattern(p)
+                | compile::Step::Not(p)
+                | compile::Step::Exists(p) = step
+                {
                     if self.templates.lookup(&p.alpha.relation).is_none() {
                         self.templates.implied(&p.alpha.relation);
                     }
@@ -63,11 +70,16 @@ impl Environment {
         self.halted = false;
         let mut fired = 0i64;
         while limit.is_none_or(|l| l < 0 || fired < l) {
-            let Some(activation) = self.matcher.agenda.pop() else { break };
+            let Some(activation) = self.matcher.agenda.pop() else {
+                break;
+            };
             fired += 1;
             self.fired(activation.token, activation.id);
             if self.watch.rules {
-                let line = format!("FIRE {fired:>4} {}: {}\n", activation.rule, activation.basis);
+                let line = format!(
+                    "FIRE {fired:>4} {}: {}\n",
+                    activation.rule, activation.basis
+                );
                 self.write("wtrace", &line);
             }
             let mut frame = self.token_frame(activation.token);
@@ -77,7 +89,10 @@ impl Environment {
             match self.eval_actions(&actions, &mut frame) {
                 Ok(_) | Err(Unwind::Return(_)) | Err(Unwind::Break) => {}
                 Err(Unwind::Error) => {
-                    let message = format!("Execution halted during the actions of defrule '{}'.", activation.rule);
+                    let message = format!(
+                        "Execution halted during the actions of defrule '{}'.",
+                        activation.rule
+                    );
                     self.error(ErrorId::new("PRCCODE", 4), message);
                     self.halted = true;
                 }

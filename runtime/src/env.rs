@@ -74,7 +74,9 @@ impl<T> Table<T> {
 
     /// Removes the construct called `name`; false if there is none.
     pub fn remove(&mut self, name: &str) -> bool {
-        let Some(i) = self.index.remove(name) else { return false };
+        let Some(i) = self.index.remove(name) else {
+            return false;
+        };
         self.items.remove(i);
         for (j, item) in self.items.iter().enumerate().skip(i) {
             self.index.insert(item.name.clone(), j);
@@ -212,6 +214,43 @@ impl Environment {
             steps: 0,
             step_limit: None,
         }
+    }
+
+    /// Registers a Rust closure as the CLIPS function `name`. Calls are checked against
+    /// `arity` while reading and `arg_types` when evaluated, with CLIPS's messages.
+    pub fn add_function(
+        &mut self,
+        name: &'static str,
+        arity: Arity,
+        arg_types: crate::function::ArgTypes,
+        f: impl Fn(&mut Environment, &Args) -> crate::eval::Eval + Send + Sync + 'static,
+    ) {
+        self.functions.register(crate::function::Builtin {
+            name,
+            arity,
+            arg_types,
+            implementation: crate::function::Implementation::Host(std::sync::Arc::new(f)),
+        });
+    }
+
+    /// Loads constructs from a string (`load` semantics, no progress marks); true when all
+    /// loaded.
+    pub fn load_str(&mut self, text: &str) -> bool {
+        self.load_source(Arc::new(SourceFile::new("string", text)), false)
+    }
+
+    /// The value of slot `slot` of a fact (`implied` for an ordered fact's fields).
+    pub fn fact_slot(&self, fact: crate::facts::FactId, slot: &str) -> Option<Value> {
+        let f = self.facts.get(fact)?;
+        let t = self.templates.get(f.template);
+        t.slot_index(slot).map(|i| f.fields[i].clone())
+    }
+
+    /// The relation (template name) of a fact.
+    pub fn fact_relation(&self, fact: crate::facts::FactId) -> Option<&str> {
+        self.facts
+            .get(fact)
+            .map(|f| self.templates.get(f.template).name.as_str())
     }
 
     pub fn functions_mut(&mut self) -> &mut Registry {
@@ -430,10 +469,18 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn check_fact(&self, fact: &Expr, _context: &str) -> Option<Diagnostic> {
-        let clipsx_lang::ast::ExprKind::Call(call) = &fact.kind else { return None };
-        let template = self.env.templates.by_name(&call.name.text).filter(|t| !t.implied)?;
+        let clipsx_lang::ast::ExprKind::Call(call) = &fact.kind else {
+            return None;
+        };
+        let template = self
+            .env
+            .templates
+            .by_name(&call.name.text)
+            .filter(|t| !t.implied)?;
         let given = |name: &str| {
-            call.args.iter().any(|a| matches!(&a.kind, clipsx_lang::ast::ExprKind::Call(c) if c.name.text == name))
+            call.args.iter().any(
+                |a| matches!(&a.kind, clipsx_lang::ast::ExprKind::Call(c) if c.name.text == name),
+            )
         };
         let missing = template
             .slots
@@ -441,22 +488,36 @@ impl ParseEnv for EnvView<'_> {
             .find(|s| s.default == crate::facts::SlotDefault::Required && !given(&s.name))?;
         Some(Diagnostic::error(
             Some(ErrorId::new("TMPLTRHS", 1)),
-            format!("Slot '{}' requires a value because of its (default ?NONE) attribute.", missing.name),
+            format!(
+                "Slot '{}' requires a value because of its (default ?NONE) attribute.",
+                missing.name
+            ),
             fact.span,
         ))
     }
 
     fn check_fact_slot(&self, relation: &str, slot: &Expr) -> Option<Diagnostic> {
-        let clipsx_lang::ast::ExprKind::Call(call) = &slot.kind else { return None };
-        let template = self.env.templates.by_name(relation).filter(|t| !t.implied)?;
+        let clipsx_lang::ast::ExprKind::Call(call) = &slot.kind else {
+            return None;
+        };
+        let template = self
+            .env
+            .templates
+            .by_name(relation)
+            .filter(|t| !t.implied)?;
         let spec = &template.slots[template.slot_index(&call.name.text)?];
         let problem = call.args.iter().find_map(|arg| {
-            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else { return None };
+            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else {
+                return None;
+            };
             crate::facts::template::violation(&spec.constraints, &crate::eval::literal_value(lit))
         })?;
         Some(Diagnostic::error(
             Some(ErrorId::new("CSTRNCHK", 1)),
-            format!("A literal slot value found in the 'assert' command {problem} for slot '{}'.", spec.name),
+            format!(
+                "A literal slot value found in the 'assert' command {problem} for slot '{}'.",
+                spec.name
+            ),
             slot.span,
         ))
     }
@@ -464,7 +525,13 @@ impl ParseEnv for EnvView<'_> {
     fn template_shape(&self, name: &str) -> TemplateShape {
         match self.env.templates.by_name(name) {
             Some(t) if !t.implied => TemplateShape::Slots(
-                t.slots.iter().map(|s| SlotShape { name: s.name.clone(), multi: s.multi }).collect(),
+                t.slots
+                    .iter()
+                    .map(|s| SlotShape {
+                        name: s.name.clone(),
+                        multi: s.multi,
+                    })
+                    .collect(),
             ),
             _ => TemplateShape::Ordered,
         }

@@ -155,7 +155,7 @@ impl Environment {
                 format!("No function, generic function or deffunction of name {name} exists for external call."),
             ));
         };
-        match self.functions.get(id).implementation {
+        match self.functions.get(id).implementation.clone() {
             Implementation::Strict(f) => {
                 let values = self.eval_args(&call.args, frame)?;
                 f(
@@ -165,6 +165,21 @@ impl Environment {
                         values,
                     },
                 )
+            }
+            Implementation::Host(f) => {
+                let values = self.eval_args(&call.args, frame)?;
+                let args = Args {
+                    function: name,
+                    values,
+                };
+                let types = self.functions.get(id).arg_types;
+                for (i, v) in args.values.iter().enumerate() {
+                    let expected = types.of(i);
+                    if !expected.contains(crate::function::Types::of(v)) {
+                        return Err(self.type_error(&args, i, &expected.describe()));
+                    }
+                }
+                f(self, &args)
             }
             Implementation::Lazy(f) => f(self, frame, &call.args),
             Implementation::SpecialForm => self.special_call(name, &call.args, frame),
@@ -264,14 +279,19 @@ impl Environment {
             _ => None,
         };
         let Some(fact) = fact else {
-            return Err(self.error(ErrorId::new("EVALUATN", 1), format!("Variable ?{name} is unbound.")));
+            return Err(self.error(
+                ErrorId::new("EVALUATN", 1),
+                format!("Variable ?{name} is unbound."),
+            ));
         };
         let template = self.templates.get(fact.template);
         match template.slot_index(slot) {
             Some(i) => Ok(fact.fields[i].clone()),
             None => {
-                let message =
-                    format!("Invalid slot '{slot}' not defined in corresponding deftemplate '{}'.", template.name);
+                let message = format!(
+                    "Invalid slot '{slot}' not defined in corresponding deftemplate '{}'.",
+                    template.name
+                );
                 Err(self.error(ErrorId::new("TMPLTDEF", 1), message))
             }
         }
@@ -394,13 +414,22 @@ impl Environment {
                     _ => continue,
                 };
                 if let Some(template) = self.templates.lookup(&name) {
-                    ids.extend(self.facts.iter().filter(|f| f.template == template).map(|f| f.id));
+                    ids.extend(
+                        self.facts
+                            .iter()
+                            .filter(|f| f.template == template)
+                            .map(|f| f.id),
+                    );
                 }
             }
             ids.sort();
             candidates.push(ids);
         }
-        let names: Vec<&str> = query.templates.iter().map(|t| t.variable.text.as_str()).collect();
+        let names: Vec<&str> = query
+            .templates
+            .iter()
+            .map(|t| t.variable.text.as_str())
+            .collect();
         let saved: Vec<Option<Value>> = names.iter().map(|n| frame.get(n).cloned()).collect();
         let result = self.query_combinations(query, &names, &candidates, frame);
         for (name, old) in names.iter().zip(saved) {
@@ -426,7 +455,8 @@ impl Environment {
             return Ok(query_result(query.kind, &found, last));
         }
         'combinations: loop {
-            let combination: Vec<FactId> = choice.iter().zip(candidates).map(|(&i, c)| c[i]).collect();
+            let combination: Vec<FactId> =
+                choice.iter().zip(candidates).map(|(&i, c)| c[i]).collect();
             if combination.iter().all(|id| self.facts.get(*id).is_some()) {
                 for (name, id) in names.iter().zip(&combination) {
                     frame.set(name, Value::Fact(*id));
@@ -441,11 +471,13 @@ impl Environment {
                             last = self.eval_actions(&query.actions, frame)?;
                             break 'combinations;
                         }
-                        QueryKind::DoForAllFacts => match self.eval_actions(&query.actions, frame) {
-                            Ok(v) => last = v,
-                            Err(Unwind::Break) => break 'combinations,
-                            Err(e) => return Err(e),
-                        },
+                        QueryKind::DoForAllFacts => {
+                            match self.eval_actions(&query.actions, frame) {
+                                Ok(v) => last = v,
+                                Err(Unwind::Break) => break 'combinations,
+                                Err(e) => return Err(e),
+                            }
+                        }
                         _ => found.push(combination),
                     }
                 }
@@ -494,13 +526,16 @@ impl Environment {
 /// What a query function returns once its combinations have been tried.
 fn query_result(kind: QueryKind, found: &[Vec<FactId>], last: Value) -> Value {
     let facts = |sets: &[Vec<FactId>]| {
-        Value::Multifield(Multifield::new(sets.iter().flatten().map(|id| Value::Fact(*id)).collect()))
+        Value::Multifield(Multifield::new(
+            sets.iter().flatten().map(|id| Value::Fact(*id)).collect(),
+        ))
     };
     match kind {
         QueryKind::AnyFact | QueryKind::AnyInstance => Value::boolean(!found.is_empty()),
-        QueryKind::FindFact | QueryKind::FindAllFacts | QueryKind::FindInstance | QueryKind::FindAllInstances => {
-            facts(found)
-        }
+        QueryKind::FindFact
+        | QueryKind::FindAllFacts
+        | QueryKind::FindInstance
+        | QueryKind::FindAllInstances => facts(found),
         _ => last,
     }
 }
@@ -529,7 +564,10 @@ mod tests {
         env.set_step_limit(Some(1000));
         let forever = Expr {
             kind: ExprKind::While(Box::new(While {
-                condition: Expr { kind: ExprKind::Literal(Literal::Symbol("TRUE".into())), span: Default::default() },
+                condition: Expr {
+                    kind: ExprKind::Literal(Literal::Symbol("TRUE".into())),
+                    span: Default::default(),
+                },
                 body: Vec::new(),
             })),
             span: Default::default(),
@@ -537,7 +575,13 @@ mod tests {
         assert!(env.eval(&forever, &mut super::Frame::new()).is_err());
         assert!(out.take().contains("[CLIPSX4]"));
         env.set_step_limit(None);
-        let one = Expr { kind: ExprKind::Literal(Literal::Integer(1)), span: Default::default() };
-        assert_eq!(env.eval(&one, &mut super::Frame::new()), Ok(crate::Value::Integer(1)));
+        let one = Expr {
+            kind: ExprKind::Literal(Literal::Integer(1)),
+            span: Default::default(),
+        };
+        assert_eq!(
+            env.eval(&one, &mut super::Frame::new()),
+            Ok(crate::Value::Integer(1))
+        );
     }
 }

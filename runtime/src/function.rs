@@ -17,9 +17,14 @@ pub type StrictFn = fn(&mut Environment, &Args) -> Eval;
 /// A builtin that evaluates its own arguments (`and`, `or`, ...).
 pub type LazyFn = fn(&mut Environment, &mut Frame, &[Expr]) -> Eval;
 
-#[derive(Clone, Copy)]
+/// A host function (a Rust closure) callable from CLIPS code.
+pub type HostFn = std::sync::Arc<dyn Fn(&mut Environment, &Args) -> Eval + Send + Sync>;
+
+#[derive(Clone)]
 pub enum Implementation {
     Strict(StrictFn),
+    /// A closure registered by the host (`Environment::add_function`).
+    Host(HostFn),
     Lazy(LazyFn),
     /// A special form whose syntax the reader handles (`if`, `bind`, ...); the evaluator
     /// runs it from its AST node.

@@ -14,8 +14,8 @@ pub mod function;
 pub mod load;
 pub mod random;
 pub mod rete;
-pub mod tms;
 pub mod router;
+pub mod tms;
 pub mod value;
 
 pub use env::Environment;

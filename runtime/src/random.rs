@@ -28,7 +28,10 @@ impl CRand {
         for i in 31..34 {
             r[i] = r[i - 31];
         }
-        let mut g = CRand { state: r, index: 34 };
+        let mut g = CRand {
+            state: r,
+            index: 34,
+        };
         for _ in 0..310 {
             g.step();
         }
@@ -70,9 +73,15 @@ mod tests {
         // glibc: srand(1); rand() -> 1804289383, 846930886, 1681692777, 1714636915, 1957747793
         let mut g = CRand::new(1);
         let first: Vec<i32> = (0..5).map(|_| g.next()).collect();
-        assert_eq!(first, [1804289383, 846930886, 1681692777, 1714636915, 1957747793]);
+        assert_eq!(
+            first,
+            [1804289383, 846930886, 1681692777, 1714636915, 1957747793]
+        );
         // srand(42) -> 71876166, 708592740, 1483128881 (values CLIPS's random strategy used)
         let mut g = CRand::new(42);
-        assert_eq!((0..3).map(|_| g.next()).collect::<Vec<_>>(), [71876166, 708592740, 1483128881]);
+        assert_eq!(
+            (0..3).map(|_| g.next()).collect::<Vec<_>>(),
+            [71876166, 708592740, 1483128881]
+        );
     }
 }

@@ -67,7 +67,9 @@ impl Environment {
 
     /// A partial match went away: the facts it supported lose that support.
     pub(crate) fn tms_token_removed(&mut self, token: TokenId) {
-        let Some(facts) = self.tms.supported.remove(&token) else { return };
+        let Some(facts) = self.tms.supported.remove(&token) else {
+            return;
+        };
         for fact in facts {
             if let Some(list) = self.tms.supports.get_mut(&fact) {
                 list.retain(|t| *t != token);

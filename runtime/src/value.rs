@@ -85,7 +85,11 @@ impl Value {
         match (self, other) {
             (Value::Float(a), Value::Float(b)) => a.to_bits() == b.to_bits(),
             (Value::Multifield(a), Value::Multifield(b)) => {
-                a.len() == b.len() && a.as_slice().iter().zip(b.as_slice()).all(|(x, y)| x.same(y))
+                a.len() == b.len()
+                    && a.as_slice()
+                        .iter()
+                        .zip(b.as_slice())
+                        .all(|(x, y)| x.same(y))
             }
             (a, b) => a == b,
         }

@@ -8,19 +8,49 @@ use clipsx_lang::Arity;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
-    r.strict_typed("undefrule", Arity::exactly(1), ArgTypes::all(Types::SYMBOL), undefrule);
-    r.strict_typed("refresh", Arity::exactly(1), ArgTypes::all(Types::SYMBOL), refresh);
+    r.strict_typed(
+        "undefrule",
+        Arity::exactly(1),
+        ArgTypes::all(Types::SYMBOL),
+        undefrule,
+    );
+    r.strict_typed(
+        "refresh",
+        Arity::exactly(1),
+        ArgTypes::all(Types::SYMBOL),
+        refresh,
+    );
     r.strict("rules", Arity::between(0, 1), |e, _| list(e, "defrule"));
-    r.strict("list-defrules", Arity::between(0, 1), |e, _| list(e, "defrule"));
-    r.strict("list-deftemplates", Arity::between(0, 1), |e, _| list(e, "deftemplate"));
-    r.strict("list-deffacts", Arity::between(0, 1), |e, _| list(e, "deffacts"));
-    r.strict("list-deffunctions", Arity::between(0, 1), |e, _| list(e, "deffunction"));
-    r.strict("list-defglobals", Arity::between(0, 1), |e, _| list(e, "defglobal"));
-    r.strict("get-defrule-list", Arity::between(0, 1), |e, _| names_value(e, "defrule"));
-    r.strict("get-deftemplate-list", Arity::between(0, 1), |e, _| names_value(e, "deftemplate"));
-    r.strict("get-deffacts-list", Arity::between(0, 1), |e, _| names_value(e, "deffacts"));
-    r.strict("get-deffunction-list", Arity::between(0, 1), |e, _| names_value(e, "deffunction"));
-    r.strict("get-defglobal-list", Arity::between(0, 1), |e, _| names_value(e, "defglobal"));
+    r.strict("list-defrules", Arity::between(0, 1), |e, _| {
+        list(e, "defrule")
+    });
+    r.strict("list-deftemplates", Arity::between(0, 1), |e, _| {
+        list(e, "deftemplate")
+    });
+    r.strict("list-deffacts", Arity::between(0, 1), |e, _| {
+        list(e, "deffacts")
+    });
+    r.strict("list-deffunctions", Arity::between(0, 1), |e, _| {
+        list(e, "deffunction")
+    });
+    r.strict("list-defglobals", Arity::between(0, 1), |e, _| {
+        list(e, "defglobal")
+    });
+    r.strict("get-defrule-list", Arity::between(0, 1), |e, _| {
+        names_value(e, "defrule")
+    });
+    r.strict("get-deftemplate-list", Arity::between(0, 1), |e, _| {
+        names_value(e, "deftemplate")
+    });
+    r.strict("get-deffacts-list", Arity::between(0, 1), |e, _| {
+        names_value(e, "deffacts")
+    });
+    r.strict("get-deffunction-list", Arity::between(0, 1), |e, _| {
+        names_value(e, "deffunction")
+    });
+    r.strict("get-defglobal-list", Arity::between(0, 1), |e, _| {
+        names_value(e, "defglobal")
+    });
     r.strict("ppdeftemplate", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "deftemplate")
     });
@@ -48,7 +78,11 @@ pub fn install(r: &mut Registry) {
 fn pretty_text(env: &Environment, kind: &str, name: &str) -> Option<String> {
     let bare = name.rsplit_once("::").map_or(name, |(_, n)| n);
     match kind {
-        "deftemplate" => env.templates().by_name(bare).filter(|t| !t.implied).map(|t| t.pretty.clone()),
+        "deftemplate" => env
+            .templates()
+            .by_name(bare)
+            .filter(|t| !t.implied)
+            .map(|t| t.pretty.clone()),
         "defrule" => env.rules().get(bare).map(|c| c.pretty.clone()),
         "deffacts" => env.deffacts().get(bare).map(|c| c.pretty.clone()),
         "deffunction" => env.deffunctions().get(bare).map(|c| c.pretty.clone()),
@@ -118,7 +152,10 @@ fn undefrule(env: &mut Environment, args: &Args) -> Eval {
         return Ok(Value::Void);
     }
     if !env.undefine_rule(&name) {
-        return Err(env.error(ErrorId::new("PRNTUTIL", 1), format!("Unable to find defrule '{name}'.")));
+        return Err(env.error(
+            ErrorId::new("PRNTUTIL", 1),
+            format!("Unable to find defrule '{name}'."),
+        ));
     }
     Ok(Value::Void)
 }
@@ -127,7 +164,10 @@ fn undefrule(env: &mut Environment, args: &Args) -> Eval {
 fn refresh(env: &mut Environment, args: &Args) -> Eval {
     let name = args.get(0).lexeme().unwrap_or("").to_string();
     if !env.refresh_rule(&name) {
-        return Err(env.error(ErrorId::new("PRNTUTIL", 1), format!("Unable to find defrule '{name}'.")));
+        return Err(env.error(
+            ErrorId::new("PRNTUTIL", 1),
+            format!("Unable to find defrule '{name}'."),
+        ));
     }
     Ok(Value::Void)
 }

@@ -6,7 +6,9 @@ use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::facts::FactId;
-use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value};
+use clipsx_runtime::{
+    ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value,
+};
 
 const FACT_THEN_SLOT: [Types; 1] = [Types::INTEGER.or(Types::FACT_ADDRESS)];
 
@@ -19,9 +21,18 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::INTEGER.or(Types::FACT_ADDRESS).or(Types::SYMBOL)),
         retract,
     );
-    r.lazy("modify", Arity::at_least(1), |e, f, a| change(e, f, a, "modify"));
-    r.lazy("duplicate", Arity::at_least(1), |e, f, a| change(e, f, a, "duplicate"));
-    r.strict_typed("facts", Arity::between(0, 4), ArgTypes::all(Types::INTEGER.or(Types::SYMBOL)), facts);
+    r.lazy("modify", Arity::at_least(1), |e, f, a| {
+        change(e, f, a, "modify")
+    });
+    r.lazy("duplicate", Arity::at_least(1), |e, f, a| {
+        change(e, f, a, "duplicate")
+    });
+    r.strict_typed(
+        "facts",
+        Arity::between(0, 4),
+        ArgTypes::all(Types::INTEGER.or(Types::SYMBOL)),
+        facts,
+    );
     r.strict("reset", Arity::exactly(0), |e, _| {
         e.reset();
         Ok(Value::Void)
@@ -30,18 +41,46 @@ pub fn install(r: &mut Registry) {
         e.clear();
         Ok(Value::Void)
     });
-    r.strict_typed("fact-index", Arity::exactly(1), ArgTypes::all(Types::FACT_ADDRESS), fact_index);
+    r.strict_typed(
+        "fact-index",
+        Arity::exactly(1),
+        ArgTypes::all(Types::FACT_ADDRESS),
+        fact_index,
+    );
     r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp);
-    r.strict_typed("fact-relation", Arity::exactly(1), fact_or_index, fact_relation);
+    r.strict_typed(
+        "fact-relation",
+        Arity::exactly(1),
+        fact_or_index,
+        fact_relation,
+    );
     r.strict_typed(
         "fact-slot-value",
         Arity::exactly(2),
-        ArgTypes { default: Types::SYMBOL, each: &FACT_THEN_SLOT },
+        ArgTypes {
+            default: Types::SYMBOL,
+            each: &FACT_THEN_SLOT,
+        },
         fact_slot_value,
     );
-    r.strict_typed("fact-slot-names", Arity::exactly(1), fact_or_index, fact_slot_names);
-    r.strict_typed("watch", Arity::at_least(1), ArgTypes::all(Types::SYMBOL), |e, a| watch(e, a, true));
-    r.strict_typed("unwatch", Arity::at_least(1), ArgTypes::all(Types::SYMBOL), |e, a| watch(e, a, false));
+    r.strict_typed(
+        "fact-slot-names",
+        Arity::exactly(1),
+        fact_or_index,
+        fact_slot_names,
+    );
+    r.strict_typed(
+        "watch",
+        Arity::at_least(1),
+        ArgTypes::all(Types::SYMBOL),
+        |e, a| watch(e, a, true),
+    );
+    r.strict_typed(
+        "unwatch",
+        Arity::at_least(1),
+        ArgTypes::all(Types::SYMBOL),
+        |e, a| watch(e, a, false),
+    );
 }
 
 /// `(assert <fact>+)`: the address of the last fact (an identical fact already present is
@@ -70,7 +109,10 @@ fn unable_to_find(env: &mut Environment, value: &Value) {
         Value::Integer(i) => *i,
         _ => 0,
     };
-    env.error(ErrorId::new("PRNTUTIL", 1), format!("Unable to find fact f-{index}."));
+    env.error(
+        ErrorId::new("PRNTUTIL", 1),
+        format!("Unable to find fact f-{index}."),
+    );
 }
 
 /// `(retract <fact-or-index>+)` or `(retract *)`.
@@ -101,14 +143,20 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
         Ok(v) => v,
         Err(Unwind::Error) => {
             // CLIPS goes on to check the (missing) value's type, and says so too.
-            let call = Args { function, values: vec![Value::Void] };
+            let call = Args {
+                function,
+                values: vec![Value::Void],
+            };
             return Err(env.type_error(&call, 0, "integer or fact address"));
         }
         Err(other) => return Err(other),
     };
     let Some(id) = fact_id(&target).filter(|id| env.facts().get(*id).is_some()) else {
         if !matches!(target, Value::Integer(_) | Value::Fact(_)) {
-            let call = Args { function, values: vec![target] };
+            let call = Args {
+                function,
+                values: vec![target],
+            };
             return Err(env.type_error(&call, 0, "integer or fact address"));
         }
         unable_to_find(env, &target);
@@ -117,14 +165,23 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
     let template_id = env.facts().get(id).expect("checked").template;
     let mut updates = Vec::new();
     for arg in &args[1..] {
-        let ExprKind::Call(slot) = &arg.kind else { continue };
+        let ExprKind::Call(slot) = &arg.kind else {
+            continue;
+        };
         let template = env.templates().get(template_id);
-        let Some(index) = template.slot_index(&slot.name.text).filter(|_| !template.implied) else {
+        let Some(index) = template
+            .slot_index(&slot.name.text)
+            .filter(|_| !template.implied)
+        else {
             let message = format!(
                 "Invalid slot '{}' not defined in corresponding deftemplate '{}'.",
                 slot.name.text, template.name
             );
-            env.report(&Diagnostic::error(Some(ErrorId::new("TMPLTDEF", 1)), message, slot.name.span));
+            env.report(&Diagnostic::error(
+                Some(ErrorId::new("TMPLTDEF", 1)),
+                message,
+                slot.name.span,
+            ));
             return Err(Unwind::Error);
         };
         let multi = template.slots[index].multi;
@@ -151,7 +208,11 @@ fn facts(env: &mut Environment, args: &Args) -> Eval {
             _ => None,
         })
         .collect();
-    env.print_facts(numbers.first().copied(), numbers.get(1).copied(), numbers.get(2).copied());
+    env.print_facts(
+        numbers.first().copied(),
+        numbers.get(1).copied(),
+        numbers.get(2).copied(),
+    );
     Ok(Value::Void)
 }
 
@@ -163,7 +224,9 @@ fn fact_index(_: &mut Environment, args: &Args) -> Eval {
 }
 
 fn fact_existp(env: &mut Environment, args: &Args) -> Eval {
-    Ok(Value::boolean(fact_id(args.get(0)).is_some_and(|id| env.facts().get(id).is_some())))
+    Ok(Value::boolean(
+        fact_id(args.get(0)).is_some_and(|id| env.facts().get(id).is_some()),
+    ))
 }
 
 /// The fact named by argument 0, reporting `[PRNTUTIL1]` when there is none.
@@ -176,13 +239,17 @@ fn existing(env: &mut Environment, args: &Args) -> Option<FactId> {
 }
 
 fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
-    let Some(id) = existing(env, args) else { return Ok(Value::boolean(false)) };
+    let Some(id) = existing(env, args) else {
+        return Ok(Value::boolean(false));
+    };
     let template = env.facts().get(id).expect("exists").template;
     Ok(Value::symbol(&env.templates().get(template).name))
 }
 
 fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
-    let Some(id) = existing(env, args) else { return Ok(Value::boolean(false)) };
+    let Some(id) = existing(env, args) else {
+        return Ok(Value::boolean(false));
+    };
     let fact = env.facts().get(id).expect("exists").clone();
     let template = env.templates().get(fact.template);
     let slot = args.get(1).lexeme().unwrap_or("");
@@ -199,9 +266,17 @@ fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
-    let Some(id) = existing(env, args) else { return Ok(Value::boolean(false)) };
+    let Some(id) = existing(env, args) else {
+        return Ok(Value::boolean(false));
+    };
     let template = env.facts().get(id).expect("exists").template;
-    let names = env.templates().get(template).slots.iter().map(|s| Value::symbol(&s.name)).collect();
+    let names = env
+        .templates()
+        .get(template)
+        .slots
+        .iter()
+        .map(|s| Value::symbol(&s.name))
+        .collect();
     Ok(Value::Multifield(Multifield::new(names)))
 }
 
@@ -233,7 +308,10 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
             }
             _ => {
                 let function = args.function;
-                let message = format!("Function '{function}' expected argument #{} to be a watchable item.", i + 1);
+                let message = format!(
+                    "Function '{function}' expected argument #{} to be a watchable item.",
+                    i + 1
+                );
                 return Err(env.error(ErrorId::new("ARGACCES", 2), message));
             }
         }
@@ -243,14 +321,19 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
 
 /// The agenda commands: `run`, `halt`, `agenda`, `set-strategy`, `get-strategy`.
 pub fn install_agenda(r: &mut Registry) {
-    r.strict_typed("run", Arity::between(0, 1), ArgTypes::all(Types::INTEGER), |e, a| {
-        let limit = match a.values.first() {
-            Some(Value::Integer(i)) => Some(*i),
-            _ => None,
-        };
-        e.run(limit);
-        Ok(Value::Void)
-    });
+    r.strict_typed(
+        "run",
+        Arity::between(0, 1),
+        ArgTypes::all(Types::INTEGER),
+        |e, a| {
+            let limit = match a.values.first() {
+                Some(Value::Integer(i)) => Some(*i),
+                _ => None,
+            };
+            e.run(limit);
+            Ok(Value::Void)
+        },
+    );
     r.strict("halt", Arity::exactly(0), |e, _| {
         e.halt();
         Ok(Value::Void)
@@ -259,15 +342,26 @@ pub fn install_agenda(r: &mut Registry) {
         e.print_agenda();
         Ok(Value::Void)
     });
-    r.strict_typed("set-strategy", Arity::exactly(1), ArgTypes::all(Types::SYMBOL), |e, a| {
-        let old = e.agenda().strategy();
-        match a.get(0).lexeme().and_then(clipsx_runtime::agenda::Strategy::from_name) {
-            Some(s) => {
-                e.agenda_mut().set_strategy(s);
-                Ok(Value::symbol(old.name()))
+    r.strict_typed(
+        "set-strategy",
+        Arity::exactly(1),
+        ArgTypes::all(Types::SYMBOL),
+        |e, a| {
+            let old = e.agenda().strategy();
+            match a
+                .get(0)
+                .lexeme()
+                .and_then(clipsx_runtime::agenda::Strategy::from_name)
+            {
+                Some(s) => {
+                    e.agenda_mut().set_strategy(s);
+                    Ok(Value::symbol(old.name()))
+                }
+                None => Err(e.type_error(a, 0, "symbol")),
             }
-            None => Err(e.type_error(a, 0, "symbol")),
-        }
+        },
+    );
+    r.strict("get-strategy", Arity::exactly(0), |e, _| {
+        Ok(Value::symbol(e.agenda().strategy().name()))
     });
-    r.strict("get-strategy", Arity::exactly(0), |e, _| Ok(Value::symbol(e.agenda().strategy().name())));
 }

@@ -8,8 +8,18 @@ use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 const NUMBERS: ArgTypes = ArgTypes::all(Types::NUMBER);
 
 pub fn install(r: &mut Registry) {
-    r.strict_typed("random", Arity::between(0, 2), ArgTypes::all(Types::INTEGER), random);
-    r.strict_typed("seed", Arity::exactly(1), ArgTypes::all(Types::INTEGER), seed);
+    r.strict_typed(
+        "random",
+        Arity::between(0, 2),
+        ArgTypes::all(Types::INTEGER),
+        random,
+    );
+    r.strict_typed(
+        "seed",
+        Arity::exactly(1),
+        ArgTypes::all(Types::INTEGER),
+        seed,
+    );
     r.strict_typed("+", Arity::at_least(2), NUMBERS, add);
     r.strict_typed("-", Arity::at_least(2), NUMBERS, subtract);
     r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply);
@@ -147,7 +157,10 @@ fn random(env: &mut Environment, args: &Args) -> Eval {
             Ok(Value::Integer(lo + r % (hi - lo + 1)))
         }
         [] => Ok(Value::Integer(r)),
-        _ => Err(env.error(ErrorId::new("ARGACCES", 1), "Function 'random' expected exactly 0 or 2 arguments.")),
+        _ => Err(env.error(
+            ErrorId::new("ARGACCES", 1),
+            "Function 'random' expected exactly 0 or 2 arguments.",
+        )),
     }
 }
 

@@ -289,7 +289,10 @@ impl<'s> Parser<'s> {
             let single_error = |span: Span| {
                 Diagnostic::error(
                     Some(ErrorId::new("TMPLTDEF", 2)),
-                    format!("The single field slot '{}' can only contain a single field value.", name.text),
+                    format!(
+                        "The single field slot '{}' can only contain a single field value.",
+                        name.text
+                    ),
                     span,
                 )
             };
@@ -313,7 +316,10 @@ impl<'s> Parser<'s> {
                 return Err(single_error(close.span));
             }
             let span = Span::new(tok.span.start, close.span.end);
-            let slot = Expr { kind: ExprKind::Call(Call { name, args: values }), span };
+            let slot = Expr {
+                kind: ExprKind::Call(Call { name, args: values }),
+                span,
+            };
             if let Some(diag) = env.check_fact_slot(&relation.text, &slot) {
                 return Err(diag);
             }

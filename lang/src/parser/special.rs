@@ -532,7 +532,13 @@ impl<'s> Parser<'s> {
         }
         self.pp.rewrite_tail(")");
         let span = Span::new(start, self.last_end());
-        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args: facts }), span })
+        Ok(Expr {
+            kind: ExprKind::Call(Call {
+                name: self.name(name),
+                args: facts,
+            }),
+            span,
+        })
     }
 
     /// `(modify <fact> (<slot> <expr>*)*)` and `duplicate`: the slot changes are kept as
@@ -543,7 +549,13 @@ impl<'s> Parser<'s> {
         self.pp.save(" ");
         let target = match self.argument(env)? {
             Some(t) => t,
-            None => return Err(self.syntax_error(&what, self.tokens[self.pos - 1], "a fact address or index")),
+            None => {
+                return Err(self.syntax_error(
+                    &what,
+                    self.tokens[self.pos - 1],
+                    "a fact address or index",
+                ))
+            }
         };
         let mut args = vec![target];
         loop {
@@ -560,11 +572,23 @@ impl<'s> Parser<'s> {
             }
             let (values, close) = self.collect_arguments(env)?;
             let span = Span::new(open.span.start, close.span.end);
-            args.push(Expr { kind: ExprKind::Call(Call { name: self.name(slot), args: values }), span });
+            args.push(Expr {
+                kind: ExprKind::Call(Call {
+                    name: self.name(slot),
+                    args: values,
+                }),
+                span,
+            });
         }
         self.pp.rewrite_tail(")");
         let span = Span::new(start, self.last_end());
-        Ok(Expr { kind: ExprKind::Call(Call { name: self.name(name), args }), span })
+        Ok(Expr {
+            kind: ExprKind::Call(Call {
+                name: self.name(name),
+                args,
+            }),
+            span,
+        })
     }
 
     /// `(break)`

@@ -13,7 +13,11 @@ use std::sync::Arc;
 
 impl Environment {
     /// Defines (or redefines) a deftemplate, evaluating its static defaults.
-    pub(crate) fn define_template(&mut self, def: Deftemplate, pretty: String) -> Result<(), DefineFailed> {
+    pub(crate) fn define_template(
+        &mut self,
+        def: Deftemplate,
+        pretty: String,
+    ) -> Result<(), DefineFailed> {
         let name = def.name.name.clone();
         if let Some(id) = self.templates.lookup(&name) {
             if self.facts.iter().any(|f| f.template == id) {
@@ -32,16 +36,27 @@ impl Environment {
             let mut default = SlotDefault::Value(derived_default(s.multi, &constraints));
             for a in &s.attributes {
                 match &a.kind {
-                    SlotAttributeKind::Default(DefaultValue::None) => default = SlotDefault::Required,
+                    SlotAttributeKind::Default(DefaultValue::None) => {
+                        default = SlotDefault::Required
+                    }
                     SlotAttributeKind::Default(DefaultValue::Exprs(exprs)) => {
-                        let values = self.eval_args(exprs, &mut Frame::new()).map_err(|_| DefineFailed)?;
+                        let values = self
+                            .eval_args(exprs, &mut Frame::new())
+                            .map_err(|_| DefineFailed)?;
                         default = SlotDefault::Value(slot_value(s.multi, values));
                     }
-                    SlotAttributeKind::DefaultDynamic(exprs) => default = SlotDefault::Dynamic(exprs.clone()),
+                    SlotAttributeKind::DefaultDynamic(exprs) => {
+                        default = SlotDefault::Dynamic(exprs.clone())
+                    }
                     _ => {}
                 }
             }
-            slots.push(Slot { name: s.name.text.clone(), multi: s.multi, default, constraints });
+            slots.push(Slot {
+                name: s.name.text.clone(),
+                multi: s.multi,
+                default,
+                constraints,
+            });
         }
         self.templates.define(Template {
             id: TemplateId(0),
@@ -74,9 +89,14 @@ impl Environment {
 
     /// Retracts a fact; false if there is none with that index.
     pub fn retract_fact(&mut self, id: FactId) -> bool {
-        let Some(fact) = self.facts.remove(id) else { return false };
+        let Some(fact) = self.facts.remove(id) else {
+            return false;
+        };
         if self.watch.facts {
-            let line = format!("<== {}\n", fact.listing(self.templates.get(fact.template), None));
+            let line = format!(
+                "<== {}\n",
+                fact.listing(self.templates.get(fact.template), None)
+            );
             self.write("wtrace", &line);
         }
         self.tms_retracted(id);
@@ -96,13 +116,19 @@ impl Environment {
         if let Modified::Changed { old, slots } = self.facts.modify(id, fields)? {
             let template = old.template;
             if self.watch.facts {
-                let line = format!("<== {}\n", old.listing(self.templates.get(template), Some(&slots)));
+                let line = format!(
+                    "<== {}\n",
+                    old.listing(self.templates.get(template), Some(&slots))
+                );
                 self.write("wtrace", &line);
             }
             self.match_retract(id);
             let new = Arc::clone(self.facts.get(id).expect("just modified"));
             if self.watch.facts {
-                let line = format!("==> {}\n", new.listing(self.templates.get(template), Some(&slots)));
+                let line = format!(
+                    "==> {}\n",
+                    new.listing(self.templates.get(template), Some(&slots))
+                );
                 self.write("wtrace", &line);
             }
             self.match_assert(&new);
@@ -168,8 +194,11 @@ impl Environment {
     }
 
     fn reset_globals(&mut self) {
-        let initial: Vec<(String, Expr)> =
-            self.globals.iter().map(|g| (g.name.clone(), g.initial.clone())).collect();
+        let initial: Vec<(String, Expr)> = self
+            .globals
+            .iter()
+            .map(|g| (g.name.clone(), g.initial.clone()))
+            .collect();
         for (name, expr) in initial {
             if let Ok(v) = self.eval(&expr, &mut Frame::new()) {
                 self.set_global(&name, v);
@@ -197,9 +226,16 @@ impl Environment {
 
     /// Evaluates a fact written in call shape (`(relation field*)` or `(template (slot v*)*)`)
     /// to its template and field values.
-    pub fn eval_fact_form(&mut self, form: &Expr, frame: &mut Frame) -> Eval<(TemplateId, Vec<Value>)> {
+    pub fn eval_fact_form(
+        &mut self,
+        form: &Expr,
+        frame: &mut Frame,
+    ) -> Eval<(TemplateId, Vec<Value>)> {
         let ExprKind::Call(call) = &form.kind else {
-            return Err(self.error(ErrorId::new("CLIPSX", 5), "A fact must be written as (relation ...)."));
+            return Err(self.error(
+                ErrorId::new("CLIPSX", 5),
+                "A fact must be written as (relation ...).",
+            ));
         };
         let relation = call.name.text.as_str();
         match self.templates.lookup(relation) {
@@ -217,18 +253,26 @@ impl Environment {
     }
 
     /// The slot values of a template fact: the given ones, the defaults for the rest.
-    fn template_fields(&mut self, id: TemplateId, call: &Call, frame: &mut Frame) -> Eval<Vec<Value>> {
+    fn template_fields(
+        &mut self,
+        id: TemplateId,
+        call: &Call,
+        frame: &mut Frame,
+    ) -> Eval<Vec<Value>> {
         let slot_count = self.templates.get(id).slots.len();
         let mut fields: Vec<Option<Value>> = vec![None; slot_count];
         for arg in &call.args {
-            let ExprKind::Call(slot) = &arg.kind else { continue };
+            let ExprKind::Call(slot) = &arg.kind else {
+                continue;
+            };
             let template = self.templates.get(id);
             let Some(index) = template.slot_index(&slot.name.text) else {
                 let message = format!(
                     "Invalid slot '{}' not defined in corresponding deftemplate '{}'.",
                     slot.name.text, template.name
                 );
-                let diag = Diagnostic::error(Some(ErrorId::new("TMPLTDEF", 1)), message, slot.name.span);
+                let diag =
+                    Diagnostic::error(Some(ErrorId::new("TMPLTDEF", 1)), message, slot.name.span);
                 self.report(&diag);
                 return Err(Unwind::Error);
             };
@@ -248,7 +292,13 @@ impl Environment {
     }
 
     /// A slot's value from its evaluated expressions; a single-field slot takes exactly one.
-    pub fn slot_value_for(&mut self, id: TemplateId, index: usize, multi: bool, values: Vec<Value>) -> Eval<Value> {
+    pub fn slot_value_for(
+        &mut self,
+        id: TemplateId,
+        index: usize,
+        multi: bool,
+        values: Vec<Value>,
+    ) -> Eval<Value> {
         if multi {
             return Ok(Value::Multifield(Multifield::new(flatten(values))));
         }
@@ -277,7 +327,9 @@ impl Environment {
                 let name = slot.name.clone();
                 Err(self.error(
                     ErrorId::new("TMPLTRHS", 1),
-                    format!("Slot '{name}' requires a value because of its (default ?NONE) attribute."),
+                    format!(
+                        "Slot '{name}' requires a value because of its (default ?NONE) attribute."
+                    ),
                 ))
             }
         }
@@ -302,6 +354,9 @@ fn slot_value(multi: bool, values: Vec<Value>) -> Value {
     if multi {
         Value::Multifield(Multifield::new(flatten(values)))
     } else {
-        values.into_iter().next().unwrap_or_else(|| Value::symbol("nil"))
+        values
+            .into_iter()
+            .next()
+            .unwrap_or_else(|| Value::symbol("nil"))
     }
 }

@@ -22,7 +22,9 @@ struct Key(TemplateId, Vec<Value>);
 
 impl PartialEq for Key {
     fn eq(&self, other: &Key) -> bool {
-        self.0 == other.0 && self.1.len() == other.1.len() && self.1.iter().zip(&other.1).all(|(a, b)| a.same(b))
+        self.0 == other.0
+            && self.1.len() == other.1.len()
+            && self.1.iter().zip(&other.1).all(|(a, b)| a.same(b))
     }
 }
 
@@ -47,7 +49,11 @@ pub struct FactStore {
 
 impl FactStore {
     pub fn new() -> FactStore {
-        FactStore { next_index: 1, next_timetag: 1, ..FactStore::default() }
+        FactStore {
+            next_index: 1,
+            next_timetag: 1,
+            ..FactStore::default()
+        }
     }
 
     pub fn get(&self, id: FactId) -> Option<&Arc<Fact>> {
@@ -69,14 +75,21 @@ impl FactStore {
 
     /// The existing fact with these values, if any.
     pub fn find(&self, template: TemplateId, fields: &[Value]) -> Option<FactId> {
-        self.by_key.get(&Key(template, fields.to_vec())).map(|&i| FactId(i))
+        self.by_key
+            .get(&Key(template, fields.to_vec()))
+            .map(|&i| FactId(i))
     }
 
     /// Adds a new fact (the caller has checked for duplicates when that matters).
     pub fn insert(&mut self, template: TemplateId, fields: Vec<Value>) -> Arc<Fact> {
         let id = FactId(self.next_index);
         self.next_index += 1;
-        let fact = Arc::new(Fact { id, template, fields, timetag: self.tick() });
+        let fact = Arc::new(Fact {
+            id,
+            template,
+            fields,
+            timetag: self.tick(),
+        });
         self.by_key.insert(Key(template, fact.fields.clone()), id.0);
         self.facts.insert(id.0, Arc::clone(&fact));
         fact
@@ -100,14 +113,21 @@ impl FactStore {
     /// Replaces a fact's values in place, keeping its index.
     pub fn modify(&mut self, id: FactId, fields: Vec<Value>) -> Option<Modified> {
         let old = Arc::clone(self.facts.get(&id.0)?);
-        let slots: Vec<usize> =
-            (0..fields.len()).filter(|&i| !old.fields.get(i).is_some_and(|v| v.same(&fields[i]))).collect();
+        let slots: Vec<usize> = (0..fields.len())
+            .filter(|&i| !old.fields.get(i).is_some_and(|v| v.same(&fields[i])))
+            .collect();
         if slots.is_empty() {
             return Some(Modified::Unchanged);
         }
         self.remove(id);
-        let fact = Arc::new(Fact { id, template: old.template, fields, timetag: self.tick() });
-        self.by_key.insert(Key(fact.template, fact.fields.clone()), id.0);
+        let fact = Arc::new(Fact {
+            id,
+            template: old.template,
+            fields,
+            timetag: self.tick(),
+        });
+        self.by_key
+            .insert(Key(fact.template, fact.fields.clone()), id.0);
         self.facts.insert(id.0, fact);
         Some(Modified::Changed { old, slots })
     }

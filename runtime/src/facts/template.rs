@@ -95,9 +95,12 @@ pub fn constraints_of(attributes: &[clipsx_lang::ast::SlotAttribute]) -> Constra
                     }
                 }
             }
-            SlotAttributeKind::Allowed { kind, values: Some(values) } => {
-                c.allowed.push((*kind, values.iter().map(literal).collect()))
-            }
+            SlotAttributeKind::Allowed {
+                kind,
+                values: Some(values),
+            } => c
+                .allowed
+                .push((*kind, values.iter().map(literal).collect())),
             SlotAttributeKind::Range { low, high } => {
                 c.range = (low.as_ref().map(literal), high.as_ref().map(literal))
             }
@@ -137,10 +140,19 @@ fn derived_single(c: &Constraints) -> Value {
         }
     };
     // The first type CLIPS considers, in its order of preference.
-    let first = [SYMBOL, STRING, INTEGER, FLOAT, INSTANCE_NAME, FACT_ADDRESS, EXTERNAL_ADDRESS, INSTANCE_ADDRESS]
-        .into_iter()
-        .find(|t| types & t != 0)
-        .unwrap_or(SYMBOL);
+    let first = [
+        SYMBOL,
+        STRING,
+        INTEGER,
+        FLOAT,
+        INSTANCE_NAME,
+        FACT_ADDRESS,
+        EXTERNAL_ADDRESS,
+        INSTANCE_ADDRESS,
+    ]
+    .into_iter()
+    .find(|t| types & t != 0)
+    .unwrap_or(SYMBOL);
     for (kind, values) in &c.allowed {
         let of_first_type = values.iter().find(|v| value_type_bit(v) == first);
         if applies(*kind) {
@@ -203,8 +215,15 @@ pub fn violation(c: &Constraints, value: &Value) -> Option<String> {
         let below = lo.as_ref().and_then(number).is_some_and(|l| x < l);
         let above = hi.as_ref().and_then(number).is_some_and(|h| x > h);
         if below || above {
-            let show = |b: &Option<Value>, inf: &str| b.as_ref().map_or(inf.to_string(), |v| v.print_form().to_string());
-            return Some(format!("does not fall in the allowed range {} to {}", show(lo, "-oo"), show(hi, "+oo")));
+            let show = |b: &Option<Value>, inf: &str| {
+                b.as_ref()
+                    .map_or(inf.to_string(), |v| v.print_form().to_string())
+            };
+            return Some(format!(
+                "does not fall in the allowed range {} to {}",
+                show(lo, "-oo"),
+                show(hi, "+oo")
+            ));
         }
     }
     None

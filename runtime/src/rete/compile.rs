@@ -86,9 +86,17 @@ pub struct AlphaPattern {
 #[derive(Clone, Debug, PartialEq)]
 pub enum JoinTest {
     /// Capture `capture` equals (negated: differs from) the earlier variable `var`.
-    Equal { capture: usize, var: String, negated: bool },
+    Equal {
+        capture: usize,
+        var: String,
+        negated: bool,
+    },
     /// The whole field constraint at `capture`, which uses earlier variables.
-    Field { capture: usize, multi: bool, alternatives: Vec<Vec<Term>> },
+    Field {
+        capture: usize,
+        multi: bool,
+        alternatives: Vec<Vec<Term>>,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -116,9 +124,13 @@ pub enum Step {
     /// Opens a negated conjunction (`not (and ...)`, `forall`, `exists (and ...)`): the steps
     /// up to `end` form a sub-chain, and the partial match passes while the sub-chain has no
     /// complete match.
-    NotAllBegin { end: usize },
+    NotAllBegin {
+        end: usize,
+    },
     /// Closes the negated conjunction opened at `begin`.
-    NotAllEnd { begin: usize },
+    NotAllEnd {
+        begin: usize,
+    },
 }
 
 /// Why a rule cannot be planned yet.
@@ -129,7 +141,10 @@ pub struct Unsupported(pub &'static str);
 pub type SlotLookup<'a> = dyn Fn(&str) -> Option<Vec<(String, bool)>> + 'a;
 
 /// Splits the LHS into disjuncts (one per combination of `or` alternatives) and plans each.
-pub fn plan(conditions: &[CondElem], slots: &SlotLookup<'_>) -> Result<Vec<Vec<Step>>, Unsupported> {
+pub fn plan(
+    conditions: &[CondElem],
+    slots: &SlotLookup<'_>,
+) -> Result<Vec<Vec<Step>>, Unsupported> {
     disjuncts(conditions)
         .into_iter()
         .map(|ces| {
@@ -146,11 +161,19 @@ fn disjuncts(ces: &[CondElem]) -> Vec<Vec<CondElem>> {
     let mut out: Vec<Vec<CondElem>> = vec![Vec::new()];
     for ce in ces {
         let options: Vec<Vec<CondElem>> = match &ce.kind {
-            CondElemKind::Or(alts) => alts.iter().flat_map(|a| disjuncts(std::slice::from_ref(a))).collect(),
+            CondElemKind::Or(alts) => alts
+                .iter()
+                .flat_map(|a| disjuncts(std::slice::from_ref(a)))
+                .collect(),
             CondElemKind::And(inner) => disjuncts(inner),
             CondElemKind::Logical(inner) => disjuncts(inner)
                 .into_iter()
-                .map(|d| vec![CondElem { kind: CondElemKind::Logical(d), span: ce.span }])
+                .map(|d| {
+                    vec![CondElem {
+                        kind: CondElemKind::Logical(d),
+                        span: ce.span,
+                    }]
+                })
                 .collect(),
             _ => vec![vec![ce.clone()]],
         };
@@ -177,7 +200,9 @@ fn plan_ces(
 ) -> Result<(), Unsupported> {
     for ce in ces {
         match &ce.kind {
-            CondElemKind::Pattern(p) => steps.push(Step::Pattern(plan_pattern(p, bound, logical, slots))),
+            CondElemKind::Pattern(p) => {
+                steps.push(Step::Pattern(plan_pattern(p, bound, logical, slots)))
+            }
             CondElemKind::Logical(inner) => plan_ces(inner, bound, true, slots, steps)?,
             CondElemKind::And(inner) => plan_ces(inner, bound, logical, slots, steps)?,
             CondElemKind::Test(e) => steps.push(Step::Test(e.clone())),
@@ -188,18 +213,25 @@ fn plan_ces(
                 }
                 _ => {
                     let mut local = bound.clone();
-                    not_all(steps, |s| plan_ces(std::slice::from_ref(inner), &mut local, logical, slots, s))?;
+                    not_all(steps, |s| {
+                        plan_ces(std::slice::from_ref(inner), &mut local, logical, slots, s)
+                    })?;
                 }
             },
             CondElemKind::Exists(inner) => match inner.as_slice() {
-                [CondElem { kind: CondElemKind::Pattern(p), .. }] => {
+                [CondElem {
+                    kind: CondElemKind::Pattern(p),
+                    ..
+                }] => {
                     let mut local = bound.clone();
                     steps.push(Step::Exists(plan_pattern(p, &mut local, logical, slots)));
                 }
                 _ => {
                     // (exists A B) is (not (not (and A B))).
                     let mut local = bound.clone();
-                    not_all(steps, |s| not_all(s, |s2| plan_ces(inner, &mut local, logical, slots, s2)))?;
+                    not_all(steps, |s| {
+                        not_all(s, |s2| plan_ces(inner, &mut local, logical, slots, s2))
+                    })?;
                 }
             },
             CondElemKind::Forall(inner) => {
@@ -207,7 +239,9 @@ fn plan_ces(
                 let mut local = bound.clone();
                 not_all(steps, |s| {
                     plan_ces(&inner[..1], &mut local, logical, slots, s)?;
-                    not_all(s, |s2| plan_ces(&inner[1..], &mut local, logical, slots, s2))
+                    not_all(s, |s2| {
+                        plan_ces(&inner[1..], &mut local, logical, slots, s2)
+                    })
                 })?;
             }
             CondElemKind::Or(_) => unreachable!("disjuncts() removed every or"),
@@ -263,7 +297,9 @@ fn pattern_complexity(p: &PatternStep) -> u32 {
 /// Top-level calls of an expression; `and`, `or` and `not` count their arguments instead.
 fn calls(e: &Expr) -> u32 {
     match &e.kind {
-        ExprKind::Call(c) if matches!(c.name.text.as_str(), "and" | "or" | "not") => c.args.iter().map(calls).sum(),
+        ExprKind::Call(c) if matches!(c.name.text.as_str(), "and" | "or" | "not") => {
+            c.args.iter().map(calls).sum()
+        }
         ExprKind::Literal(_)
         | ExprKind::Variable(_)
         | ExprKind::MultiVariable(_)
@@ -344,23 +380,49 @@ impl PatternCx<'_> {
             if let Some(earlier) = self.local(&var) {
                 require.push(FieldTest::SameAs(earlier, false));
             } else if self.outer.contains(&var) {
-                self.joins.push(JoinTest::Equal { capture, var, negated: false });
+                self.joins.push(JoinTest::Equal {
+                    capture,
+                    var,
+                    negated: false,
+                });
             } else {
                 self.local.push((var, capture));
             }
         }
-        if alternatives.iter().flatten().any(|t| self.term_needs_join(t)) {
-            self.joins.push(JoinTest::Field { capture, multi, alternatives });
-            return FieldConstraint { multi, require, alternatives: Vec::new(), capture };
+        if alternatives
+            .iter()
+            .flatten()
+            .any(|t| self.term_needs_join(t))
+        {
+            self.joins.push(JoinTest::Field {
+                capture,
+                multi,
+                alternatives,
+            });
+            return FieldConstraint {
+                multi,
+                require,
+                alternatives: Vec::new(),
+                capture,
+            };
         }
-        let alternatives =
-            alternatives.iter().map(|alt| alt.iter().map(|t| self.alpha_test(t)).collect()).collect();
-        FieldConstraint { multi, require, alternatives, capture }
+        let alternatives = alternatives
+            .iter()
+            .map(|alt| alt.iter().map(|t| self.alpha_test(t)).collect())
+            .collect();
+        FieldConstraint {
+            multi,
+            require,
+            alternatives,
+            capture,
+        }
     }
 
     fn term_needs_join(&self, t: &Term) -> bool {
         match &t.kind {
-            TermKind::Variable(v) | TermKind::MultiVariable(v) => self.local(v).is_none() && self.outer.contains(v),
+            TermKind::Variable(v) | TermKind::MultiVariable(v) => {
+                self.local(v).is_none() && self.outer.contains(v)
+            }
             TermKind::Predicate(e) | TermKind::ReturnValue(e) => !self.expr_is_local(e),
             _ => false,
         }
@@ -383,8 +445,18 @@ impl PatternCx<'_> {
 
 /// Plans one pattern; `bound` holds the variables bound by earlier steps and gains this
 /// pattern's.
-fn plan_pattern(p: &Pattern, bound: &mut HashSet<String>, logical: bool, slots: &SlotLookup<'_>) -> PatternStep {
-    let mut cx = PatternCx { outer: bound, local: Vec::new(), captures: 0, joins: Vec::new() };
+fn plan_pattern(
+    p: &Pattern,
+    bound: &mut HashSet<String>,
+    logical: bool,
+    slots: &SlotLookup<'_>,
+) -> PatternStep {
+    let mut cx = PatternCx {
+        outer: bound,
+        local: Vec::new(),
+        captures: 0,
+        joins: Vec::new(),
+    };
     let mut matches = Vec::new();
     let template_slots = slots(&p.relation.text);
     if template_slots.is_none() {
@@ -396,7 +468,11 @@ fn plan_pattern(p: &Pattern, bound: &mut HashSet<String>, logical: bool, slots: 
                 _ => None,
             })
             .collect();
-        matches.push(SlotMatch { slot: 0, multi_slot: true, constraints });
+        matches.push(SlotMatch {
+            slot: 0,
+            multi_slot: true,
+            constraints,
+        });
     } else {
         for item in &p.items {
             if let PatternItem::Slot(s) = item {
@@ -406,11 +482,20 @@ fn plan_pattern(p: &Pattern, bound: &mut HashSet<String>, logical: bool, slots: 
                     .position(|(n, _)| *n == s.name.text)
                     .map_or((0, true), |i| (i, known[i].1));
                 let constraints = s.constraints.iter().map(|c| cx.field(c)).collect();
-                matches.push(SlotMatch { slot, multi_slot, constraints });
+                matches.push(SlotMatch {
+                    slot,
+                    multi_slot,
+                    constraints,
+                });
             }
         }
     }
-    let PatternCx { local, captures, joins, .. } = cx;
+    let PatternCx {
+        local,
+        captures,
+        joins,
+        ..
+    } = cx;
     for (name, _) in &local {
         bound.insert(name.clone());
     }
@@ -418,7 +503,12 @@ fn plan_pattern(p: &Pattern, bound: &mut HashSet<String>, logical: bool, slots: 
         bound.insert(b.text.clone());
     }
     PatternStep {
-        alpha: AlphaPattern { relation: p.relation.text.clone(), slots: matches, captures, locals: local.clone() },
+        alpha: AlphaPattern {
+            relation: p.relation.text.clone(),
+            slots: matches,
+            captures,
+            locals: local.clone(),
+        },
         joins,
         address: p.binding.as_ref().map(|b| b.text.clone()),
         binds: local,

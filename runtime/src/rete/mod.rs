@@ -15,6 +15,8 @@
 pub mod compile;
 mod order;
 pub mod pattern;
+#[cfg(test)]
+mod tests;
 
 use crate::agenda::{ActivationId, Agenda};
 use crate::env::Environment;
@@ -218,7 +220,10 @@ impl Matcher {
             entries: Vec::new(),
         });
         self.alpha_by_pattern.insert(key, id);
-        self.alphas_by_relation.entry(pattern.relation.clone()).or_default().push(id);
+        self.alphas_by_relation
+            .entry(pattern.relation.clone())
+            .or_default()
+            .push(id);
         id
     }
 
@@ -231,7 +236,14 @@ impl Matcher {
 
     /// The join `kind` under `parent`: an existing one when `share` and one is the same,
     /// else a new one put first among the parent's children (or at position `at`).
-    fn join_for(&mut self, parent: Option<JoinId>, kind: JoinKind, alpha: Option<AlphaId>, share: bool, at: Option<usize>) -> (JoinId, bool) {
+    fn join_for(
+        &mut self,
+        parent: Option<JoinId>,
+        kind: JoinKind,
+        alpha: Option<AlphaId>,
+        share: bool,
+        at: Option<usize>,
+    ) -> (JoinId, bool) {
         let key = match &kind {
             JoinKind::Positive(p) => format!("P{p:?}"),
             JoinKind::Not(p) => format!("N{p:?}"),
@@ -244,9 +256,18 @@ impl Matcher {
             let candidates: Vec<JoinId> = self
                 .children_of(parent)
                 .iter()
-                .filter_map(|c| if let Child::Join(j) = c { Some(*j) } else { None })
+                .filter_map(|c| {
+                    if let Child::Join(j) = c {
+                        Some(*j)
+                    } else {
+                        None
+                    }
+                })
                 .collect();
-            if let Some(j) = candidates.into_iter().find(|j| self.joins[j.index()].key == key) {
+            if let Some(j) = candidates
+                .into_iter()
+                .find(|j| self.joins[j.index()].key == key)
+            {
                 return (j, false);
             }
         }
@@ -315,9 +336,15 @@ impl Matcher {
 impl StepIndex {
     fn for_pattern(p: &PatternStep) -> Option<StepIndex> {
         p.joins.iter().find_map(|j| match j {
-            JoinTest::Equal { capture, var, negated: false } => {
-                Some(StepIndex { capture: *capture, var: var.clone(), by_value: HashMap::new() })
-            }
+            JoinTest::Equal {
+                capture,
+                var,
+                negated: false,
+            } => Some(StepIndex {
+                capture: *capture,
+                var: var.clone(),
+                by_value: HashMap::new(),
+            }),
             _ => None,
         })
     }
@@ -326,16 +353,31 @@ impl StepIndex {
 impl Environment {
     /// Adds a rule's disjuncts to the network, sharing the joins of common prefixes, and
     /// matches the new joins against what the network already holds.
-    pub(crate) fn add_rule_nets(&mut self, rule: Arc<str>, salience: i64, actions: Arc<Vec<Expr>>, disjuncts: Vec<Vec<Step>>) {
+    pub(crate) fn add_rule_nets(
+        &mut self,
+        rule: Arc<str>,
+        salience: i64,
+        actions: Arc<Vec<Expr>>,
+        disjuncts: Vec<Vec<Step>>,
+    ) {
         for steps in disjuncts {
             let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
-            let (last, _) = self.build(&steps, 0..steps.len(), None, true, &mut new_joins, &mut new_alphas);
+            let (last, _) = self.build(
+                &steps,
+                0..steps.len(),
+                None,
+                true,
+                &mut new_joins,
+                &mut new_alphas,
+            );
             let net = NetId(self.matcher.nets.len() as u32);
             let complexity = compile::complexity(&steps);
             let logical = steps
                 .iter()
-                .take_while(|s| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical))
+                .take_while(
+                    |s| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical),
+                )
                 .count();
             self.matcher.nets.push(Net {
                 logical,
@@ -346,12 +388,21 @@ impl Environment {
                 last,
                 removed: false,
             });
-            self.matcher.children_of(last).insert(0, Child::Terminal(net));
+            self.matcher
+                .children_of(last)
+                .insert(0, Child::Terminal(net));
             // Fill what is new from the facts and tokens already there.
             for alpha in new_alphas {
                 let relation = self.matcher.alphas[alpha.index()].pattern.relation.clone();
-                let Some(template) = self.templates.lookup(&relation) else { continue };
-                let facts: Vec<Arc<Fact>> = self.facts.iter().filter(|f| f.template == template).cloned().collect();
+                let Some(template) = self.templates.lookup(&relation) else {
+                    continue;
+                };
+                let facts: Vec<Arc<Fact>> = self
+                    .facts
+                    .iter()
+                    .filter(|f| f.template == template)
+                    .cloned()
+                    .collect();
                 for fact in facts {
                     self.alpha_insert(alpha, &fact, false);
                 }
@@ -375,7 +426,10 @@ impl Environment {
         while i < range.end {
             let (kind, alpha) = match &steps[i] {
                 Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => {
-                    let known = self.matcher.alpha_by_pattern.contains_key(&format!("{:?}", p.alpha));
+                    let known = self
+                        .matcher
+                        .alpha_by_pattern
+                        .contains_key(&format!("{:?}", p.alpha));
                     // A pattern joined to earlier ones by tests gets a pattern node of its own
                     // in CLIPS (its alpha memory is hashed for the join).
                     let mut group = p.alpha.signature();
@@ -399,12 +453,17 @@ impl Environment {
                     // joins the group added to the parent's children (so a nested group's
                     // closing join is visited before the outer one's).
                     let before = self.matcher.children_of(parent).len();
-                    let (last, _) = self.build(steps, i + 1..*end, parent, false, new_joins, new_alphas);
+                    let (last, _) =
+                        self.build(steps, i + 1..*end, parent, false, new_joins, new_alphas);
                     let added = self.matcher.children_of(parent).len() - before;
-                    let (close, _) = self.matcher.join_for(parent, JoinKind::NotAll, None, false, Some(added));
+                    let (close, _) =
+                        self.matcher
+                            .join_for(parent, JoinKind::NotAll, None, false, Some(added));
                     new_joins.push(close);
                     if let Some(l) = last {
-                        self.matcher.joins[l.index()].children.insert(0, Child::Closes(close));
+                        self.matcher.joins[l.index()]
+                            .children
+                            .insert(0, Child::Closes(close));
                     }
                     parent = Some(close);
                     share = false;
@@ -462,7 +521,12 @@ impl Environment {
     /// their entry joins together, newest join first.
     pub(crate) fn match_assert(&mut self, fact: &Fact) {
         let relation = self.templates.get(fact.template).name.clone();
-        let alphas = self.matcher.alphas_by_relation.get(&relation).cloned().unwrap_or_default();
+        let alphas = self
+            .matcher
+            .alphas_by_relation
+            .get(&relation)
+            .cloned()
+            .unwrap_or_default();
         let mut groups: Vec<(usize, Vec<AlphaId>)> = Vec::new();
         for a in alphas {
             let g = self.matcher.alphas[a.index()].group;
@@ -500,7 +564,13 @@ impl Environment {
         let mut created = Vec::new();
         for captures in pattern::match_fact(self, &pattern, fact) {
             let m = &mut self.matcher;
-            let record = AlphaMatch { fact: fact.id, captures: captures.into(), alpha, tokens: Vec::new(), blocking: Vec::new() };
+            let record = AlphaMatch {
+                fact: fact.id,
+                captures: captures.into(),
+                alpha,
+                tokens: Vec::new(),
+                blocking: Vec::new(),
+            };
             let id = match m.free_matches.pop() {
                 Some(id) => {
                     m.matches[id.index()] = Some(record);
@@ -530,7 +600,9 @@ impl Environment {
     /// Removes a retracted fact's matches, the tokens built on them, and lets through the
     /// tokens they blocked.
     pub(crate) fn match_retract(&mut self, fact: FactId) {
-        let Some(ids) = self.matcher.matches_by_fact.remove(&fact) else { return };
+        let Some(ids) = self.matcher.matches_by_fact.remove(&fact) else {
+            return;
+        };
         for id in ids {
             let record = self.matcher.matches[id.index()].take().expect("live match");
             self.matcher.free_matches.push(id);
@@ -565,9 +637,16 @@ impl Environment {
                 }
                 JoinKind::Not(p) | JoinKind::Exists(p) => {
                     if self.joins(left, p, m) {
-                        self.matcher.matches[m.index()].as_mut().expect("live").blocking.push((left, j));
+                        self.matcher.matches[m.index()]
+                            .as_mut()
+                            .expect("live")
+                            .blocking
+                            .push((left, j));
                         self.matcher.token_mut(left).blocked_by.push((m, j));
-                        let count = self.matcher.joins[j.index()].counts.entry(left).or_insert(0);
+                        let count = self.matcher.joins[j.index()]
+                            .counts
+                            .entry(left)
+                            .or_insert(0);
                         *count += 1;
                         if *count == 1 {
                             match &*kind {
@@ -599,7 +678,11 @@ impl Environment {
                 let mut count = 0;
                 for m in self.candidates(j, left) {
                     if self.joins(left, p, m) {
-                        self.matcher.matches[m.index()].as_mut().expect("live").blocking.push((left, j));
+                        self.matcher.matches[m.index()]
+                            .as_mut()
+                            .expect("live")
+                            .blocking
+                            .push((left, j));
                         self.matcher.token_mut(left).blocked_by.push((m, j));
                         count += 1;
                     }
@@ -615,13 +698,21 @@ impl Environment {
             }
             JoinKind::Test(expr) => {
                 let mut frame = self.token_frame(left);
-                if self.eval(expr, &mut frame).map(|v| v.is_true()).unwrap_or(false) {
+                if self
+                    .eval(expr, &mut frame)
+                    .map(|v| v.is_true())
+                    .unwrap_or(false)
+                {
                     self.pass(j, left, None);
                 }
             }
             JoinKind::NotAll => {
                 // The sub-chain ran first (it comes first among the parent's children).
-                let count = self.matcher.joins[j.index()].counts.get(&left).copied().unwrap_or(0);
+                let count = self.matcher.joins[j.index()]
+                    .counts
+                    .get(&left)
+                    .copied()
+                    .unwrap_or(0);
                 if count == 0 {
                     self.pass(j, left, None);
                 }
@@ -635,11 +726,18 @@ impl Environment {
         let join = &self.matcher.joins[j.index()];
         if let Some(ix) = &join.index {
             return match self.binding(left, &ix.var) {
-                Some(v) => ix.by_value.get(&ValueKey(v)).map(|s| s.iter().collect()).unwrap_or_default(),
+                Some(v) => ix
+                    .by_value
+                    .get(&ValueKey(v))
+                    .map(|s| s.iter().collect())
+                    .unwrap_or_default(),
                 None => Vec::new(),
             };
         }
-        self.matcher.alphas[join.alpha.expect("pattern join").index()].matches.iter().collect()
+        self.matcher.alphas[join.alpha.expect("pattern join").index()]
+            .matches
+            .iter()
+            .collect()
     }
 
     /// `left` passed join `j` (with `matched` for a positive join): the new token goes into
@@ -657,7 +755,11 @@ impl Environment {
         self.matcher.token_mut(left).children.push(token);
         self.matcher.joins[j.index()].memory.push(token);
         if let Some(m) = matched {
-            self.matcher.matches[m.index()].as_mut().expect("live").tokens.push(token);
+            self.matcher.matches[m.index()]
+                .as_mut()
+                .expect("live")
+                .tokens
+                .push(token);
         }
         let children = self.matcher.joins[j.index()].children.clone();
         for child in children {
@@ -691,10 +793,17 @@ impl Environment {
         let level = self.matcher.joins[c.index()].parent;
         let mut owner = sub;
         while self.matcher.token(owner).join != level {
-            owner = self.matcher.token(owner).parent.expect("the owner is an ancestor");
+            owner = self
+                .matcher
+                .token(owner)
+                .parent
+                .expect("the owner is an ancestor");
         }
         self.matcher.token_mut(sub).counts_for = Some((owner, c));
-        let count = self.matcher.joins[c.index()].counts.entry(owner).or_insert(0);
+        let count = self.matcher.joins[c.index()]
+            .counts
+            .entry(owner)
+            .or_insert(0);
         *count += 1;
         if *count == 1 {
             self.remove_child_at(owner, c);
@@ -706,7 +815,10 @@ impl Environment {
     fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
         let children = self.matcher.token(parent).children.clone();
         for c in children {
-            if self.matcher.tokens[c.index()].as_ref().is_some_and(|t| t.join == Some(j)) {
+            if self.matcher.tokens[c.index()]
+                .as_ref()
+                .is_some_and(|t| t.join == Some(j))
+            {
                 self.remove_token(c);
             }
         }
@@ -714,9 +826,14 @@ impl Environment {
 
     /// Match `m`, which satisfied `token`'s not/exists join `j`, is gone.
     fn unblock(&mut self, token: TokenId, j: JoinId, m: MatchId) {
-        let Some(t) = self.matcher.tokens[token.index()].as_mut() else { return };
+        let Some(t) = self.matcher.tokens[token.index()].as_mut() else {
+            return;
+        };
         t.blocked_by.retain(|b| *b != (m, j));
-        let count = self.matcher.joins[j.index()].counts.entry(token).or_insert(0);
+        let count = self.matcher.joins[j.index()]
+            .counts
+            .entry(token)
+            .or_insert(0);
         *count = count.saturating_sub(1);
         if *count > 0 {
             return;
@@ -733,7 +850,9 @@ impl Environment {
 
     /// Removes a token, its descendants and their activations.
     fn remove_token(&mut self, id: TokenId) {
-        let Some(token) = self.matcher.tokens[id.index()].take() else { return };
+        let Some(token) = self.matcher.tokens[id.index()].take() else {
+            return;
+        };
         self.matcher.free_tokens.push(id);
         self.tms_token_removed(id);
         for child in &token.children {
@@ -765,7 +884,10 @@ impl Environment {
         if let (Some((owner, c)), false) = (token.counts_for, self.matcher.dropping) {
             // A complete match of a negated conjunction is gone: its owner may pass again.
             if self.matcher.live(owner) {
-                let count = self.matcher.joins[c.index()].counts.entry(owner).or_insert(0);
+                let count = self.matcher.joins[c.index()]
+                    .counts
+                    .entry(owner)
+                    .or_insert(0);
                 *count = count.saturating_sub(1);
                 if *count == 0 {
                     self.pass(c, owner, None);
@@ -793,13 +915,21 @@ impl Environment {
         let mut frame: Option<Frame> = None;
         for test in &p.joins {
             match test {
-                JoinTest::Equal { capture, var, negated } => {
+                JoinTest::Equal {
+                    capture,
+                    var,
+                    negated,
+                } => {
                     let earlier = self.binding(token, var);
                     if earlier.is_some_and(|v| v.same(&captures[*capture])) == *negated {
                         return false;
                     }
                 }
-                JoinTest::Field { capture, alternatives, .. } => {
+                JoinTest::Field {
+                    capture,
+                    alternatives,
+                    ..
+                } => {
                     if frame.is_none() {
                         let mut f = self.token_frame(token);
                         for (name, c) in &p.alpha.locals {
@@ -809,9 +939,10 @@ impl Environment {
                     }
                     let frame = frame.as_mut().expect("just made");
                     let value = &captures[*capture];
-                    let ok = alternatives
-                        .iter()
-                        .any(|alt| alt.iter().all(|term| term_matches(self, term, value, frame)));
+                    let ok = alternatives.iter().any(|alt| {
+                        alt.iter()
+                            .all(|term| term_matches(self, term, value, frame))
+                    });
                     if !ok {
                         return false;
                     }
@@ -881,7 +1012,10 @@ impl Environment {
             random_id: self.rand.next(),
         };
         let activation = self.matcher.agenda.add(new);
-        self.matcher.token_mut(token).activations.push(activation.id);
+        self.matcher
+            .token_mut(token)
+            .activations
+            .push(activation.id);
         if self.watch.activations {
             let line = format!("==> Activation {}\n", activation.line());
             self.write("wtrace", &line);
@@ -964,7 +1098,10 @@ impl Environment {
             };
             for t in tokens {
                 let active = self.matcher.token(t).activations.iter().any(|a| {
-                    self.matcher.agenda.iter().any(|x| x.id == *a && x.net == net)
+                    self.matcher
+                        .agenda
+                        .iter()
+                        .any(|x| x.id == *a && x.net == net)
                 });
                 if !active {
                     self.activate(net, t);
@@ -982,8 +1119,16 @@ impl Environment {
             }
             let net = NetId(i as u32);
             let last = n.last;
-            self.matcher.children_of(last).retain(|c| *c != Child::Terminal(net));
-            let on_agenda: Vec<_> = self.matcher.agenda.iter().filter(|a| a.net == net).map(|a| (a.id, a.token)).collect();
+            self.matcher
+                .children_of(last)
+                .retain(|c| *c != Child::Terminal(net));
+            let on_agenda: Vec<_> = self
+                .matcher
+                .agenda
+                .iter()
+                .filter(|a| a.net == net)
+                .map(|a| (a.id, a.token))
+                .collect();
             for (a, token) in on_agenda {
                 self.fired(token, a);
                 self.matcher.agenda.remove(a);
@@ -1002,7 +1147,12 @@ impl Environment {
             let primed = self.matcher.tokens[c.index()]
                 .as_ref()
                 .and_then(|t| t.join)
-                .is_some_and(|j| !matches!(*self.matcher.joins[j.index()].kind, JoinKind::Positive(_) | JoinKind::Exists(_)));
+                .is_some_and(|j| {
+                    !matches!(
+                        *self.matcher.joins[j.index()].kind,
+                        JoinKind::Positive(_) | JoinKind::Exists(_)
+                    )
+                });
             if primed {
                 self.remove_token(c);
             }
@@ -1044,7 +1194,10 @@ impl Environment {
                         }
                     }
                     Child::Join(j) => {
-                        let leading_not = matches!(*self.matcher.joins[j.index()].kind, JoinKind::Not(_) | JoinKind::NotAll);
+                        let leading_not = matches!(
+                            *self.matcher.joins[j.index()].kind,
+                            JoinKind::Not(_) | JoinKind::NotAll
+                        );
                         if pass || leading_not {
                             self.left_activate(j, root);
                         }
@@ -1061,7 +1214,9 @@ fn term_matches(env: &mut Environment, term: &Term, value: &Value, frame: &mut F
     let ok = match &term.kind {
         TermKind::Literal(l) => crate::eval::literal_value(l).same(value),
         TermKind::Wildcard | TermKind::MultiWildcard => true,
-        TermKind::Variable(v) | TermKind::MultiVariable(v) => frame.get(v).is_none_or(|b| b.same(value)),
+        TermKind::Variable(v) | TermKind::MultiVariable(v) => {
+            frame.get(v).is_none_or(|b| b.same(value))
+        }
         TermKind::Predicate(e) => env.eval(e, frame).map(|v| v.is_true()).unwrap_or(false),
         TermKind::ReturnValue(e) => env.eval(e, frame).map(|v| v.same(value)).unwrap_or(false),
     };

@@ -12,7 +12,10 @@ pub struct InsertionOrder<T: Copy + Eq + Hash> {
 
 impl<T: Copy + Eq + Hash> Default for InsertionOrder<T> {
     fn default() -> Self {
-        InsertionOrder { slots: Vec::new(), position: HashMap::new() }
+        InsertionOrder {
+            slots: Vec::new(),
+            position: HashMap::new(),
+        }
     }
 }
 

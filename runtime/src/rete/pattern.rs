@@ -13,7 +13,9 @@ use crate::value::{Multifield, Value};
 pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) -> Vec<Vec<Value>> {
     let mut results = vec![vec![Value::Void; pattern.captures]];
     for slot in &pattern.slots {
-        let Some(value) = fact.fields.get(slot.slot) else { return Vec::new() };
+        let Some(value) = fact.fields.get(slot.slot) else {
+            return Vec::new();
+        };
         let mut next = Vec::new();
         for captures in results {
             match_slot(env, pattern, slot, value, captures, &mut next);
@@ -68,7 +70,9 @@ fn sequence(
     };
     let singles_after = rest.iter().filter(|c| !c.multi).count();
     if !first.multi {
-        let Some((field, remaining)) = fields.split_first() else { return };
+        let Some((field, remaining)) = fields.split_first() else {
+            return;
+        };
         let mut captures = captures;
         if field_matches(env, pattern, first, field, &mut captures) {
             sequence(env, pattern, rest, remaining, captures, out);
@@ -79,7 +83,9 @@ fn sequence(
     let lengths: Vec<usize> = if rest.is_empty() {
         vec![fields.len()]
     } else {
-        (0..=fields.len().saturating_sub(singles_after)).rev().collect()
+        (0..=fields.len().saturating_sub(singles_after))
+            .rev()
+            .collect()
     };
     for len in lengths {
         let value = Value::Multifield(Multifield::new(fields[..len].to_vec()));
@@ -99,26 +105,44 @@ fn field_matches(
     captures: &mut [Value],
 ) -> bool {
     captures[c.capture] = value.clone();
-    if !c.require.iter().all(|t| test(env, pattern, t, value, captures)) {
+    if !c
+        .require
+        .iter()
+        .all(|t| test(env, pattern, t, value, captures))
+    {
         return false;
     }
     c.alternatives.is_empty()
-        || c.alternatives.iter().any(|alt| alt.iter().all(|t| test(env, pattern, t, value, captures)))
+        || c.alternatives
+            .iter()
+            .any(|alt| alt.iter().all(|t| test(env, pattern, t, value, captures)))
 }
 
-fn test(env: &mut Environment, pattern: &AlphaPattern, t: &FieldTest, value: &Value, captures: &[Value]) -> bool {
+fn test(
+    env: &mut Environment,
+    pattern: &AlphaPattern,
+    t: &FieldTest,
+    value: &Value,
+    captures: &[Value],
+) -> bool {
     match t {
         FieldTest::Any => true,
         FieldTest::Constant(lit, negated) => literal_value(lit).same(value) != *negated,
         FieldTest::SameAs(c, negated) => captures[*c].same(value) != *negated,
         FieldTest::Predicate(expr, negated) => {
             let mut frame = local_frame(pattern, captures);
-            let ok = env.eval(expr, &mut frame).map(|v| v.is_true()).unwrap_or(false);
+            let ok = env
+                .eval(expr, &mut frame)
+                .map(|v| v.is_true())
+                .unwrap_or(false);
             ok != *negated
         }
         FieldTest::ReturnValue(expr, negated) => {
             let mut frame = local_frame(pattern, captures);
-            let ok = env.eval(expr, &mut frame).map(|v| v.same(value)).unwrap_or(false);
+            let ok = env
+                .eval(expr, &mut frame)
+                .map(|v| v.same(value))
+                .unwrap_or(false);
             ok != *negated
         }
     }

@@ -1,0 +1,201 @@
+//! Matcher scenarios built without the reader: patterns are written as compiled steps, facts
+//! asserted and retracted directly, and the agenda checked.
+
+use super::compile::*;
+use crate::env::Environment;
+use crate::router::SharedCapture;
+use crate::value::{Multifield, Value};
+use clipsx_lang::ast::Literal;
+use std::sync::Arc;
+
+/// A field of an ordered pattern in these tests.
+enum F {
+    Const(i64),
+    Bind(&'static str),
+    /// Equal to a variable bound by an earlier pattern.
+    Same(&'static str),
+}
+
+fn pattern(relation: &str, fields: &[F]) -> PatternStep {
+    let mut constraints = Vec::new();
+    let mut joins = Vec::new();
+    let mut binds = Vec::new();
+    for (i, f) in fields.iter().enumerate() {
+        let alternatives = match f {
+            F::Const(c) => vec![vec![FieldTest::Constant(Literal::Integer(*c), false)]],
+            F::Bind(name) => {
+                binds.push((name.to_string(), i));
+                Vec::new()
+            }
+            F::Same(name) => {
+                joins.push(JoinTest::Equal {
+                    capture: i,
+                    var: name.to_string(),
+                    negated: false,
+                });
+                Vec::new()
+            }
+        };
+        constraints.push(FieldConstraint {
+            multi: false,
+            require: Vec::new(),
+            alternatives,
+            capture: i,
+        });
+    }
+    PatternStep {
+        alpha: AlphaPattern {
+            relation: relation.to_string(),
+            slots: vec![SlotMatch {
+                slot: 0,
+                multi_slot: true,
+                constraints,
+            }],
+            captures: fields.len(),
+            locals: binds.clone(),
+        },
+        joins,
+        address: None,
+        binds,
+        logical: false,
+    }
+}
+
+fn env() -> (Environment, SharedCapture) {
+    let mut env = Environment::new_raw();
+    let out = SharedCapture::default();
+    env.set_output(Box::new(out.clone()));
+    (env, out)
+}
+
+fn rule(env: &mut Environment, name: &str, steps: Vec<Step>) {
+    for step in &steps {
+        if let Step::Pattern(p) | Step::Not(p) | Step::Exists(p) = step {
+            env.templates.implied(&p.alpha.relation);
+        }
+    }
+    env.add_rule_nets(Arc::from(name), 0, Arc::new(Vec::new()), vec![steps]);
+}
+
+fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts::FactId {
+    let t = env.templates.implied(relation);
+    let values = fields.iter().map(|v| Value::Integer(*v)).collect();
+    env.assert_fact(t, vec![Value::Multifield(Multifield::new(values))])
+}
+
+/// The agenda as `rule: basis` lines, in firing order.
+fn agenda(env: &Environment) -> Vec<String> {
+    env.agenda()
+        .iter()
+        .map(|a| format!("{}: {}", a.rule, a.basis))
+        .collect()
+}
+
+#[test]
+fn a_join_pairs_left_and_right_in_either_order_and_retraction_removes_pairs() {
+    let (mut env, _) = env();
+    rule(
+        &mut env,
+        "r",
+        vec![
+            Step::Pattern(pattern("p", &[F::Bind("x")])),
+            Step::Pattern(pattern("q", &[F::Same("x")])),
+        ],
+    );
+    let p1 = assert(&mut env, "p", &[1]);
+    assert(&mut env, "q", &[1]); // right activation finds the left token
+    assert(&mut env, "q", &[2]); // no partner
+    assert(&mut env, "p", &[2]); // left activation finds the right match
+    assert_eq!(agenda(&env), ["r: f-4,f-3", "r: f-1,f-2"]);
+    env.retract_fact(p1);
+    assert_eq!(agenda(&env), ["r: f-4,f-3"]);
+}
+
+#[test]
+fn not_blocks_and_unblocks() {
+    let (mut env, _) = env();
+    rule(
+        &mut env,
+        "n",
+        vec![
+            Step::Pattern(pattern("a", &[F::Bind("x")])),
+            Step::Not(pattern("b", &[F::Same("x")])),
+        ],
+    );
+    assert(&mut env, "a", &[1]);
+    assert_eq!(agenda(&env), ["n: f-1,*"]);
+    let b = assert(&mut env, "b", &[1]);
+    assert!(agenda(&env).is_empty(), "a matching b blocks the token");
+    assert(&mut env, "b", &[2]);
+    env.retract_fact(b);
+    assert_eq!(
+        agenda(&env),
+        ["n: f-1,*"],
+        "the last blocker gone, the token passes again"
+    );
+}
+
+#[test]
+fn exists_passes_once_for_many_matches() {
+    let (mut env, _) = env();
+    rule(
+        &mut env,
+        "e",
+        vec![Step::Exists(pattern("b", &[F::Bind("y")]))],
+    );
+    let b1 = assert(&mut env, "b", &[1]);
+    let b2 = assert(&mut env, "b", &[2]);
+    assert_eq!(agenda(&env), ["e: *"]);
+    env.retract_fact(b1);
+    assert_eq!(agenda(&env), ["e: *"]);
+    env.retract_fact(b2);
+    assert!(agenda(&env).is_empty());
+}
+
+#[test]
+fn rules_share_a_common_prefix_and_fire_in_clips_order() {
+    let (mut env, _) = env();
+    let p = || Step::Pattern(pattern("p", &[F::Bind("x")]));
+    let q = || Step::Pattern(pattern("q", &[]));
+    rule(
+        &mut env,
+        "A",
+        vec![p(), q(), Step::Pattern(pattern("r", &[]))],
+    );
+    rule(
+        &mut env,
+        "B",
+        vec![p(), q(), Step::Pattern(pattern("s", &[]))],
+    );
+    assert_eq!(env.matcher.joins.len(), 4, "p and q joins are shared");
+    env.agenda_mut()
+        .set_strategy(crate::agenda::Strategy::Breadth);
+    assert(&mut env, "p", &[1]);
+    assert(&mut env, "p", &[2]);
+    assert(&mut env, "r", &[]);
+    assert(&mut env, "s", &[]);
+    assert(&mut env, "q", &[]);
+    // The outer loop is over left tokens (newest first), the inner over the children.
+    assert_eq!(
+        agenda(&env),
+        [
+            "B: f-2,f-5,f-4",
+            "A: f-2,f-5,f-3",
+            "B: f-1,f-5,f-4",
+            "A: f-1,f-5,f-3"
+        ]
+    );
+}
+
+#[test]
+fn a_rule_added_later_matches_the_facts_already_there() {
+    let (mut env, _) = env();
+    assert(&mut env, "a", &[1]);
+    assert(&mut env, "a", &[2]);
+    rule(
+        &mut env,
+        "late",
+        vec![Step::Pattern(pattern("a", &[F::Const(2)]))],
+    );
+    assert_eq!(agenda(&env), ["late: f-2"]);
+}
