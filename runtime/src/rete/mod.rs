@@ -94,6 +94,9 @@ struct Join {
     memory: InsertionOrder<TokenId>,
     /// Alpha matches by the value of an equality join's capture.
     index: Option<StepIndex>,
+    /// The parent's tokens by the value of the equality join's earlier variable, so a new
+    /// alpha match finds its partners directly (none for first joins, fed by the root).
+    left_index: Option<LeftIndex>,
     /// For not, exists and negated conjunctions: per left token, how many matches satisfy it.
     counts: HashMap<TokenId, u32>,
     /// What makes two joins the same (for sharing).
@@ -105,12 +108,14 @@ struct Token {
     parent: Option<TokenId>,
     join: Option<JoinId>,
     matched: Option<MatchId>,
-    children: Vec<TokenId>,
+    children: InsertionOrder<TokenId>,
     /// The not/exists matches counted for this token, with their join.
     blocked_by: Vec<(MatchId, JoinId)>,
     activations: Vec<ActivationId>,
     /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join).
     counts_for: Option<(TokenId, JoinId)>,
+    /// The left indexes this token is filed in, with its key there.
+    indexed: Vec<(JoinId, ValueKey)>,
 }
 
 /// One rule disjunct.
@@ -124,6 +129,13 @@ pub struct Net {
     /// The join the terminal hangs from (`None`: the root).
     last: Option<JoinId>,
     removed: bool,
+}
+
+/// A join's left memory by the value of one variable.
+struct LeftIndex {
+    var: String,
+    capture: usize,
+    by_value: HashMap<ValueKey, InsertionOrder<TokenId>>,
 }
 
 /// Alpha matches by the value they captured for an equality join.
@@ -161,10 +173,11 @@ impl Default for Matcher {
             parent: None,
             join: None,
             matched: None,
-            children: Vec::new(),
+            children: InsertionOrder::default(),
             blocked_by: Vec::new(),
             activations: Vec::new(),
             counts_for: None,
+            indexed: Vec::new(),
         };
         Matcher {
             alphas: Vec::new(),
@@ -272,7 +285,17 @@ impl Matcher {
             }
         }
         let index = match &kind {
-            JoinKind::Positive(p) => StepIndex::for_pattern(p),
+            JoinKind::Positive(p) | JoinKind::Not(p) | JoinKind::Exists(p) => {
+                StepIndex::for_pattern(p)
+            }
+            _ => None,
+        };
+        let left_index = match (&index, parent) {
+            (Some(ix), Some(_)) => Some(LeftIndex {
+                var: ix.var.clone(),
+                capture: ix.capture,
+                by_value: HashMap::new(),
+            }),
             _ => None,
         };
         let id = JoinId(self.joins.len() as u32);
@@ -283,6 +306,7 @@ impl Matcher {
             children: Vec::new(),
             memory: InsertionOrder::default(),
             index,
+            left_index,
             counts: HashMap::new(),
             key,
         });
@@ -625,7 +649,17 @@ impl Environment {
     fn right_activate(&mut self, j: JoinId, m: MatchId) {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         let parent = self.matcher.joins[j.index()].parent;
-        for left in self.parent_tokens(parent) {
+        let lefts: Vec<TokenId> = match &self.matcher.joins[j.index()].left_index {
+            Some(ix) => {
+                let key = ValueKey(self.matcher.alpha_match(m).captures[ix.capture].clone());
+                ix.by_value
+                    .get(&key)
+                    .map(|set| set.iter().rev().collect())
+                    .unwrap_or_default()
+            }
+            None => self.parent_tokens(parent),
+        };
+        for left in lefts {
             if !self.matcher.live(left) || self.matcher.matches[m.index()].is_none() {
                 continue;
             }
@@ -747,13 +781,15 @@ impl Environment {
             parent: Some(left),
             join: Some(j),
             matched,
-            children: Vec::new(),
+            children: InsertionOrder::default(),
             blocked_by: Vec::new(),
             activations: Vec::new(),
             counts_for: None,
+            indexed: Vec::new(),
         });
         self.matcher.token_mut(left).children.push(token);
         self.matcher.joins[j.index()].memory.push(token);
+        self.left_index_update(j, token, true);
         if let Some(m) = matched {
             self.matcher.matches[m.index()]
                 .as_mut()
@@ -770,6 +806,44 @@ impl Environment {
                 Child::Join(c) => self.left_activate(c, token),
                 Child::Terminal(net) => self.activate(net, token),
                 Child::Closes(c) => self.closes(c, token),
+            }
+        }
+    }
+
+    /// Files a token that passed join `j` in the left indexes of `j`'s child joins.
+    fn left_index_update(&mut self, j: JoinId, token: TokenId, _added: bool) {
+        let children = self.matcher.joins[j.index()].children.clone();
+        for child in children {
+            let Child::Join(c) = child else { continue };
+            let Some(var) = self.matcher.joins[c.index()]
+                .left_index
+                .as_ref()
+                .map(|ix| ix.var.clone())
+            else {
+                continue;
+            };
+            if let Some(value) = self.binding(token, &var) {
+                let key = ValueKey(value);
+                let ix = self.matcher.joins[c.index()]
+                    .left_index
+                    .as_mut()
+                    .expect("checked");
+                ix.by_value.entry(key.clone()).or_default().push(token);
+                self.matcher.token_mut(token).indexed.push((c, key));
+            }
+        }
+    }
+
+    /// Takes a removed token out of the left indexes it was filed in.
+    fn left_index_remove(&mut self, id: TokenId, token: &Token) {
+        for (c, key) in &token.indexed {
+            if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
+                if let Some(set) = ix.by_value.get_mut(key) {
+                    set.remove(id);
+                    if set.is_empty() {
+                        ix.by_value.remove(key);
+                    }
+                }
             }
         }
     }
@@ -813,7 +887,7 @@ impl Environment {
     /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
     /// negated conjunction whose state changed).
     fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
-        let children = self.matcher.token(parent).children.clone();
+        let children: Vec<TokenId> = self.matcher.token(parent).children.iter().collect();
         for c in children {
             if self.matcher.tokens[c.index()]
                 .as_ref()
@@ -855,8 +929,8 @@ impl Environment {
         };
         self.matcher.free_tokens.push(id);
         self.tms_token_removed(id);
-        for child in &token.children {
-            self.remove_token(*child);
+        for child in token.children.iter() {
+            self.remove_token(child);
         }
         for a in &token.activations {
             self.deactivate(*a);
@@ -865,10 +939,11 @@ impl Environment {
             let join = &mut self.matcher.joins[j.index()];
             join.memory.remove(id);
             join.counts.remove(&id);
+            self.left_index_remove(id, &token);
         }
         if let Some(parent) = token.parent {
             if let Some(p) = self.matcher.tokens[parent.index()].as_mut() {
-                p.children.retain(|c| *c != id);
+                p.children.remove(id);
             }
         }
         if let Some(m) = token.matched {
@@ -1142,7 +1217,7 @@ impl Environment {
     pub(crate) fn unprime_roots(&mut self) {
         self.matcher.dropping = true;
         let root = self.matcher.root;
-        let children = self.matcher.token(root).children.clone();
+        let children: Vec<TokenId> = self.matcher.token(root).children.iter().collect();
         for c in children {
             let primed = self.matcher.tokens[c.index()]
                 .as_ref()
@@ -1169,7 +1244,7 @@ impl Environment {
     pub(crate) fn rematch_roots(&mut self) {
         self.matcher.dropping = true;
         let root = self.matcher.root;
-        for c in self.matcher.token(root).children.clone() {
+        for c in self.matcher.token(root).children.iter().collect::<Vec<_>>() {
             self.remove_token(c);
         }
         for j in &mut self.matcher.joins {
