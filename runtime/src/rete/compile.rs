@@ -97,6 +97,8 @@ pub enum JoinTest {
         multi: bool,
         alternatives: Vec<Vec<Term>>,
     },
+    /// A `test` CE that follows the pattern: CLIPS makes it part of the pattern's join.
+    Expr(Expr),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -205,7 +207,11 @@ fn plan_ces(
             }
             CondElemKind::Logical(inner) => plan_ces(inner, bound, true, slots, steps)?,
             CondElemKind::And(inner) => plan_ces(inner, bound, logical, slots, steps)?,
-            CondElemKind::Test(e) => steps.push(Step::Test(e.clone())),
+            CondElemKind::Test(e) => match steps.last_mut() {
+                // A test after a pattern becomes part of that pattern's join, as in CLIPS.
+                Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e.clone())),
+                _ => steps.push(Step::Test(e.clone())),
+            },
             CondElemKind::Not(inner) => match &inner.kind {
                 CondElemKind::Pattern(p) => {
                     let mut local = bound.clone();
@@ -289,6 +295,7 @@ fn pattern_complexity(p: &PatternStep) -> u32 {
                     _ => 0,
                 })
                 .sum(),
+            JoinTest::Expr(e) => calls(e),
         };
     }
     total

@@ -384,6 +384,10 @@ impl Environment {
         actions: Arc<Vec<Expr>>,
         disjuncts: Vec<Vec<Step>>,
     ) {
+        // As CLIPS's incremental reset: every disjunct is built and primed from the state its
+        // shared joins already hold, then one pass over the facts feeds the new pattern nodes.
+        let mut all_new_joins = Vec::new();
+        let mut all_new_alphas = Vec::new();
         for steps in disjuncts {
             let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
@@ -415,23 +419,36 @@ impl Environment {
             self.matcher
                 .children_of(last)
                 .insert(0, Child::Terminal(net));
-            // Fill what is new from the facts and tokens already there.
-            for alpha in new_alphas {
-                let relation = self.matcher.alphas[alpha.index()].pattern.relation.clone();
-                let Some(template) = self.templates.lookup(&relation) else {
-                    continue;
-                };
-                let facts: Vec<Arc<Fact>> = self
-                    .facts
-                    .iter()
-                    .filter(|f| f.template == template)
-                    .cloned()
-                    .collect();
-                for fact in facts {
-                    self.alpha_insert(alpha, &fact, false);
+            self.prime_new(net, &new_joins);
+            all_new_joins.extend(new_joins);
+            all_new_alphas.extend(new_alphas);
+        }
+        self.facts_pass(&all_new_alphas, &all_new_joins);
+    }
+
+    /// The facts pass of an incremental reset: each fact, oldest first, is matched against
+    /// the new alpha memories, and the matches are sent into the new joins only.
+    fn facts_pass(&mut self, new_alphas: &[AlphaId], new_joins: &[JoinId]) {
+        if new_alphas.is_empty() {
+            return;
+        }
+        let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
+        for fact in facts {
+            let relation = &self.templates.get(fact.template).name;
+            let mut alphas: Vec<AlphaId> = new_alphas
+                .iter()
+                .copied()
+                .filter(|a| self.matcher.alphas[a.index()].pattern.relation == *relation)
+                .collect();
+            alphas.sort_by(|x, y| y.cmp(x));
+            for alpha in alphas {
+                for m in self.alpha_insert(alpha, &fact, false) {
+                    let entries = self.matcher.alphas[alpha.index()].entries.clone();
+                    for j in entries.into_iter().filter(|j| new_joins.contains(j)) {
+                        self.right_activate(j, m);
+                    }
                 }
             }
-            self.prime_new(net, &new_joins);
         }
     }
 
@@ -522,8 +539,9 @@ impl Environment {
             }
         }
         if terminal_on_old_join {
+            // Copied from the shared join's memory, newest first.
             let tokens: Vec<TokenId> = match last {
-                Some(l) => self.matcher.joins[l.index()].memory.iter().collect(),
+                Some(l) => self.matcher.joins[l.index()].memory.iter().rev().collect(),
                 None => vec![self.matcher.root],
             };
             for t in tokens {
@@ -1018,6 +1036,26 @@ impl Environment {
                         alt.iter()
                             .all(|term| term_matches(self, term, value, frame))
                     });
+                    if !ok {
+                        return false;
+                    }
+                }
+                JoinTest::Expr(expr) => {
+                    // The test sees every variable of the token and of this pattern.
+                    let mut f = self.token_frame(token);
+                    for (name, c) in p.alpha.locals.iter().chain(&p.binds) {
+                        if f.get(name).is_none() {
+                            f.set(name, captures[*c].clone());
+                        }
+                    }
+                    if let Some(a) = &p.address {
+                        let fact = self.matcher.alpha_match(m).fact;
+                        f.set(a, Value::Fact(fact));
+                    }
+                    let ok = self
+                        .eval(expr, &mut f)
+                        .map(|v| v.is_true())
+                        .unwrap_or(false);
                     if !ok {
                         return false;
                     }
