@@ -1,7 +1,8 @@
 //! The agenda: activations ordered by salience, then by the conflict-resolution strategy.
 
 use crate::rete::{NetId, TokenId};
-use std::collections::{BTreeMap, HashMap};
+use rustc_hash::FxHashMap;
+use std::collections::BTreeMap;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ActivationId(pub u64);
@@ -100,7 +101,7 @@ type Key = (i64, Vec<i64>, u64);
 pub struct Agenda {
     strategy: Strategy,
     ordered: BTreeMap<Key, Activation>,
-    keys: HashMap<ActivationId, Key>,
+    keys: FxHashMap<ActivationId, Key>,
     next_id: u64,
     next_timetag: u64,
 }

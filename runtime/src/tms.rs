@@ -5,14 +5,14 @@
 use crate::env::Environment;
 use crate::facts::FactId;
 use crate::rete::TokenId;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 #[derive(Default)]
 pub struct Tms {
     /// The partial matches supporting each logically asserted fact.
-    supports: HashMap<FactId, Vec<TokenId>>,
+    supports: FxHashMap<FactId, Vec<TokenId>>,
     /// The facts each partial match supports.
-    supported: HashMap<TokenId, Vec<FactId>>,
+    supported: FxHashMap<TokenId, Vec<FactId>>,
     /// Facts that lost their last support, retracted when the current change is done.
     pending: Vec<FactId>,
     /// The logical support of the rule firing now, if its rule has logical CEs.

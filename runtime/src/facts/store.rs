@@ -2,7 +2,8 @@
 
 use super::{Fact, FactId, TemplateId};
 use crate::value::Value;
-use std::collections::{BTreeMap, HashMap};
+use rustc_hash::FxHashMap;
+use std::collections::BTreeMap;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
@@ -42,7 +43,7 @@ impl Hash for Key {
 #[derive(Default)]
 pub struct FactStore {
     facts: BTreeMap<u64, Arc<Fact>>,
-    by_key: HashMap<Key, u64>,
+    by_key: FxHashMap<Key, u64>,
     next_index: u64,
     next_timetag: u64,
 }

@@ -26,7 +26,7 @@ use crate::value::{Value, ValueKey};
 use clipsx_lang::ast::{Expr, Term, TermKind};
 use compile::{AlphaPattern, JoinTest, PatternStep, Step};
 use order::InsertionOrder;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 macro_rules! id_type {
@@ -98,7 +98,7 @@ struct Join {
     /// alpha match finds its partners directly (none for first joins, fed by the root).
     left_index: Option<LeftIndex>,
     /// For not, exists and negated conjunctions: per left token, how many matches satisfy it.
-    counts: HashMap<TokenId, u32>,
+    counts: FxHashMap<TokenId, u32>,
     /// What makes two joins the same (for sharing).
     key: String,
 }
@@ -135,25 +135,25 @@ pub struct Net {
 struct LeftIndex {
     var: String,
     capture: usize,
-    by_value: HashMap<ValueKey, InsertionOrder<TokenId>>,
+    by_value: FxHashMap<ValueKey, InsertionOrder<TokenId>>,
 }
 
 /// Alpha matches by the value they captured for an equality join.
 struct StepIndex {
     capture: usize,
     var: String,
-    by_value: HashMap<ValueKey, InsertionOrder<MatchId>>,
+    by_value: FxHashMap<ValueKey, InsertionOrder<MatchId>>,
 }
 
 pub struct Matcher {
     alphas: Vec<Alpha>,
-    alpha_by_pattern: HashMap<String, AlphaId>,
-    alphas_by_relation: HashMap<String, Vec<AlphaId>>,
+    alpha_by_pattern: FxHashMap<String, AlphaId>,
+    alphas_by_relation: FxHashMap<String, Vec<AlphaId>>,
     /// Pattern-node groups by signature, numbered in creation order.
-    groups: HashMap<String, usize>,
+    groups: FxHashMap<String, usize>,
     matches: Vec<Option<AlphaMatch>>,
     free_matches: Vec<MatchId>,
-    matches_by_fact: HashMap<FactId, Vec<MatchId>>,
+    matches_by_fact: FxHashMap<FactId, Vec<MatchId>>,
     joins: Vec<Join>,
     /// The root's children: first joins and the terminals of rules without CEs.
     root_children: Vec<Child>,
@@ -181,12 +181,12 @@ impl Default for Matcher {
         };
         Matcher {
             alphas: Vec::new(),
-            alpha_by_pattern: HashMap::new(),
-            alphas_by_relation: HashMap::new(),
-            groups: HashMap::new(),
+            alpha_by_pattern: FxHashMap::default(),
+            alphas_by_relation: FxHashMap::default(),
+            groups: FxHashMap::default(),
             matches: Vec::new(),
             free_matches: Vec::new(),
-            matches_by_fact: HashMap::new(),
+            matches_by_fact: FxHashMap::default(),
             joins: Vec::new(),
             root_children: Vec::new(),
             tokens: vec![Some(root)],
@@ -294,7 +294,7 @@ impl Matcher {
             (Some(ix), Some(_)) => Some(LeftIndex {
                 var: ix.var.clone(),
                 capture: ix.capture,
-                by_value: HashMap::new(),
+                by_value: FxHashMap::default(),
             }),
             _ => None,
         };
@@ -307,7 +307,7 @@ impl Matcher {
             memory: InsertionOrder::default(),
             index,
             left_index,
-            counts: HashMap::new(),
+            counts: FxHashMap::default(),
             key,
         });
         let children = self.children_of(parent);
@@ -367,7 +367,7 @@ impl StepIndex {
             } => Some(StepIndex {
                 capture: *capture,
                 var: var.clone(),
-                by_value: HashMap::new(),
+                by_value: FxHashMap::default(),
             }),
             _ => None,
         })

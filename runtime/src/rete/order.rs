@@ -1,20 +1,20 @@
 //! A set that remembers insertion order and removes in constant time: the matcher's alpha and
 //! beta memories, whose traversal order CLIPS's activation order depends on.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::hash::Hash;
 
 #[derive(Clone, Debug)]
 pub struct InsertionOrder<T: Copy + Eq + Hash> {
     slots: Vec<Option<T>>,
-    position: HashMap<T, usize>,
+    position: FxHashMap<T, usize>,
 }
 
 impl<T: Copy + Eq + Hash> Default for InsertionOrder<T> {
     fn default() -> Self {
         InsertionOrder {
             slots: Vec::new(),
-            position: HashMap::new(),
+            position: FxHashMap::default(),
         }
     }
 }
