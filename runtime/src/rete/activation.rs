@@ -1,0 +1,93 @@
+//! Complete matches become activations: the basis CLIPS prints for them, their logical
+//! support, and the bookkeeping when one fires.
+
+use super::*;
+
+impl Environment {
+    /// A complete match of rule disjunct `net`: an activation on the agenda.
+    pub(super) fn activate(&mut self, net: NetId, token: TokenId) {
+        let (basis, fact_timetags) = self.basis(token);
+        let n = &self.matcher.nets[net.index()];
+        let new = crate::agenda::NewActivation {
+            net,
+            token,
+            rule: Arc::clone(&n.rule),
+            salience: n.salience,
+            basis,
+            fact_timetags,
+            complexity: n.complexity,
+            random_id: self.rand.next(),
+        };
+        let activation = self.matcher.agenda.add(new);
+        self.matcher
+            .token_mut(token)
+            .activations
+            .push(activation.id);
+        if self.watch.activations {
+            let line = format!("==> Activation {}\n", activation.line());
+            self.write("wtrace", &line);
+        }
+    }
+
+    /// The partial match of `net`'s logical CEs within `token` (the support of what its
+    /// firing asserts), or `None` if the rule has no logical CEs.
+    pub(crate) fn logical_support(&self, net: NetId, token: TokenId) -> Option<TokenId> {
+        let depth = self.matcher.nets[net.index()].logical;
+        if depth == 0 {
+            return None;
+        }
+        let mut chain = Vec::new();
+        let mut current = Some(token);
+        while let Some(id) = current {
+            chain.push(id);
+            current = self.matcher.token(id).parent;
+        }
+        chain.reverse();
+        // chain[0] is the root; chain[depth] has passed the last logical join.
+        chain.get(depth).copied()
+    }
+
+    /// An activation left the agenda to fire; its token no longer refers to it.
+    pub(crate) fn fired(&mut self, token: TokenId, activation: ActivationId) {
+        if let Some(t) = self.matcher.tokens[token.index()].as_mut() {
+            t.activations.retain(|a| *a != activation);
+        }
+    }
+
+    /// `f-1,f-2,*`: the facts of a match in CE order, `*` for not, exists, negated
+    /// conjunctions and a leading test; with the facts' time tags (0 for `*`).
+    pub(super) fn basis(&self, token: TokenId) -> (String, Vec<u64>) {
+        let mut parts = Vec::new();
+        let mut tags = Vec::new();
+        let mut current = Some(token);
+        while let Some(id) = current {
+            let t = self.matcher.token(id);
+            if let Some(j) = t.join {
+                let join = &self.matcher.joins[j.index()];
+                match (&*join.kind, t.matched) {
+                    (JoinKind::Positive(_), Some(m)) => {
+                        let fact = self.matcher.alpha_match(m).fact;
+                        parts.push(format!("f-{}", fact.0));
+                        tags.push(self.facts.get(fact).map_or(0, |f| f.timetag));
+                    }
+                    (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll, _) => {
+                        parts.push("*".to_string());
+                        tags.push(0);
+                    }
+                    (JoinKind::Test(_), _) if join.parent.is_none() => {
+                        parts.push("*".to_string());
+                        tags.push(0);
+                    }
+                    _ => {}
+                }
+            }
+            current = t.parent;
+        }
+        if parts.is_empty() {
+            return ("*".to_string(), vec![0]);
+        }
+        parts.reverse();
+        tags.reverse();
+        (parts.join(","), tags)
+    }
+}

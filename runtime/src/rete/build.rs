@@ -1,0 +1,315 @@
+//! Building the network: a new rule's joins are shared with or added to the tree, then
+//! primed from what the network already holds (CLIPS's incremental reset); removing a rule
+//! and the root-token bookkeeping of `(reset)` live here too.
+
+use super::compile::{self, Step};
+use super::*;
+
+impl Environment {
+    /// Adds a rule's disjuncts to the network, sharing the joins of common prefixes, and
+    /// matches the new joins against what the network already holds.
+    pub(crate) fn add_rule_nets(
+        &mut self,
+        rule: Arc<str>,
+        salience: i64,
+        actions: Arc<Vec<Expr>>,
+        disjuncts: Vec<Vec<Step>>,
+    ) {
+        // As CLIPS's incremental reset: every disjunct is built and primed from the state its
+        // shared joins already hold, then one pass over the facts feeds the new pattern nodes.
+        let mut all_new_joins = Vec::new();
+        let mut all_new_alphas = Vec::new();
+        for steps in disjuncts {
+            let mut new_joins = Vec::new();
+            let mut new_alphas = Vec::new();
+            let (last, _) = self.build(
+                &steps,
+                0..steps.len(),
+                None,
+                true,
+                &mut new_joins,
+                &mut new_alphas,
+            );
+            let net = NetId(self.matcher.nets.len() as u32);
+            let complexity = compile::complexity(&steps);
+            let logical = steps
+                .iter()
+                .take_while(
+                    |s| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical),
+                )
+                .count();
+            self.matcher.nets.push(Net {
+                logical,
+                rule: Arc::clone(&rule),
+                salience,
+                complexity,
+                actions: Arc::clone(&actions),
+                last,
+                removed: false,
+            });
+            self.matcher
+                .children_of(last)
+                .insert(0, Child::Terminal(net));
+            self.prime_new(net, &new_joins);
+            all_new_joins.extend(new_joins);
+            all_new_alphas.extend(new_alphas);
+        }
+        self.facts_pass(&all_new_alphas, &all_new_joins);
+    }
+
+    /// The facts pass of an incremental reset: each fact, oldest first, is matched against
+    /// the new alpha memories, and the matches are sent into the new joins only.
+    pub(super) fn facts_pass(&mut self, new_alphas: &[AlphaId], new_joins: &[JoinId]) {
+        if new_alphas.is_empty() {
+            return;
+        }
+        let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
+        for fact in facts {
+            let relation = &self.templates.get(fact.template).name;
+            let mut alphas: Vec<AlphaId> = new_alphas
+                .iter()
+                .copied()
+                .filter(|a| self.matcher.alphas[a.index()].pattern.relation == *relation)
+                .collect();
+            alphas.sort_by(|x, y| y.cmp(x));
+            for alpha in alphas {
+                for m in self.alpha_insert(alpha, &fact, false) {
+                    let entries = self.matcher.alphas[alpha.index()].entries.clone();
+                    for j in entries.into_iter().filter(|j| new_joins.contains(j)) {
+                        self.right_activate(j, m);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Builds the joins for `steps[range]` under `parent`; returns the last join and whether
+    /// every join was shared.
+    pub(super) fn build(
+        &mut self,
+        steps: &[Step],
+        range: std::ops::Range<usize>,
+        mut parent: Option<JoinId>,
+        mut share: bool,
+        new_joins: &mut Vec<JoinId>,
+        new_alphas: &mut Vec<AlphaId>,
+    ) -> (Option<JoinId>, bool) {
+        let mut i = range.start;
+        while i < range.end {
+            let (kind, alpha) = match &steps[i] {
+                Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => {
+                    let known = self
+                        .matcher
+                        .alpha_by_pattern
+                        .contains_key(&format!("{:?}", p.alpha));
+                    // A pattern joined to earlier ones by tests gets a pattern node of its own
+                    // in CLIPS (its alpha memory is hashed for the join).
+                    let mut group = p.alpha.signature();
+                    if !p.joins.is_empty() {
+                        group.push_str(&format!(" |{:?}", p.joins));
+                    }
+                    let a = self.matcher.alpha_for(&p.alpha, group);
+                    if !known {
+                        new_alphas.push(a);
+                    }
+                    let kind = match &steps[i] {
+                        Step::Pattern(_) => JoinKind::Positive(p.clone()),
+                        Step::Not(_) => JoinKind::Not(p.clone()),
+                        _ => JoinKind::Exists(p.clone()),
+                    };
+                    (kind, Some(a))
+                }
+                Step::Test(e) => (JoinKind::Test(e.clone()), None),
+                Step::NotAllBegin { end } => {
+                    // The sub-chain hangs from `parent`; the closing join comes right after the
+                    // joins the group added to the parent's children (so a nested group's
+                    // closing join is visited before the outer one's).
+                    let before = self.matcher.children_of(parent).len();
+                    let (last, _) =
+                        self.build(steps, i + 1..*end, parent, false, new_joins, new_alphas);
+                    let added = self.matcher.children_of(parent).len() - before;
+                    let (close, _) =
+                        self.matcher
+                            .join_for(parent, JoinKind::NotAll, None, false, Some(added));
+                    new_joins.push(close);
+                    if let Some(l) = last {
+                        self.matcher.joins[l.index()]
+                            .children
+                            .insert(0, Child::Closes(close));
+                    }
+                    parent = Some(close);
+                    share = false;
+                    i = *end + 1;
+                    continue;
+                }
+                Step::NotAllEnd { .. } => unreachable!("consumed with its opening"),
+            };
+            let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
+            if new {
+                new_joins.push(join);
+                share = false;
+            }
+            parent = Some(join);
+            i += 1;
+        }
+        (parent, share)
+    }
+
+    /// Matches a new net: new joins are driven from their parents' tokens, and the terminal
+    /// from the tokens of the join it hangs from.
+    pub(super) fn prime_new(&mut self, net: NetId, new_joins: &[JoinId]) {
+        let last = self.matcher.nets[net.index()].last;
+        let terminal_on_old_join = last.is_none_or(|l| !new_joins.contains(&l));
+        for &j in new_joins {
+            let parent = self.matcher.joins[j.index()].parent;
+            if parent.is_some_and(|p| new_joins.contains(&p)) {
+                continue;
+            }
+            for token in self.parent_tokens(parent) {
+                self.left_activate(j, token);
+            }
+        }
+        if terminal_on_old_join {
+            // Copied from the shared join's memory, newest first.
+            let tokens: Vec<TokenId> = match last {
+                Some(l) => self.matcher.joins[l.index()].memory.iter().rev().collect(),
+                None => vec![self.matcher.root],
+            };
+            for t in tokens {
+                self.activate(net, t);
+            }
+        }
+    }
+
+    /// The tokens a join's parent holds, newest first (the root for a first join).
+    pub(super) fn parent_tokens(&self, parent: Option<JoinId>) -> Vec<TokenId> {
+        match parent {
+            Some(p) => self.matcher.joins[p.index()].memory.iter().rev().collect(),
+            None => vec![self.matcher.root],
+        }
+    }
+
+    /// Activates again every complete match of `rule` that has no activation (`refresh`).
+    pub(crate) fn reactivate(&mut self, rule: &str) {
+        for i in 0..self.matcher.nets.len() {
+            let n = &self.matcher.nets[i];
+            if n.removed || &*n.rule != rule {
+                continue;
+            }
+            let net = NetId(i as u32);
+            let tokens: Vec<TokenId> = match n.last {
+                Some(l) => self.matcher.joins[l.index()].memory.iter().collect(),
+                None => vec![self.matcher.root],
+            };
+            for t in tokens {
+                let active = self.matcher.token(t).activations.iter().any(|a| {
+                    self.matcher
+                        .agenda
+                        .iter()
+                        .any(|x| x.id == *a && x.net == net)
+                });
+                if !active {
+                    self.activate(net, t);
+                }
+            }
+        }
+    }
+
+    /// Takes a rule out of the matcher (before it is redefined or undefined).
+    pub(crate) fn remove_rule_nets(&mut self, rule: &str) {
+        for i in 0..self.matcher.nets.len() {
+            let n = &self.matcher.nets[i];
+            if n.removed || &*n.rule != rule {
+                continue;
+            }
+            let net = NetId(i as u32);
+            let last = n.last;
+            self.matcher
+                .children_of(last)
+                .retain(|c| *c != Child::Terminal(net));
+            let on_agenda: Vec<_> = self
+                .matcher
+                .agenda
+                .iter()
+                .filter(|a| a.net == net)
+                .map(|a| (a.id, a.token))
+                .collect();
+            for (a, token) in on_agenda {
+                self.fired(token, a);
+                self.matcher.agenda.remove(a);
+            }
+            self.matcher.nets[i].removed = true;
+        }
+    }
+
+    /// The first step of `(reset)`: the root-level matches of the rules CLIPS primes (no
+    /// pattern, a leading `test`, a leading `not`) are dropped.
+    pub(crate) fn unprime_roots(&mut self) {
+        self.matcher.dropping = true;
+        let root = self.matcher.root;
+        let children: Vec<TokenId> = self.matcher.token(root).children.iter().collect();
+        for c in children {
+            let primed = self.matcher.tokens[c.index()]
+                .as_ref()
+                .and_then(|t| t.join)
+                .is_some_and(|j| {
+                    !matches!(
+                        *self.matcher.joins[j.index()].kind,
+                        JoinKind::Positive(_) | JoinKind::Exists(_)
+                    )
+                });
+            if primed {
+                self.remove_token(c);
+            }
+        }
+        for a in std::mem::take(&mut self.matcher.token_mut(root).activations) {
+            self.deactivate(a);
+        }
+        self.matcher.dropping = false;
+    }
+
+    /// After the facts are gone: the root's counts are reset and the rules CLIPS primes are
+    /// matched from the root again, those with no pattern (or a leading `test`) first, then
+    /// those with a leading `not`, newest first within each.
+    pub(crate) fn rematch_roots(&mut self) {
+        self.matcher.dropping = true;
+        let root = self.matcher.root;
+        for c in self.matcher.token(root).children.iter().collect::<Vec<_>>() {
+            self.remove_token(c);
+        }
+        for j in &mut self.matcher.joins {
+            j.counts.clear();
+        }
+        self.matcher.dropping = false;
+        let children = self.matcher.root_children.clone();
+        let no_pattern = |m: &Matcher, c: &Child| match c {
+            Child::Terminal(_) => true,
+            Child::Join(j) => matches!(*m.joins[j.index()].kind, JoinKind::Test(_)),
+            Child::Closes(_) => false,
+        };
+        for pass in [true, false] {
+            for c in &children {
+                if no_pattern(&self.matcher, c) != pass {
+                    continue;
+                }
+                match *c {
+                    Child::Terminal(net) => {
+                        if !self.matcher.nets[net.index()].removed {
+                            self.activate(net, root);
+                        }
+                    }
+                    Child::Join(j) => {
+                        let leading_not = matches!(
+                            *self.matcher.joins[j.index()].kind,
+                            JoinKind::Not(_) | JoinKind::NotAll
+                        );
+                        if pass || leading_not {
+                            self.left_activate(j, root);
+                        }
+                    }
+                    Child::Closes(_) => {}
+                }
+            }
+        }
+    }
+}
