@@ -1,6 +1,7 @@
 //! The agenda: activations ordered by salience, then by the conflict-resolution strategy.
 
 use crate::rete::{NetId, TokenId};
+use crate::spare::ReleaseSpare;
 use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
 
@@ -158,6 +159,7 @@ impl Agenda {
 
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {
         let key = self.keys.remove(&id)?;
+        self.keys.release_spare();
         self.ordered.remove(&key)
     }
 

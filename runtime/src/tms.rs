@@ -5,7 +5,9 @@
 use crate::env::Environment;
 use crate::facts::FactId;
 use crate::rete::TokenId;
+use crate::spare::ReleaseSpare;
 use rustc_hash::FxHashMap;
+use std::collections::VecDeque;
 
 #[derive(Default)]
 pub struct Tms {
@@ -14,7 +16,7 @@ pub struct Tms {
     /// The facts each partial match supports.
     supported: FxHashMap<TokenId, Vec<FactId>>,
     /// Facts that lost their last support, retracted when the current change is done.
-    pending: Vec<FactId>,
+    pending: VecDeque<FactId>,
     /// The logical support of the rule firing now, if its rule has logical CEs.
     pub(crate) current: Option<TokenId>,
     flushing: bool,
@@ -57,6 +59,7 @@ impl Environment {
     /// A retracted fact needs no support any more.
     pub(crate) fn tms_retracted(&mut self, fact: FactId) {
         if let Some(tokens) = self.tms.supports.remove(&fact) {
+            self.tms.supports.release_spare();
             for t in tokens {
                 if let Some(facts) = self.tms.supported.get_mut(&t) {
                     facts.retain(|f| *f != fact);
@@ -70,12 +73,13 @@ impl Environment {
         let Some(facts) = self.tms.supported.remove(&token) else {
             return;
         };
+        self.tms.supported.release_spare();
         for fact in facts {
             if let Some(list) = self.tms.supports.get_mut(&fact) {
                 list.retain(|t| *t != token);
                 if list.is_empty() {
                     self.tms.supports.remove(&fact);
-                    self.tms.pending.push(fact);
+                    self.tms.pending.push_back(fact);
                 }
             }
         }
@@ -87,7 +91,7 @@ impl Environment {
             return;
         }
         self.tms.flushing = true;
-        while let Some(fact) = (!self.tms.pending.is_empty()).then(|| self.tms.pending.remove(0)) {
+        while let Some(fact) = self.tms.pending.pop_front() {
             self.retract_fact(fact);
         }
         self.tms.flushing = false;

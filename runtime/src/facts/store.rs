@@ -1,6 +1,7 @@
 //! The facts of an environment, in index order, with CLIPS's duplicate check.
 
 use super::{Fact, FactId, TemplateId};
+use crate::spare::ReleaseSpare;
 use crate::value::Value;
 use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
@@ -107,6 +108,7 @@ impl FactStore {
         let key = Key(fact.template, fact.fields.clone());
         if self.by_key.get(&key) == Some(&id.0) {
             self.by_key.remove(&key);
+            self.by_key.release_spare();
         }
         Some(fact)
     }

@@ -49,7 +49,7 @@ impl Environment {
 
     /// An activation left the agenda to fire; its token no longer refers to it.
     pub(crate) fn fired(&mut self, token: TokenId, activation: ActivationId) {
-        if let Some(t) = self.matcher.tokens[token.index()].as_mut() {
+        if let Some(t) = self.matcher.tokens.get_mut(token.0) {
             t.activations.retain(|a| *a != activation);
         }
     }

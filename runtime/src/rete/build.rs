@@ -249,8 +249,10 @@ impl Environment {
         let root = self.matcher.root;
         let children: Vec<TokenId> = self.matcher.token(root).children.iter().collect();
         for c in children {
-            let primed = self.matcher.tokens[c.index()]
-                .as_ref()
+            let primed = self
+                .matcher
+                .tokens
+                .get(c.0)
                 .and_then(|t| t.join)
                 .is_some_and(|j| {
                     !matches!(

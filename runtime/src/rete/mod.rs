@@ -17,6 +17,7 @@ mod build;
 pub mod compile;
 mod order;
 pub mod pattern;
+mod slots;
 #[cfg(test)]
 mod tests;
 
@@ -24,11 +25,13 @@ use crate::agenda::{ActivationId, Agenda};
 use crate::env::Environment;
 use crate::eval::Frame;
 use crate::facts::{Fact, FactId};
+use crate::spare::ReleaseSpare;
 use crate::value::{Value, ValueKey};
 use clipsx_lang::ast::{Expr, Term, TermKind};
 use compile::{AlphaPattern, JoinTest, PatternStep};
 use order::InsertionOrder;
 use rustc_hash::FxHashMap;
+use slots::Slots;
 use std::sync::Arc;
 
 macro_rules! id_type {
@@ -153,14 +156,12 @@ pub struct Matcher {
     alphas_by_relation: FxHashMap<String, Vec<AlphaId>>,
     /// Pattern-node groups by signature, numbered in creation order.
     groups: FxHashMap<String, usize>,
-    matches: Vec<Option<AlphaMatch>>,
-    free_matches: Vec<MatchId>,
+    matches: Slots<AlphaMatch>,
     matches_by_fact: FxHashMap<FactId, Vec<MatchId>>,
     joins: Vec<Join>,
     /// The root's children: first joins and the terminals of rules without CEs.
     root_children: Vec<Child>,
-    tokens: Vec<Option<Token>>,
-    free_tokens: Vec<TokenId>,
+    tokens: Slots<Token>,
     root: TokenId,
     pub(crate) nets: Vec<Net>,
     pub(crate) agenda: Agenda,
@@ -181,19 +182,19 @@ impl Default for Matcher {
             counts_for: None,
             indexed: Vec::new(),
         };
+        let mut tokens = Slots::default();
+        let root = TokenId(tokens.insert(root));
         Matcher {
             alphas: Vec::new(),
             alpha_by_pattern: FxHashMap::default(),
             alphas_by_relation: FxHashMap::default(),
             groups: FxHashMap::default(),
-            matches: Vec::new(),
-            free_matches: Vec::new(),
+            matches: Slots::default(),
             matches_by_fact: FxHashMap::default(),
             joins: Vec::new(),
             root_children: Vec::new(),
-            tokens: vec![Some(root)],
-            free_tokens: Vec::new(),
-            root: TokenId(0),
+            tokens,
+            root,
             nets: Vec::new(),
             agenda: Agenda::default(),
             dropping: false,
@@ -203,19 +204,19 @@ impl Default for Matcher {
 
 impl Matcher {
     fn token(&self, id: TokenId) -> &Token {
-        self.tokens[id.index()].as_ref().expect("live token")
+        self.tokens.get(id.0).expect("live token")
     }
 
     fn token_mut(&mut self, id: TokenId) -> &mut Token {
-        self.tokens[id.index()].as_mut().expect("live token")
+        self.tokens.get_mut(id.0).expect("live token")
     }
 
     fn live(&self, id: TokenId) -> bool {
-        self.tokens[id.index()].is_some()
+        self.tokens.contains(id.0)
     }
 
     fn alpha_match(&self, id: MatchId) -> &AlphaMatch {
-        self.matches[id.index()].as_ref().expect("live match")
+        self.matches.get(id.0).expect("live match")
     }
 
     /// The alpha memory for `pattern`, shared with every identical pattern. `group` is the
@@ -326,7 +327,7 @@ impl Matcher {
     }
 
     fn index_insert(&mut self, join: JoinId, m: MatchId) {
-        let value = match (&self.joins[join.index()].index, &self.matches[m.index()]) {
+        let value = match (&self.joins[join.index()].index, self.matches.get(m.0)) {
             (Some(ix), Some(record)) => record.captures[ix.capture].clone(),
             _ => return,
         };
@@ -342,6 +343,7 @@ impl Matcher {
                 set.remove(m);
                 if set.is_empty() {
                     ix.by_value.remove(&key);
+                    ix.by_value.release_spare();
                 }
             }
         }
@@ -432,16 +434,7 @@ impl Environment {
                 tokens: Vec::new(),
                 blocking: Vec::new(),
             };
-            let id = match m.free_matches.pop() {
-                Some(id) => {
-                    m.matches[id.index()] = Some(record);
-                    id
-                }
-                None => {
-                    m.matches.push(Some(record));
-                    MatchId(m.matches.len() as u32 - 1)
-                }
-            };
+            let id = MatchId(m.matches.insert(record));
             m.alphas[alpha.index()].matches.push(id);
             m.matches_by_fact.entry(fact.id).or_default().push(id);
             let entries = m.alphas[alpha.index()].entries.clone();
@@ -464,9 +457,9 @@ impl Environment {
         let Some(ids) = self.matcher.matches_by_fact.remove(&fact) else {
             return;
         };
+        self.matcher.matches_by_fact.release_spare();
         for id in ids {
-            let record = self.matcher.matches[id.index()].take().expect("live match");
-            self.matcher.free_matches.push(id);
+            let record = self.matcher.matches.remove(id.0).expect("live match");
             let alpha = &mut self.matcher.alphas[record.alpha.index()];
             alpha.matches.remove(id);
             for j in alpha.entries.clone() {
@@ -497,7 +490,7 @@ impl Environment {
             None => self.parent_tokens(parent),
         };
         for left in lefts {
-            if !self.matcher.live(left) || self.matcher.matches[m.index()].is_none() {
+            if !self.matcher.live(left) || !self.matcher.matches.contains(m.0) {
                 continue;
             }
             match &*kind {
@@ -508,8 +501,9 @@ impl Environment {
                 }
                 JoinKind::Not(p) | JoinKind::Exists(p) => {
                     if self.joins(left, p, m) {
-                        self.matcher.matches[m.index()]
-                            .as_mut()
+                        self.matcher
+                            .matches
+                            .get_mut(m.0)
                             .expect("live")
                             .blocking
                             .push((left, j));
@@ -540,7 +534,7 @@ impl Environment {
         match &*kind {
             JoinKind::Positive(p) => {
                 for m in self.candidates(j, left) {
-                    if self.matcher.matches[m.index()].is_some() && self.joins(left, p, m) {
+                    if self.matcher.matches.contains(m.0) && self.joins(left, p, m) {
                         self.pass(j, left, Some(m));
                     }
                 }
@@ -549,8 +543,9 @@ impl Environment {
                 let mut count = 0;
                 for m in self.candidates(j, left) {
                     if self.joins(left, p, m) {
-                        self.matcher.matches[m.index()]
-                            .as_mut()
+                        self.matcher
+                            .matches
+                            .get_mut(m.0)
                             .expect("live")
                             .blocking
                             .push((left, j));
@@ -628,8 +623,9 @@ impl Environment {
         self.matcher.joins[j.index()].memory.push(token);
         self.left_index_update(j, token, true);
         if let Some(m) = matched {
-            self.matcher.matches[m.index()]
-                .as_mut()
+            self.matcher
+                .matches
+                .get_mut(m.0)
                 .expect("live")
                 .tokens
                 .push(token);
@@ -679,6 +675,7 @@ impl Environment {
                     set.remove(id);
                     if set.is_empty() {
                         ix.by_value.remove(key);
+                        ix.by_value.release_spare();
                     }
                 }
             }
@@ -686,16 +683,7 @@ impl Environment {
     }
 
     fn new_token(&mut self, t: Token) -> TokenId {
-        match self.matcher.free_tokens.pop() {
-            Some(id) => {
-                self.matcher.tokens[id.index()] = Some(t);
-                id
-            }
-            None => {
-                self.matcher.tokens.push(Some(t));
-                TokenId(self.matcher.tokens.len() as u32 - 1)
-            }
-        }
+        TokenId(self.matcher.tokens.insert(t))
     }
 
     /// `sub` completed the sub-chain of the negated conjunction closed by `c`: it blocks the
@@ -726,8 +714,10 @@ impl Environment {
     fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
         let children: Vec<TokenId> = self.matcher.token(parent).children.iter().collect();
         for c in children {
-            if self.matcher.tokens[c.index()]
-                .as_ref()
+            if self
+                .matcher
+                .tokens
+                .get(c.0)
                 .is_some_and(|t| t.join == Some(j))
             {
                 self.remove_token(c);
@@ -737,7 +727,7 @@ impl Environment {
 
     /// Match `m`, which satisfied `token`'s not/exists join `j`, is gone.
     fn unblock(&mut self, token: TokenId, j: JoinId, m: MatchId) {
-        let Some(t) = self.matcher.tokens[token.index()].as_mut() else {
+        let Some(t) = self.matcher.tokens.get_mut(token.0) else {
             return;
         };
         t.blocked_by.retain(|b| *b != (m, j));
@@ -761,10 +751,9 @@ impl Environment {
 
     /// Removes a token, its descendants and their activations.
     fn remove_token(&mut self, id: TokenId) {
-        let Some(token) = self.matcher.tokens[id.index()].take() else {
+        let Some(token) = self.matcher.tokens.remove(id.0) else {
             return;
         };
-        self.matcher.free_tokens.push(id);
         self.tms_token_removed(id);
         for child in token.children.iter() {
             self.remove_token(child);
@@ -775,21 +764,23 @@ impl Environment {
         if let Some(j) = token.join {
             let join = &mut self.matcher.joins[j.index()];
             join.memory.remove(id);
-            join.counts.remove(&id);
+            if join.counts.remove(&id).is_some() {
+                join.counts.release_spare();
+            }
             self.left_index_remove(id, &token);
         }
         if let Some(parent) = token.parent {
-            if let Some(p) = self.matcher.tokens[parent.index()].as_mut() {
+            if let Some(p) = self.matcher.tokens.get_mut(parent.0) {
                 p.children.remove(id);
             }
         }
         if let Some(m) = token.matched {
-            if let Some(record) = self.matcher.matches[m.index()].as_mut() {
+            if let Some(record) = self.matcher.matches.get_mut(m.0) {
                 record.tokens.retain(|t| *t != id);
             }
         }
         for (m, j) in &token.blocked_by {
-            if let Some(record) = self.matcher.matches[m.index()].as_mut() {
+            if let Some(record) = self.matcher.matches.get_mut(m.0) {
                 record.blocking.retain(|b| *b != (id, *j));
             }
         }

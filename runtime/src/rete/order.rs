@@ -1,6 +1,7 @@
 //! A set that remembers insertion order and removes in constant time: the matcher's alpha and
 //! beta memories, whose traversal order CLIPS's activation order depends on.
 
+use crate::spare::ReleaseSpare;
 use rustc_hash::FxHashMap;
 use std::hash::Hash;
 
@@ -39,6 +40,8 @@ impl<T: Copy + Eq + Hash> InsertionOrder<T> {
         for (i, item) in self.slots.iter().enumerate() {
             self.position.insert(item.expect("compacted"), i);
         }
+        self.slots.release_spare();
+        self.position.release_spare();
     }
 
     /// Oldest first.
