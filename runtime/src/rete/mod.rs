@@ -762,10 +762,15 @@ impl Environment {
             self.deactivate(*a);
         }
         if let Some(j) = token.join {
-            let join = &mut self.matcher.joins[j.index()];
-            join.memory.remove(id);
-            if join.counts.remove(&id).is_some() {
-                join.counts.release_spare();
+            self.matcher.joins[j.index()].memory.remove(id);
+            // The not/exists/negated-conjunction joins below counted matches for this token.
+            for k in 0..self.matcher.joins[j.index()].children.len() {
+                if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
+                    let counts = &mut self.matcher.joins[c.index()].counts;
+                    if counts.remove(&id).is_some() {
+                        counts.release_spare();
+                    }
+                }
             }
             self.left_index_remove(id, &token);
         }

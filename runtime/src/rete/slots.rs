@@ -56,6 +56,11 @@ impl<T> Slots<T> {
         self.items.get_mut(i as usize)?.as_mut()
     }
 
+    /// How many slots the arena spans, empty ones included.
+    pub(super) fn span(&self) -> usize {
+        self.items.len()
+    }
+
     pub(super) fn contains(&self, i: u32) -> bool {
         self.get(i).is_some()
     }

@@ -199,3 +199,35 @@ fn a_rule_added_later_matches_the_facts_already_there() {
     );
     assert_eq!(agenda(&env), ["late: f-2"]);
 }
+
+#[test]
+fn retracting_every_fact_empties_the_memories_and_arenas() {
+    let (mut env, _) = env();
+    rule(
+        &mut env,
+        "r",
+        vec![
+            Step::Pattern(pattern("p", &[F::Bind("x")])),
+            Step::Not(pattern("q", &[F::Same("x")])),
+        ],
+    );
+    let mut facts = Vec::new();
+    for i in 0..5_000 {
+        facts.push(assert(&mut env, "p", &[i]));
+        facts.push(assert(&mut env, "q", &[i * 2]));
+    }
+    assert_eq!(env.agenda().len(), 2_500);
+    assert!(env.matcher.tokens.span() > 5_000);
+    // Retracted oldest first, so the arenas' tails empty last.
+    for f in facts {
+        env.retract_fact(f);
+    }
+    assert!(env.agenda().is_empty());
+    assert_eq!(env.matcher.tokens.span(), 1, "only the root token is left");
+    assert_eq!(env.matcher.matches.span(), 0);
+    assert!(env.matcher.matches_by_fact.capacity() < 1_000);
+    for join in &env.matcher.joins {
+        assert!(join.memory.is_empty());
+        assert!(join.counts.is_empty());
+    }
+}
