@@ -172,6 +172,7 @@ impl Agenda {
     pub fn pop(&mut self) -> Option<Activation> {
         let (_, a) = self.ordered.pop_first()?;
         self.keys.remove(&a.id);
+        self.keys.release_spare();
         Some(a)
     }
 
