@@ -501,13 +501,7 @@ impl Environment {
                 }
                 JoinKind::Not(p) | JoinKind::Exists(p) => {
                     if self.joins(left, p, m) {
-                        self.matcher
-                            .matches
-                            .get_mut(m.0)
-                            .expect("live")
-                            .blocking
-                            .push((left, j));
-                        self.matcher.token_mut(left).blocked_by.push((m, j));
+                        self.record_block(left, j, m);
                         let count = self.matcher.joins[j.index()]
                             .counts
                             .entry(left)
@@ -528,6 +522,15 @@ impl Environment {
         }
     }
 
+    /// Match `m` satisfies not/exists join `j` for token `left`: each remembers the other, so
+    /// that retracting either undoes the count.
+    fn record_block(&mut self, left: TokenId, j: JoinId, m: MatchId) {
+        if let Some(record) = self.matcher.matches.get_mut(m.0) {
+            record.blocking.push((left, j));
+        }
+        self.matcher.token_mut(left).blocked_by.push((m, j));
+    }
+
     /// Token `left` (which passed `j`'s parent) reaches join `j`.
     fn left_activate(&mut self, j: JoinId, left: TokenId) {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
@@ -543,13 +546,7 @@ impl Environment {
                 let mut count = 0;
                 for m in self.candidates(j, left) {
                     if self.joins(left, p, m) {
-                        self.matcher
-                            .matches
-                            .get_mut(m.0)
-                            .expect("live")
-                            .blocking
-                            .push((left, j));
-                        self.matcher.token_mut(left).blocked_by.push((m, j));
+                        self.record_block(left, j, m);
                         count += 1;
                     }
                 }
