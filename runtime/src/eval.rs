@@ -284,6 +284,11 @@ impl Environment {
                 format!("Variable ?{name} is unbound."),
             ));
         };
+        self.slot_value(&fact, slot)
+    }
+
+    /// A slot of `fact`, or CLIPS's `[TMPLTDEF1]` error when its template has no such slot.
+    pub fn slot_value(&mut self, fact: &crate::facts::Fact, slot: &str) -> Eval {
         let template = self.templates.get(fact.template);
         match template.slot_index(slot) {
             Some(i) => Ok(fact.fields[i].clone()),

@@ -251,18 +251,8 @@ fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
         return Ok(Value::boolean(false));
     };
     let fact = env.facts().get(id).expect("exists").clone();
-    let template = env.templates().get(fact.template);
     let slot = args.get(1).lexeme().unwrap_or("");
-    match template.slot_index(slot) {
-        Some(i) => Ok(fact.fields[i].clone()),
-        None => {
-            let message = format!(
-                "Invalid slot '{slot}' not defined in corresponding deftemplate '{}'.",
-                template.name
-            );
-            Err(env.error(ErrorId::new("TMPLTDEF", 1), message))
-        }
-    }
+    env.slot_value(&fact, slot)
 }
 
 fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {

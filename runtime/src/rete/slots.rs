@@ -57,6 +57,7 @@ impl<T> Slots<T> {
     }
 
     /// How many slots the arena spans, empty ones included.
+    #[cfg(test)]
     pub(super) fn span(&self) -> usize {
         self.items.len()
     }
