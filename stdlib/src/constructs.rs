@@ -5,6 +5,7 @@
 use crate::args::lexeme;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::rete::matches::Verbosity;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
@@ -21,6 +22,12 @@ pub fn install(r: &mut Registry) {
         refresh,
     );
     r.strict("rules", Arity::between(0, 1), |e, _| list(e, "defrule"));
+    r.strict_typed(
+        "matches",
+        Arity::between(1, 2),
+        ArgTypes::all(Types::SYMBOL),
+        matches,
+    );
     r.strict("list-defrules", Arity::between(0, 1), |e, _| {
         list(e, "defrule")
     });
@@ -158,6 +165,36 @@ fn undefrule(env: &mut Environment, args: &Args) -> Eval {
         ));
     }
     Ok(Value::Void)
+}
+
+/// `(matches <rule> [verbose | succinct | terse])`: prints the rule's matches and returns
+/// the counts of pattern matches, partial matches and activations.
+fn matches(env: &mut Environment, args: &Args) -> Eval {
+    let name = args.get(0).lexeme().unwrap_or("").to_string();
+    let verbosity = match args.values.get(1).and_then(Value::lexeme) {
+        None | Some("verbose") => Verbosity::Verbose,
+        Some("succinct") => Verbosity::Succinct,
+        Some("terse") => Verbosity::Terse,
+        Some(_) => {
+            // CLIPS reports the error and goes on with FALSE as the value.
+            env.type_error(args, 1, "symbol with value verbose, succinct, or terse");
+            return Ok(Value::boolean(false));
+        }
+    };
+    match env.print_matches(&name, verbosity) {
+        Some(c) => Ok(Value::Multifield(Multifield::new(vec![
+            Value::Integer(c.patterns),
+            Value::Integer(c.partial),
+            Value::Integer(c.activations),
+        ]))),
+        None => {
+            env.error(
+                ErrorId::new("PRNTUTIL", 1),
+                format!("Unable to find defrule '{name}'."),
+            );
+            Ok(Value::boolean(false))
+        }
+    }
 }
 
 /// `(refresh <rule>)`.

@@ -146,6 +146,7 @@ impl Environment {
             };
             let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
             if new {
+                self.fill_left_index(join);
                 new_joins.push(join);
                 share = false;
             }
@@ -178,6 +179,18 @@ impl Environment {
             for t in tokens {
                 self.activate(net, t);
             }
+        }
+    }
+
+    /// Files the tokens a new join's parent already holds in the join's left index, oldest
+    /// first, as if each had just passed the parent.
+    fn fill_left_index(&mut self, j: JoinId) {
+        let Some(parent) = self.matcher.joins[j.index()].parent else {
+            return;
+        };
+        let tokens: Vec<TokenId> = self.matcher.joins[parent.index()].memory.iter().collect();
+        for token in tokens {
+            self.file_in_left_index(j, token);
         }
     }
 

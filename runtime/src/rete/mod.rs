@@ -15,6 +15,7 @@
 mod activation;
 mod build;
 pub mod compile;
+pub mod matches;
 mod order;
 pub mod pattern;
 mod slots;
@@ -644,23 +645,27 @@ impl Environment {
     fn left_index_update(&mut self, j: JoinId, token: TokenId, _added: bool) {
         let children = self.matcher.joins[j.index()].children.clone();
         for child in children {
-            let Child::Join(c) = child else { continue };
-            let Some(var) = self.matcher.joins[c.index()]
-                .left_index
-                .as_ref()
-                .map(|ix| ix.var.clone())
-            else {
-                continue;
-            };
-            if let Some(value) = self.binding(token, &var) {
-                let key = ValueKey(value);
-                let ix = self.matcher.joins[c.index()]
-                    .left_index
-                    .as_mut()
-                    .expect("checked");
-                ix.by_value.entry(key.clone()).or_default().push(token);
-                self.matcher.token_mut(token).indexed.push((c, key));
+            if let Child::Join(c) = child {
+                self.file_in_left_index(c, token);
             }
+        }
+    }
+
+    /// Files `token` (of `c`'s parent) in join `c`'s left index, if it has one.
+    fn file_in_left_index(&mut self, c: JoinId, token: TokenId) {
+        let Some(var) = self.matcher.joins[c.index()]
+            .left_index
+            .as_ref()
+            .map(|ix| ix.var.clone())
+        else {
+            return;
+        };
+        if let Some(value) = self.binding(token, &var) {
+            let key = ValueKey(value);
+            if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
+                ix.by_value.entry(key.clone()).or_default().push(token);
+            }
+            self.matcher.token_mut(token).indexed.push((c, key));
         }
     }
 

@@ -1,0 +1,6 @@
+(defrule u (a ?x) (b ?y) =>)
+(assert (a 1) (b 1))
+(defrule v (a ?x) (b ?x) =>)
+(agenda)
+(assert (a 5) (b 5))
+(agenda)
