@@ -56,6 +56,40 @@ impl Strategy {
     }
 }
 
+/// When a rule's salience expression is evaluated (`set-salience-evaluation`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SalienceEvaluation {
+    /// Once, when the rule is defined (CLIPS's default).
+    #[default]
+    WhenDefined,
+    /// For each activation, when it is made.
+    WhenActivated,
+    /// For every activation, before each rule fires.
+    EveryCycle,
+}
+
+impl SalienceEvaluation {
+    pub const ALL: [SalienceEvaluation; 3] = [
+        SalienceEvaluation::WhenDefined,
+        SalienceEvaluation::WhenActivated,
+        SalienceEvaluation::EveryCycle,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SalienceEvaluation::WhenDefined => "when-defined",
+            SalienceEvaluation::WhenActivated => "when-activated",
+            SalienceEvaluation::EveryCycle => "every-cycle",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<SalienceEvaluation> {
+        SalienceEvaluation::ALL
+            .into_iter()
+            .find(|s| s.name() == name)
+    }
+}
+
 /// A rule instance ready to fire.
 #[derive(Clone, Debug)]
 pub struct Activation {
@@ -195,9 +229,17 @@ impl Agenda {
     /// Changes the strategy and re-sorts the activations already there.
     pub fn set_strategy(&mut self, strategy: Strategy) {
         self.strategy = strategy;
+        self.reorder(|_| None);
+    }
+
+    /// Gives activations a new salience (`Some`) and puts every activation back in order.
+    pub fn reorder(&mut self, mut salience: impl FnMut(&Activation) -> Option<i64>) {
         let all: Vec<Activation> = std::mem::take(&mut self.ordered).into_values().collect();
         self.keys.clear();
-        for a in all {
+        for mut a in all {
+            if let Some(s) = salience(&a) {
+                a.salience = s;
+            }
             let key = self.key(&a);
             self.keys.insert(a.id, key.clone());
             self.ordered.insert(key, a);

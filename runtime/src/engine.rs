@@ -1,11 +1,13 @@
 //! Rules at run time: defining a rule into the matcher, the agenda, and firing (`run`).
 
+use crate::agenda::{ActivationId, SalienceEvaluation};
 use crate::define::DefineFailed;
 use crate::env::Environment;
 use crate::eval::{Frame, Unwind};
 use crate::rete::compile::{self, Unsupported};
+use crate::rete::NetId;
 use crate::value::Value;
-use clipsx_lang::ast::{Defrule, Expr};
+use clipsx_lang::ast::{Defrule, Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use std::sync::Arc;
 
@@ -57,11 +59,60 @@ impl Environment {
                 }
             }
         }
+        let salience_expr = rule
+            .salience
+            .as_ref()
+            .filter(|e| !matches!(e.kind, ExprKind::Literal(_)))
+            .map(|e| Arc::new(e.clone()));
         self.remove_rule_nets(&name);
         let actions = Arc::new(rule.actions.clone());
         self.rules.define(&name, rule, pretty);
-        self.add_rule_nets(Arc::from(name.as_str()), salience, actions, plan);
+        self.add_rule_nets(
+            Arc::from(name.as_str()),
+            salience,
+            salience_expr,
+            actions,
+            plan,
+        );
         Ok(())
+    }
+
+    /// The salience of a new activation of `net`: its expression's value when salience is
+    /// evaluated on activation or every cycle, else the value it had when defined.
+    pub(crate) fn activation_salience(&mut self, net: NetId) -> i64 {
+        let n = &self.matcher.nets[net.index()];
+        let (fixed, expr) = (n.salience, n.salience_expr.clone());
+        match (self.salience_evaluation, expr) {
+            (SalienceEvaluation::WhenDefined, _) | (_, None) => fixed,
+            (_, Some(expr)) => match self.eval(&expr, &mut Frame::new()) {
+                Ok(Value::Integer(i)) => i,
+                _ => fixed,
+            },
+        }
+    }
+
+    /// `(refresh-agenda)`: evaluates the salience of every activation whose rule has a
+    /// salience expression, and reorders the agenda.
+    pub fn refresh_agenda(&mut self) {
+        let dynamic: Vec<(ActivationId, Arc<Expr>)> = self
+            .matcher
+            .agenda
+            .iter()
+            .filter_map(|a| {
+                let expr = self.matcher.nets[a.net.index()].salience_expr.clone()?;
+                Some((a.id, expr))
+            })
+            .collect();
+        if dynamic.is_empty() {
+            return;
+        }
+        let mut values = rustc_hash::FxHashMap::default();
+        for (id, expr) in dynamic {
+            if let Ok(Value::Integer(i)) = self.eval(&expr, &mut Frame::new()) {
+                values.insert(id, i);
+            }
+        }
+        self.matcher.agenda.reorder(|a| values.get(&a.id).copied());
     }
 
     /// `(run [limit])`: fires activations until the agenda is empty, `limit` rules have
@@ -70,6 +121,9 @@ impl Environment {
         self.halted = false;
         let mut fired = 0i64;
         while limit.is_none_or(|l| l < 0 || fired < l) {
+            if self.salience_evaluation == SalienceEvaluation::EveryCycle {
+                self.refresh_agenda();
+            }
             let Some(activation) = self.matcher.agenda.pop() else {
                 break;
             };

@@ -161,6 +161,8 @@ pub struct Environment {
     pub(crate) tms: crate::tms::Tms,
     /// Set by `(halt)`: the running `run` stops after the current rule.
     pub(crate) halted: bool,
+    /// When salience expressions are evaluated (`set-salience-evaluation`).
+    pub salience_evaluation: crate::agenda::SalienceEvaluation,
     /// The C `rand()` stream `(random)`, `(seed)` and the random strategy share.
     pub rand: crate::random::CRand,
     pub(crate) watch: Watch,
@@ -197,6 +199,7 @@ impl Environment {
             matcher: crate::rete::Matcher::default(),
             tms: crate::tms::Tms::default(),
             halted: false,
+            salience_evaluation: Default::default(),
             rand: crate::random::CRand::default(),
             watch: Watch::default(),
             rules: Table::default(),

@@ -5,6 +5,7 @@
 use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
+use clipsx_runtime::agenda::SalienceEvaluation;
 use clipsx_runtime::facts::FactId;
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value,
@@ -353,5 +354,31 @@ pub fn install_agenda(r: &mut Registry) {
     );
     r.strict("get-strategy", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.agenda().strategy().name()))
+    });
+    r.strict_typed(
+        "set-salience-evaluation",
+        Arity::exactly(1),
+        ArgTypes::all(Types::SYMBOL),
+        |e, a| {
+            let old = e.salience_evaluation;
+            match a.get(0).lexeme().and_then(SalienceEvaluation::from_name) {
+                Some(s) => {
+                    e.salience_evaluation = s;
+                    Ok(Value::symbol(old.name()))
+                }
+                None => Err(e.type_error(
+                    a,
+                    0,
+                    "symbol with value when-defined, when-activated, or every-cycle",
+                )),
+            }
+        },
+    );
+    r.strict("get-salience-evaluation", Arity::exactly(0), |e, _| {
+        Ok(Value::symbol(e.salience_evaluation.name()))
+    });
+    r.strict("refresh-agenda", Arity::between(0, 1), |e, _| {
+        e.refresh_agenda();
+        Ok(Value::Void)
     });
 }

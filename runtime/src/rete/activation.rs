@@ -7,12 +7,13 @@ impl Environment {
     /// A complete match of rule disjunct `net`: an activation on the agenda.
     pub(super) fn activate(&mut self, net: NetId, token: TokenId) {
         let (basis, fact_timetags) = self.basis(token);
+        let salience = self.activation_salience(net);
         let n = &self.matcher.nets[net.index()];
         let new = crate::agenda::NewActivation {
             net,
             token,
             rule: Arc::clone(&n.rule),
-            salience: n.salience,
+            salience,
             basis,
             fact_timetags,
             complexity: n.complexity,

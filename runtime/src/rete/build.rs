@@ -12,6 +12,7 @@ impl Environment {
         &mut self,
         rule: Arc<str>,
         salience: i64,
+        salience_expr: Option<Arc<Expr>>,
         actions: Arc<Vec<Expr>>,
         disjuncts: Vec<Vec<Step>>,
     ) {
@@ -42,6 +43,7 @@ impl Environment {
                 logical,
                 rule: Arc::clone(&rule),
                 salience,
+                salience_expr: salience_expr.clone(),
                 complexity,
                 actions: Arc::clone(&actions),
                 last,

@@ -130,6 +130,8 @@ pub struct Net {
     pub logical: usize,
     pub rule: Arc<str>,
     pub salience: i64,
+    /// The salience expression, when it is not a constant (dynamic salience).
+    pub salience_expr: Option<Arc<Expr>>,
     pub complexity: u32,
     pub actions: Arc<Vec<Expr>>,
     /// The join the terminal hangs from (`None`: the root).

@@ -74,7 +74,7 @@ fn rule(env: &mut Environment, name: &str, steps: Vec<Step>) {
             env.templates.implied(&p.alpha.relation);
         }
     }
-    env.add_rule_nets(Arc::from(name), 0, Arc::new(Vec::new()), vec![steps]);
+    env.add_rule_nets(Arc::from(name), 0, None, Arc::new(Vec::new()), vec![steps]);
 }
 
 fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts::FactId {
