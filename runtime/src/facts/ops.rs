@@ -210,7 +210,10 @@ impl Environment {
     pub fn clear(&mut self) {
         self.tms.clear();
         self.facts.clear();
+        // The conflict-resolution strategy is a setting, not content: it survives (clear).
+        let strategy = self.matcher.agenda.strategy();
         self.matcher = crate::rete::Matcher::default();
+        self.matcher.agenda.set_strategy(strategy);
         self.templates.clear();
         self.rules.clear();
         self.deffacts.clear();

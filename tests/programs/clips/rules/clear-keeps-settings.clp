@@ -1,0 +1,5 @@
+(set-strategy breadth)
+(clear)
+(printout t (get-strategy) crlf)
+(reset)
+(printout t (get-strategy) crlf)
