@@ -1,11 +1,12 @@
 //! Output: `printout`, `print`, `println`.
 
+use clipsx_lang::ast::Expr;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
-use clipsx_runtime::{Args, Environment, Eval, Registry, Value};
+use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Value};
 
 pub fn install(r: &mut Registry) {
-    r.strict("printout", Arity::at_least(1), printout);
+    r.lazy("printout", Arity::at_least(1), printout);
     r.strict("print", Arity::ANY, print);
     r.strict("println", Arity::ANY, println);
 }
@@ -29,27 +30,39 @@ fn output_text(values: &[Value]) -> String {
     values.iter().map(piece).collect()
 }
 
-/// `(printout <logical-name> <expr>*)`
-fn printout(env: &mut Environment, args: &Args) -> Eval {
-    let name = match args.get(0) {
+/// `(printout <logical-name> <expr>*)`. Each argument is written as soon as it is evaluated,
+/// as CLIPS does, so the text before a failing argument is still printed.
+fn printout(env: &mut Environment, frame: &mut Frame, exprs: &[Expr]) -> Eval {
+    let first = env.eval(&exprs[0], frame)?;
+    let name = match &first {
         Value::Symbol(s) | Value::String(s) | Value::InstanceName(s) => s.to_string(),
         Value::Integer(i) => i.to_string(),
         Value::Float(f) => clipsx_lang::number::format_float(*f),
         _ => {
-            return Err(env.type_error(args, 0, "symbol, string, instance name, integer, or float"))
+            let args = Args {
+                function: "printout",
+                values: vec![first],
+            };
+            let expected = "integer, float, symbol, string, or instance name";
+            return Err(env.type_error(&args, 0, expected));
         }
     };
-    let text = output_text(&args.values[1..]);
-    match name.as_str() {
-        "nil" => {}
-        "t" | "stdout" => env.write("stdout", &text),
+    let router = match name.as_str() {
+        "nil" => None,
+        "t" | "stdout" => Some("stdout".to_string()),
         "stderr" | "werror" | "wwarning" | "stdwrn" | "wdisplay" | "wtrace" | "wdialog"
-        | "wprompt" => env.write(&name, &text),
+        | "wprompt" => Some(name),
         _ => {
             return Err(env.error(
                 ErrorId::new("ROUTER", 1),
-                format!("Logical name '{name}' was not recognized."),
+                format!("Logical name '{name}' was not recognized by any routers."),
             ))
+        }
+    };
+    for expr in &exprs[1..] {
+        let value = env.eval(expr, frame)?;
+        if let Some(router) = &router {
+            env.write(router, &piece(&value));
         }
     }
     Ok(Value::Void)

@@ -1,0 +1,6 @@
+(deffunction f (?v) (printout t "a" (length$ ?v) "b" crlf))
+(f 5)
+(printout t "x" 1 crlf)
+(printout nil "y")
+(printout bogus "z")
+(printout (create$ 1) "z")
