@@ -4,8 +4,13 @@
 usage: python3 benches/gen_manners.py [N ...]      (default: 16 32 64 128)
 
 The guest data is derived from random.Random(N), so the files are reproducible. Every
-guest gets 2-4 distinct hobbies out of H = 2 + N // 16 kinds; exactly half the guests
-are of each sex. The rules are the same for every N; only the deffacts differ.
+guest gets 2 or 3 distinct hobbies out of 3 kinds (so any two guests share a hobby), and
+exactly half the guests are of each sex, so a seating always exists and the depth-first
+search finds it without backing up: the work is the Rete matching of N-1 choices and the
+O(N^2) trail copies. (With more hobby kinds the search backs up and its cost explodes:
+with 2-4 hobbies out of 6 kinds, N=64 makes 294 choices instead of 63, and N=128 runs for
+over ten minutes even in CLIPS.) The rules are the same for every N; only the deffacts
+differ.
 """
 import os
 import random
@@ -111,12 +116,12 @@ RULES = r""";;; manners-{n}.clp -- Miss-Manners-style seating benchmark ({n} gue
 
 def generate(n):
     rng = random.Random(n)
-    kinds = 2 + n // 16
+    kinds = 3
     sexes = ["m"] * (n // 2) + ["f"] * (n - n // 2)
     rng.shuffle(sexes)
     lines = []
     for i in range(n):
-        hobbies = sorted(rng.sample(range(1, kinds + 1), rng.randint(2, min(4, kinds))))
+        hobbies = sorted(rng.sample(range(1, kinds + 1), rng.randint(2, 3)))
         for h in hobbies:
             lines.append("   (guest (name g%d) (sex %s) (hobby h%d))" % (i + 1, sexes[i], h))
     out = [RULES.format(n=n)]
