@@ -132,16 +132,7 @@ impl<'s> Parser<'s> {
         check_logical_placement(&lhs.conditions, actions.end.span)?;
         let mut known = std::collections::HashSet::new();
         super::scope::lhs_bindings(&lhs.conditions, &mut known);
-        if let Some((var, span)) = super::scope::undefined_variable(&actions.exprs, &known) {
-            return Err(super::scope::undefined_variable_error(
-                &var,
-                span,
-                "RHS of defrule",
-            ));
-        }
-        if let Some(diag) = super::scope::undefined_global(&actions.exprs, env) {
-            return Err(diag);
-        }
+        super::scope::check_actions(&actions.exprs, &known, "RHS of defrule", env)?;
         self.pp.save("\n");
         Ok(ConstructKind::Defrule(Defrule {
             name,
@@ -478,16 +469,7 @@ impl<'s> Parser<'s> {
             .chain(rest.iter())
             .map(|p| p.text.clone())
             .collect();
-        if let Some((var, span)) = super::scope::undefined_variable(&actions.exprs, &known) {
-            return Err(super::scope::undefined_variable_error(
-                &var,
-                span,
-                "deffunction",
-            ));
-        }
-        if let Some(diag) = super::scope::undefined_global(&actions.exprs, env) {
-            return Err(diag);
-        }
+        super::scope::check_actions(&actions.exprs, &known, "deffunction", env)?;
         self.pp.rewrite_tail(")");
         self.pp.save("\n");
         Ok(ConstructKind::Deffunction(Deffunction {

@@ -161,6 +161,24 @@ pub(super) fn lhs_bindings(ces: &[CondElem], out: &mut HashSet<String>) {
 }
 
 /// `[GLOBLPSR1]` for the first global variable in `exprs` that the environment lacks.
+/// The checks CLIPS makes on a body of actions once it is read: every local variable is
+/// known (`known`, or bound by `bind` before its use), every global is defined. `what` names
+/// the body in the error (`RHS of defrule`, `deffunction`).
+pub(super) fn check_actions(
+    exprs: &[Expr],
+    known: &HashSet<String>,
+    what: &str,
+    env: &dyn ParseEnv,
+) -> Result<(), Diagnostic> {
+    if let Some((var, span)) = undefined_variable(exprs, known) {
+        return Err(undefined_variable_error(&var, span, what));
+    }
+    match undefined_global(exprs, env) {
+        Some(diag) => Err(diag),
+        None => Ok(()),
+    }
+}
+
 pub(super) fn undefined_global(exprs: &[Expr], env: &dyn ParseEnv) -> Option<Diagnostic> {
     let mut found = None;
     for e in exprs {
