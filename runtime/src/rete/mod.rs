@@ -107,6 +107,20 @@ struct Join {
     counts: FxHashMap<TokenId, u32>,
     /// What makes two joins the same (for sharing).
     key: String,
+    /// Where each equality test's earlier variable is bound (by the test's position in the
+    /// pattern's join tests), resolved when the join is made.
+    sources: Vec<Option<VarSource>>,
+    /// Where the equality index's earlier variable is bound.
+    index_source: Option<VarSource>,
+}
+
+/// Where an earlier variable's value is found: the ancestor join that binds it, and which of
+/// that join's captures (or the fact address) holds it. Reading it walks the token chain by
+/// join id, never by variable name.
+#[derive(Clone, Copy, Debug)]
+struct VarSource {
+    join: JoinId,
+    capture: Option<usize>,
 }
 
 /// A partial match: the root, or a join passed on top of its parent token.
@@ -304,6 +318,19 @@ impl Matcher {
             }),
             _ => None,
         };
+        let (sources, index_source) = match &kind {
+            JoinKind::Positive(p) | JoinKind::Not(p) | JoinKind::Exists(p) => (
+                p.joins
+                    .iter()
+                    .map(|t| match t {
+                        JoinTest::Equal { var, .. } => self.resolve(parent, var),
+                        _ => None,
+                    })
+                    .collect(),
+                index.as_ref().and_then(|ix| self.resolve(parent, &ix.var)),
+            ),
+            _ => (Vec::new(), None),
+        };
         let id = JoinId(self.joins.len() as u32);
         self.joins.push(Join {
             parent,
@@ -315,6 +342,8 @@ impl Matcher {
             left_index,
             counts: FxHashMap::default(),
             key,
+            sources,
+            index_source,
         });
         let children = self.children_of(parent);
         let at = at.unwrap_or(0).min(children.len());
@@ -327,6 +356,30 @@ impl Matcher {
             }
         }
         (id, true)
+    }
+
+    /// The nearest join above `parent` (inclusive) that binds `var`, as `binding` finds it.
+    fn resolve(&self, parent: Option<JoinId>, var: &str) -> Option<VarSource> {
+        let mut current = parent;
+        while let Some(j) = current {
+            let join = &self.joins[j.index()];
+            if let JoinKind::Positive(p) = &*join.kind {
+                if p.address.as_deref() == Some(var) {
+                    return Some(VarSource {
+                        join: j,
+                        capture: None,
+                    });
+                }
+                if let Some((_, c)) = p.binds.iter().find(|(n, _)| n == var) {
+                    return Some(VarSource {
+                        join: j,
+                        capture: Some(*c),
+                    });
+                }
+            }
+            current = join.parent;
+        }
+        None
     }
 
     fn index_insert(&mut self, join: JoinId, m: MatchId) {
@@ -498,12 +551,12 @@ impl Environment {
             }
             match &*kind {
                 JoinKind::Positive(p) => {
-                    if self.joins(left, p, m) {
+                    if self.joins(j, left, p, m) {
                         self.pass(j, left, Some(m));
                     }
                 }
                 JoinKind::Not(p) | JoinKind::Exists(p) => {
-                    if self.joins(left, p, m) {
+                    if self.joins(j, left, p, m) {
                         self.record_block(left, j, m);
                         let count = self.matcher.joins[j.index()]
                             .counts
@@ -540,7 +593,7 @@ impl Environment {
         match &*kind {
             JoinKind::Positive(p) => {
                 for m in self.candidates(j, left) {
-                    if self.matcher.matches.contains(m.0) && self.joins(left, p, m) {
+                    if self.matcher.matches.contains(m.0) && self.joins(j, left, p, m) {
                         self.pass(j, left, Some(m));
                     }
                 }
@@ -548,7 +601,7 @@ impl Environment {
             JoinKind::Not(p) | JoinKind::Exists(p) => {
                 let mut count = 0;
                 for m in self.candidates(j, left) {
-                    if self.joins(left, p, m) {
+                    if self.joins(j, left, p, m) {
                         self.record_block(left, j, m);
                         count += 1;
                     }
@@ -591,7 +644,7 @@ impl Environment {
     fn candidates(&self, j: JoinId, left: TokenId) -> Vec<MatchId> {
         let join = &self.matcher.joins[j.index()];
         if let Some(ix) = &join.index {
-            return match self.binding(left, &ix.var) {
+            return match self.binding_via(left, join.index_source, &ix.var) {
                 Some(v) => ix
                     .by_value
                     .get(&ValueKey(v))
@@ -662,7 +715,8 @@ impl Environment {
         else {
             return;
         };
-        if let Some(value) = self.binding(token, &var) {
+        let source = self.matcher.joins[c.index()].index_source;
+        if let Some(value) = self.binding_via(token, source, &var) {
             let key = ValueKey(value);
             if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
                 ix.by_value.entry(key.clone()).or_default().push(token);
@@ -785,7 +839,10 @@ impl Environment {
         }
         if let Some(m) = token.matched {
             if let Some(record) = self.matcher.matches.get_mut(m.0) {
-                record.tokens.retain(|t| *t != id);
+                // Searched from the newest: tokens mostly go in the reverse of their making.
+                if let Some(i) = record.tokens.iter().rposition(|t| *t == id) {
+                    record.tokens.remove(i);
+                }
             }
         }
         for (m, j) in &token.blocked_by {
@@ -819,20 +876,25 @@ impl Environment {
     }
 
     /// Whether match `m` passes the join tests of pattern `p` against `token`.
-    fn joins(&mut self, token: TokenId, p: &PatternStep, m: MatchId) -> bool {
+    fn joins(&mut self, j: JoinId, token: TokenId, p: &PatternStep, m: MatchId) -> bool {
         if p.joins.is_empty() {
             return true;
         }
         let captures = Arc::clone(&self.matcher.alpha_match(m).captures);
         let mut frame: Option<Frame> = None;
-        for test in &p.joins {
+        for (k, test) in p.joins.iter().enumerate() {
             match test {
                 JoinTest::Equal {
                     capture,
                     var,
                     negated,
                 } => {
-                    let earlier = self.binding(token, var);
+                    let source = self.matcher.joins[j.index()]
+                        .sources
+                        .get(k)
+                        .copied()
+                        .flatten();
+                    let earlier = self.binding_via(token, source, var);
                     if earlier.is_some_and(|v| v.same(&captures[*capture])) == *negated {
                         return false;
                     }
@@ -882,6 +944,27 @@ impl Environment {
             }
         }
         true
+    }
+
+    /// The value of an earlier variable for `token`: read where `source` says it is bound, or
+    /// looked up by name when the join could not resolve it.
+    fn binding_via(&self, token: TokenId, source: Option<VarSource>, var: &str) -> Option<Value> {
+        let Some(source) = source else {
+            return self.binding(token, var);
+        };
+        let mut current = Some(token);
+        while let Some(id) = current {
+            let t = self.matcher.token(id);
+            if t.join == Some(source.join) {
+                let record = self.matcher.alpha_match(t.matched?);
+                return Some(match source.capture {
+                    Some(c) => record.captures[c].clone(),
+                    None => Value::Fact(record.fact),
+                });
+            }
+            current = t.parent;
+        }
+        None
     }
 
     /// The value of variable `var` bound by `token`'s chain.
