@@ -157,14 +157,21 @@ impl Environment {
         };
         match self.functions.get(id).implementation.clone() {
             Implementation::Strict(f) => {
-                let values = self.eval_args(&call.args, frame)?;
-                f(
+                // As in CLIPS, an unbound variable is reported and the function still runs
+                // with FALSE in its place (so its own type check may report too); the call
+                // then fails all the same.
+                let (values, unbound) = self.eval_args_inner(&call.args, frame, true)?;
+                let result = f(
                     self,
                     &Args {
                         function: name,
                         values,
                     },
-                )
+                );
+                if unbound {
+                    return Err(Unwind::Error);
+                }
+                result
             }
             Implementation::Host(f) => {
                 let values = self.eval_args(&call.args, frame)?;
@@ -204,9 +211,28 @@ impl Environment {
     /// Evaluates arguments, splicing `$?x` multifield arguments into the list as CLIPS's
     /// sequence expansion does.
     pub fn eval_args(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
+        self.eval_args_inner(args, frame, false)
+            .map(|(values, _)| values)
+    }
+
+    /// `eval_args`; with `past_unbound`, an unbound single-field variable (already reported)
+    /// stands as FALSE and the second value says one was met.
+    fn eval_args_inner(
+        &mut self,
+        args: &[Expr],
+        frame: &mut Frame,
+        past_unbound: bool,
+    ) -> Eval<(Vec<Value>, bool)> {
         let mut values = Vec::with_capacity(args.len());
+        let mut unbound = false;
         for arg in args {
-            let value = self.eval(arg, frame)?;
+            let value = match self.eval(arg, frame) {
+                Err(Unwind::Error) if past_unbound && matches!(arg.kind, ExprKind::Variable(_)) => {
+                    unbound = true;
+                    Value::boolean(false)
+                }
+                other => other?,
+            };
             match (&arg.kind, value) {
                 (ExprKind::MultiVariable(_) | ExprKind::MultiGlobal(_), Value::Multifield(m)) => {
                     values.extend(m.as_slice().iter().cloned())
@@ -214,7 +240,7 @@ impl Environment {
                 (_, v) => values.push(v),
             }
         }
-        Ok(values)
+        Ok((values, unbound))
     }
 
     pub fn call_deffunction(&mut self, name: &str, def: &Deffunction, values: Vec<Value>) -> Eval {

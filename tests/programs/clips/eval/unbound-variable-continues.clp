@@ -1,0 +1,5 @@
+(printout t "a" (length$ ?x) "b" crlf)
+(printout t "c" (+ 1 (length$ 5)) "d" crlf)
+(printout t "e" (+ 1 ?y) "f" crlf)
+(printout t "g" (str-cat ?z "k") "h" crlf)
+(deffunction ff () (printout t "i" (length$ ?q) "j" crlf))
