@@ -880,7 +880,10 @@ impl Environment {
         if p.joins.is_empty() {
             return true;
         }
-        let captures = Arc::clone(&self.matcher.alpha_match(m).captures);
+        // Equality tests compare in place; the captures are shared (an atomic count) only
+        // for the tests that evaluate expressions.
+        let shared = |env: &Self| Arc::clone(&env.matcher.alpha_match(m).captures);
+        let mut captures: Option<Arc<[Value]>> = None;
         let mut frame: Option<Frame> = None;
         for (k, test) in p.joins.iter().enumerate() {
             match test {
@@ -894,8 +897,11 @@ impl Environment {
                         .get(k)
                         .copied()
                         .flatten();
-                    let earlier = self.binding_via(token, source, var);
-                    if earlier.is_some_and(|v| v.same(&captures[*capture])) == *negated {
+                    let value = &self.matcher.alpha_match(m).captures[*capture];
+                    let same = self
+                        .with_binding(token, source, var, |v| v.same(value))
+                        .unwrap_or(false);
+                    if same == *negated {
                         return false;
                     }
                 }
@@ -904,6 +910,7 @@ impl Environment {
                     alternatives,
                     ..
                 } => {
+                    let captures = &*captures.get_or_insert_with(|| shared(self));
                     if frame.is_none() {
                         let mut f = self.token_frame(token);
                         for (name, c) in &p.alpha.locals {
@@ -922,6 +929,7 @@ impl Environment {
                     }
                 }
                 JoinTest::Expr(expr) => {
+                    let captures = &*captures.get_or_insert_with(|| shared(self));
                     // The test sees every variable of the token and of this pattern.
                     let mut f = self.token_frame(token);
                     for (name, c) in p.alpha.locals.iter().chain(&p.binds) {
@@ -961,6 +969,32 @@ impl Environment {
                     Some(c) => record.captures[c].clone(),
                     None => Value::Fact(record.fact),
                 });
+            }
+            current = t.parent;
+        }
+        None
+    }
+
+    /// Applies `f` to an earlier variable's value in place (see `binding_via`).
+    fn with_binding<R>(
+        &self,
+        token: TokenId,
+        source: Option<VarSource>,
+        var: &str,
+        f: impl FnOnce(&Value) -> R,
+    ) -> Option<R> {
+        let Some(VarSource {
+            join,
+            capture: Some(c),
+        }) = source
+        else {
+            return self.binding_via(token, source, var).map(|v| f(&v));
+        };
+        let mut current = Some(token);
+        while let Some(id) = current {
+            let t = self.matcher.token(id);
+            if t.join == Some(join) {
+                return Some(f(&self.matcher.alpha_match(t.matched?).captures[c]));
             }
             current = t.parent;
         }
