@@ -81,13 +81,16 @@ impl Environment {
     /// evaluated on activation or every cycle, else the value it had when defined.
     pub(crate) fn activation_salience(&mut self, net: NetId) -> i64 {
         let n = &self.matcher.nets[net.index()];
-        let (fixed, expr) = (n.salience, n.salience_expr.clone());
-        match (self.salience_evaluation, expr) {
-            (SalienceEvaluation::WhenDefined, _) | (_, None) => fixed,
-            (_, Some(expr)) => match self.eval(&expr, &mut Frame::new()) {
-                Ok(Value::Integer(i)) => i,
-                _ => fixed,
-            },
+        let fixed = n.salience;
+        if self.salience_evaluation == SalienceEvaluation::WhenDefined {
+            return fixed;
+        }
+        let Some(expr) = n.salience_expr.clone() else {
+            return fixed;
+        };
+        match self.eval(&expr, &mut Frame::new()) {
+            Ok(Value::Integer(i)) => i,
+            _ => fixed,
         }
     }
 

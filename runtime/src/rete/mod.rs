@@ -155,7 +155,7 @@ pub struct Net {
 
 /// A join's left memory by the value of one variable.
 struct LeftIndex {
-    var: String,
+    /// The capture of the join's own pattern that the earlier variable is compared with.
     capture: usize,
     by_value: FxHashMap<ValueKey, InsertionOrder<TokenId>>,
 }
@@ -312,7 +312,6 @@ impl Matcher {
         };
         let left_index = match (&index, parent) {
             (Some(ix), Some(_)) => Some(LeftIndex {
-                var: ix.var.clone(),
                 capture: ix.capture,
                 by_value: FxHashMap::default(),
             }),
@@ -644,7 +643,7 @@ impl Environment {
     fn candidates(&self, j: JoinId, left: TokenId) -> Vec<MatchId> {
         let join = &self.matcher.joins[j.index()];
         if let Some(ix) = &join.index {
-            return match self.binding_via(left, join.index_source, &ix.var) {
+            return match self.with_binding(left, join.index_source, Value::clone) {
                 Some(v) => ix
                     .by_value
                     .get(&ValueKey(v))
@@ -708,15 +707,11 @@ impl Environment {
 
     /// Files `token` (of `c`'s parent) in join `c`'s left index, if it has one.
     fn file_in_left_index(&mut self, c: JoinId, token: TokenId) {
-        let Some(var) = self.matcher.joins[c.index()]
-            .left_index
-            .as_ref()
-            .map(|ix| ix.var.clone())
-        else {
+        let join = &self.matcher.joins[c.index()];
+        if join.left_index.is_none() {
             return;
-        };
-        let source = self.matcher.joins[c.index()].index_source;
-        if let Some(value) = self.binding_via(token, source, &var) {
+        }
+        if let Some(value) = self.with_binding(token, join.index_source, Value::clone) {
             let key = ValueKey(value);
             if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
                 ix.by_value.entry(key.clone()).or_default().push(token);
@@ -888,9 +883,7 @@ impl Environment {
         for (k, test) in p.joins.iter().enumerate() {
             match test {
                 JoinTest::Equal {
-                    capture,
-                    var,
-                    negated,
+                    capture, negated, ..
                 } => {
                     let source = self.matcher.joins[j.index()]
                         .sources
@@ -899,7 +892,7 @@ impl Environment {
                         .flatten();
                     let value = &self.matcher.alpha_match(m).captures[*capture];
                     let same = self
-                        .with_binding(token, source, var, |v| v.same(value))
+                        .with_binding(token, source, |v| v.same(value))
                         .unwrap_or(false);
                     if same == *negated {
                         return false;
@@ -954,68 +947,24 @@ impl Environment {
         true
     }
 
-    /// The value of an earlier variable for `token`: read where `source` says it is bound, or
-    /// looked up by name when the join could not resolve it.
-    fn binding_via(&self, token: TokenId, source: Option<VarSource>, var: &str) -> Option<Value> {
-        let Some(source) = source else {
-            return self.binding(token, var);
-        };
+    /// Applies `f` to the value of an earlier variable for `token`, read in place where
+    /// `source` says the variable is bound (`None`: nothing above binds it).
+    fn with_binding<R>(
+        &self,
+        token: TokenId,
+        source: Option<VarSource>,
+        f: impl FnOnce(&Value) -> R,
+    ) -> Option<R> {
+        let source = source?;
         let mut current = Some(token);
         while let Some(id) = current {
             let t = self.matcher.token(id);
             if t.join == Some(source.join) {
                 let record = self.matcher.alpha_match(t.matched?);
                 return Some(match source.capture {
-                    Some(c) => record.captures[c].clone(),
-                    None => Value::Fact(record.fact),
+                    Some(c) => f(&record.captures[c]),
+                    None => f(&Value::Fact(record.fact)),
                 });
-            }
-            current = t.parent;
-        }
-        None
-    }
-
-    /// Applies `f` to an earlier variable's value in place (see `binding_via`).
-    fn with_binding<R>(
-        &self,
-        token: TokenId,
-        source: Option<VarSource>,
-        var: &str,
-        f: impl FnOnce(&Value) -> R,
-    ) -> Option<R> {
-        let Some(VarSource {
-            join,
-            capture: Some(c),
-        }) = source
-        else {
-            return self.binding_via(token, source, var).map(|v| f(&v));
-        };
-        let mut current = Some(token);
-        while let Some(id) = current {
-            let t = self.matcher.token(id);
-            if t.join == Some(join) {
-                return Some(f(&self.matcher.alpha_match(t.matched?).captures[c]));
-            }
-            current = t.parent;
-        }
-        None
-    }
-
-    /// The value of variable `var` bound by `token`'s chain.
-    fn binding(&self, token: TokenId, var: &str) -> Option<Value> {
-        let mut current = Some(token);
-        while let Some(id) = current {
-            let t = self.matcher.token(id);
-            if let (Some(j), Some(m)) = (t.join, t.matched) {
-                if let JoinKind::Positive(p) = &*self.matcher.joins[j.index()].kind {
-                    let record = self.matcher.alpha_match(m);
-                    if p.address.as_deref() == Some(var) {
-                        return Some(Value::Fact(record.fact));
-                    }
-                    if let Some((_, c)) = p.binds.iter().find(|(n, _)| n == var) {
-                        return Some(record.captures[*c].clone());
-                    }
-                }
             }
             current = t.parent;
         }
