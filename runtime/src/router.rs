@@ -15,6 +15,15 @@ pub fn is_error_stream(logical_name: &str) -> bool {
     matches!(logical_name, "stderr" | "werror" | "stdwrn" | "wwarning")
 }
 
+/// The logical names the console's router writes to (`t` is `stdout`; `nil` discards).
+pub fn is_output_name(logical_name: &str) -> bool {
+    is_error_stream(logical_name)
+        || matches!(
+            logical_name,
+            "stdout" | "wdisplay" | "wtrace" | "wdialog" | "wprompt"
+        )
+}
+
 /// Console text to stdout, errors and warnings to stderr, in order.
 #[derive(Default)]
 pub struct StdStreams;

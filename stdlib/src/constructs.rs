@@ -6,7 +6,9 @@ use crate::args::lexeme;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::rete::matches::Verbosity;
-use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
+use clipsx_runtime::{
+    ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Unwind, Value,
+};
 
 pub fn install(r: &mut Registry) {
     r.strict_typed(
@@ -112,10 +114,7 @@ fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
             env.write("stdout", &text);
             Ok(Value::Void)
         }
-        None => Err(env.error(
-            ErrorId::new("PRNTUTIL", 1),
-            format!("Unable to find {kind} '{name}'."),
-        )),
+        None => Err(not_found(env, kind, &name)),
     }
 }
 
@@ -159,10 +158,7 @@ fn undefrule(env: &mut Environment, args: &Args) -> Eval {
         return Ok(Value::Void);
     }
     if !env.undefine_rule(&name) {
-        return Err(env.error(
-            ErrorId::new("PRNTUTIL", 1),
-            format!("Unable to find defrule '{name}'."),
-        ));
+        return Err(not_found(env, "defrule", &name));
     }
     Ok(Value::Void)
 }
@@ -188,10 +184,8 @@ fn matches(env: &mut Environment, args: &Args) -> Eval {
             Value::Integer(c.activations),
         ]))),
         None => {
-            env.error(
-                ErrorId::new("PRNTUTIL", 1),
-                format!("Unable to find defrule '{name}'."),
-            );
+            // CLIPS reports it and goes on with FALSE as the value.
+            not_found(env, "defrule", &name);
             Ok(Value::boolean(false))
         }
     }
@@ -201,10 +195,15 @@ fn matches(env: &mut Environment, args: &Args) -> Eval {
 fn refresh(env: &mut Environment, args: &Args) -> Eval {
     let name = args.get(0).lexeme().unwrap_or("").to_string();
     if !env.refresh_rule(&name) {
-        return Err(env.error(
-            ErrorId::new("PRNTUTIL", 1),
-            format!("Unable to find defrule '{name}'."),
-        ));
+        return Err(not_found(env, "defrule", &name));
     }
     Ok(Value::Void)
+}
+
+/// `[PRNTUTIL1]`: no construct of this kind has that name.
+fn not_found(env: &mut Environment, kind: &str, name: &str) -> Unwind {
+    env.error(
+        ErrorId::new("PRNTUTIL", 1),
+        format!("Unable to find {kind} '{name}'."),
+    )
 }

@@ -3,6 +3,7 @@
 use clipsx_lang::ast::Expr;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::router;
 use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Value};
 
 pub fn install(r: &mut Registry) {
@@ -49,9 +50,8 @@ fn printout(env: &mut Environment, frame: &mut Frame, exprs: &[Expr]) -> Eval {
     };
     let router = match name.as_str() {
         "nil" => None,
-        "t" | "stdout" => Some("stdout".to_string()),
-        "stderr" | "werror" | "wwarning" | "stdwrn" | "wdisplay" | "wtrace" | "wdialog"
-        | "wprompt" => Some(name),
+        "t" => Some("stdout".to_string()),
+        known if router::is_output_name(known) => Some(name),
         _ => {
             return Err(env.error(
                 ErrorId::new("ROUTER", 1),
