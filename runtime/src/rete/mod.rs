@@ -673,7 +673,7 @@ impl Environment {
         });
         self.matcher.token_mut(left).children.push(token);
         self.matcher.joins[j.index()].memory.push(token);
-        self.left_index_update(j, token, true);
+        self.file_in_child_indexes(j, token);
         if let Some(m) = matched {
             self.matcher
                 .matches
@@ -696,10 +696,10 @@ impl Environment {
     }
 
     /// Files a token that passed join `j` in the left indexes of `j`'s child joins.
-    fn left_index_update(&mut self, j: JoinId, token: TokenId, _added: bool) {
-        let children = self.matcher.joins[j.index()].children.clone();
-        for child in children {
-            if let Child::Join(c) = child {
+    fn file_in_child_indexes(&mut self, j: JoinId, token: TokenId) {
+        // Filing does not change the children, so they are read in place, not copied.
+        for k in 0..self.matcher.joins[j.index()].children.len() {
+            if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
                 self.file_in_left_index(c, token);
             }
         }
