@@ -65,15 +65,17 @@ impl Environment {
         if new_alphas.is_empty() {
             return;
         }
+        // Newest pattern node first, as CLIPS walks them.
+        let mut newest_first = new_alphas.to_vec();
+        newest_first.sort_by(|x, y| y.cmp(x));
         let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
         for fact in facts {
             let relation = &self.templates.get(fact.template).name;
-            let mut alphas: Vec<AlphaId> = new_alphas
+            let alphas: Vec<AlphaId> = newest_first
                 .iter()
                 .copied()
                 .filter(|a| self.matcher.alphas[a.index()].pattern.relation == *relation)
                 .collect();
-            alphas.sort_by(|x, y| y.cmp(x));
             for alpha in alphas {
                 for m in self.alpha_insert(alpha, &fact, false) {
                     let entries = self.matcher.alphas[alpha.index()].entries.clone();
