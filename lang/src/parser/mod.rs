@@ -518,6 +518,20 @@ impl<'s> Parser<'s> {
         self.file.slice(tok.span)
     }
 
+    /// Closes a call read in call shape: the pretty form's `)` and the call's span from
+    /// `start` to the last token.
+    fn finish_call(&mut self, name: Token, args: Vec<Expr>, start: u32) -> PResult<Expr> {
+        self.pp.rewrite_tail(")");
+        let span = Span::new(start, self.last_end());
+        Ok(Expr {
+            kind: crate::ast::ExprKind::Call(crate::ast::Call {
+                name: self.name(name),
+                args,
+            }),
+            span,
+        })
+    }
+
     fn name(&self, tok: Token) -> Name {
         Name {
             text: self.text(tok).to_string(),

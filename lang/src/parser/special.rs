@@ -492,15 +492,7 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error("return function", close, "`)`"));
             }
         }
-        self.pp.rewrite_tail(")");
-        let span = Span::new(start, self.last_end());
-        Ok(Expr {
-            kind: ExprKind::Call(Call {
-                name: self.name(name),
-                args,
-            }),
-            span,
-        })
+        self.finish_call(name, args, start)
     }
 
     /// `(assert <fact>+)`: each fact as in a deffacts, further facts on their own lines.
@@ -530,15 +522,7 @@ impl<'s> Parser<'s> {
         if facts.is_empty() {
             return Err(self.syntax_error("RHS patterns", self.tokens[self.pos - 1], "a fact"));
         }
-        self.pp.rewrite_tail(")");
-        let span = Span::new(start, self.last_end());
-        Ok(Expr {
-            kind: ExprKind::Call(Call {
-                name: self.name(name),
-                args: facts,
-            }),
-            span,
-        })
+        self.finish_call(name, facts, start)
     }
 
     /// `(modify <fact> (<slot> <expr>*)*)` and `duplicate`: the slot changes are kept as
@@ -580,15 +564,7 @@ impl<'s> Parser<'s> {
                 span,
             });
         }
-        self.pp.rewrite_tail(")");
-        let span = Span::new(start, self.last_end());
-        Ok(Expr {
-            kind: ExprKind::Call(Call {
-                name: self.name(name),
-                args,
-            }),
-            span,
-        })
+        self.finish_call(name, args, start)
     }
 
     /// `(break)`
