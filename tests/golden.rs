@@ -103,8 +103,20 @@ fn clipsx_output(case: &Path) -> Result<String, Failed> {
     merged_output(command)
 }
 
+/// `$CLIPS_REF`, else `../shared/tools/clips-ref` beside the checkout, else `/work/shared`'s.
+fn clips_ref_path() -> std::path::PathBuf {
+    if let Some(path) = std::env::var_os("CLIPS_REF") {
+        return path.into();
+    }
+    let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/clips-ref");
+    if beside.exists() {
+        return beside;
+    }
+    "/work/shared/tools/clips-ref".into()
+}
+
 fn clips_reference(case: &Path) -> Result<String, Failed> {
-    let tool = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/clips-ref");
+    let tool = clips_ref_path();
     let mut command = Command::new("sh");
     command
         .current_dir(case.parent().unwrap())

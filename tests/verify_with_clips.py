@@ -9,6 +9,7 @@ This guarantees that no expected output was produced by clipsx itself.
 usage: tests/verify_with_clips.py [--clips-ref PATH]   (needs: pip install clipspy)
 """
 import argparse
+import os
 import concurrent.futures
 import difflib
 import pathlib
@@ -51,9 +52,19 @@ def check(tool, case):
     return f"{case.relative_to(ROOT)}: .out differs from CLIPS 6.4\n" + "".join(diff)
 
 
+def default_clips_ref():
+    """$CLIPS_REF, else ../shared/tools/clips-ref beside the checkout, else /work/shared's."""
+    if os.environ.get("CLIPS_REF"):
+        return os.environ["CLIPS_REF"]
+    beside = ROOT.parent / "shared" / "tools" / "clips-ref"
+    if beside.exists():
+        return str(beside)
+    return "/work/shared/tools/clips-ref"
+
+
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--clips-ref", default=str(ROOT.parent / "shared" / "tools" / "clips-ref"))
+    parser.add_argument("--clips-ref", default=default_clips_ref())
     args = parser.parse_args()
     tool = pathlib.Path(args.clips_ref)
     if not tool.exists():
