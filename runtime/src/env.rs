@@ -233,6 +233,7 @@ impl Environment {
             arity,
             arg_types,
             implementation: crate::function::Implementation::Host(std::sync::Arc::new(f)),
+            doc: "",
         });
     }
 

@@ -126,6 +126,18 @@ pub struct Builtin {
     pub arity: Arity,
     pub arg_types: ArgTypes,
     pub implementation: Implementation,
+    /// One line for `help`-style listings and completion: what the function returns.
+    pub doc: &'static str,
+}
+
+/// The builtin just registered, to attach its documentation:
+/// `r.strict("abs", Arity::exactly(1), abs).doc("the absolute value of a number");`
+pub struct Registered<'a>(&'a mut Builtin);
+
+impl Registered<'_> {
+    pub fn doc(self, text: &'static str) {
+        self.0.doc = text;
+    }
 }
 
 #[derive(Default)]
@@ -136,19 +148,24 @@ pub struct Registry {
 
 impl Registry {
     /// Adds (or replaces) a builtin.
-    pub fn register(&mut self, builtin: Builtin) -> FunctionId {
-        if let Some(&id) = self.by_name.get(builtin.name) {
-            self.functions[id.0 as usize] = builtin;
-            return id;
-        }
-        let id = FunctionId(self.functions.len() as u32);
-        self.by_name.insert(builtin.name, id);
-        self.functions.push(builtin);
-        id
+    pub fn register(&mut self, builtin: Builtin) -> Registered<'_> {
+        let id = match self.by_name.get(builtin.name) {
+            Some(&id) => {
+                self.functions[id.0 as usize] = builtin;
+                id
+            }
+            None => {
+                let id = FunctionId(self.functions.len() as u32);
+                self.by_name.insert(builtin.name, id);
+                self.functions.push(builtin);
+                id
+            }
+        };
+        Registered(&mut self.functions[id.0 as usize])
     }
 
-    pub fn strict(&mut self, name: &'static str, arity: Arity, f: StrictFn) {
-        self.strict_typed(name, arity, ArgTypes::ANY, f);
+    pub fn strict(&mut self, name: &'static str, arity: Arity, f: StrictFn) -> Registered<'_> {
+        self.strict_typed(name, arity, ArgTypes::ANY, f)
     }
 
     /// A builtin whose arguments are restricted to `arg_types`: constants of another type are
@@ -159,31 +176,34 @@ impl Registry {
         arity: Arity,
         arg_types: ArgTypes,
         f: StrictFn,
-    ) {
+    ) -> Registered<'_> {
         self.register(Builtin {
             name,
             arity,
             arg_types,
             implementation: Implementation::Strict(f),
-        });
+            doc: "",
+        })
     }
 
-    pub fn lazy(&mut self, name: &'static str, arity: Arity, f: LazyFn) {
+    pub fn lazy(&mut self, name: &'static str, arity: Arity, f: LazyFn) -> Registered<'_> {
         self.register(Builtin {
             name,
             arity,
             arg_types: ArgTypes::ANY,
             implementation: Implementation::Lazy(f),
-        });
+            doc: "",
+        })
     }
 
-    pub fn special_form(&mut self, name: &'static str) {
+    pub fn special_form(&mut self, name: &'static str) -> Registered<'_> {
         self.register(Builtin {
             name,
             arity: Arity::ANY,
             arg_types: ArgTypes::ANY,
             implementation: Implementation::SpecialForm,
-        });
+            doc: "",
+        })
     }
 
     pub fn lookup(&self, name: &str) -> Option<FunctionId> {
