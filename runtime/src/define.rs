@@ -18,18 +18,16 @@ impl Environment {
             ConstructKind::Deftemplate(t) => self.define_template(t, pretty)?,
             ConstructKind::Defrule(r) => self.define_rule(r, pretty)?,
             ConstructKind::Deffacts(d) => {
-                let name = d.name.name.clone();
-                self.deffacts.define(&name, d, pretty);
+                let key = self.defining_key(&d.name);
+                self.deffacts.define(&key, d, pretty);
             }
             ConstructKind::Deffunction(f) => {
-                let name = f.name.name.clone();
-                self.deffunctions.define(&name, f, pretty);
+                let key = self.defining_key(&f.name);
+                self.deffunctions.define(&key, f, pretty);
             }
             ConstructKind::Defglobal(g) => {
-                if let Some(module) = &g.module {
-                    if let Some(i) = self.modules.iter().position(|m| *m == module.text) {
-                        self.current_module = i;
-                    }
+                if let Some(module) = g.module.as_ref().and_then(|m| self.modules.id(&m.text)) {
+                    self.modules.current = module;
                 }
                 for def in g.globals {
                     // CLIPS evaluates the value while reading, before the closing `)`,
@@ -43,8 +41,9 @@ impl Environment {
                             return Err(DefineFailed);
                         }
                     };
+                    let key = self.modules.key(self.modules.current, &def.name.text);
                     self.globals.define(Global {
-                        name: def.name.text,
+                        name: key.into_owned(),
                         value,
                         initial: def.value,
                         pretty: pretty.clone(),
@@ -52,28 +51,14 @@ impl Environment {
                 }
             }
             ConstructKind::Defmodule(m) => {
-                let name = m.name.text.clone();
-                let exports = m.ports.iter().any(|p| {
-                    p.import_from.is_none() && !matches!(p.items, clipsx_lang::ast::PortItems::None)
-                });
-                if exports && !self.exporting_modules.contains(&name) {
-                    self.exporting_modules.push(name.clone());
-                }
-                self.module_defs.define(&name, m, pretty);
-                match self.modules.iter().position(|x| *x == name) {
-                    Some(i) => self.current_module = i,
-                    None => {
-                        self.modules.push(name);
-                        self.current_module = self.modules.len() - 1;
-                    }
-                }
+                self.modules.define(m, pretty);
             }
             ConstructKind::Defgeneric(g) => {
-                let name = g.name.name.clone();
-                self.generics.define(&name, g, pretty);
+                let key = self.defining_key(&g.name);
+                self.generics.define(&key, g, pretty);
             }
             ConstructKind::Defmethod(m) => {
-                let name = m.name.name.clone();
+                let name = self.defining_key(&m.name);
                 if self.generics.get(&name).is_none() {
                     let generic = clipsx_lang::ast::Defgeneric {
                         name: m.name.clone(),

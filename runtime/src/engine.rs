@@ -19,15 +19,14 @@ impl Environment {
         rule: Defrule,
         pretty: String,
     ) -> Result<(), DefineFailed> {
-        let name = rule.name.name.clone();
-        let templates = &self.templates;
+        let name = self.defining_key(&rule.name);
         let lookup = |relation: &str| {
-            templates
-                .by_name(relation)
+            self.find_template(relation)
+                .map(|id| self.templates.get(id))
                 .filter(|t| !t.implied)
                 .map(|t| t.slots.iter().map(|s| (s.name.clone(), s.multi)).collect())
         };
-        let plan = match compile::plan(&rule.conditions, &lookup) {
+        let mut plan = match compile::plan(&rule.conditions, &lookup) {
             Ok(p) => p,
             Err(Unsupported(what)) => {
                 let diag = Diagnostic::error(
@@ -47,14 +46,16 @@ impl Environment {
             },
         };
         // Patterns on relations no deftemplate declares imply ordered templates.
-        for steps in &plan {
+        // Relations are matched by template key.
+        for steps in &mut plan {
             for step in steps {
                 if let compile::Step::Pattern(p)
                 | compile::Step::Not(p)
                 | compile::Step::Exists(p) = step
                 {
+                    p.alpha.relation = self.template_key(&p.alpha.relation);
                     if self.templates.lookup(&p.alpha.relation).is_none() {
-                        self.templates.implied(&p.alpha.relation);
+                        self.implied_template(&p.alpha.relation);
                     }
                 }
             }

@@ -3,12 +3,14 @@
 
 use crate::facts::{FactStore, Templates};
 use crate::function::{Args, Registry};
+use crate::modules::Portable;
 use crate::router::{Output, Router, StdStreams};
 use crate::value::Value;
 use clipsx_lang::ast::{Deffacts, Deffunction, Defrule, Expr};
 use clipsx_lang::diagnostic::{render_clips, ClipsLocation, Diagnostic, ErrorId};
 use clipsx_lang::parser::{SlotShape, TemplateShape};
 use clipsx_lang::{Arity, ParseEnv, SourceFile, Span};
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -172,12 +174,8 @@ pub struct Environment {
     /// Generic functions and their methods: defined, but method dispatch is not there yet.
     pub(crate) generics: Table<clipsx_lang::ast::Defgeneric>,
     pub(crate) methods: Vec<Arc<clipsx_lang::ast::Defmethod>>,
-    pub(crate) modules: Vec<String>,
-    /// The defmodule constructs read (MAIN has none unless redefined).
-    pub(crate) module_defs: Table<clipsx_lang::ast::Defmodule>,
-    /// Modules with at least one `(export ...)` that exports something.
-    pub(crate) exporting_modules: Vec<String>,
-    pub(crate) current_module: usize,
+    /// The defmodules, the current module and the focus stack.
+    pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
     pub(crate) call_depth: usize,
     pub(crate) exit_code: Option<i32>,
@@ -207,10 +205,7 @@ impl Environment {
             globals: Globals::default(),
             generics: Table::default(),
             methods: Vec::new(),
-            modules: vec!["MAIN".to_string()],
-            exporting_modules: Vec::new(),
-            module_defs: Table::default(),
-            current_module: 0,
+            modules: crate::modules::Modules::default(),
             loading: Vec::new(),
             call_depth: 0,
             exit_code: None,
@@ -296,11 +291,12 @@ impl Environment {
     }
 
     pub fn current_module_name(&self) -> &str {
-        &self.modules[self.current_module]
+        self.modules.current_name()
     }
 
     pub fn global(&self, name: &str) -> Option<&Value> {
-        self.globals.get(name).map(|g| &g.value)
+        let key = self.global_key(name)?;
+        self.globals.get(&key).map(|g| &g.value)
     }
 
     pub fn templates(&self) -> &Templates {
@@ -331,8 +327,67 @@ impl Environment {
         &self.globals
     }
 
-    pub fn module_defs(&self) -> &Table<clipsx_lang::ast::Defmodule> {
-        &self.module_defs
+    pub fn modules(&self) -> &crate::modules::Modules {
+        &self.modules
+    }
+
+    /// The key of the template a relation name written in the current module means: the
+    /// visible deftemplate (own or imported), else the current module's own (implied) one.
+    pub fn template_key(&self, written: &str) -> String {
+        let exists = |k: &str| self.templates.lookup(k).is_some();
+        if let Some(key) = self
+            .modules
+            .resolve(Portable::Deftemplate, written, &exists)
+        {
+            return key.into_owned();
+        }
+        match self.modules.split(written) {
+            Some((module, name)) => self.modules.key(module, name).into_owned(),
+            None => written.to_string(),
+        }
+    }
+
+    /// The template a relation name written in the current module means, if it exists.
+    pub fn find_template(&self, written: &str) -> Option<crate::facts::TemplateId> {
+        self.templates.lookup(&self.template_key(written))
+    }
+
+    /// The key of the deffunction a name written in the current module calls.
+    pub fn deffunction_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
+        let exists = |k: &str| self.deffunctions.get(k).is_some();
+        self.modules
+            .resolve_anywhere(Portable::Deffunction, written, &exists)
+    }
+
+    /// The key of the generic function a name written in the current module calls.
+    pub fn generic_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
+        let exists = |k: &str| self.generics.get(k).is_some();
+        self.modules
+            .resolve_anywhere(Portable::Defgeneric, written, &exists)
+    }
+
+    /// The key of the defglobal `?*name*` written in the current module means.
+    pub fn global_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
+        let exists = |k: &str| self.globals.get(k).is_some();
+        self.modules
+            .resolve_anywhere(Portable::Defglobal, written, &exists)
+    }
+
+    /// The key a construct defined now under `name` (maybe `MOD::name`) is filed under; a
+    /// qualified name makes its module current.
+    pub(crate) fn defining_key(&mut self, name: &clipsx_lang::ast::QualifiedName) -> String {
+        if let Some(m) = name.module.as_ref().and_then(|m| self.modules.id(m)) {
+            self.modules.current = m;
+        }
+        self.modules
+            .key(self.modules.current, &name.name)
+            .into_owned()
+    }
+
+    /// The implied template filed under `key`, created on first use.
+    pub(crate) fn implied_template(&mut self, key: &str) -> crate::facts::TemplateId {
+        let module = self.modules.module_of_key(key);
+        self.templates.implied(key, module)
     }
 
     pub fn generics(&self) -> &Table<clipsx_lang::ast::Defgeneric> {
@@ -386,7 +441,8 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn function_arity(&self, name: &str) -> Option<Arity> {
-        if let Some(f) = self.env.deffunctions.get(name) {
+        let deffunction = self.env.deffunction_key(name);
+        if let Some(f) = deffunction.and_then(|k| self.env.deffunctions.get(&k)) {
             let n = f.def.params.len();
             return Some(if f.def.rest.is_some() {
                 Arity::at_least(n)
@@ -397,15 +453,21 @@ impl ParseEnv for EnvView<'_> {
         if let Some(id) = self.env.functions.lookup(name) {
             return Some(self.env.functions.get(id).arity);
         }
-        self.env.generics.get(name).map(|_| Arity::ANY)
+        self.env.generic_key(name).map(|_| Arity::ANY)
+    }
+
+    fn set_current_module(&mut self, name: &str) {
+        if let Some(id) = self.env.modules.id(name) {
+            self.env.modules.current = id;
+        }
     }
 
     fn module_exists(&self, name: &str) -> bool {
-        self.env.modules.iter().any(|m| m == name)
+        self.env.modules.id(name).is_some()
     }
 
     fn check_constant_arguments(&self, name: &str, args: &[Expr]) -> Option<Diagnostic> {
-        if self.env.deffunctions.get(name).is_some() {
+        if self.env.deffunction_key(name).is_some() {
             return None;
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
@@ -431,15 +493,18 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn module_exports_constructs(&self, name: &str) -> bool {
-        self.env.exporting_modules.iter().any(|m| m == name)
+        self.env
+            .modules
+            .id(name)
+            .is_some_and(|id| self.env.modules.get(id).exports_something())
     }
 
     fn template_exists(&self, name: &str) -> bool {
-        self.env.templates.lookup(name).is_some()
+        self.env.find_template(name).is_some()
     }
 
     fn global_exists(&self, name: &str) -> bool {
-        self.env.globals.get(name).is_some()
+        self.env.global_key(name).is_some()
     }
 
     /// Salience expressions are evaluated when read, as CLIPS does.
@@ -478,8 +543,8 @@ impl ParseEnv for EnvView<'_> {
         };
         let template = self
             .env
-            .templates
-            .by_name(&call.name.text)
+            .find_template(&call.name.text)
+            .map(|id| self.env.templates.get(id))
             .filter(|t| !t.implied)?;
         let given = |name: &str| {
             call.args.iter().any(
@@ -506,8 +571,8 @@ impl ParseEnv for EnvView<'_> {
         };
         let template = self
             .env
-            .templates
-            .by_name(relation)
+            .find_template(relation)
+            .map(|id| self.env.templates.get(id))
             .filter(|t| !t.implied)?;
         let spec = &template.slots[template.slot_index(&call.name.text)?];
         let problem = call.args.iter().find_map(|arg| {
@@ -527,7 +592,11 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn template_shape(&self, name: &str) -> TemplateShape {
-        match self.env.templates.by_name(name) {
+        match self
+            .env
+            .find_template(name)
+            .map(|id| self.env.templates.get(id))
+        {
             Some(t) if !t.implied => TemplateShape::Slots(
                 t.slots
                     .iter()

@@ -139,12 +139,16 @@ impl Environment {
 
     fn call(&mut self, call: &Call, frame: &mut Frame) -> Eval {
         let name = call.name.text.as_str();
-        if let Some(def) = self.deffunctions.get(name).map(|d| Arc::clone(&d.def)) {
+        let deffunction = self
+            .deffunction_key(name)
+            .and_then(|k| self.deffunctions.get(&k))
+            .map(|d| Arc::clone(&d.def));
+        if let Some(def) = deffunction {
             let values = self.eval_args(&call.args, frame)?;
             return self.call_deffunction(name, &def, values);
         }
         let Some(id) = self.functions.lookup(name) else {
-            if self.generics.get(name).is_some() {
+            if self.generic_key(name).is_some() {
                 return Err(self.error(
                     ErrorId::new("CLIPSX", 3),
                     format!("Generic function '{name}' is defined, but method dispatch is not implemented yet."),
@@ -414,7 +418,10 @@ impl Environment {
             BindTarget::Global(name) => {
                 let v = match value {
                     Some(v) => v,
-                    None => match self.globals.get(&name.text) {
+                    None => match self
+                        .global_key(&name.text)
+                        .and_then(|k| self.globals.get(&k))
+                    {
                         Some(g) => {
                             let initial = g.initial.clone();
                             self.eval(&initial, &mut Frame::new())?
@@ -444,7 +451,7 @@ impl Environment {
                     Value::Symbol(s) => s,
                     _ => continue,
                 };
-                if let Some(template) = self.templates.lookup(&name) {
+                if let Some(template) = self.find_template(&name) {
                     ids.extend(
                         self.facts
                             .iter()
@@ -544,7 +551,10 @@ impl Environment {
 
     /// Sets a defined global; false if there is none of that name.
     pub fn set_global(&mut self, name: &str, value: Value) -> bool {
-        match self.globals.get_mut(name) {
+        let Some(key) = self.global_key(name).map(|k| k.into_owned()) else {
+            return false;
+        };
+        match self.globals.get_mut(&key) {
             Some(g) => {
                 g.value = value;
                 true

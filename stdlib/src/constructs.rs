@@ -5,6 +5,7 @@
 use crate::args::lexeme;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::modules::{bare_name, ModuleId, Portable};
 use clipsx_runtime::rete::matches::Verbosity;
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Unwind, Value,
@@ -23,42 +24,42 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::SYMBOL),
         refresh,
     );
-    r.strict("rules", Arity::between(0, 1), |e, _| list(e, "defrule"));
+    r.strict("rules", Arity::between(0, 1), |e, a| list(e, a, "defrule"));
     r.strict_typed(
         "matches",
         Arity::between(1, 2),
         ArgTypes::all(Types::SYMBOL),
         matches,
     );
-    r.strict("list-defrules", Arity::between(0, 1), |e, _| {
-        list(e, "defrule")
+    r.strict("list-defrules", Arity::between(0, 1), |e, a| {
+        list(e, a, "defrule")
     });
-    r.strict("list-deftemplates", Arity::between(0, 1), |e, _| {
-        list(e, "deftemplate")
+    r.strict("list-deftemplates", Arity::between(0, 1), |e, a| {
+        list(e, a, "deftemplate")
     });
-    r.strict("list-deffacts", Arity::between(0, 1), |e, _| {
-        list(e, "deffacts")
+    r.strict("list-deffacts", Arity::between(0, 1), |e, a| {
+        list(e, a, "deffacts")
     });
-    r.strict("list-deffunctions", Arity::between(0, 1), |e, _| {
-        list(e, "deffunction")
+    r.strict("list-deffunctions", Arity::between(0, 1), |e, a| {
+        list(e, a, "deffunction")
     });
-    r.strict("list-defglobals", Arity::between(0, 1), |e, _| {
-        list(e, "defglobal")
+    r.strict("list-defglobals", Arity::between(0, 1), |e, a| {
+        list(e, a, "defglobal")
     });
-    r.strict("get-defrule-list", Arity::between(0, 1), |e, _| {
-        names_value(e, "defrule")
+    r.strict("get-defrule-list", Arity::between(0, 1), |e, a| {
+        names_value(e, a, "defrule")
     });
-    r.strict("get-deftemplate-list", Arity::between(0, 1), |e, _| {
-        names_value(e, "deftemplate")
+    r.strict("get-deftemplate-list", Arity::between(0, 1), |e, a| {
+        names_value(e, a, "deftemplate")
     });
-    r.strict("get-deffacts-list", Arity::between(0, 1), |e, _| {
-        names_value(e, "deffacts")
+    r.strict("get-deffacts-list", Arity::between(0, 1), |e, a| {
+        names_value(e, a, "deffacts")
     });
-    r.strict("get-deffunction-list", Arity::between(0, 1), |e, _| {
-        names_value(e, "deffunction")
+    r.strict("get-deffunction-list", Arity::between(0, 1), |e, a| {
+        names_value(e, a, "deffunction")
     });
-    r.strict("get-defglobal-list", Arity::between(0, 1), |e, _| {
-        names_value(e, "defglobal")
+    r.strict("get-defglobal-list", Arity::between(0, 1), |e, a| {
+        names_value(e, a, "defglobal")
     });
     r.strict("ppdeftemplate", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "deftemplate")
@@ -83,21 +84,49 @@ pub fn install(r: &mut Registry) {
     });
 }
 
+/// The key of the construct `kind` a name written in the current module means: rules and
+/// deffacts belong to one module, the other kinds may be imported.
+fn construct_key(env: &Environment, kind: &str, written: &str) -> Option<String> {
+    let modules = env.modules();
+    let local = |exists: &dyn Fn(&str) -> bool| {
+        let (module, name) = modules.split(written)?;
+        let key = modules.key(module, name);
+        exists(&key).then(|| key.into_owned())
+    };
+    let imported = |portable, exists: &dyn Fn(&str) -> bool| {
+        modules
+            .resolve(portable, written, exists)
+            .map(|k| k.into_owned())
+    };
+    match kind {
+        "deftemplate" => imported(Portable::Deftemplate, &|k| {
+            env.templates().by_name(k).is_some_and(|t| !t.implied)
+        }),
+        "defrule" => local(&|k| env.rules().get(k).is_some()),
+        "deffacts" => local(&|k| env.deffacts().get(k).is_some()),
+        "deffunction" => imported(Portable::Deffunction, &|k| {
+            env.deffunctions().get(k).is_some()
+        }),
+        "defglobal" => imported(Portable::Defglobal, &|k| env.globals().get(k).is_some()),
+        "defgeneric" => imported(Portable::Defgeneric, &|k| env.generics().get(k).is_some()),
+        _ => None,
+    }
+}
+
 /// The stored text of the construct `kind` called `name` (a `MODULE::` prefix is allowed).
 fn pretty_text(env: &Environment, kind: &str, name: &str) -> Option<String> {
-    let bare = name.rsplit_once("::").map_or(name, |(_, n)| n);
+    if kind == "defmodule" {
+        let modules = env.modules();
+        return modules.id(name).map(|id| modules.get(id).pretty.clone());
+    }
+    let key = construct_key(env, kind, name)?;
     match kind {
-        "deftemplate" => env
-            .templates()
-            .by_name(bare)
-            .filter(|t| !t.implied)
-            .map(|t| t.pretty.clone()),
-        "defrule" => env.rules().get(bare).map(|c| c.pretty.clone()),
-        "deffacts" => env.deffacts().get(bare).map(|c| c.pretty.clone()),
-        "deffunction" => env.deffunctions().get(bare).map(|c| c.pretty.clone()),
-        "defglobal" => env.globals().get(bare).map(|g| g.pretty.clone()),
-        "defmodule" => env.module_defs().get(name).map(|c| c.pretty.clone()),
-        "defgeneric" => env.generics().get(bare).map(|c| c.pretty.clone()),
+        "deftemplate" => env.templates().by_name(&key).map(|t| t.pretty.clone()),
+        "defrule" => env.rules().get(&key).map(|c| c.pretty.clone()),
+        "deffacts" => env.deffacts().get(&key).map(|c| c.pretty.clone()),
+        "deffunction" => env.deffunctions().get(&key).map(|c| c.pretty.clone()),
+        "defglobal" => env.globals().get(&key).map(|g| g.pretty.clone()),
+        "defgeneric" => env.generics().get(&key).map(|c| c.pretty.clone()),
         _ => None,
     }
 }
@@ -118,12 +147,12 @@ fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
     }
 }
 
-/// The names of the constructs of one kind, in definition order (templates include the
+/// The keys of the constructs of one kind, in definition order (templates include the
 /// implied ones of ordered facts, as CLIPS lists them).
-fn names(env: &Environment, kind: &str) -> Vec<String> {
+fn keys(env: &Environment, kind: &str) -> Vec<String> {
     match kind {
         "defrule" => env.rules().iter().map(|c| c.name.clone()).collect(),
-        "deftemplate" => env.templates().all().map(|t| t.name.clone()).collect(),
+        "deftemplate" => env.templates().all().map(|t| t.key.clone()).collect(),
         "deffacts" => env.deffacts().iter().map(|c| c.name.clone()).collect(),
         "deffunction" => env.deffunctions().iter().map(|c| c.name.clone()).collect(),
         "defglobal" => env.globals().iter().map(|g| g.name.clone()).collect(),
@@ -131,20 +160,91 @@ fn names(env: &Environment, kind: &str) -> Vec<String> {
     }
 }
 
-/// `(list-defrules)` and friends: one name a line, then the count (nothing when empty).
-fn list(env: &mut Environment, kind: &str) -> Eval {
-    let names = names(env, kind);
-    if !names.is_empty() {
-        let mut text: String = names.iter().map(|n| format!("{n}\n")).collect();
-        let plural = if names.len() == 1 { "" } else { "s" };
-        text.push_str(&format!("For a total of {} {kind}{plural}.\n", names.len()));
-        env.write("stdout", &text);
+/// The bare names of the constructs of one kind in `module`, in definition order.
+fn names_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
+    let modules = env.modules();
+    keys(env, kind)
+        .into_iter()
+        .filter(|k| modules.module_of_key(k) == module)
+        .map(|k| bare_name(&k).to_string())
+        .collect()
+}
+
+/// Which modules a listing covers: the optional argument is a module name or `*` (every
+/// module); without it, the current module. `Err` when the argument names no module.
+enum Scope {
+    One(ModuleId),
+    All,
+}
+
+fn scope(env: &mut Environment, args: &Args) -> Result<Scope, Unwind> {
+    let Some(arg) = args.values.first() else {
+        return Ok(Scope::One(env.modules().current));
+    };
+    match arg {
+        Value::Symbol(s) if &**s == "*" => Ok(Scope::All),
+        Value::Symbol(s) => match env.modules().id(s) {
+            Some(id) => Ok(Scope::One(id)),
+            None => Err(env.type_error(args, 0, "'defmodule name'")),
+        },
+        _ => Err(env.type_error(args, 0, "'defmodule name'")),
     }
+}
+
+/// `(list-defrules [module | *])` and friends: one name a line, grouped by module for `*`,
+/// then the count (nothing when empty).
+fn list(env: &mut Environment, args: &Args, kind: &str) -> Eval {
+    let mut text = String::new();
+    let mut count = 0;
+    match scope(env, args)? {
+        Scope::One(module) => {
+            for name in names_in(env, kind, module) {
+                text.push_str(&format!("{name}\n"));
+                count += 1;
+            }
+        }
+        Scope::All => {
+            let modules: Vec<(ModuleId, String)> = env
+                .modules()
+                .iter()
+                .map(|(id, m)| (id, m.name.clone()))
+                .collect();
+            for (id, module) in modules {
+                text.push_str(&format!("{module}:\n"));
+                for name in names_in(env, kind, id) {
+                    text.push_str(&format!("   {name}\n"));
+                    count += 1;
+                }
+            }
+        }
+    }
+    if count > 0 {
+        let plural = if count == 1 { "" } else { "s" };
+        text.push_str(&format!("For a total of {count} {kind}{plural}.\n"));
+    }
+    env.write("stdout", &text);
     Ok(Value::Void)
 }
 
-fn names_value(env: &mut Environment, kind: &str) -> Eval {
-    let values = names(env, kind).iter().map(|n| Value::symbol(n)).collect();
+/// `(get-defrule-list [module | *])` and friends: bare names of one module, or every
+/// construct's qualified name for `*`.
+fn names_value(env: &mut Environment, args: &Args, kind: &str) -> Eval {
+    let names: Vec<String> = match scope(env, args) {
+        Ok(Scope::One(module)) => names_in(env, kind, module),
+        Ok(Scope::All) => {
+            let modules = env.modules();
+            keys(env, kind)
+                .iter()
+                .map(|k| {
+                    let module = modules.name(modules.module_of_key(k));
+                    format!("{module}::{}", bare_name(k))
+                })
+                .collect()
+        }
+        // CLIPS reports a bad module name and goes on with an empty list.
+        Err(_) => Vec::new(),
+    };
+    let values = names.iter().map(|n| Value::symbol(n)).collect();
     Ok(Value::Multifield(Multifield::new(values)))
 }
 
@@ -152,7 +252,7 @@ fn names_value(env: &mut Environment, kind: &str) -> Eval {
 fn undefrule(env: &mut Environment, args: &Args) -> Eval {
     let name = args.get(0).lexeme().unwrap_or("").to_string();
     if name == "*" {
-        for rule in names(env, "defrule") {
+        for rule in keys(env, "defrule") {
             env.undefine_rule(&rule);
         }
         return Ok(Value::Void);

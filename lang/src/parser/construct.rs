@@ -71,6 +71,8 @@ impl<'s> Parser<'s> {
                 if rest.contains("::") {
                     return Err(self.syntax_error("module specifier", tok, "one `::`"));
                 }
+                // As in CLIPS, a qualified construct name makes its module current.
+                env.set_current_module(module);
                 QualifiedName {
                     module: Some(module.to_string()),
                     name: rest.to_string(),

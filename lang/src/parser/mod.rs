@@ -125,6 +125,12 @@ pub trait ParseEnv {
         None
     }
 
+    /// A construct named `MOD::name` is being read: `MOD` becomes the current module (its
+    /// names resolve there, and it stays current afterwards, as in CLIPS).
+    fn set_current_module(&mut self, name: &str) {
+        let _ = name;
+    }
+
     /// Whether a module called `name` exists (for `MOD::name` construct names).
     fn module_exists(&self, name: &str) -> bool {
         let _ = name;

@@ -19,7 +19,9 @@ impl Environment {
         pretty: String,
     ) -> Result<(), DefineFailed> {
         let name = def.name.name.clone();
-        if let Some(id) = self.templates.lookup(&name) {
+        let key = self.defining_key(&def.name);
+        let module = self.modules.current;
+        if let Some(id) = self.templates.lookup(&key) {
             if self.facts.iter().any(|f| f.template == id) {
                 let diag = Diagnostic::error(
                     Some(ErrorId::new("CSTRCPSR", 4)),
@@ -61,6 +63,8 @@ impl Environment {
         self.templates.define(Template {
             id: TemplateId(0),
             name,
+            module,
+            key,
             implied: false,
             slots,
             def: Some(Arc::new(def)),
@@ -174,6 +178,7 @@ impl Environment {
     /// `(reset)`: every fact retracted, globals back to their initial values, the deffacts
     /// asserted again in definition order; fact indices start at 1 again.
     pub fn reset(&mut self) {
+        self.restart_focus();
         self.unprime_roots();
         let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();
         for id in ids {
@@ -182,15 +187,21 @@ impl Environment {
         self.facts.clear();
         self.reset_globals();
         self.rematch_roots();
-        let deffacts: Vec<_> = self.deffacts.iter().map(|d| Arc::clone(&d.def)).collect();
-        for d in deffacts {
+        let deffacts: Vec<_> = self
+            .deffacts
+            .iter()
+            .map(|d| (self.modules.module_of_key(&d.name), Arc::clone(&d.def)))
+            .collect();
+        for (module, d) in deffacts {
+            // Relations are resolved in the deffacts' module.
+            self.modules.current = module;
             for fact in &d.facts {
                 if let Ok((template, fields)) = self.eval_fact_form(fact, &mut Frame::new()) {
                     self.assert_fact(template, fields);
                 }
             }
         }
-        self.current_module = 0;
+        self.modules.current = crate::modules::ModuleId::MAIN;
     }
 
     fn reset_globals(&mut self) {
@@ -221,10 +232,8 @@ impl Environment {
         self.globals.clear();
         self.generics.clear();
         self.methods.clear();
-        self.module_defs.clear();
-        self.modules.truncate(1);
-        self.exporting_modules.clear();
-        self.current_module = 0;
+        self.restart_focus();
+        self.modules.clear();
     }
 
     /// Evaluates a fact written in call shape (`(relation field*)` or `(template (slot v*)*)`)
@@ -240,8 +249,8 @@ impl Environment {
                 "A fact must be written as (relation ...).",
             ));
         };
-        let relation = call.name.text.as_str();
-        match self.templates.lookup(relation) {
+        let relation = self.template_key(&call.name.text);
+        match self.templates.lookup(&relation) {
             Some(id) if !self.templates.get(id).implied => {
                 let fields = self.template_fields(id, call, frame)?;
                 Ok((id, fields))
@@ -249,7 +258,7 @@ impl Environment {
             _ => {
                 let values = self.eval_args(&call.args, frame)?;
                 let fields = flatten(values);
-                let id = self.templates.implied(relation);
+                let id = self.implied_template(&relation);
                 Ok((id, vec![Value::Multifield(Multifield::new(fields))]))
             }
         }

@@ -1,6 +1,7 @@
 //! Templates at run time: slots with their defaults and constraints, resolved from a
 //! deftemplate, or implied by an ordered fact's relation name.
 
+use crate::modules::ModuleId;
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::{AllowedKind, Deftemplate, Expr, Literal, SlotAttributeKind};
 use std::collections::HashMap;
@@ -53,7 +54,12 @@ pub struct Slot {
 #[derive(Clone, Debug)]
 pub struct Template {
     pub id: TemplateId,
+    /// The bare name, as facts print it.
     pub name: String,
+    /// The module it belongs to, and the key it is filed under (`name` in MAIN, `MOD::name`
+    /// elsewhere); the matcher tells relations apart by key.
+    pub module: ModuleId,
+    pub key: String,
     /// True for the template an ordered fact's relation implies: one multifield slot.
     pub implied: bool,
     pub slots: Vec<Slot>,
@@ -255,17 +261,19 @@ impl Templates {
         &self.list[id.0 as usize]
     }
 
-    pub fn lookup(&self, name: &str) -> Option<TemplateId> {
-        self.by_name.get(name).copied()
+    /// The template filed under `key` (see [`crate::modules`]); names as written are
+    /// resolved by `Environment::find_template`.
+    pub fn lookup(&self, key: &str) -> Option<TemplateId> {
+        self.by_name.get(key).copied()
     }
 
-    pub fn by_name(&self, name: &str) -> Option<&Template> {
-        self.lookup(name).map(|id| self.get(id))
+    pub fn by_name(&self, key: &str) -> Option<&Template> {
+        self.lookup(key).map(|id| self.get(id))
     }
 
-    /// Adds a template, or replaces the one of the same name (keeping its id).
+    /// Adds a template, or replaces the one with the same key (keeping its id).
     pub fn define(&mut self, mut template: Template) -> TemplateId {
-        match self.by_name.get(&template.name) {
+        match self.by_name.get(&template.key) {
             Some(&id) => {
                 template.id = id;
                 self.list[id.0 as usize] = template;
@@ -274,21 +282,24 @@ impl Templates {
             None => {
                 let id = TemplateId(self.list.len() as u32);
                 template.id = id;
-                self.by_name.insert(template.name.clone(), id);
+                self.by_name.insert(template.key.clone(), id);
                 self.list.push(template);
                 id
             }
         }
     }
 
-    /// The implied template of an ordered relation, created on first use.
-    pub fn implied(&mut self, name: &str) -> TemplateId {
-        if let Some(id) = self.lookup(name) {
+    /// The implied template of an ordered relation (by key, in `module`), created on first
+    /// use.
+    pub fn implied(&mut self, key: &str, module: ModuleId) -> TemplateId {
+        if let Some(id) = self.lookup(key) {
             return id;
         }
         self.define(Template {
             id: TemplateId(0),
-            name: name.to_string(),
+            name: crate::modules::bare_name(key).to_string(),
+            module,
+            key: key.to_string(),
             implied: true,
             slots: vec![Slot {
                 name: "implied".into(),

@@ -70,7 +70,7 @@ impl Environment {
         newest_first.sort_by(|x, y| y.cmp(x));
         let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
         for fact in facts {
-            let relation = &self.templates.get(fact.template).name;
+            let relation = &self.templates.get(fact.template).key;
             let alphas: Vec<AlphaId> = newest_first
                 .iter()
                 .copied()

@@ -438,7 +438,7 @@ impl Environment {
     /// network, newer pattern nodes come first; the alphas of one node (same tests) feed
     /// their entry joins together, newest join first.
     pub(crate) fn match_assert(&mut self, fact: &Fact) {
-        let relation = self.templates.get(fact.template).name.clone();
+        let relation = self.templates.get(fact.template).key.clone();
         let alphas = self
             .matcher
             .alphas_by_relation

@@ -71,14 +71,14 @@ fn env() -> (Environment, SharedCapture) {
 fn rule(env: &mut Environment, name: &str, steps: Vec<Step>) {
     for step in &steps {
         if let Step::Pattern(p) | Step::Not(p) | Step::Exists(p) = step {
-            env.templates.implied(&p.alpha.relation);
+            env.implied_template(&p.alpha.relation);
         }
     }
     env.add_rule_nets(Arc::from(name), 0, None, Arc::new(Vec::new()), vec![steps]);
 }
 
 fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts::FactId {
-    let t = env.templates.implied(relation);
+    let t = env.implied_template(relation);
     let values = fields.iter().map(|v| Value::Integer(*v)).collect();
     env.assert_fact(t, vec![Value::Multifield(Multifield::new(values))])
 }
