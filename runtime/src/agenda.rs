@@ -1,5 +1,6 @@
 //! The agenda: activations ordered by salience, then by the conflict-resolution strategy.
 
+use crate::modules::ModuleId;
 use crate::rete::{NetId, TokenId};
 use crate::spare::ReleaseSpare;
 use rustc_hash::FxHashMap;
@@ -96,7 +97,10 @@ pub struct Activation {
     pub id: ActivationId,
     pub net: NetId,
     pub token: TokenId,
+    /// The rule's key (`MOD::name` outside MAIN); [`Activation::rule_name`] is what prints.
     pub rule: std::sync::Arc<str>,
+    /// The rule's module: each module has its own agenda.
+    pub module: ModuleId,
     pub salience: i64,
     /// Order of creation, the strategies' tie-breaker.
     pub timetag: u64,
@@ -115,6 +119,7 @@ pub struct NewActivation {
     pub net: NetId,
     pub token: TokenId,
     pub rule: std::sync::Arc<str>,
+    pub module: ModuleId,
     pub salience: i64,
     pub basis: String,
     pub fact_timetags: Vec<u64>,
@@ -125,12 +130,18 @@ pub struct NewActivation {
 impl Activation {
     /// `0      rule: f-1,f-2`, as `(agenda)` and the activation trace print it.
     pub fn line(&self) -> String {
-        format!("{:<7}{}: {}", self.salience, self.rule, self.basis)
+        format!("{:<7}{}: {}", self.salience, self.rule_name(), self.basis)
+    }
+
+    /// The rule's name as CLIPS prints it in traces and listings: without its module.
+    pub fn rule_name(&self) -> &str {
+        crate::modules::bare_name(&self.rule)
     }
 }
 
-/// Salience (negated), then the strategy's key: ascending order is firing order.
-type Key = (i64, Vec<i64>, u64);
+/// The module, then salience (negated), then the strategy's key: ascending order is firing
+/// order within each module's agenda.
+type Key = (ModuleId, i64, Vec<i64>, u64);
 
 #[derive(Default)]
 pub struct Agenda {
@@ -166,7 +177,7 @@ impl Agenda {
             Strategy::Simplicity => k.extend([a.complexity as i64, t]),
             Strategy::Random => k.extend([a.random_id as i64, t]),
         }
-        (-a.salience, k, a.id.0)
+        (a.module, -a.salience, k, a.id.0)
     }
 
     /// Adds an activation; returns it (with its id and time tag).
@@ -178,6 +189,7 @@ impl Agenda {
             net: new.net,
             token: new.token,
             rule: new.rule,
+            module: new.module,
             salience: new.salience,
             timetag: self.next_timetag,
             basis: new.basis,
@@ -202,14 +214,34 @@ impl Agenda {
         self.next_timetag = 0;
     }
 
-    /// The activation that fires next, removed from the agenda.
-    pub fn pop(&mut self) -> Option<Activation> {
-        let (_, a) = self.ordered.pop_first()?;
+    /// The activation of `module`'s agenda that fires next, removed from the agenda.
+    pub fn pop(&mut self, module: ModuleId) -> Option<Activation> {
+        let key = self.module_range(module).next()?.0.clone();
+        let a = self.ordered.remove(&key)?;
         self.keys.remove(&a.id);
         self.keys.release_spare();
         Some(a)
     }
 
+    fn module_range(
+        &self,
+        module: ModuleId,
+    ) -> std::collections::btree_map::Range<'_, Key, Activation> {
+        let start: Key = (module, i64::MIN, Vec::new(), 0);
+        match module.0.checked_add(1) {
+            Some(next) => self
+                .ordered
+                .range(start..(ModuleId(next), i64::MIN, Vec::new(), 0)),
+            None => self.ordered.range(start..),
+        }
+    }
+
+    /// `module`'s agenda, in firing order.
+    pub fn of_module(&self, module: ModuleId) -> impl Iterator<Item = &Activation> {
+        self.module_range(module).map(|(_, a)| a)
+    }
+
+    /// Every module's agenda, module by module.
     pub fn iter(&self) -> impl Iterator<Item = &Activation> {
         self.ordered.values()
     }

@@ -4,8 +4,9 @@ use crate::agenda::{ActivationId, SalienceEvaluation};
 use crate::define::DefineFailed;
 use crate::env::Environment;
 use crate::eval::{Frame, Unwind};
+use crate::modules::ModuleId;
 use crate::rete::compile::{self, Unsupported};
-use crate::rete::NetId;
+use crate::rete::{NetId, RuleHead};
 use crate::value::Value;
 use clipsx_lang::ast::{Defrule, Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
@@ -66,15 +67,19 @@ impl Environment {
             .filter(|e| !matches!(e.kind, ExprKind::Literal(_)))
             .map(|e| Arc::new(e.clone()));
         self.remove_rule_nets(&name);
+        self.imply_asserted(&rule.actions);
         let actions = Arc::new(rule.actions.clone());
+        let auto_focus = rule.auto_focus.unwrap_or(false);
         self.rules.define(&name, rule, pretty);
-        self.add_rule_nets(
-            Arc::from(name.as_str()),
+        let head = RuleHead {
+            rule: Arc::from(name.as_str()),
+            module: self.modules.current,
             salience,
             salience_expr,
+            auto_focus,
             actions,
-            plan,
-        );
+        };
+        self.add_rule_nets(head, plan);
         Ok(())
     }
 
@@ -119,24 +124,36 @@ impl Environment {
         self.matcher.agenda.reorder(|a| values.get(&a.id).copied());
     }
 
-    /// `(run [limit])`: fires activations until the agenda is empty, `limit` rules have
-    /// fired, or `(halt)`. Returns how many fired.
+    /// `(run [limit])`: fires the focus module's activations; a module whose agenda is
+    /// empty loses the focus, and the run ends when the focus stack is empty, `limit` rules
+    /// have fired, or on `(halt)`. Returns how many fired.
     pub fn run(&mut self, limit: Option<i64>) -> i64 {
         self.halted = false;
         let mut fired = 0i64;
-        while limit.is_none_or(|l| l < 0 || fired < l) {
+        if self.modules.focus().is_none() {
+            self.focus(ModuleId::MAIN);
+        }
+        loop {
             if self.salience_evaluation == SalienceEvaluation::EveryCycle {
                 self.refresh_agenda();
             }
-            let Some(activation) = self.matcher.agenda.pop() else {
+            let Some(module) = self.next_focus_with_activations() else {
                 break;
             };
+            if limit.is_some_and(|l| l >= 0 && fired >= l) {
+                break;
+            }
+            let Some(activation) = self.matcher.agenda.pop(module) else {
+                break;
+            };
+            self.modules.current = module;
             fired += 1;
             self.fired(activation.token, activation.id);
             if self.watch.rules {
                 let line = format!(
                     "FIRE {fired:>4} {}: {}\n",
-                    activation.rule, activation.basis
+                    activation.rule_name(),
+                    activation.basis
                 );
                 self.write("wtrace", &line);
             }
@@ -145,11 +162,15 @@ impl Environment {
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             match self.eval_actions(&actions, &mut frame) {
-                Ok(_) | Err(Unwind::Return(_)) | Err(Unwind::Break) => {}
+                Ok(_) | Err(Unwind::Break) => {}
+                // `(return)` in a rule's actions also ends its module's focus.
+                Err(Unwind::Return(_)) => {
+                    self.pop_focus();
+                }
                 Err(Unwind::Error) => {
                     let message = format!(
                         "Execution halted during the actions of defrule '{}'.",
-                        activation.rule
+                        activation.rule_name()
                     );
                     self.error(ErrorId::new("PRCCODE", 4), message);
                     self.halted = true;
@@ -163,21 +184,41 @@ impl Environment {
         fired
     }
 
+    /// Pops modules whose agendas are empty off the focus stack; the focus left, if any.
+    fn next_focus_with_activations(&mut self) -> Option<ModuleId> {
+        loop {
+            let module = self.modules.focus()?;
+            if self.matcher.agenda.of_module(module).next().is_some() {
+                return Some(module);
+            }
+            self.pop_focus();
+        }
+    }
+
+    /// The key of the rule a name written in the current module means (rules are not
+    /// imported: a bare name is the current module's rule).
+    pub fn rule_key(&self, written: &str) -> Option<String> {
+        let (module, name) = self.modules.split(written)?;
+        let key = self.modules.key(module, name);
+        self.rules.get(&key).map(|r| r.name.clone())
+    }
+
     /// `(undefrule name)`: removes the rule and its activations; false if there is none.
     pub fn undefine_rule(&mut self, name: &str) -> bool {
-        if !self.rules.remove(name) {
+        let Some(key) = self.rule_key(name) else {
             return false;
-        }
-        self.remove_rule_nets(name);
+        };
+        self.rules.remove(&key);
+        self.remove_rule_nets(&key);
         true
     }
 
     /// `(refresh name)`: the rule's complete matches that already fired are activated again.
     pub fn refresh_rule(&mut self, name: &str) -> bool {
-        if self.rules.get(name).is_none() {
+        let Some(key) = self.rule_key(name) else {
             return false;
-        }
-        self.reactivate(name);
+        };
+        self.reactivate(&key);
         true
     }
 
@@ -186,14 +227,28 @@ impl Environment {
         self.halted = true;
     }
 
-    /// `(agenda)`: the activations in firing order.
-    pub fn print_agenda(&mut self) {
+    /// `(agenda [module])`: `module`'s activations in firing order; every module's, each
+    /// under its name, for `None` (`(agenda *)`).
+    pub fn print_agenda(&mut self, module: Option<ModuleId>) {
         let mut text = String::new();
         let mut count = 0;
-        for a in self.matcher.agenda.iter() {
-            text.push_str(&a.line());
-            text.push('\n');
-            count += 1;
+        match module {
+            Some(m) => {
+                for a in self.matcher.agenda.of_module(m) {
+                    text.push_str(&a.line());
+                    text.push('\n');
+                    count += 1;
+                }
+            }
+            None => {
+                for (id, m) in self.modules.iter() {
+                    text.push_str(&format!("{}:\n", m.name));
+                    for a in self.matcher.agenda.of_module(id) {
+                        text.push_str(&format!("   {}\n", a.line()));
+                        count += 1;
+                    }
+                }
+            }
         }
         if count > 0 {
             let plural = if count == 1 { "" } else { "s" };

@@ -384,6 +384,36 @@ impl Environment {
             .into_owned()
     }
 
+    /// The implied templates of the ordered facts that `exprs` assert, created (in the
+    /// current module, unless one is visible) as CLIPS creates them: when the code is read.
+    pub(crate) fn imply_asserted(&mut self, exprs: &[Expr]) {
+        let mut relations = Vec::new();
+        for e in exprs {
+            e.walk(&mut |x| {
+                if let clipsx_lang::ast::ExprKind::Call(c) = &x.kind {
+                    if c.name.text == "assert" {
+                        for fact in &c.args {
+                            if let clipsx_lang::ast::ExprKind::Call(f) = &fact.kind {
+                                relations.push(f.name.text.clone());
+                            }
+                        }
+                    }
+                }
+            });
+        }
+        for r in relations {
+            self.imply_relation(&r);
+        }
+    }
+
+    /// The facts of a deffacts, as [`Environment::imply_asserted`].
+    pub(crate) fn imply_relation(&mut self, written: &str) {
+        if self.find_template(written).is_none() && !written.starts_with('?') {
+            let key = self.template_key(written);
+            self.implied_template(&key);
+        }
+    }
+
     /// The implied template filed under `key`, created on first use.
     pub(crate) fn implied_template(&mut self, key: &str) -> crate::facts::TemplateId {
         let module = self.modules.module_of_key(key);

@@ -45,6 +45,11 @@ impl Environment {
         self.modules.current = current;
     }
 
+    /// `(set-current-module NAME)`: where names resolve and constructs are defined.
+    pub fn set_current_module(&mut self, module: ModuleId) {
+        self.modules.current = module;
+    }
+
     /// What `(reset)` and `(clear)` do to the focus: an empty stack, then MAIN.
     pub(crate) fn restart_focus(&mut self) {
         self.clear_focus_stack();

@@ -3,6 +3,7 @@
 //! read (CLIPS's canonical layout).
 
 use crate::args::lexeme;
+use crate::modules::{scope, Scope};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::modules::{bare_name, ModuleId, Portable};
@@ -46,6 +47,8 @@ pub fn install(r: &mut Registry) {
     r.strict("list-defglobals", Arity::between(0, 1), |e, a| {
         list(e, a, "defglobal")
     });
+    r.strict("show-defglobals", Arity::between(0, 1), show_defglobals)
+        .doc("prints the values of a module's globals (the current module's, or all for *)");
     r.strict("get-defrule-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "defrule")
     });
@@ -160,35 +163,21 @@ fn keys(env: &Environment, kind: &str) -> Vec<String> {
     }
 }
 
-/// The bare names of the constructs of one kind in `module`, in definition order.
-fn names_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
+/// The keys of the constructs of one kind in `module`, in definition order.
+fn keys_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
     let modules = env.modules();
     keys(env, kind)
         .into_iter()
         .filter(|k| modules.module_of_key(k) == module)
-        .map(|k| bare_name(&k).to_string())
         .collect()
 }
 
-/// Which modules a listing covers: the optional argument is a module name or `*` (every
-/// module); without it, the current module. `Err` when the argument names no module.
-enum Scope {
-    One(ModuleId),
-    All,
-}
-
-fn scope(env: &mut Environment, args: &Args) -> Result<Scope, Unwind> {
-    let Some(arg) = args.values.first() else {
-        return Ok(Scope::One(env.modules().current));
-    };
-    match arg {
-        Value::Symbol(s) if &**s == "*" => Ok(Scope::All),
-        Value::Symbol(s) => match env.modules().id(s) {
-            Some(id) => Ok(Scope::One(id)),
-            None => Err(env.type_error(args, 0, "'defmodule name'")),
-        },
-        _ => Err(env.type_error(args, 0, "'defmodule name'")),
-    }
+/// The bare names of the constructs of one kind in `module`, in definition order.
+fn names_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
+    keys_in(env, kind, module)
+        .iter()
+        .map(|k| bare_name(k).to_string())
+        .collect()
 }
 
 /// `(list-defrules [module | *])` and friends: one name a line, grouped by module for `*`,
@@ -219,8 +208,50 @@ fn list(env: &mut Environment, args: &Args, kind: &str) -> Eval {
         }
     }
     if count > 0 {
-        let plural = if count == 1 { "" } else { "s" };
+        let plural = if count == 1 || kind == "deffacts" {
+            ""
+        } else {
+            "s"
+        };
         text.push_str(&format!("For a total of {count} {kind}{plural}.\n"));
+    }
+    env.write("stdout", &text);
+    Ok(Value::Void)
+}
+
+/// `(show-defglobals [module | *])`: `?*name* = value`, one a line.
+fn show_defglobals(env: &mut Environment, args: &Args) -> Eval {
+    let line = |env: &Environment, key: &str, indent: &str| {
+        let value = env
+            .globals()
+            .get(key)
+            .map(|g| g.value.print_form().to_string());
+        format!(
+            "{indent}?*{}* = {}\n",
+            bare_name(key),
+            value.unwrap_or_default()
+        )
+    };
+    let mut text = String::new();
+    match scope(env, args)? {
+        Scope::One(module) => {
+            for key in keys_in(env, "defglobal", module) {
+                text.push_str(&line(env, &key, ""));
+            }
+        }
+        Scope::All => {
+            let modules: Vec<(ModuleId, String)> = env
+                .modules()
+                .iter()
+                .map(|(id, m)| (id, m.name.clone()))
+                .collect();
+            for (id, module) in modules {
+                text.push_str(&format!("{module}:\n"));
+                for key in keys_in(env, "defglobal", id) {
+                    text.push_str(&line(env, &key, "   "));
+                }
+            }
+        }
     }
     env.write("stdout", &text);
     Ok(Value::Void)
@@ -233,8 +264,9 @@ fn names_value(env: &mut Environment, args: &Args, kind: &str) -> Eval {
         Ok(Scope::One(module)) => names_in(env, kind, module),
         Ok(Scope::All) => {
             let modules = env.modules();
-            keys(env, kind)
-                .iter()
+            let mut keys = keys(env, kind);
+            keys.sort_by_key(|k| modules.module_of_key(k));
+            keys.iter()
                 .map(|k| {
                     let module = modules.name(modules.module_of_key(k));
                     format!("{module}::{}", bare_name(k))

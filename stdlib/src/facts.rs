@@ -198,9 +198,17 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
     Ok(result.map_or(Value::boolean(false), Value::Fact))
 }
 
-/// `(facts [<start> [<end> [<max>]]])` (a leading module name is accepted and ignored: there
-/// is one fact list).
+/// `(facts [<module> | *] [<start> [<end> [<max>]]])`: the facts the module (by default the
+/// current one) sees, or every fact.
 fn facts(env: &mut Environment, args: &Args) -> Eval {
+    let module = match args.values.first() {
+        Some(Value::Symbol(s)) if &**s == "*" => None,
+        Some(Value::Symbol(s)) => match env.modules().id(s) {
+            Some(id) => Some(id),
+            None => return Err(crate::modules::unknown_module(env, s)),
+        },
+        _ => Some(env.modules().current),
+    };
     let numbers: Vec<i64> = args
         .values
         .iter()
@@ -210,6 +218,7 @@ fn facts(env: &mut Environment, args: &Args) -> Eval {
         })
         .collect();
     env.print_facts(
+        module,
         numbers.first().copied(),
         numbers.get(1).copied(),
         numbers.get(2).copied(),
@@ -329,10 +338,15 @@ pub fn install_agenda(r: &mut Registry) {
         e.halt();
         Ok(Value::Void)
     });
-    r.strict("agenda", Arity::between(0, 1), |e, _| {
-        e.print_agenda();
+    r.strict("agenda", Arity::between(0, 1), |e, a| {
+        let module = match crate::modules::scope(e, a)? {
+            crate::modules::Scope::One(m) => Some(m),
+            crate::modules::Scope::All => None,
+        };
+        e.print_agenda(module);
         Ok(Value::Void)
-    });
+    })
+    .doc("prints a module's agenda (the current module's, or every module's for *)");
     r.strict_typed(
         "set-strategy",
         Arity::exactly(1),

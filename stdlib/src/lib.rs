@@ -13,6 +13,7 @@ mod control;
 mod facts;
 mod io;
 mod math;
+mod modules;
 mod multifield;
 mod predicate;
 mod string;
@@ -32,6 +33,7 @@ pub fn install(env: &mut Environment) {
     multifield::install(registry);
     console::install(registry);
     constructs::install(registry);
+    modules::install(registry);
 }
 
 /// A new environment with the whole function library, writing to the process's streams.

@@ -215,3 +215,64 @@ pub struct QueryTemplate {
     pub templates: Vec<Expr>,
     pub span: Span,
 }
+
+impl Expr {
+    /// Calls `f` on this expression and every expression inside it, outermost first, in
+    /// written order.
+    pub fn walk(&self, f: &mut dyn FnMut(&Expr)) {
+        f(self);
+        let all = |exprs: &[Expr], f: &mut dyn FnMut(&Expr)| {
+            for e in exprs {
+                e.walk(f);
+            }
+        };
+        match &self.kind {
+            ExprKind::Literal(_)
+            | ExprKind::Variable(_)
+            | ExprKind::MultiVariable(_)
+            | ExprKind::Global(_)
+            | ExprKind::MultiGlobal(_) => {}
+            ExprKind::Call(c) => all(&c.args, f),
+            ExprKind::If(i) => {
+                i.condition.walk(f);
+                all(&i.then_actions, f);
+                if let Some(e) = &i.else_actions {
+                    all(e, f);
+                }
+            }
+            ExprKind::While(w) => {
+                w.condition.walk(f);
+                all(&w.body, f);
+            }
+            ExprKind::LoopForCount(l) => {
+                if let Some(s) = &l.start {
+                    s.walk(f);
+                }
+                l.end.walk(f);
+                all(&l.body, f);
+            }
+            ExprKind::Switch(s) => {
+                s.subject.walk(f);
+                for c in &s.cases {
+                    c.value.walk(f);
+                    all(&c.actions, f);
+                }
+                if let Some(d) = &s.default {
+                    all(d, f);
+                }
+            }
+            ExprKind::Foreach(e) => {
+                e.list.walk(f);
+                all(&e.body, f);
+            }
+            ExprKind::Bind(b) => all(&b.values, f),
+            ExprKind::Query(q) => {
+                for t in &q.templates {
+                    all(&t.templates, f);
+                }
+                q.query.walk(f);
+                all(&q.actions, f);
+            }
+        }
+    }
+}

@@ -6,6 +6,7 @@ use super::{FactId, Modified, Slot, SlotDefault, Template, TemplateId};
 use crate::define::DefineFailed;
 use crate::env::Environment;
 use crate::eval::{Eval, Frame, Unwind};
+use crate::modules::{ModuleId, Portable};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::{Call, DefaultValue, Deftemplate, Expr, ExprKind, SlotAttributeKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
@@ -151,11 +152,25 @@ impl Environment {
         Some(self.assert_fact(fact.template, fields))
     }
 
-    /// `(facts [start [end [max]]])`.
-    pub fn print_facts(&mut self, start: Option<i64>, end: Option<i64>, max: Option<i64>) {
+    /// `(facts [module] [start [end [max]]])`: the facts `module` sees (its own templates'
+    /// and the imported ones'), every fact for `None` (`*`).
+    pub fn print_facts(
+        &mut self,
+        module: Option<ModuleId>,
+        start: Option<i64>,
+        end: Option<i64>,
+        max: Option<i64>,
+    ) {
         let mut text = String::new();
         let mut count = 0usize;
+        let visible = module.map(|m| self.templates_visible_from(m));
         for fact in self.facts.iter() {
+            if visible
+                .as_ref()
+                .is_some_and(|v| !v.contains(&fact.template))
+            {
+                continue;
+            }
             let index = fact.id.0 as i64;
             if start.is_some_and(|s| index < s) || end.is_some_and(|e| index > e) {
                 continue;
@@ -175,6 +190,23 @@ impl Environment {
         self.write("stdout", &text);
     }
 
+    /// The templates whose facts `module` sees.
+    fn templates_visible_from(&mut self, module: ModuleId) -> Vec<TemplateId> {
+        let current = std::mem::replace(&mut self.modules.current, module);
+        let exists = |k: &str| self.templates.lookup(k).is_some();
+        let visible = self
+            .templates
+            .all()
+            .filter(|t| {
+                self.modules
+                    .is_visible(Portable::Deftemplate, &t.key, &exists)
+            })
+            .map(|t| t.id)
+            .collect();
+        self.modules.current = current;
+        visible
+    }
+
     /// `(reset)`: every fact retracted, globals back to their initial values, the deffacts
     /// asserted again in definition order; fact indices start at 1 again.
     pub fn reset(&mut self) {
@@ -187,11 +219,13 @@ impl Environment {
         self.facts.clear();
         self.reset_globals();
         self.rematch_roots();
-        let deffacts: Vec<_> = self
+        // Module by module (in definition order of the modules), then in definition order.
+        let mut deffacts: Vec<_> = self
             .deffacts
             .iter()
             .map(|d| (self.modules.module_of_key(&d.name), Arc::clone(&d.def)))
             .collect();
+        deffacts.sort_by_key(|(module, _)| *module);
         for (module, d) in deffacts {
             // Relations are resolved in the deffacts' module.
             self.modules.current = module;
@@ -232,8 +266,9 @@ impl Environment {
         self.globals.clear();
         self.generics.clear();
         self.methods.clear();
-        self.restart_focus();
         self.modules.clear();
+        // CLIPS ends a clear with a reset of the new MAIN's focus, traced.
+        self.restart_focus();
     }
 
     /// Evaluates a fact written in call shape (`(relation field*)` or `(template (slot v*)*)`)

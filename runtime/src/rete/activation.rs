@@ -13,6 +13,7 @@ impl Environment {
             net,
             token,
             rule: Arc::clone(&n.rule),
+            module: n.module,
             salience,
             basis,
             fact_timetags,
@@ -27,6 +28,9 @@ impl Environment {
         if self.watch.activations {
             let line = format!("==> Activation {}\n", activation.line());
             self.write("wtrace", &line);
+        }
+        if self.matcher.nets[net.index()].auto_focus {
+            self.focus(activation.module);
         }
     }
 

@@ -8,14 +8,7 @@ use super::*;
 impl Environment {
     /// Adds a rule's disjuncts to the network, sharing the joins of common prefixes, and
     /// matches the new joins against what the network already holds.
-    pub(crate) fn add_rule_nets(
-        &mut self,
-        rule: Arc<str>,
-        salience: i64,
-        salience_expr: Option<Arc<Expr>>,
-        actions: Arc<Vec<Expr>>,
-        disjuncts: Vec<Vec<Step>>,
-    ) {
+    pub(crate) fn add_rule_nets(&mut self, head: RuleHead, disjuncts: Vec<Vec<Step>>) {
         // As CLIPS's incremental reset: every disjunct is built and primed from the state its
         // shared joins already hold, then one pass over the facts feeds the new pattern nodes.
         let mut all_new_joins = Vec::new();
@@ -41,11 +34,13 @@ impl Environment {
                 .count();
             self.matcher.nets.push(Net {
                 logical,
-                rule: Arc::clone(&rule),
-                salience,
-                salience_expr: salience_expr.clone(),
+                rule: Arc::clone(&head.rule),
+                module: head.module,
+                auto_focus: head.auto_focus,
+                salience: head.salience,
+                salience_expr: head.salience_expr.clone(),
                 complexity,
-                actions: Arc::clone(&actions),
+                actions: Arc::clone(&head.actions),
                 last,
                 removed: false,
             });
@@ -281,7 +276,10 @@ impl Environment {
                 self.remove_token(c);
             }
         }
-        for a in std::mem::take(&mut self.matcher.token_mut(root).activations) {
+        // CLIPS drops these newest activation first.
+        let mut root_activations = std::mem::take(&mut self.matcher.token_mut(root).activations);
+        root_activations.sort_by_key(|a| std::cmp::Reverse(*a));
+        for a in root_activations {
             self.deactivate(a);
         }
         self.matcher.dropping = false;

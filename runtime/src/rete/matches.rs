@@ -44,6 +44,8 @@ impl Environment {
     /// Prints what `(matches rule)` prints and returns its counts; `None` if there is no
     /// such rule.
     pub fn print_matches(&mut self, rule: &str, verbosity: Verbosity) -> Option<MatchCounts> {
+        let key = self.rule_key(rule)?;
+        let rule = key.as_str();
         let nets: Vec<NetId> = (0..self.matcher.nets.len())
             .map(|i| NetId(i as u32))
             .filter(|n| {

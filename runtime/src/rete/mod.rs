@@ -26,6 +26,7 @@ use crate::agenda::{ActivationId, Agenda};
 use crate::env::Environment;
 use crate::eval::Frame;
 use crate::facts::{Fact, FactId};
+use crate::modules::ModuleId;
 use crate::spare::ReleaseSpare;
 use crate::value::{Value, ValueKey};
 use clipsx_lang::ast::{Expr, Term, TermKind};
@@ -142,7 +143,12 @@ struct Token {
 pub struct Net {
     /// How many joins, from the first, the rule's `logical` CEs span (0: none).
     pub logical: usize,
+    /// The rule's key (`MOD::name` outside MAIN).
     pub rule: Arc<str>,
+    /// Its module: the agenda its activations go on.
+    pub module: ModuleId,
+    /// `(declare (auto-focus TRUE))`: an activation focuses the module.
+    pub auto_focus: bool,
     pub salience: i64,
     /// The salience expression, when it is not a constant (dynamic salience).
     pub salience_expr: Option<Arc<Expr>>,
@@ -151,6 +157,16 @@ pub struct Net {
     /// The join the terminal hangs from (`None`: the root).
     last: Option<JoinId>,
     removed: bool,
+}
+
+/// What a rule's disjuncts share: everything but their conditions.
+pub(crate) struct RuleHead {
+    pub rule: Arc<str>,
+    pub module: ModuleId,
+    pub salience: i64,
+    pub salience_expr: Option<Arc<Expr>>,
+    pub auto_focus: bool,
+    pub actions: Arc<Vec<Expr>>,
 }
 
 /// A join's left memory by the value of one variable.

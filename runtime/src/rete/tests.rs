@@ -74,7 +74,15 @@ fn rule(env: &mut Environment, name: &str, steps: Vec<Step>) {
             env.implied_template(&p.alpha.relation);
         }
     }
-    env.add_rule_nets(Arc::from(name), 0, None, Arc::new(Vec::new()), vec![steps]);
+    let head = super::RuleHead {
+        rule: Arc::from(name),
+        module: crate::modules::ModuleId::MAIN,
+        salience: 0,
+        salience_expr: None,
+        auto_focus: false,
+        actions: Arc::new(Vec::new()),
+    };
+    env.add_rule_nets(head, vec![steps]);
 }
 
 fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts::FactId {

@@ -1,0 +1,12 @@
+; Activations without patterns across modules: the order reset drops and makes them.
+(defrule r1 => )
+(defrule r2 => )
+(defmodule A)
+(defrule a1 => )
+(defrule a2 (declare (salience 5)) => )
+(defmodule B)
+(defrule b1 => )
+(defrule MAIN::r3 => )
+(watch activations)
+(reset)
+(reset)

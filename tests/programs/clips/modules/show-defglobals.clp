@@ -1,0 +1,10 @@
+; show-defglobals by module.
+(defglobal ?*a* = 1 ?*b* = (create$ x y))
+(defmodule A)
+(defglobal ?*c* = "s")
+(show-defglobals)
+(show-defglobals MAIN)
+(show-defglobals *)
+(set-current-module MAIN)
+(show-defglobals)
+(show-defglobals NOPE)
