@@ -19,16 +19,10 @@ impl Environment {
             ConstructKind::Defrule(r) => self.define_rule(r, pretty)?,
             ConstructKind::Deffacts(d) => {
                 let key = self.defining_key(&d.name);
-                for fact in &d.facts {
-                    if let clipsx_lang::ast::ExprKind::Call(f) = &fact.kind {
-                        self.imply_relation(&f.name.text);
-                    }
-                }
                 self.deffacts.define(&key, d, pretty);
             }
             ConstructKind::Deffunction(f) => {
                 let key = self.defining_key(&f.name);
-                self.imply_asserted(&f.body);
                 self.deffunctions.define(&key, f, pretty);
             }
             ConstructKind::Defglobal(g) => {

@@ -67,7 +67,6 @@ impl Environment {
             .filter(|e| !matches!(e.kind, ExprKind::Literal(_)))
             .map(|e| Arc::new(e.clone()));
         self.remove_rule_nets(&name);
-        self.imply_asserted(&rule.actions);
         let actions = Arc::new(rule.actions.clone());
         let auto_focus = rule.auto_focus.unwrap_or(false);
         self.rules.define(&name, rule, pretty);

@@ -352,7 +352,16 @@ impl Environment {
         self.templates.lookup(&self.template_key(written))
     }
 
-    /// The key of the deffunction a name written in the current module calls.
+    /// The key of the deffunction a name written in the current module means: its own or an
+    /// imported one (what the reader accepts).
+    pub fn visible_deffunction<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
+        let exists = |k: &str| self.deffunctions.get(k).is_some();
+        self.modules
+            .resolve(Portable::Deffunction, written, &exists)
+    }
+
+    /// The key of the deffunction a call runs: as [`Environment::visible_deffunction`], or
+    /// any module's of that name, since a deffunction's body runs in its caller's module.
     pub fn deffunction_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
         let exists = |k: &str| self.deffunctions.get(k).is_some();
         self.modules
@@ -367,7 +376,11 @@ impl Environment {
     }
 
     /// The key of the defglobal `?*name*` written in the current module means.
+    /// (CLIPS has no `?*MOD::name*` form.)
     pub fn global_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
+        if written.contains("::") {
+            return None;
+        }
         let exists = |k: &str| self.globals.get(k).is_some();
         self.modules
             .resolve_anywhere(Portable::Defglobal, written, &exists)
@@ -384,29 +397,8 @@ impl Environment {
             .into_owned()
     }
 
-    /// The implied templates of the ordered facts that `exprs` assert, created (in the
-    /// current module, unless one is visible) as CLIPS creates them: when the code is read.
-    pub(crate) fn imply_asserted(&mut self, exprs: &[Expr]) {
-        let mut relations = Vec::new();
-        for e in exprs {
-            e.walk(&mut |x| {
-                if let clipsx_lang::ast::ExprKind::Call(c) = &x.kind {
-                    if c.name.text == "assert" {
-                        for fact in &c.args {
-                            if let clipsx_lang::ast::ExprKind::Call(f) = &fact.kind {
-                                relations.push(f.name.text.clone());
-                            }
-                        }
-                    }
-                }
-            });
-        }
-        for r in relations {
-            self.imply_relation(&r);
-        }
-    }
-
-    /// The facts of a deffacts, as [`Environment::imply_asserted`].
+    /// The implied template of the ordered relation `written` (in the current module,
+    /// unless a template of that name is visible), made as soon as it is read.
     pub(crate) fn imply_relation(&mut self, written: &str) {
         if self.find_template(written).is_none() && !written.starts_with('?') {
             let key = self.template_key(written);
@@ -471,7 +463,7 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn function_arity(&self, name: &str) -> Option<Arity> {
-        let deffunction = self.env.deffunction_key(name);
+        let deffunction = self.env.visible_deffunction(name);
         if let Some(f) = deffunction.and_then(|k| self.env.deffunctions.get(&k)) {
             let n = f.def.params.len();
             return Some(if f.def.rest.is_some() {
@@ -486,6 +478,10 @@ impl ParseEnv for EnvView<'_> {
         self.env.generic_key(name).map(|_| Arity::ANY)
     }
 
+    fn ordered_relation_read(&mut self, name: &str) {
+        self.env.imply_relation(name);
+    }
+
     fn set_current_module(&mut self, name: &str) {
         if let Some(id) = self.env.modules.id(name) {
             self.env.modules.current = id;
@@ -497,7 +493,7 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn check_constant_arguments(&self, name: &str, args: &[Expr]) -> Option<Diagnostic> {
-        if self.env.deffunction_key(name).is_some() {
+        if self.env.visible_deffunction(name).is_some() {
             return None;
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);

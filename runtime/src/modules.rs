@@ -187,9 +187,9 @@ impl Modules {
         }
     }
 
-    /// The key of the construct a name written in the current module means: `exists` tells
-    /// whether a key is filed. Qualified names go straight to their module; bare names are
-    /// looked up in the current module, then through its imports.
+    /// The key of the construct a name written in the current module's code means: `exists`
+    /// tells whether a key is filed. `MOD::name` is MOD's construct if MOD is current or
+    /// exports it; a bare name is looked up in the current module, then through its imports.
     pub fn resolve<'n>(
         &self,
         kind: Portable,
@@ -199,7 +199,8 @@ impl Modules {
         if written.contains("::") {
             let (module, name) = self.split(written)?;
             let key = self.key(module, name);
-            return exists(&key).then_some(key);
+            let reachable = module == self.current || self.get(module).exports(kind, name);
+            return (reachable && exists(&key)).then_some(key);
         }
         let mut visited = Vec::new();
         self.find_from(self.current, kind, written, exists, &mut visited)

@@ -96,7 +96,11 @@ fn construct_key(env: &Environment, kind: &str, written: &str) -> Option<String>
         let key = modules.key(module, name);
         exists(&key).then(|| key.into_owned())
     };
+    // A command may name any module's construct: `MOD::name` needs no export.
     let imported = |portable, exists: &dyn Fn(&str) -> bool| {
+        if written.contains("::") {
+            return local(exists);
+        }
         modules
             .resolve(portable, written, exists)
             .map(|k| k.into_owned())

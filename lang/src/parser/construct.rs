@@ -209,6 +209,9 @@ impl<'s> Parser<'s> {
             ));
         }
         let template = env.template_shape(&relation.text);
+        if !matches!(template, TemplateShape::Slots(_)) {
+            env.ordered_relation_read(&relation.text);
+        }
         let args = match template {
             TemplateShape::Slots(slots) => self.template_fact(&relation, &slots, env)?,
             _ => {

@@ -262,7 +262,11 @@ impl<'s> Parser<'s> {
         if relation.text == "=" || relation.text == ":" {
             return Err(self.syntax_error("the field field of a pattern", head, "a relation name"));
         }
-        let items = match env.template_shape(&relation.text) {
+        let shape = env.template_shape(&relation.text);
+        if !matches!(shape, TemplateShape::Slots(_)) {
+            env.ordered_relation_read(&relation.text);
+        }
+        let items = match shape {
             TemplateShape::Slots(slots) => self.template_pattern(&relation, Some(&slots), env)?,
             TemplateShape::Ordered => self.ordered_pattern(env)?,
             TemplateShape::Unknown => {

@@ -143,6 +143,12 @@ pub trait ParseEnv {
         TemplateShape::Unknown
     }
 
+    /// A pattern or fact on the ordered relation `name` has been read: CLIPS makes its
+    /// implied deftemplate now (even if the construct then fails to read).
+    fn ordered_relation_read(&mut self, name: &str) {
+        let _ = name;
+    }
+
     /// Whether a deftemplate (explicit or implied by earlier facts) called `name` exists, for
     /// the fact-set query functions, which refuse unknown templates.
     fn template_exists(&self, name: &str) -> bool {

@@ -1,0 +1,37 @@
+; A pipeline of modules over one exported template: focus from actions, auto-focus,
+; halt, and a module that cannot see a template (its pattern fails and implies its own).
+(defmodule MAIN (export deftemplate order))
+(deftemplate order (slot id) (slot state (default new)))
+(deftemplate secret (slot x))
+(defrule MAIN::dispatch
+  ?o <- (order (id ?id) (state new))
+  =>
+  (printout t "dispatch " ?id crlf)
+  (modify ?o (state queued))
+  (focus WORK))
+(defmodule WORK (import MAIN deftemplate order) (export ?NONE))
+(defrule work
+  ?o <- (order (id ?id) (state queued))
+  =>
+  (printout t "work " ?id crlf)
+  (modify ?o (state done)))
+(defrule stop-early (order (id 3) (state queued)) => (printout t "halting" crlf) (halt))
+(defrule see-secret (secret (x ?x)) => (printout t "never: WORK has its own secret template " ?x crlf))
+(defmodule REPORT (import MAIN ?ALL))
+(defrule report (declare (auto-focus TRUE)) (order (id ?id) (state done)) => (printout t "done " ?id crlf))
+(deffacts MAIN::orders (order (id 1)) (order (id 2)) (secret (x 1)))
+(watch rules)
+(watch focus)
+(reset)
+(run)
+(facts *)
+(set-current-module WORK)
+(facts)
+(assert (order (id 3) (state queued)))
+(agenda *)
+(focus WORK)
+(run)
+(printout t (get-focus-stack) crlf)
+(agenda *)
+(run)
+(list-deftemplates *)
