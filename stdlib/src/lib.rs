@@ -16,6 +16,7 @@ mod math;
 mod multifield;
 mod predicate;
 mod string;
+mod trig;
 
 use clipsx_runtime::Environment;
 
@@ -27,6 +28,7 @@ pub fn install(env: &mut Environment) {
     facts::install_agenda(registry);
     io::install(registry);
     math::install(registry);
+    trig::install(registry);
     predicate::install(registry);
     string::install(registry);
     multifield::install(registry);

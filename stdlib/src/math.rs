@@ -1,6 +1,7 @@
 //! Arithmetic and numeric comparison.
 
 use crate::args::{number, Number};
+use crate::trig::{math_error, unary, MathError};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
@@ -13,34 +14,177 @@ pub fn install(r: &mut Registry) {
         Arity::between(0, 2),
         ArgTypes::all(Types::INTEGER),
         random,
-    );
+    )
+    .doc("a pseudo-random integer, optionally within [start, end]");
     r.strict_typed(
         "seed",
         Arity::exactly(1),
         ArgTypes::all(Types::INTEGER),
         seed,
-    );
-    r.strict_typed("+", Arity::at_least(2), NUMBERS, add);
-    r.strict_typed("-", Arity::at_least(2), NUMBERS, subtract);
-    r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply);
-    r.strict_typed("/", Arity::at_least(2), NUMBERS, divide);
-    r.strict_typed("div", Arity::at_least(2), NUMBERS, integer_divide);
+    )
+    .doc("nothing; seeds the random number generator");
+    r.strict_typed("+", Arity::at_least(2), NUMBERS, add)
+        .doc("the sum of the arguments (integer while all are integers)");
+    r.strict_typed("-", Arity::at_least(2), NUMBERS, subtract)
+        .doc("the first argument minus the others");
+    r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply)
+        .doc("the product of the arguments");
+    r.strict_typed("/", Arity::at_least(2), NUMBERS, divide)
+        .doc("the first argument divided by the others, as a float");
+    r.strict_typed("div", Arity::at_least(2), NUMBERS, integer_divide)
+        .doc("the integer quotient of the arguments' integer parts");
     r.strict_typed("=", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Equal)
-    });
-    r.strict_typed("<>", Arity::at_least(2), NUMBERS, not_equal);
+    })
+    .doc("TRUE if all the numbers are equal");
+    r.strict_typed("<>", Arity::at_least(2), NUMBERS, not_equal)
+        .doc("TRUE if the first number differs from every other");
     r.strict_typed("<", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Less)
-    });
+    })
+    .doc("TRUE if the numbers are strictly increasing");
     r.strict_typed("<=", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o != std::cmp::Ordering::Greater)
-    });
+    })
+    .doc("TRUE if the numbers are non-decreasing");
     r.strict_typed(">", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Greater)
-    });
+    })
+    .doc("TRUE if the numbers are strictly decreasing");
     r.strict_typed(">=", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o != std::cmp::Ordering::Less)
-    });
+    })
+    .doc("TRUE if the numbers are non-increasing");
+    r.strict_typed("abs", Arity::exactly(1), NUMBERS, abs)
+        .doc("the absolute value of a number, of the same type");
+    r.strict_typed("min", Arity::at_least(1), NUMBERS, |e, a| {
+        extremum(e, a, std::cmp::Ordering::Less)
+    })
+    .doc("the smallest argument (the first of equals)");
+    r.strict_typed("max", Arity::at_least(1), NUMBERS, |e, a| {
+        extremum(e, a, std::cmp::Ordering::Greater)
+    })
+    .doc("the largest argument (the first of equals)");
+    r.strict_typed("integer", Arity::exactly(1), NUMBERS, |e, a| {
+        Ok(Value::Integer(match number(e, a, 0)? {
+            Number::Integer(i) => i,
+            Number::Float(f) => c_truncate(f),
+        }))
+    })
+    .doc("a number truncated to an integer");
+    r.strict_typed("float", Arity::exactly(1), NUMBERS, |e, a| {
+        Ok(Value::Float(number(e, a, 0)?.as_f64()))
+    })
+    .doc("a number converted to a float");
+    r.strict_typed("round", Arity::exactly(1), NUMBERS, |e, a| {
+        Ok(Value::Integer(match number(e, a, 0)? {
+            Number::Integer(i) => i,
+            Number::Float(f) => c_truncate(f.round()),
+        }))
+    })
+    .doc("a number rounded to the nearest integer, halves away from zero");
+    r.strict_typed("mod", Arity::exactly(2), NUMBERS, modulus)
+        .doc("the remainder of truncated division, float if either argument is");
+    r.strict_typed("sqrt", Arity::exactly(1), NUMBERS, |e, a| {
+        unary(e, a, |x| {
+            if x < 0.0 {
+                Err(MathError::Domain)
+            } else {
+                Ok(x.sqrt())
+            }
+        })
+    })
+    .doc("the square root of a non-negative number");
+    r.strict_typed("exp", Arity::exactly(1), NUMBERS, |e, a| {
+        unary(e, a, |x| Ok(x.exp()))
+    })
+    .doc("e raised to a power");
+    r.strict_typed("log", Arity::exactly(1), NUMBERS, |e, a| {
+        unary(e, a, |x| logarithm(x, f64::ln))
+    })
+    .doc("the natural logarithm of a positive number");
+    r.strict_typed("log10", Arity::exactly(1), NUMBERS, |e, a| {
+        unary(e, a, |x| logarithm(x, f64::log10))
+    })
+    .doc("the base-10 logarithm of a positive number");
+    r.strict_typed("**", Arity::exactly(2), NUMBERS, power)
+        .doc("the first argument raised to the power of the second, as a float");
+}
+
+fn logarithm(x: f64, f: fn(f64) -> f64) -> Result<f64, MathError> {
+    if x < 0.0 {
+        Err(MathError::Domain)
+    } else if x == 0.0 {
+        Err(MathError::Overflow)
+    } else {
+        Ok(f(x))
+    }
+}
+
+/// `(** base exponent)`: zero has no non-positive powers, a negative base only whole ones.
+fn power(env: &mut Environment, args: &Args) -> Eval {
+    let base = number(env, args, 0)?.as_f64();
+    let exponent = number(env, args, 1)?.as_f64();
+    if (base == 0.0 && exponent <= 0.0) || (base < 0.0 && exponent.trunc() != exponent) {
+        return Err(math_error(env, "**", MathError::Domain));
+    }
+    Ok(Value::Float(base.powf(exponent)))
+}
+
+/// C's `(long long)` conversion of a double as CLIPS's host does it: the integer part, or the
+/// minimum integer when the value does not fit (x86's "integer indefinite").
+pub(crate) fn c_truncate(f: f64) -> i64 {
+    const LIMIT: f64 = 9_223_372_036_854_775_808.0; // 2^63
+    if f.is_nan() || f >= LIMIT || f < -LIMIT {
+        i64::MIN
+    } else {
+        f as i64
+    }
+}
+
+fn overflow(env: &mut Environment, function: &str) -> clipsx_runtime::Unwind {
+    env.error(
+        ErrorId::new("PRNTUTIL", 17),
+        format!("Over or underflow of long long integer in '{function}' function."),
+    )
+}
+
+fn abs(env: &mut Environment, args: &Args) -> Eval {
+    Ok(match number(env, args, 0)? {
+        Number::Integer(i) => Value::Integer(i.wrapping_abs()),
+        Number::Float(f) => Value::Float(if f < 0.0 { -f } else { f }),
+    })
+}
+
+/// `min`/`max`: the argument that is `wanted` relative to all others; ties keep the first.
+fn extremum(env: &mut Environment, args: &Args, wanted: std::cmp::Ordering) -> Eval {
+    let mut best = number(env, args, 0)?;
+    for i in 1..args.len() {
+        let next = number(env, args, i)?;
+        if ordering(next, best) == wanted {
+            best = next;
+        }
+    }
+    Ok(best.into_value())
+}
+
+/// `(mod a b)`: `a - trunc(a / b) * b`.
+fn modulus(env: &mut Environment, args: &Args) -> Eval {
+    let a = number(env, args, 0)?;
+    let b = number(env, args, 1)?;
+    if b.as_f64() == 0.0 {
+        return Err(divide_by_zero(env, "mod"));
+    }
+    match (a, b) {
+        (Number::Integer(x), Number::Integer(y)) => match x.checked_rem(y) {
+            Some(r) => Ok(Value::Integer(r)),
+            None => Err(overflow(env, "mod")),
+        },
+        (x, y) => {
+            let (x, y) = (x.as_f64(), y.as_f64());
+            Ok(Value::Float(x - (x / y).trunc() * y))
+        }
+    }
 }
 
 /// Folds the arguments left to right; the result is an integer while every operand is one.
@@ -97,7 +241,7 @@ fn divide(env: &mut Environment, args: &Args) -> Eval {
 fn integer_divide(env: &mut Environment, args: &Args) -> Eval {
     let whole = |n: Number| match n {
         Number::Integer(i) => i,
-        Number::Float(f) => f as i64,
+        Number::Float(f) => c_truncate(f),
     };
     let mut acc = whole(number(env, args, 0)?);
     for i in 1..args.len() {
@@ -105,7 +249,10 @@ fn integer_divide(env: &mut Environment, args: &Args) -> Eval {
         if d == 0 {
             return Err(divide_by_zero(env, "div"));
         }
-        acc = acc.wrapping_div(d);
+        acc = match acc.checked_div(d) {
+            Some(q) => q,
+            None => return Err(overflow(env, "div")),
+        };
     }
     Ok(Value::Integer(acc))
 }

@@ -2,7 +2,7 @@
 
 use clipsx_lang::ast::Expr;
 use clipsx_lang::Arity;
-use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Value};
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Frame, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
     r.strict("eq", Arity::at_least(2), |_, a| {
@@ -48,7 +48,19 @@ pub fn install(r: &mut Registry) {
         Ok(Value::boolean(matches!(a.get(0), Value::Multifield(_))))
     });
     r.strict("type", Arity::exactly(1), type_of);
+    r.strict_typed("evenp", Arity::exactly(1), INTEGER, |_, a| {
+        Ok(Value::boolean(
+            matches!(a.get(0), Value::Integer(i) if i % 2 == 0),
+        ))
+    });
+    r.strict_typed("oddp", Arity::exactly(1), INTEGER, |_, a| {
+        Ok(Value::boolean(
+            matches!(a.get(0), Value::Integer(i) if i % 2 != 0),
+        ))
+    });
 }
+
+const INTEGER: ArgTypes = ArgTypes::all(Types::INTEGER);
 
 /// `(and ...)`: FALSE at the first false argument, whose followers are not evaluated.
 fn and(env: &mut Environment, frame: &mut Frame, args: &[Expr]) -> Eval {
