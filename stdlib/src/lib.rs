@@ -10,6 +10,7 @@ mod args;
 mod console;
 mod constructs;
 mod control;
+mod eval_build;
 mod facts;
 mod io;
 mod math;
@@ -31,6 +32,7 @@ pub fn install(env: &mut Environment) {
     trig::install(registry);
     predicate::install(registry);
     string::install(registry);
+    eval_build::install(registry);
     multifield::install(registry);
     console::install(registry);
     constructs::install(registry);
