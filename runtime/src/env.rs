@@ -165,6 +165,8 @@ pub struct Environment {
     pub salience_evaluation: crate::agenda::SalienceEvaluation,
     /// The C `rand()` stream `(random)`, `(seed)` and the random strategy share.
     pub rand: crate::random::CRand,
+    /// The number the next `(gensym)` symbol gets (`setgen` sets it).
+    pub gensym_next: i64,
     pub(crate) watch: Watch,
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
@@ -201,6 +203,7 @@ impl Environment {
             halted: false,
             salience_evaluation: Default::default(),
             rand: crate::random::CRand::default(),
+            gensym_next: 1,
             watch: Watch::default(),
             rules: Table::default(),
             deffacts: Table::default(),

@@ -14,6 +14,7 @@ mod eval_build;
 mod facts;
 mod io;
 mod math;
+mod misc;
 mod multifield;
 mod predicate;
 mod string;
@@ -30,6 +31,7 @@ pub fn install(env: &mut Environment) {
     io::install(registry);
     math::install(registry);
     trig::install(registry);
+    misc::install(registry);
     predicate::install(registry);
     string::install(registry);
     eval_build::install(registry);
