@@ -18,6 +18,7 @@ mod misc;
 mod multifield;
 mod predicate;
 mod string;
+mod templates;
 mod trig;
 
 use clipsx_runtime::Environment;
@@ -35,6 +36,7 @@ pub fn install(env: &mut Environment) {
     predicate::install(registry);
     string::install(registry);
     eval_build::install(registry);
+    templates::install(registry);
     multifield::install(registry);
     console::install(registry);
     constructs::install(registry);
