@@ -49,7 +49,6 @@
 (printout t (deftemplate-slot-allowed-values w o) (deftemplate-slot-types w o) crlf)
 (printout t (deftemplate-slot-types w p2) (deftemplate-slot-range w p2) crlf)
 (printout t (deftemplate-slot-default-value w r) (deftemplate-slot-cardinality w r) (deftemplate-slot-range w r) crlf)
-(printout t (get-deftemplate-list 1) crlf)
 (deftemplate v)
 (printout t (deftemplate-slot-names v) crlf)
 (printout t (deftemplate-slot-facet-value p zz type) (deftemplate-slot-facet-existp p a type) crlf)
