@@ -9,55 +9,70 @@ pub fn install(r: &mut Registry) {
         Ok(Value::boolean(
             a.values[1..].iter().all(|v| *v == a.values[0]),
         ))
-    });
+    })
+    .doc("TRUE if every other argument is identical (type and value) to the first");
     r.strict("neq", Arity::at_least(2), |_, a| {
         Ok(Value::boolean(
             a.values[1..].iter().all(|v| *v != a.values[0]),
         ))
-    });
+    })
+    .doc("TRUE if no other argument is identical to the first");
     r.strict("not", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(!a.get(0).is_true()))
-    });
-    r.lazy("and", Arity::at_least(2), and);
-    r.lazy("or", Arity::at_least(2), or);
+    })
+    .doc("TRUE if the argument is FALSE");
+    r.lazy("and", Arity::at_least(2), and)
+        .doc("TRUE if no argument is FALSE (stops at the first that is)");
+    r.lazy("or", Arity::at_least(2), or)
+        .doc("TRUE if some argument is not FALSE (stops at the first)");
     r.strict("numberp", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(matches!(
             a.get(0),
             Value::Integer(_) | Value::Float(_)
         )))
-    });
+    })
+    .doc("TRUE for an integer or float");
     r.strict("integerp", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(matches!(a.get(0), Value::Integer(_))))
-    });
+    })
+    .doc("TRUE for an integer");
     r.strict("floatp", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(matches!(a.get(0), Value::Float(_))))
-    });
+    })
+    .doc("TRUE for a float");
     r.strict("symbolp", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(matches!(a.get(0), Value::Symbol(_))))
-    });
+    })
+    .doc("TRUE for a symbol");
     r.strict("stringp", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(matches!(a.get(0), Value::String(_))))
-    });
+    })
+    .doc("TRUE for a string");
     r.strict("lexemep", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(matches!(
             a.get(0),
             Value::Symbol(_) | Value::String(_)
         )))
-    });
+    })
+    .doc("TRUE for a symbol or string");
     r.strict("multifieldp", Arity::exactly(1), |_, a| {
         Ok(Value::boolean(matches!(a.get(0), Value::Multifield(_))))
-    });
-    r.strict("type", Arity::exactly(1), type_of);
+    })
+    .doc("TRUE for a multifield");
+    r.strict("type", Arity::exactly(1), type_of)
+        .doc("the type of the argument, as a symbol");
     r.strict_typed("evenp", Arity::exactly(1), INTEGER, |_, a| {
         Ok(Value::boolean(
             matches!(a.get(0), Value::Integer(i) if i % 2 == 0),
         ))
-    });
+    })
+    .doc("TRUE for an even integer");
     r.strict_typed("oddp", Arity::exactly(1), INTEGER, |_, a| {
         Ok(Value::boolean(
             matches!(a.get(0), Value::Integer(i) if i % 2 != 0),
         ))
-    });
+    })
+    .doc("TRUE for an odd integer");
 }
 
 const INTEGER: ArgTypes = ArgTypes::all(Types::INTEGER);
