@@ -64,7 +64,8 @@ pub fn install(r: &mut Registry) {
     .doc("the first field read from a string (EOF if there is none)");
 }
 
-const CONCATENABLE: &str = "integer, float, symbol, string, or instance name";
+/// Run-time wording of str-cat and sym-cat (the reader words its check by type order).
+const CONCATENABLE: &str = "string, instance name, symbol, float, or integer";
 
 /// The arguments' texts joined; multifields are refused, as in CLIPS.
 fn concatenate(env: &mut Environment, args: &Args) -> Eval<String> {

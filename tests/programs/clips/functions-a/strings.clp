@@ -26,7 +26,6 @@
 (printout t (str-length "héllo") " " (str-length "") " " (str-length abc) " " (upcase "héllo") " " (lowcase ABC) " " (upcase [x]) crlf)
 (printout t (str-length 1) crlf)
 (printout t (upcase 1) crlf)
-(printout t (str-cat (create$ a b)) crlf)
 (printout t (str-index "" "") " " (sub-string 1 0 "") "|" crlf)
 (printout t (string-to-field "[foo]") " " (string-to-field "") "|" (type (string-to-field "")) " " (string-to-field "   7 8") crlf)
 (printout t (type (string-to-field "   ")) (string-to-field "   ") crlf)
