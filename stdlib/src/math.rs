@@ -318,3 +318,25 @@ fn seed(env: &mut Environment, args: &Args) -> Eval {
     }
     Ok(Value::Void)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn out_of_range_floats_become_the_minimum_integer() {
+        assert_eq!(c_truncate(3.9), 3);
+        assert_eq!(c_truncate(-3.9), -3);
+        assert_eq!(c_truncate(1e30), i64::MIN);
+        assert_eq!(c_truncate(-1e30), i64::MIN);
+        assert_eq!(c_truncate(f64::NAN), i64::MIN);
+        assert_eq!(c_truncate(-9_223_372_036_854_775_808.0), i64::MIN);
+    }
+
+    #[test]
+    fn logarithms_refuse_zero_and_negatives() {
+        assert_eq!(logarithm(0.0, f64::ln), Err(MathError::Overflow));
+        assert_eq!(logarithm(-1.0, f64::ln), Err(MathError::Domain));
+        assert_eq!(logarithm(100.0, f64::log10), Ok(2.0));
+    }
+}
