@@ -68,28 +68,28 @@ pub fn install(r: &mut Registry) {
         "deftemplate-slot-cardinality",
         Arity::exactly(2),
         SYMBOLS,
-        |e, a| with_slot(e, a, |_, s| cardinality(s)),
+        |e, a| with_slot_or_empty(e, a, |_, s| cardinality(s)),
     )
     .doc("a multislot's (min max) number of fields; () for a single-field slot");
     r.strict_typed(
         "deftemplate-slot-allowed-values",
         Arity::exactly(2),
         SYMBOLS,
-        |e, a| with_slot(e, a, |_, s| allowed_values(s)),
+        |e, a| with_slot_or_empty(e, a, |_, s| allowed_values(s)),
     )
     .doc("the values a slot allows, or FALSE when it does not restrict them");
     r.strict_typed(
         "deftemplate-slot-range",
         Arity::exactly(2),
         SYMBOLS,
-        |e, a| with_slot(e, a, |_, s| range(s)),
+        |e, a| with_slot_or_empty(e, a, |_, s| range(s)),
     )
     .doc("a numeric slot's (low high) range, or FALSE when it holds no numbers");
     r.strict_typed(
         "deftemplate-slot-types",
         Arity::exactly(2),
         SYMBOLS,
-        |e, a| with_slot(e, a, |_, s| types(s)),
+        |e, a| with_slot_or_empty(e, a, |_, s| types(s)),
     )
     .doc("a multifield of the types a slot allows");
     r.strict_typed(
@@ -160,6 +160,19 @@ fn with_slot(env: &mut Environment, args: &Args, f: fn(&Environment, &Slot) -> V
 fn no_facet(env: &mut Environment, args: &Args) -> Eval {
     let _ = template(env, args);
     Ok(Value::boolean(false))
+}
+
+/// Like [`with_slot`], with an empty multifield for an unknown template (the functions whose
+/// answer is a multifield).
+fn with_slot_or_empty(
+    env: &mut Environment,
+    args: &Args,
+    f: fn(&Environment, &Slot) -> Value,
+) -> Eval {
+    Ok(match slot(env, args)? {
+        Some((id, i)) => f(env, &env.templates().get(id).slots[i]),
+        None => Value::Multifield(Multifield::default()),
+    })
 }
 
 fn slot_names(env: &mut Environment, args: &Args) -> Eval {
