@@ -10,13 +10,17 @@ mod args;
 mod console;
 mod constructs;
 mod control;
+mod eval_build;
 mod facts;
 mod io;
 mod math;
+mod misc;
 mod modules;
 mod multifield;
 mod predicate;
 mod string;
+mod templates;
+mod trig;
 
 use clipsx_runtime::Environment;
 
@@ -28,8 +32,12 @@ pub fn install(env: &mut Environment) {
     facts::install_agenda(registry);
     io::install(registry);
     math::install(registry);
+    trig::install(registry);
+    misc::install(registry);
     predicate::install(registry);
     string::install(registry);
+    eval_build::install(registry);
+    templates::install(registry);
     multifield::install(registry);
     console::install(registry);
     constructs::install(registry);
