@@ -226,6 +226,12 @@ impl Environment {
         let mut values = Vec::with_capacity(args.len());
         let mut unbound = false;
         for arg in args {
+            // After an unbound variable, CLIPS's function stops reading its arguments at its
+            // first type check, so the rest are not evaluated (nor reported) at all.
+            if unbound {
+                values.push(Value::boolean(false));
+                continue;
+            }
             let value = match self.eval(arg, frame) {
                 Err(Unwind::Error) if past_unbound && matches!(arg.kind, ExprKind::Variable(_)) => {
                     unbound = true;
@@ -274,6 +280,41 @@ impl Environment {
                 );
                 Err(Unwind::Error)
             }
+        }
+    }
+
+    /// Calls the function called `name` (a deffunction or a builtin that takes evaluated
+    /// arguments) with already evaluated arguments, as builtins such as `sort` or `funcall`
+    /// need. `None` when no such function can be called this way (none of that name, or a
+    /// special form or a builtin that evaluates its own arguments).
+    pub fn call_by_name(&mut self, name: &str, values: Vec<Value>) -> Option<Eval> {
+        if let Some(def) = self.deffunctions.get(name).map(|d| Arc::clone(&d.def)) {
+            return Some(self.call_deffunction(name, &def, values));
+        }
+        let id = self.functions.lookup(name)?;
+        let builtin = self.functions.get(id);
+        let (arity, types) = (builtin.arity, builtin.arg_types);
+        let implementation = builtin.implementation.clone();
+        let args = Args {
+            function: name,
+            values,
+        };
+        if args.len() < arity.min || arity.max.is_some_and(|max| args.len() > max) {
+            return Some(Err(self.error(
+                ErrorId::new("ARGACCES", 1),
+                format!("Function '{name}' {}.", arity_phrase(arity, args.len())),
+            )));
+        }
+        for (i, v) in args.values.iter().enumerate() {
+            let expected = types.of(i);
+            if !expected.contains(crate::function::Types::of(v)) {
+                return Some(Err(self.type_error(&args, i, &expected.describe())));
+            }
+        }
+        match implementation {
+            Implementation::Strict(f) => Some(f(self, &args)),
+            Implementation::Host(f) => Some(f(self, &args)),
+            Implementation::Lazy(_) | Implementation::SpecialForm => None,
         }
     }
 
@@ -551,6 +592,23 @@ impl Environment {
             }
             None => false,
         }
+    }
+}
+
+/// CLIPS's `[ARGACCES1]` wording for `count` arguments: "expected exactly 2 arguments",
+/// "expected at least 1 argument", "expected no more than 3 arguments".
+fn arity_phrase(arity: clipsx_lang::Arity, count: usize) -> String {
+    let n = |n: usize| {
+        if n == 1 {
+            "1 argument".to_string()
+        } else {
+            format!("{n} arguments")
+        }
+    };
+    match arity.max {
+        Some(max) if max == arity.min => format!("expected exactly {}", n(max)),
+        Some(max) if count > max => format!("expected no more than {}", n(max)),
+        _ => format!("expected at least {}", n(arity.min)),
     }
 }
 
