@@ -184,6 +184,8 @@ pub struct Environment {
     /// Evaluation steps taken so far, and the most a host allows (`None`: no limit).
     pub(crate) steps: u64,
     pub(crate) step_limit: Option<u64>,
+    /// The `set-fact-duplication`-style switches.
+    pub settings: crate::settings::Settings,
 }
 
 impl Environment {
@@ -216,6 +218,7 @@ impl Environment {
             exit_code: None,
             steps: 0,
             step_limit: None,
+            settings: Default::default(),
         }
     }
 

@@ -15,6 +15,7 @@ pub mod load;
 pub mod random;
 pub mod rete;
 pub mod router;
+pub mod settings;
 mod spare;
 pub mod tms;
 pub mod value;

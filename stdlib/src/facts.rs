@@ -90,7 +90,12 @@ fn assert(env: &mut Environment, frame: &mut Frame, facts: &[Expr]) -> Eval {
     let mut last = Value::boolean(false);
     for fact in facts {
         let (template, fields) = env.eval_fact_form(fact, frame)?;
-        last = Value::Fact(env.assert_fact(template, fields));
+        let count = env.facts().len();
+        let id = env.assert_fact(template, fields);
+        if env.facts().len() > count {
+            crate::settings::check_fact(env, id)?;
+        }
+        last = Value::Fact(id);
     }
     Ok(last)
 }
@@ -195,6 +200,9 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
     } else {
         env.duplicate_fact(id, &updates)
     };
+    if let Some(id) = result {
+        crate::settings::check_fact(env, id)?;
+    }
     Ok(result.map_or(Value::boolean(false), Value::Fact))
 }
 

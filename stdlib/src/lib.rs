@@ -15,6 +15,7 @@ mod io;
 mod math;
 mod multifield;
 mod predicate;
+mod settings;
 mod string;
 
 use clipsx_runtime::Environment;
@@ -30,6 +31,7 @@ pub fn install(env: &mut Environment) {
     predicate::install(registry);
     string::install(registry);
     multifield::install(registry);
+    settings::install(registry);
     console::install(registry);
     constructs::install(registry);
 }

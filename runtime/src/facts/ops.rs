@@ -69,10 +69,14 @@ impl Environment {
         Ok(())
     }
 
-    /// Asserts a fact; an identical fact already present is returned instead (CLIPS's fact
-    /// duplication is off by default).
+    /// Asserts a fact; an identical fact already present is returned instead, unless fact
+    /// duplication is on (it is off by default).
     pub fn assert_fact(&mut self, template: TemplateId, fields: Vec<Value>) -> FactId {
-        if let Some(existing) = self.facts.find(template, &fields) {
+        let existing = match self.settings.fact_duplication {
+            true => None,
+            false => self.facts.find(template, &fields),
+        };
+        if let Some(existing) = existing {
             self.tms_asserted(existing, false);
             return existing;
         }
@@ -171,7 +175,8 @@ impl Environment {
         self.write("stdout", &text);
     }
 
-    /// `(reset)`: every fact retracted, globals back to their initial values, the deffacts
+    /// `(reset)`: every fact retracted, globals back to their initial values (unless
+    /// `set-reset-globals` is off), the deffacts
     /// asserted again in definition order; fact indices start at 1 again.
     pub fn reset(&mut self) {
         self.unprime_roots();
@@ -180,7 +185,9 @@ impl Environment {
             self.retract_fact(id);
         }
         self.facts.clear();
-        self.reset_globals();
+        if self.settings.reset_globals {
+            self.reset_globals();
+        }
         self.rematch_roots();
         let deffacts: Vec<_> = self.deffacts.iter().map(|d| Arc::clone(&d.def)).collect();
         for d in deffacts {

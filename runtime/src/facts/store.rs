@@ -92,7 +92,10 @@ impl FactStore {
             fields,
             timetag: self.tick(),
         });
-        self.by_key.insert(Key(template, fact.fields.clone()), id.0);
+        // With fact duplication on, the first of equal facts stays the one found.
+        self.by_key
+            .entry(Key(template, fact.fields.clone()))
+            .or_insert(id.0);
         self.facts.insert(id.0, Arc::clone(&fact));
         fact
     }

@@ -1,0 +1,100 @@
+//! Behaviour switches: `set-fact-duplication`, `get-fact-duplication`, `set-reset-globals`,
+//! `get-reset-globals`, `set-dynamic-constraint-checking`, `get-dynamic-constraint-checking`.
+//! Each `set-` function returns the previous value; any value but FALSE turns the switch on.
+//! (CLIPS 6.4 has no `set-static-constraint-checking`: literal values are always checked.)
+
+use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
+use clipsx_lang::Arity;
+use clipsx_runtime::facts::template::violation;
+use clipsx_runtime::facts::FactId;
+use clipsx_runtime::settings::Settings;
+use clipsx_runtime::{Args, Environment, Eval, Registry, Unwind, Value};
+
+pub fn install(r: &mut Registry) {
+    r.strict("set-fact-duplication", Arity::exactly(1), |e, a| {
+        set(e, a, |s| &mut s.fact_duplication)
+    })
+    .doc("the previous fact-duplication setting; TRUE lets equal facts be asserted");
+    r.strict("get-fact-duplication", Arity::exactly(0), |e, _| {
+        Ok(Value::boolean(e.settings.fact_duplication))
+    })
+    .doc("TRUE when asserting a fact equal to an existing one makes a new fact");
+    r.strict("set-reset-globals", Arity::exactly(1), |e, a| {
+        set(e, a, |s| &mut s.reset_globals)
+    })
+    .doc("the previous reset-globals setting; FALSE makes (reset) leave defglobals alone");
+    r.strict("get-reset-globals", Arity::exactly(0), |e, _| {
+        Ok(Value::boolean(e.settings.reset_globals))
+    })
+    .doc("TRUE when (reset) restores the defglobals' initial values");
+    r.strict(
+        "set-dynamic-constraint-checking",
+        Arity::exactly(1),
+        |e, a| set(e, a, |s| &mut s.dynamic_constraint_checking),
+    )
+    .doc("the previous setting; TRUE checks run-time slot values against their constraints");
+    r.strict(
+        "get-dynamic-constraint-checking",
+        Arity::exactly(0),
+        |e, _| Ok(Value::boolean(e.settings.dynamic_constraint_checking)),
+    )
+    .doc("TRUE when slot values computed at run time are checked against their constraints");
+}
+
+fn set(env: &mut Environment, args: &Args, switch: fn(&mut Settings) -> &mut bool) -> Eval {
+    let slot = switch(&mut env.settings);
+    let old = *slot;
+    *slot = args.get(0).is_true();
+    Ok(Value::boolean(old))
+}
+
+/// With dynamic constraint checking on, the first slot of fact `id` whose value breaks its
+/// constraints is reported as CLIPS does (`[CSTRNCHK1]`), and evaluation stops; the fact
+/// stays asserted, as in CLIPS.
+pub fn check_fact(env: &mut Environment, id: FactId) -> Eval<()> {
+    if !env.settings.dynamic_constraint_checking {
+        return Ok(());
+    }
+    let Some(fact) = env.facts().get(id).cloned() else {
+        return Ok(());
+    };
+    let template = env.templates().get(fact.template);
+    if template.implied {
+        return Ok(());
+    }
+    let problem = template
+        .slots
+        .iter()
+        .zip(&fact.fields)
+        .find_map(|(slot, value)| {
+            slot_violation(&slot.constraints, value).map(|p| (slot.name.clone(), value, p))
+        });
+    let Some((slot, value, problem)) = problem else {
+        return Ok(());
+    };
+    let message = format!(
+        "Slot value {} found in fact f-{} {problem} for slot '{slot}'.",
+        value.print_form(),
+        id.0
+    );
+    let diag = Diagnostic::error(
+        Some(ErrorId::new("CSTRNCHK", 1)),
+        message,
+        Default::default(),
+    );
+    env.report(&diag);
+    Err(Unwind::Error)
+}
+
+/// How a slot's value (a multislot's multifield, or one field) breaks its constraints.
+fn slot_violation(c: &clipsx_runtime::facts::Constraints, value: &Value) -> Option<String> {
+    let Value::Multifield(m) = value else {
+        return violation(c, value);
+    };
+    let n = m.len() as i64;
+    let (low, high) = c.cardinality;
+    if low.is_some_and(|l| n < l) || high.is_some_and(|h| n > h) {
+        return Some("does not satisfy the cardinality restrictions".into());
+    }
+    m.as_slice().iter().find_map(|v| violation(c, v))
+}
