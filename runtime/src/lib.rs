@@ -10,6 +10,7 @@ pub mod engine;
 pub mod env;
 pub mod eval;
 pub mod facts;
+pub mod files;
 pub mod function;
 pub mod load;
 pub mod random;

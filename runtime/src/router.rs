@@ -75,17 +75,25 @@ impl Output for SharedCapture {
 /// The router of one environment.
 pub struct Router {
     output: Box<dyn Output>,
+    /// Files opened by `open` (each a logical name of its own) and the dribble file.
+    pub(crate) files: crate::files::Files,
 }
 
 impl Router {
     pub fn new(output: Box<dyn Output>) -> Router {
-        Router { output }
+        Router {
+            output,
+            files: Default::default(),
+        }
     }
 
+    /// Writes to an open file of that logical name, else to the output (and the dribble).
     pub fn write(&mut self, logical_name: &str, text: &str) {
-        if !text.is_empty() {
-            self.output.write(logical_name, text);
+        if text.is_empty() || self.files.write(logical_name, text) {
+            return;
         }
+        self.files.dribble(text);
+        self.output.write(logical_name, text);
     }
 
     pub fn flush(&mut self) {

@@ -11,6 +11,8 @@ mod console;
 mod constructs;
 mod control;
 mod facts;
+mod files;
+mod format;
 mod io;
 mod math;
 mod multifield;
@@ -27,6 +29,8 @@ pub fn install(env: &mut Environment) {
     facts::install(registry);
     facts::install_agenda(registry);
     io::install(registry);
+    format::install(registry);
+    files::install(registry);
     math::install(registry);
     predicate::install(registry);
     string::install(registry);
