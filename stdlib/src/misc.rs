@@ -39,7 +39,7 @@ fn next_gensym(env: &mut Environment) -> String {
 /// deffunction, template, rule, deffacts or global.
 fn in_use(env: &Environment, name: &str) -> bool {
     env.functions().lookup(name).is_some()
-        || env.deffunctions().get(name).is_some()
+        || env.deffunction_key(name).is_some()
         || env.find_template(name).is_some()
         || env.rules().get(name).is_some()
         || env.deffacts().get(name).is_some()

@@ -453,13 +453,16 @@ fn sort(env: &mut Environment, args: &Args) -> Eval {
         return Err(env.type_error(args, 0, "symbol"));
     };
     let name = name.to_string();
-    if let Some(f) = env.deffunctions().get(&name) {
+    let deffunction = env
+        .deffunction_key(&name)
+        .and_then(|k| env.deffunctions().get(&k));
+    if let Some(f) = deffunction {
         let params = f.def.params.len();
         if params > 2 || (params < 2 && f.def.rest.is_none()) {
             let expected = "deffunction name expecting two arguments";
             return Err(env.type_error(args, 0, expected));
         }
-    } else if env.functions().lookup(&name).is_none() && env.generics().get(&name).is_none() {
+    } else if env.functions().lookup(&name).is_none() && env.generic_key(&name).is_none() {
         let expected = "function name, deffunction name, or defgeneric name";
         return Err(env.type_error(args, 0, expected));
     }
