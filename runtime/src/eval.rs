@@ -292,7 +292,11 @@ impl Environment {
     /// need. `None` when no such function can be called this way (none of that name, or a
     /// special form or a builtin that evaluates its own arguments).
     pub fn call_by_name(&mut self, name: &str, values: Vec<Value>) -> Option<Eval> {
-        if let Some(def) = self.deffunctions.get(name).map(|d| Arc::clone(&d.def)) {
+        let deffunction = self
+            .deffunction_key(name)
+            .and_then(|k| self.deffunctions.get(&k))
+            .map(|d| Arc::clone(&d.def));
+        if let Some(def) = deffunction {
             return Some(self.call_deffunction(name, &def, values));
         }
         let id = self.functions.lookup(name)?;

@@ -1,9 +1,21 @@
 //! The procedural special forms. Their syntax is read by `clipsx-lang` and their evaluation
 //! is the evaluator's; registering them here makes them known names with CLIPS's arities.
+//! `funcall` calls a function chosen at run time.
 
-use clipsx_runtime::Registry;
+use clipsx_lang::Arity;
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
+    r.strict_typed(
+        "funcall",
+        Arity::at_least(1),
+        ArgTypes {
+            default: Types::ANY,
+            each: &[Types::LEXEME],
+        },
+        funcall,
+    )
+    .doc("calls the function named by the first argument with the other arguments");
     for name in [
         "if",
         "while",
@@ -23,5 +35,19 @@ pub fn install(r: &mut Registry) {
         "delayed-do-for-all-facts",
     ] {
         r.special_form(name);
+    }
+}
+
+/// `(funcall <name> <arg>*)`; an unknown name is reported and gives FALSE, as in CLIPS.
+fn funcall(env: &mut Environment, args: &Args) -> Eval {
+    let name = args.get(0).lexeme().unwrap_or("").to_string();
+    match env.call_by_name(&name, args.values[1..].to_vec()) {
+        Some(Ok(v)) => Ok(v),
+        Some(Err(_)) => Ok(Value::boolean(false)),
+        None => {
+            let expected = "function, deffunction, or generic function name";
+            env.type_error(args, 0, expected);
+            Ok(Value::boolean(false))
+        }
     }
 }
