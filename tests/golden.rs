@@ -124,7 +124,20 @@ fn clips_reference(case: &Path) -> Result<String, Failed> {
         .arg("exec \"$0\" \"$1\" 2>&1 </dev/null")
         .arg(tool)
         .arg(case.file_name().unwrap());
-    merged_output(command)
+    let output = command
+        .output()
+        .map_err(|e| format!("cannot run {command:?}: {e}"))?;
+    if !output.status.success() {
+        // A failed reference run (clipspy missing, the tool crashed) must never become an
+        // expected output.
+        return Err(format!(
+            "clips-ref failed on {}:\n{}",
+            case.display(),
+            String::from_utf8_lossy(&output.stdout)
+        )
+        .into());
+    }
+    Ok(String::from_utf8_lossy(&output.stdout).into_owned())
 }
 
 fn run_case(case: &Path, from_clips: bool) -> Result<(), Failed> {
