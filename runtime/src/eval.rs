@@ -266,10 +266,15 @@ impl Environment {
             frame.set(&param.text, values.next().unwrap_or(Value::Void));
         }
         if let Some(rest) = &def.rest {
-            frame.set(
-                &rest.text,
-                Value::Multifield(Multifield::new(values.collect())),
-            );
+            // Multifield arguments are spliced into the wildcard: multifields do not nest.
+            let mut fields = Vec::new();
+            for v in values {
+                match v {
+                    Value::Multifield(m) => fields.extend(m.as_slice().iter().cloned()),
+                    other => fields.push(other),
+                }
+            }
+            frame.set(&rest.text, Value::Multifield(Multifield::new(fields)));
         }
         self.call_depth += 1;
         let result = self.eval_actions(&def.body, &mut frame);
