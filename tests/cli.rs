@@ -187,3 +187,67 @@ fn binary_garbage_is_an_error_not_a_crash() {
     let batch = clipsx(&["-f2", "g.bin"], &dir, "(exit)\n");
     assert!(batch.status.success());
 }
+
+fn domain(name: &str) -> String {
+    format!("{}/domains/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn run_plays_blocksworld_with_the_priority_selector_by_default() {
+    let dir = workspace("bw-priority", &[]);
+    let out = clipsx(&["run", &domain("blocksworld.clp")], &dir, "");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    // The priority selector builds the 6-point tower first, then a 2-point one, in 7 of the
+    // 8 seconds of budget.
+    assert!(
+        stdout.contains("[goal] t=0.0 SELECTED TOWER-C2-A-C-D"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.ends_with("[bw] episode over at t=7.0 (no-executable-goal): score 8\n"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn run_with_the_random_selector_is_deterministic_for_a_seed() {
+    let dir = workspace("bw-random", &[]);
+    let bw = domain("blocksworld.clp");
+    let play = |seed: &str| {
+        let out = clipsx(
+            &["run", &bw, "--selector", "random", "--seed", seed],
+            &dir,
+            "",
+        );
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        text(&out.stdout)
+    };
+    let first = play("3");
+    assert_eq!(first, play("3"));
+    assert!(first.ends_with("score 2\n"), "{first}");
+    assert_ne!(first, play("1"));
+}
+
+#[test]
+fn run_refuses_an_unknown_selector_and_a_domain_without_goals() {
+    let dir = workspace(
+        "bw-bad-selector",
+        &[("plain.clp", "(defrule r => (printout t hi crlf))\n")],
+    );
+    let out = clipsx(
+        &["run", &domain("blocksworld.clp"), "--selector", "nosuch"],
+        &dir,
+        "",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("unknown selector nosuch"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = clipsx(&["run", "plain.clp", "--selector", "random"], &dir, "");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("needs a goal-reasoning domain"));
+    assert_eq!(text(&out.stdout), "");
+}

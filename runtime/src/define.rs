@@ -3,6 +3,7 @@
 
 use crate::env::{Environment, Global};
 use crate::eval::{Frame, Unwind};
+use crate::value::Value;
 use clipsx_lang::ast::{Construct, ConstructKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 
@@ -67,6 +68,24 @@ impl Environment {
                     self.generics.define(&name, generic, String::new());
                 }
                 self.methods.push(std::sync::Arc::new(m));
+            }
+            ConstructKind::Require(libraries) => {
+                for library in libraries {
+                    let loaded = self.call_by_name("require", vec![Value::symbol(&library.text)]);
+                    match loaded {
+                        Some(Ok(v)) if v.is_true() => {}
+                        Some(_) => return Err(DefineFailed),
+                        None => {
+                            let diag = Diagnostic::error(
+                                Some(ErrorId::new("CLIPSX", 7)),
+                                "No library loader: install the clipsx function library.",
+                                library.span,
+                            );
+                            self.report(&diag);
+                            return Err(DefineFailed);
+                        }
+                    }
+                }
             }
             ConstructKind::Cool(_) => {
                 let keyword = construct_keyword(&pretty);

@@ -15,6 +15,7 @@ mod facts;
 mod files;
 mod format;
 mod io;
+mod library;
 mod math;
 mod misc;
 mod modules;
@@ -48,6 +49,7 @@ pub fn install(env: &mut Environment) {
     console::install(registry);
     constructs::install(registry);
     modules::install(registry);
+    library::install(registry);
 }
 
 /// A new environment with the whole function library, writing to the process's streams.

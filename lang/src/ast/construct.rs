@@ -27,6 +27,8 @@ pub enum ConstructKind {
     /// `defclass`, `definstances`, `defmessage-handler`: read as balanced forms only; the
     /// object system (COOL) is not part of clipsx yet.
     Cool(CoolConstruct),
+    /// clipsx's `(require LIBRARY+)`: libraries shipped with clipsx, loaded in place.
+    Require(Vec<Name>),
 }
 
 impl ConstructKind {
@@ -42,6 +44,7 @@ impl ConstructKind {
             ConstructKind::Defgeneric(_) => "defgeneric",
             ConstructKind::Defmethod(_) => "defmethod",
             ConstructKind::Cool(c) => c.keyword.as_str(),
+            ConstructKind::Require(_) => "require",
         }
     }
 }

@@ -27,6 +27,7 @@ pub(super) fn parse(
         "defmodule" => p.defmodule(env)?,
         "defgeneric" => p.defgeneric(env)?,
         "defmethod" => p.defmethod(env)?,
+        "require" => p.require()?,
         _ => p.cool_construct(keyword)?,
     };
     Ok(Construct {
@@ -665,6 +666,26 @@ impl<'s> Parser<'s> {
             items,
             span,
         })
+    }
+
+    /// `(require LIBRARY+)`: the names of clipsx libraries to load.
+    fn require(&mut self) -> PResult<ConstructKind> {
+        let mut libraries = Vec::new();
+        loop {
+            let tok = self.next_token();
+            match tok.kind {
+                TokenKind::Symbol => {
+                    self.pp.save(self.text(tok));
+                    self.pp.save(" ");
+                    libraries.push(self.name(tok));
+                }
+                TokenKind::RParen if !libraries.is_empty() => break,
+                _ => return Err(self.syntax_error("require", tok, "a library name")),
+            }
+        }
+        self.pp.backup();
+        self.pp.save(")");
+        Ok(ConstructKind::Require(libraries))
     }
 
     fn defgeneric(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {

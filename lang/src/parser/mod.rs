@@ -41,7 +41,7 @@ const STACK_RED_ZONE: usize = 128 * 1024;
 const STACK_GROWTH: usize = 2 * 1024 * 1024;
 
 /// The keywords that start a construct.
-pub const CONSTRUCT_KEYWORDS: [&str; 11] = [
+pub const CONSTRUCT_KEYWORDS: [&str; 12] = [
     "defmodule",
     "deftemplate",
     "deffacts",
@@ -53,6 +53,9 @@ pub const CONSTRUCT_KEYWORDS: [&str; 11] = [
     "defclass",
     "definstances",
     "defmessage-handler",
+    // clipsx: `(require LIBRARY+)` loads a library shipped with clipsx (`load` reads it
+    // between constructs; CLIPS would reject the form).
+    "require",
 ];
 
 pub fn is_construct_keyword(word: &str) -> bool {

@@ -62,7 +62,14 @@ pub fn run_compat(actions: Vec<Action>) -> ExitCode {
 }
 
 /// `clipsx run`: load every file (as `load*`), then `(reset)` and `(run)`.
-pub fn run_files(files: &[String]) -> ExitCode {
+/// What `clipsx run` sets between the reset and the run.
+pub struct RunOptions<'a> {
+    /// `?*GOAL-SELECTOR*` of the goal-reasoning library.
+    pub selector: Option<&'a str>,
+    pub seed: Option<i64>,
+}
+
+pub fn run_files(files: &[String], options: &RunOptions) -> ExitCode {
     let mut env = environment();
     let mut ok = true;
     for path in files {
@@ -76,6 +83,28 @@ pub fn run_files(files: &[String]) -> ExitCode {
         }
     }
     env.reset();
+    if let Some(selector) = options.selector {
+        if env.global("GOAL-SELECTOR").is_none() {
+            env.flush();
+            eprintln!("clipsx: --selector needs a goal-reasoning domain (one that does (require goal-reasoning))");
+            return ExitCode::FAILURE;
+        }
+        let known = matches!(selector, "priority" | "random")
+            || env
+                .visible_deffunction(&format!("goal-select-{selector}"))
+                .is_some();
+        if !known {
+            env.flush();
+            eprintln!(
+                "clipsx: unknown selector {selector}: the selectors are priority, random, and NAME for a deffunction goal-select-NAME"
+            );
+            return ExitCode::FAILURE;
+        }
+        env.set_global("GOAL-SELECTOR", clipsx_runtime::Value::symbol(selector));
+    }
+    if let Some(seed) = options.seed {
+        env.rand = clipsx_runtime::random::CRand::new(seed as u32);
+    }
     env.run(None);
     env.flush();
     if let Some(code) = env.exit_code() {

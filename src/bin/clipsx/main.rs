@@ -10,6 +10,7 @@ use std::process::ExitCode;
 const EXAMPLES: &str = "\
 Examples:
   clipsx run rules.clp                 load rules.clp, reset and run
+  clipsx run domains/blocksworld.clp --selector random --seed 3
   clipsx check src/*.clp               report every syntax error, exit 1 if any
   clipsx check --load a.clp b.clp      load the files in order, report what load reports
   clipsx -f2 script.clp                run a batch file silently, as `clips -f2` does
@@ -34,6 +35,13 @@ enum Command {
     Run {
         #[arg(required = true)]
         files: Vec<String>,
+        /// The goal selector of a goal-reasoning domain: priority (the default), random,
+        /// or any NAME the domain defines as the deffunction goal-select-NAME.
+        #[arg(long, value_name = "NAME")]
+        selector: Option<String>,
+        /// Seed the random number generator after the reset, as `(seed N)` does.
+        #[arg(long, value_name = "N")]
+        seed: Option<i64>,
     },
     /// Read the files and report every syntax error with its location.
     Check {
@@ -55,7 +63,17 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     match cli.command {
-        Some(Command::Run { files }) => console::run_files(&files),
+        Some(Command::Run {
+            files,
+            selector,
+            seed,
+        }) => console::run_files(
+            &files,
+            &console::RunOptions {
+                selector: selector.as_deref(),
+                seed,
+            },
+        ),
         Some(Command::Check { load, files }) => {
             if load {
                 check::check_loaded(&files)

@@ -1,0 +1,13 @@
+; (require LIB) as a construct and as a function: loads once, refuses unknown names.
+(require goal-reasoning)
+(printout t (require goal-reasoning) crlf)
+(printout t (length$ (get-deftemplate-list)) " templates" crlf)
+(require no-such-library)
+(printout t (require no-such-library) crlf)
+(defmodule OTHER)
+(require goal-reasoning)
+(printout t (get-current-module) " " (member$ goal (get-deftemplate-list MAIN)) crlf)
+(clear)
+(printout t (length$ (get-deftemplate-list)) " templates after clear" crlf)
+(require goal-reasoning)
+(printout t (length$ (get-deftemplate-list)) " templates" crlf)
