@@ -10,6 +10,7 @@ mod args;
 mod console;
 mod constructs;
 mod control;
+mod fact_files;
 mod facts;
 mod files;
 mod format;
@@ -27,6 +28,7 @@ pub fn install(env: &mut Environment) {
     let registry = env.functions_mut();
     control::install(registry);
     facts::install(registry);
+    fact_files::install(registry);
     facts::install_agenda(registry);
     io::install(registry);
     format::install(registry);

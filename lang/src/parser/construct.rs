@@ -179,6 +179,30 @@ impl<'s> Parser<'s> {
         }))
     }
 
+    /// The next fact of a text of facts (`assert-string`, `load-facts`), as `assert` reads
+    /// one; `None` when the next token is not a `(` (the end of the text, or whatever follows
+    /// the facts).
+    pub fn next_fact(&mut self, env: &mut dyn ParseEnv) -> Option<PResult<Expr>> {
+        let open = self.next_token();
+        if open.kind != TokenKind::LParen {
+            return None;
+        }
+        let fact = match self.rhs_pattern(open, env) {
+            Ok(fact) => fact,
+            Err(e) => return Some(Err(e)),
+        };
+        match env.check_fact(&fact, "assert") {
+            Some(diag) => Some(Err(diag)),
+            None => Some(Ok(fact)),
+        }
+    }
+
+    /// The syntax error `assert-string` reports for a text that holds no fact.
+    pub fn not_a_fact(&self) -> crate::Diagnostic {
+        let at = self.tokens[self.pos.saturating_sub(1)];
+        self.syntax_error("RHS patterns", at, "a fact `(relation ...)`")
+    }
+
     /// A fact written in a deffacts or an `assert`: `(relation field*)` or
     /// `(template (slot value*)*)`, kept in call shape; `open` is its `(`.
     pub(super) fn rhs_pattern(&mut self, open: Token, env: &mut dyn ParseEnv) -> PResult<Expr> {
