@@ -305,3 +305,74 @@ fn dribble_on(env: &mut Environment, args: &Args) -> Eval {
     );
     Ok(Value::boolean(false))
 }
+
+#[cfg(test)]
+mod tests {
+    use clipsx_runtime::router::SharedCapture;
+    use clipsx_runtime::Value;
+
+    fn temp(name: &str) -> String {
+        let dir = std::env::temp_dir();
+        let path = dir.join(format!("clipsx-files-{}-{name}", std::process::id()));
+        path.to_string_lossy().into_owned()
+    }
+
+    fn env() -> (clipsx_runtime::Environment, SharedCapture) {
+        let mut env = crate::environment();
+        let out = SharedCapture::default();
+        env.set_output(Box::new(out.clone()));
+        (env, out)
+    }
+
+    #[test]
+    fn the_dribble_file_gets_console_output_and_errors_but_not_file_output() {
+        let (mut env, out) = env();
+        let dribble = temp("dribble");
+        let data = temp("data");
+        let on = format!("(dribble-on \"{dribble}\")");
+        assert_eq!(env.eval_str(&on), Some(Value::boolean(true)));
+        env.eval_str("(printout t \"seen\" crlf)");
+        env.eval_str(&format!("(open \"{data}\" f \"w\")"));
+        env.eval_str("(printout f \"in the file only\" crlf)");
+        env.eval_str("(close f)");
+        env.eval_str("(nth$ 1 1)");
+        assert_eq!(env.eval_str("(dribble-off)"), Some(Value::boolean(true)));
+        env.eval_str("(printout t \"after\" crlf)");
+        let text = std::fs::read_to_string(&dribble).unwrap_or_default();
+        let _ = std::fs::remove_file(&dribble);
+        let _ = std::fs::remove_file(&data);
+        assert!(text.starts_with("seen\n"), "{text:?}");
+        assert!(text.contains("[ARGACCES2]"), "{text:?}");
+        assert!(!text.contains("in the file only") && !text.contains("after"));
+        assert!(out.take().contains("after"));
+    }
+
+    #[test]
+    fn a_file_opened_for_update_reads_what_was_written() {
+        let (mut env, _) = env();
+        let path = temp("update");
+        env.eval_str(&format!("(open \"{path}\" f \"w+\")"));
+        env.eval_str("(printout f \"x\")");
+        env.eval_str("(close f)");
+        env.eval_str(&format!("(open \"{path}\" f \"r+\")"));
+        assert_eq!(env.eval_str("(read f)"), Some(Value::symbol("x")));
+        assert_eq!(env.eval_str("(read f)"), Some(Value::symbol("EOF")));
+        env.eval_str("(close)");
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn read_number_reads_a_number_false_or_eof() {
+        let (mut env, _) = env();
+        let path = temp("numbers");
+        let _ = std::fs::write(&path, "1.5 x 7\n3");
+        env.eval_str(&format!("(open \"{path}\" n)"));
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::Float(1.5)));
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::boolean(false)));
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::Integer(7)));
+        // A field cut off by the end of the file is EOF, as in CLIPS.
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::symbol("EOF")));
+        env.eval_str("(close n)");
+        let _ = std::fs::remove_file(&path);
+    }
+}
