@@ -117,6 +117,15 @@ impl Environment {
         for (slot, value) in updates {
             fields[*slot] = value.clone();
         }
+        // Without fact duplication, a change that makes the fact equal to another one
+        // retracts it and answers the other, as CLIPS's retract-and-assert does.
+        let changed = fields.iter().zip(&fact.fields).any(|(a, b)| !a.same(b));
+        if changed && !self.settings.fact_duplication {
+            if let Some(existing) = self.facts.find(fact.template, &fields) {
+                self.retract_fact(id);
+                return Some(existing);
+            }
+        }
         if let Modified::Changed { old, slots } = self.facts.modify(id, fields)? {
             let template = old.template;
             if self.watch.facts {

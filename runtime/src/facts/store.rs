@@ -44,7 +44,8 @@ impl Hash for Key {
 #[derive(Default)]
 pub struct FactStore {
     facts: BTreeMap<u64, Arc<Fact>>,
-    by_key: FxHashMap<Key, u64>,
+    /// The facts with each identity, oldest first (several only with fact duplication on).
+    by_key: FxHashMap<Key, Vec<u64>>,
     next_index: u64,
     next_timetag: u64,
 }
@@ -75,10 +76,11 @@ impl FactStore {
         self.facts.is_empty()
     }
 
-    /// The existing fact with these values, if any.
+    /// The existing fact with these values, if any (the newest, as CLIPS finds it).
     pub fn find(&self, template: TemplateId, fields: &[Value]) -> Option<FactId> {
         self.by_key
             .get(&Key(template, fields.to_vec()))
+            .and_then(|ids| ids.last())
             .map(|&i| FactId(i))
     }
 
@@ -92,10 +94,10 @@ impl FactStore {
             fields,
             timetag: self.tick(),
         });
-        // With fact duplication on, the first of equal facts stays the one found.
         self.by_key
             .entry(Key(template, fact.fields.clone()))
-            .or_insert(id.0);
+            .or_default()
+            .push(id.0);
         self.facts.insert(id.0, Arc::clone(&fact));
         fact
     }
@@ -109,9 +111,12 @@ impl FactStore {
     pub fn remove(&mut self, id: FactId) -> Option<Arc<Fact>> {
         let fact = self.facts.remove(&id.0)?;
         let key = Key(fact.template, fact.fields.clone());
-        if self.by_key.get(&key) == Some(&id.0) {
-            self.by_key.remove(&key);
-            self.by_key.release_spare();
+        if let Some(ids) = self.by_key.get_mut(&key) {
+            ids.retain(|&i| i != id.0);
+            if ids.is_empty() {
+                self.by_key.remove(&key);
+                self.by_key.release_spare();
+            }
         }
         Some(fact)
     }
@@ -133,7 +138,9 @@ impl FactStore {
             timetag: self.tick(),
         });
         self.by_key
-            .insert(Key(fact.template, fact.fields.clone()), id.0);
+            .entry(Key(fact.template, fact.fields.clone()))
+            .or_default()
+            .push(id.0);
         self.facts.insert(id.0, fact);
         Some(Modified::Changed { old, slots })
     }
