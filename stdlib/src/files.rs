@@ -156,6 +156,7 @@ fn read_with(env: &mut Environment, args: &Args, reader: Reader) -> Eval {
             Some(line) => Value::string(&line),
             None => Value::symbol("EOF"),
         },
+        Reader::Field if clipsx_runtime::files::is_stdin(&name) => read_stdin_field(env, &name),
         Reader::Field => read_field(env, &name).0,
         // A field the end of the file cuts off reads as EOF, as in CLIPS. (CLIPS 6.4 also
         // returns FALSE for every read-number after its first number; we do not.)
@@ -184,6 +185,23 @@ fn read_line(env: &mut Environment, name: &str) -> Option<String> {
         }
     }
     Some(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// `read` from standard input, as CLIPS reads it: a whole line is read and its first field
+/// kept (the rest of the line is dropped); blank lines are skipped; EOF at the end.
+fn read_stdin_field(env: &mut Environment, name: &str) -> Value {
+    loop {
+        let Some(line) = read_line(env, name) else {
+            return Value::symbol("EOF");
+        };
+        let (fields, open_string) = read_fields(&line);
+        if open_string {
+            report_open_string(env);
+        }
+        if let Some(first) = fields.into_iter().next() {
+            return first;
+        }
+    }
 }
 
 /// True for the characters that end a symbol or number in CLIPS's scanner.
