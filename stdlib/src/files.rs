@@ -258,7 +258,7 @@ fn read_field(env: &mut Environment, name: &str) -> (Value, bool) {
                     at_end = true;
                     break;
                 }
-                Some(c) if delimiter(c) || (c == b'<' && text.len() > 1) => {
+                Some(c) if delimiter(c) || c == b'<' => {
                     files.ungetc(name, c);
                     break;
                 }

@@ -45,3 +45,7 @@
 (open "data" dir)
 (println (read dir))
 (close dir)
+(open "data/delimiters.txt" d)
+(loop-for-count 14 (bind ?v (read d)) (print ?v " "))
+(println)
+(close d)

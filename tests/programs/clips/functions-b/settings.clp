@@ -37,3 +37,6 @@
 (println (get-dynamic-constraint-checking) (get-fact-duplication) (get-reset-globals))
 (set-fact-duplication FALSE)
 (set-reset-globals TRUE)
+; CLIPS 6.4 has no static constraint checking switch.
+(get-static-constraint-checking)
+(set-static-constraint-checking FALSE)
