@@ -117,12 +117,21 @@ impl Value {
         }
     }
 
-    /// The value as `printout` writes it: strings and symbols bare (multifields as in
-    /// [`Value::print_form`]).
+    /// The value as `printout` writes it: strings and symbols bare (a multifield's strings
+    /// quoted as in [`Value::listing_form`]).
     pub fn display(&self) -> Display<'_> {
         Display {
             value: self,
             style: Style::Raw,
+        }
+    }
+
+    /// The value as CLIPS lists it in `(facts)`, watch traces and messages: strings in quotes
+    /// but not escaped (`"a"b"`), multifields parenthesised.
+    pub fn listing_form(&self) -> Display<'_> {
+        Display {
+            value: self,
+            style: Style::Listing,
         }
     }
 
@@ -138,6 +147,7 @@ impl Value {
 #[derive(Clone, Copy)]
 enum Style {
     Raw,
+    Listing,
     PrintForm,
 }
 
@@ -153,15 +163,26 @@ impl fmt::Display for Display<'_> {
             (Value::Void, _) => Ok(()),
             (Value::Symbol(s), _) => f.write_str(s),
             (Value::String(s), Style::Raw) => f.write_str(s),
+            (Value::String(s), Style::Listing) => write!(f, "\"{s}\""),
             (Value::String(s), Style::PrintForm) => f.write_str(&string_print_form(s)),
             (Value::InstanceName(s), _) => write!(f, "[{s}]"),
             (Value::Integer(i), _) => write!(f, "{i}"),
             (Value::Float(x), _) => f.write_str(&format_float(*x)),
             (Value::Fact(id), _) => write!(f, "<Fact-{}>", id.0),
             (Value::DummyFact, _) => f.write_str("<Dummy Fact>"),
-            (Value::Multifield(m), _) => {
+            (Value::Multifield(m), Style::PrintForm) => {
                 f.write_str("(")?;
                 write_fields(f, m.as_slice())?;
+                f.write_str(")")
+            }
+            (Value::Multifield(m), _) => {
+                f.write_str("(")?;
+                for (i, v) in m.as_slice().iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(" ")?;
+                    }
+                    write!(f, "{}", v.listing_form())?;
+                }
                 f.write_str(")")
             }
         }

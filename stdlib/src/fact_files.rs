@@ -82,7 +82,7 @@ fn save_facts(env: &mut Environment, args: &Args) -> Eval {
     let mut count = 0;
     for fact in env.facts().iter() {
         if only.is_empty() || only.contains(&fact.template) {
-            text.push_str(&fact.print(env.templates().get(fact.template), None));
+            text.push_str(&fact.save_form(env.templates().get(fact.template)));
             text.push('\n');
             count += 1;
         }

@@ -74,7 +74,7 @@ pub fn check_fact(env: &mut Environment, id: FactId) -> Eval<()> {
     };
     let message = format!(
         "Slot value {} found in fact f-{} {problem} for slot '{slot}'.",
-        value.print_form(),
+        value.listing_form(),
         id.0
     );
     let diag = Diagnostic::error(

@@ -35,13 +35,28 @@ pub struct Fact {
 impl Fact {
     /// `(person (name bob) (kids))` or `(list a b c)`; with `only`, the slots not in it are
     /// shown as `...` (CLIPS's watch output for `modify`).
+    /// Strings are quoted but not escaped, as CLIPS lists them.
     pub fn print(&self, template: &Template, only: Option<&[usize]>) -> String {
+        self.print_with(template, only, |v| v.listing_form().to_string())
+    }
+
+    /// The fact as `save-facts` writes it: strings escaped, so that it reads back.
+    pub fn save_form(&self, template: &Template) -> String {
+        self.print_with(template, None, |v| v.print_form().to_string())
+    }
+
+    fn print_with(
+        &self,
+        template: &Template,
+        only: Option<&[usize]>,
+        field: impl Fn(&Value) -> String,
+    ) -> String {
         let mut out = String::from("(");
         out.push_str(&template.name);
         if template.implied {
             if let Some(Value::Multifield(m)) = self.fields.first() {
                 for v in m.as_slice() {
-                    let _ = write!(out, " {}", v.print_form());
+                    let _ = write!(out, " {}", field(v));
                 }
             }
         } else {
@@ -61,11 +76,11 @@ impl Fact {
                 match value {
                     Value::Multifield(m) => {
                         for v in m.as_slice() {
-                            let _ = write!(out, " {}", v.print_form());
+                            let _ = write!(out, " {}", field(v));
                         }
                     }
                     v => {
-                        let _ = write!(out, " {}", v.print_form());
+                        let _ = write!(out, " {}", field(v));
                     }
                 }
                 out.push(')');
