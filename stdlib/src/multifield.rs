@@ -464,32 +464,63 @@ fn sort(env: &mut Environment, args: &Args) -> Eval {
         return Err(env.type_error(args, 0, expected));
     }
     let fields = fields_of(&args.values[1..]);
-    let sorted = merge_sort(env, &name, fields)?;
+    let mut sorter = Sorter {
+        halts: env.deffunctions().get(&name).is_some(),
+        name,
+        failed: false,
+    };
+    let sorted = sorter.sort(env, fields)?;
+    if sorter.failed {
+        return Err(clipsx_runtime::Unwind::Error);
+    }
     Ok(list(sorted))
 }
 
-fn merge_sort(env: &mut Environment, name: &str, fields: Vec<Value>) -> Eval<Vec<Value>> {
-    if fields.len() < 2 {
-        return Ok(fields);
-    }
-    let mut right = fields;
-    let left = right.drain(..right.len().div_ceil(2)).collect();
-    let left = merge_sort(env, name, left)?;
-    let right = merge_sort(env, name, right)?;
-    let mut out = Vec::with_capacity(left.len() + right.len());
-    let (mut l, mut r) = (left.into_iter().peekable(), right.into_iter().peekable());
-    while let (Some(a), Some(b)) = (l.peek(), r.peek()) {
-        let swap = match env.call_by_name(name, vec![a.clone(), b.clone()]) {
-            Some(result) => result?.is_true(),
-            None => {
-                let message = format!("Function '{name}' cannot be called by sort.");
-                return Err(env.error(ErrorId::new("CLIPSX", 6), message));
+/// A merge sort calling a CLIPS comparison function. As in CLIPS, a builtin comparison that
+/// fails counts as "no swap" and the sort goes on (the error is reported once it is done); a
+/// deffunction that fails halts it.
+struct Sorter {
+    name: String,
+    halts: bool,
+    failed: bool,
+}
+
+impl Sorter {
+    fn swap(&mut self, env: &mut Environment, a: &Value, b: &Value) -> Eval<bool> {
+        match env.call_by_name(&self.name, vec![a.clone(), b.clone()]) {
+            Some(Ok(v)) => Ok(v.is_true()),
+            Some(Err(e)) if self.halts || e != clipsx_runtime::Unwind::Error => Err(e),
+            Some(Err(_)) => {
+                self.failed = true;
+                Ok(false)
             }
-        };
-        let next = if swap { r.next() } else { l.next() };
-        out.extend(next);
+            None => {
+                let message = format!("Function '{}' cannot be called by sort.", self.name);
+                Err(env.error(ErrorId::new("CLIPSX", 6), message))
+            }
+        }
     }
-    out.extend(l);
-    out.extend(r);
-    Ok(out)
+
+    fn sort(&mut self, env: &mut Environment, fields: Vec<Value>) -> Eval<Vec<Value>> {
+        if fields.len() < 2 {
+            return Ok(fields);
+        }
+        let mut right = fields;
+        let left = right.drain(..right.len().div_ceil(2)).collect();
+        let left = self.sort(env, left)?;
+        let right = self.sort(env, right)?;
+        let mut out = Vec::with_capacity(left.len() + right.len());
+        let (mut l, mut r) = (left.into_iter().peekable(), right.into_iter().peekable());
+        while let (Some(a), Some(b)) = (l.peek(), r.peek()) {
+            let next = if self.swap(env, a, b)? {
+                r.next()
+            } else {
+                l.next()
+            };
+            out.extend(next);
+        }
+        out.extend(l);
+        out.extend(r);
+        Ok(out)
+    }
 }
