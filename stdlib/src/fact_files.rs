@@ -60,9 +60,10 @@ fn save_facts(env: &mut Environment, args: &Args) -> Eval {
     let scope = match args.values.get(1) {
         None => "local".to_string(),
         Some(Value::Symbol(s)) if matches!(&**s, "local" | "visible") => s.to_string(),
-        Some(_) => {
+        Some(Value::Symbol(_)) => {
             return Err(env.type_error(args, 1, "symbol with value local or visible"));
         }
+        Some(_) => return Err(env.type_error(args, 1, "symbol")),
     };
     let mut only: Vec<TemplateId> = Vec::new();
     for (i, v) in args.values.iter().enumerate().skip(2) {

@@ -4,7 +4,7 @@
 //! An opened file is a logical name of its own (`printout`, `format` and the readers take
 //! it); `t` and `stdin` read the process's standard input.
 
-use crate::io::{logical_name, output_name, unrecognized};
+use crate::io::{logical_name, output_name, unrecognized, NAME_TYPES};
 use crate::multifield::{read_fields, report_open_string};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
@@ -12,7 +12,6 @@ use clipsx_runtime::files::valid_mode;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 const NAME: Types = Types::NUMBER.or(Types::LEXEME).or(Types::INSTANCE_NAME);
-const NAME_TYPES: &str = "integer, float, symbol, string, or instance name";
 
 pub fn install(r: &mut Registry) {
     r.strict_typed(

@@ -1,6 +1,6 @@
 //! Output: `printout`, `print`, `println`, and the logical-name checks the I/O functions share.
 
-use clipsx_lang::ast::Expr;
+use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Unwind, Value};
@@ -8,9 +8,9 @@ use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Unwind, Value};
 pub fn install(r: &mut Registry) {
     r.lazy("printout", Arity::at_least(1), printout)
         .doc("nothing; writes its arguments to a logical name (crlf, tab, vtab, ff as controls)");
-    r.strict("print", Arity::ANY, print)
+    r.lazy("print", Arity::ANY, |e, f, a| print(e, f, a, false))
         .doc("nothing; writes its arguments to stdout");
-    r.strict("println", Arity::ANY, println)
+    r.lazy("println", Arity::ANY, |e, f, a| print(e, f, a, true))
         .doc("nothing; writes its arguments and a newline to stdout");
 }
 
@@ -43,7 +43,17 @@ pub fn logical_name(value: &Value) -> Option<String> {
     }
 }
 
-const NAME_TYPES: &str = "integer, float, symbol, string, or instance name";
+pub const NAME_TYPES: &str = "integer, float, symbol, string, or instance name";
+
+/// `[IOFUN1]`: a value that cannot be a logical name, met at run time. (When the argument is
+/// a call whose result type is known, CLIPS's reader already refuses it with `[ARGACCES2]`;
+/// the builtins that only see values report that instead.)
+pub fn illegal_name(env: &mut Environment, function: &str) -> Unwind {
+    env.error(
+        ErrorId::new("IOFUN", 1),
+        format!("Illegal logical name used for '{function}' function."),
+    )
+}
 
 /// `[ROUTER1]`, for a logical name no router recognizes.
 pub fn unrecognized(env: &mut Environment, name: &str) -> Unwind {
@@ -71,16 +81,20 @@ pub fn output_name(env: &mut Environment, args: &Args, i: usize) -> Eval<Option<
 }
 
 /// `(printout <logical-name> <expr>*)`. Each argument is written as soon as it is evaluated,
-/// as CLIPS does, so the text before a failing argument is still printed.
+/// as CLIPS does, so the text before a failing argument is still printed. An unknown logical
+/// name is reported and the call does nothing (evaluation goes on, as in CLIPS).
 fn printout(env: &mut Environment, frame: &mut Frame, exprs: &[Expr]) -> Eval {
     let first = env.eval(&exprs[0], frame)?;
+    if logical_name(&first).is_none() && !matches!(exprs[0].kind, ExprKind::Call(_)) {
+        return Err(illegal_name(env, "printout"));
+    }
     let args = Args {
         function: "printout",
         values: vec![first],
     };
     let router = match output_name(env, &args, 0)? {
         Some(router) => router,
-        None => return Err(Unwind::Error),
+        None => return Ok(Value::Void),
     };
     for expr in &exprs[1..] {
         let value = env.eval(expr, frame)?;
@@ -91,17 +105,22 @@ fn printout(env: &mut Environment, frame: &mut Frame, exprs: &[Expr]) -> Eval {
     Ok(Value::Void)
 }
 
-/// `(print <expr>*)`: like `(printout t ...)`.
-fn print(env: &mut Environment, args: &Args) -> Eval {
-    let text = output_text(&args.values);
-    env.write("stdout", &text);
-    Ok(Value::Void)
-}
-
-/// `(println <expr>*)`: `print` and a newline.
-fn println(env: &mut Environment, args: &Args) -> Eval {
-    let mut text = output_text(&args.values);
-    text.push('\n');
-    env.write("stdout", &text);
-    Ok(Value::Void)
+/// `(print <expr>*)` and `(println <expr>*)`: like `(printout t ...)`, each argument written
+/// as it is evaluated. When one fails, the rest are not printed but `println` still ends the
+/// line, as CLIPS does.
+fn print(env: &mut Environment, frame: &mut Frame, exprs: &[Expr], newline: bool) -> Eval {
+    let mut result = Ok(Value::Void);
+    for expr in exprs {
+        match env.eval_args(std::slice::from_ref(expr), frame) {
+            Ok(values) => env.write("stdout", &output_text(&values)),
+            Err(e) => {
+                result = Err(e);
+                break;
+            }
+        }
+    }
+    if newline {
+        env.write("stdout", "\n");
+    }
+    result
 }

@@ -256,7 +256,9 @@ fn insert(env: &mut Environment, args: &Args) -> Eval {
     let m = multifield(env, args, 0)?;
     let index = integer(env, args, 1)?;
     if index < 1 {
-        return out_of_range(env, "insert$", index, index, m.len());
+        // Unlike delete$ and replace$, CLIPS's insert$ reports this and goes on (void).
+        let _ = out_of_range(env, "insert$", index, index, m.len());
+        return Ok(Value::Void);
     }
     let at = usize::try_from(index - 1)
         .unwrap_or(usize::MAX)
@@ -457,11 +459,14 @@ fn sort(env: &mut Environment, args: &Args) -> Eval {
         let params = f.def.params.len();
         if params > 2 || (params < 2 && f.def.rest.is_none()) {
             let expected = "deffunction name expecting two arguments";
-            return Err(env.type_error(args, 0, expected));
+            let _ = env.type_error(args, 0, expected);
+            return Ok(Value::boolean(false));
         }
     } else if env.functions().lookup(&name).is_none() && env.generics().get(&name).is_none() {
+        // CLIPS reports an unknown name and answers FALSE, without stopping evaluation.
         let expected = "function name, deffunction name, or defgeneric name";
-        return Err(env.type_error(args, 0, expected));
+        let _ = env.type_error(args, 0, expected);
+        return Ok(Value::boolean(false));
     }
     let fields = fields_of(&args.values[1..]);
     let mut sorter = Sorter {
