@@ -140,7 +140,12 @@ fn load_facts(env: &mut Environment, args: &Args) -> Eval {
                 let diag = syntax_error(fact.span);
                 return Err(load_error(env, &diag));
             }
-            Some(Err(diag)) => return Err(load_error(env, &diag)),
+            // load-facts reads constants only: whatever else the reader objects to (a call
+            // inside an ordered fact, say) is CLIPS's plain syntax error.
+            Some(Err(diag)) if diag.id.is_some_and(|id| id.module == "TMPLTDEF") => {
+                return Err(load_error(env, &diag));
+            }
+            Some(Err(diag)) => return Err(load_error(env, &syntax_error(diag.span))),
         };
         match env.eval_fact_form(&fact, &mut Frame::new()) {
             Ok((template, fields)) => {
