@@ -208,8 +208,8 @@ impl Environment {
         }
     }
 
-    /// Evaluates arguments, splicing `$?x` multifield arguments into the list as CLIPS's
-    /// sequence expansion does.
+    /// Evaluates arguments. A `$?x` argument is passed as one multifield value: CLIPS 6.4
+    /// does not expand it into the call (`(nth$ 1 $?x)`, `(length$ $?x)`).
     pub fn eval_args(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
         self.eval_args_inner(args, frame, false)
             .map(|(values, _)| values)
@@ -239,12 +239,7 @@ impl Environment {
                 }
                 other => other?,
             };
-            match (&arg.kind, value) {
-                (ExprKind::MultiVariable(_) | ExprKind::MultiGlobal(_), Value::Multifield(m)) => {
-                    values.extend(m.as_slice().iter().cloned())
-                }
-                (_, v) => values.push(v),
-            }
+            values.push(value);
         }
         Ok((values, unbound))
     }
@@ -262,10 +257,15 @@ impl Environment {
             frame.set(&param.text, values.next().unwrap_or(Value::Void));
         }
         if let Some(rest) = &def.rest {
-            frame.set(
-                &rest.text,
-                Value::Multifield(Multifield::new(values.collect())),
-            );
+            // The wildcard parameter gets the remaining fields, multifield values spliced in.
+            let mut fields = Vec::new();
+            for v in values {
+                match v {
+                    Value::Multifield(m) => fields.extend(m.as_slice().iter().cloned()),
+                    other => fields.push(other),
+                }
+            }
+            frame.set(&rest.text, Value::Multifield(Multifield::new(fields)));
         }
         self.call_depth += 1;
         let result = self.eval_actions(&def.body, &mut frame);
@@ -438,8 +438,18 @@ impl Environment {
         let mut values = self.eval_args(&form.values, frame)?;
         let value = match values.len() {
             0 => None,
-            1 if !matches!(form.values[0].kind, ExprKind::MultiVariable(_)) => values.pop(),
-            _ => Some(Value::Multifield(Multifield::new(values))),
+            1 => values.pop(),
+            // Several values make one multifield, multifield values spliced in.
+            _ => {
+                let mut fields = Vec::with_capacity(values.len());
+                for v in values {
+                    match v {
+                        Value::Multifield(m) => fields.extend(m.as_slice().iter().cloned()),
+                        other => fields.push(other),
+                    }
+                }
+                Some(Value::Multifield(Multifield::new(fields)))
+            }
         };
         match &form.target {
             BindTarget::Local(name) => match value {

@@ -1,0 +1,25 @@
+; $?x arguments are passed as one multifield value (CLIPS 6.4 does not expand them into
+; the call): in rules, deffunctions and with multifield globals.
+(defglobal ?*n* = (create$ 1 2) ?*e* = (create$))
+(println (length$ $?*n*) " " (length$ $?*e*) " " (nth$ 1 $?*n*) " " (member$ 2 $?*n*))
+(println (subseq$ $?*n* 1 1) (rest$ $?*n*) (create$ $?*n* 3) (sort < $?*n*))
+(println $?*n*)
+(printout t $?*n* crlf)
+(deffunction h (?a $?rest) (println ?a " / " ?rest " / " (length$ ?rest)))
+(h $?*n*)
+(h 0 $?*n* 3)
+(deffunction k ($?all) (println (length$ $?all) " " (nth$ 1 $?all)))
+(k $?*n*)
+(k a b c)
+(deftemplate bag (multislot items))
+(defrule show
+   (bag (items $?i))
+   =>
+   (println (length$ $?i) " " (nth$ 2 $?i) " " (member$ c $?i) " " (implode$ $?i))
+   (println (insert$ $?i 1 first) (delete-member$ $?i b) (explode$ (implode$ $?i))))
+(assert (bag (items a b c)))
+(run)
+(bind ?*n* $?*n* 3)
+(println ?*n*)
+(bind ?*e* $?*e*)
+(println ?*e* " " (length$ ?*e*))
