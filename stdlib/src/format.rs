@@ -117,8 +117,14 @@ pub fn parse(control: &str) -> Result<Vec<Piece>, String> {
     Ok(pieces)
 }
 
+/// A width or precision; absurd ones are capped so that a control string cannot make
+/// formatting allocate without bound.
 fn number(digits: &str) -> usize {
-    digits.parse().unwrap_or(0)
+    const MAX: usize = 4096;
+    if digits.is_empty() {
+        return 0;
+    }
+    digits.parse::<usize>().map_or(MAX, |n| n.min(MAX))
 }
 
 fn format(env: &mut Environment, args: &Args) -> Eval {
@@ -438,6 +444,12 @@ mod tests {
         assert_eq!(one("%g", Value::Float(-0.0)), "-0");
         assert_eq!(one("%.0f", Value::Float(2.5)), "2");
         assert_eq!(one("%#.0f", Value::Float(2.0)), "2.");
+    }
+
+    #[test]
+    fn huge_widths_are_capped() {
+        assert_eq!(one("%99999999999999999999d", Value::Integer(1)).len(), 4096);
+        assert_eq!(one("%.f", Value::Float(1.5)), "2");
     }
 
     #[test]
