@@ -87,9 +87,13 @@ impl Router {
         }
     }
 
-    /// Writes to an open file of that logical name, else to the output (and the dribble).
+    /// Writes to the output (and the dribble); a name that is not the console's may be a
+    /// file opened by `open` (the console's router comes first, as in CLIPS).
     pub fn write(&mut self, logical_name: &str, text: &str) {
-        if text.is_empty() || self.files.write(logical_name, text) {
+        if text.is_empty() {
+            return;
+        }
+        if !is_output_name(logical_name) && self.files.write(logical_name, text) {
             return;
         }
         self.files.dribble(text);

@@ -4,7 +4,7 @@
 //! An opened file is a logical name of its own (`printout`, `format` and the readers take
 //! it); `t` and `stdin` read the process's standard input.
 
-use crate::io::{logical_name, output_name, unrecognized, NAME_TYPES};
+use crate::io::{illegal_name, logical_name, output_name, unrecognized, NAME_TYPES};
 use crate::multifield::{read_fields, report_open_string};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
@@ -99,7 +99,13 @@ fn name_of(env: &mut Environment, args: &Args, i: usize) -> Eval<String> {
 fn open(env: &mut Environment, args: &Args) -> Eval {
     let path = file_name(env, args, 0)?.to_string();
     let name = name_of(env, args, 1)?;
-    if env.files().is_open(&name) {
+    // `t` stands for no name here; the standard streams' names and open files' are in use.
+    if name == "t" {
+        return Err(illegal_name(env, "open"));
+    }
+    if matches!(name.as_str(), "stdout" | "stdin" | "stderr" | "stdwrn")
+        || env.files().is_open(&name)
+    {
         return Err(env.error(
             ErrorId::new("IOFUN", 2),
             format!("Logical name '{name}' already in use."),
@@ -121,6 +127,9 @@ fn close(env: &mut Environment, args: &Args) -> Eval {
         return Ok(Value::boolean(env.files().close_all()));
     }
     let name = name_of(env, args, 0)?;
+    if name == "t" {
+        return Err(illegal_name(env, "close"));
+    }
     Ok(Value::boolean(env.files().close(&name)))
 }
 
