@@ -4,7 +4,7 @@
 //! An opened file is a logical name of its own (`printout`, `format` and the readers take
 //! it); `t` and `stdin` read the process's standard input.
 
-use crate::io::{logical_name, output_name, unrecognized};
+use crate::io::{illegal_name, logical_name, output_name, unrecognized, NAME_TYPES};
 use crate::multifield::{read_fields, report_open_string};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
@@ -12,7 +12,6 @@ use clipsx_runtime::files::valid_mode;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 const NAME: Types = Types::NUMBER.or(Types::LEXEME).or(Types::INSTANCE_NAME);
-const NAME_TYPES: &str = "integer, float, symbol, string, or instance name";
 
 pub fn install(r: &mut Registry) {
     r.strict_typed(
@@ -100,7 +99,13 @@ fn name_of(env: &mut Environment, args: &Args, i: usize) -> Eval<String> {
 fn open(env: &mut Environment, args: &Args) -> Eval {
     let path = file_name(env, args, 0)?.to_string();
     let name = name_of(env, args, 1)?;
-    if env.files().is_open(&name) {
+    // `t` stands for no name here; the standard streams' names and open files' are in use.
+    if name == "t" {
+        return Err(illegal_name(env, "open"));
+    }
+    if matches!(name.as_str(), "stdout" | "stdin" | "stderr" | "stdwrn")
+        || env.files().is_open(&name)
+    {
         return Err(env.error(
             ErrorId::new("IOFUN", 2),
             format!("Logical name '{name}' already in use."),
@@ -122,6 +127,9 @@ fn close(env: &mut Environment, args: &Args) -> Eval {
         return Ok(Value::boolean(env.files().close_all()));
     }
     let name = name_of(env, args, 0)?;
+    if name == "t" {
+        return Err(illegal_name(env, "close"));
+    }
     Ok(Value::boolean(env.files().close(&name)))
 }
 
@@ -156,6 +164,7 @@ fn read_with(env: &mut Environment, args: &Args, reader: Reader) -> Eval {
             Some(line) => Value::string(&line),
             None => Value::symbol("EOF"),
         },
+        Reader::Field if clipsx_runtime::files::is_stdin(&name) => read_stdin_field(env, &name),
         Reader::Field => read_field(env, &name).0,
         // A field the end of the file cuts off reads as EOF, as in CLIPS. (CLIPS 6.4 also
         // returns FALSE for every read-number after its first number; we do not.)
@@ -184,6 +193,23 @@ fn read_line(env: &mut Environment, name: &str) -> Option<String> {
         }
     }
     Some(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// `read` from standard input, as CLIPS reads it: a whole line is read and its first field
+/// kept (the rest of the line is dropped); blank lines are skipped; EOF at the end.
+fn read_stdin_field(env: &mut Environment, name: &str) -> Value {
+    loop {
+        let Some(line) = read_line(env, name) else {
+            return Value::symbol("EOF");
+        };
+        let (fields, open_string) = read_fields(&line);
+        if open_string {
+            report_open_string(env);
+        }
+        if let Some(first) = fields.into_iter().next() {
+            return first;
+        }
+    }
 }
 
 /// True for the characters that end a symbol or number in CLIPS's scanner.
@@ -240,7 +266,7 @@ fn read_field(env: &mut Environment, name: &str) -> (Value, bool) {
                     at_end = true;
                     break;
                 }
-                Some(c) if delimiter(c) || (c == b'<' && text.len() > 1) => {
+                Some(c) if delimiter(c) || c == b'<' => {
                     files.ungetc(name, c);
                     break;
                 }
@@ -304,4 +330,75 @@ fn dribble_on(env: &mut Environment, args: &Args) -> Eval {
         format!("Function 'dribble-on' was unable to open file '{path}'."),
     );
     Ok(Value::boolean(false))
+}
+
+#[cfg(test)]
+mod tests {
+    use clipsx_runtime::router::SharedCapture;
+    use clipsx_runtime::Value;
+
+    fn temp(name: &str) -> String {
+        let dir = std::env::temp_dir();
+        let path = dir.join(format!("clipsx-files-{}-{name}", std::process::id()));
+        path.to_string_lossy().into_owned()
+    }
+
+    fn env() -> (clipsx_runtime::Environment, SharedCapture) {
+        let mut env = crate::environment();
+        let out = SharedCapture::default();
+        env.set_output(Box::new(out.clone()));
+        (env, out)
+    }
+
+    #[test]
+    fn the_dribble_file_gets_console_output_and_errors_but_not_file_output() {
+        let (mut env, out) = env();
+        let dribble = temp("dribble");
+        let data = temp("data");
+        let on = format!("(dribble-on \"{dribble}\")");
+        assert_eq!(env.eval_str(&on), Some(Value::boolean(true)));
+        env.eval_str("(printout t \"seen\" crlf)");
+        env.eval_str(&format!("(open \"{data}\" f \"w\")"));
+        env.eval_str("(printout f \"in the file only\" crlf)");
+        env.eval_str("(close f)");
+        env.eval_str("(nth$ 1 1)");
+        assert_eq!(env.eval_str("(dribble-off)"), Some(Value::boolean(true)));
+        env.eval_str("(printout t \"after\" crlf)");
+        let text = std::fs::read_to_string(&dribble).unwrap_or_default();
+        let _ = std::fs::remove_file(&dribble);
+        let _ = std::fs::remove_file(&data);
+        assert!(text.starts_with("seen\n"), "{text:?}");
+        assert!(text.contains("[ARGACCES2]"), "{text:?}");
+        assert!(!text.contains("in the file only") && !text.contains("after"));
+        assert!(out.take().contains("after"));
+    }
+
+    #[test]
+    fn a_file_opened_for_update_reads_what_was_written() {
+        let (mut env, _) = env();
+        let path = temp("update");
+        env.eval_str(&format!("(open \"{path}\" f \"w+\")"));
+        env.eval_str("(printout f \"x\")");
+        env.eval_str("(close f)");
+        env.eval_str(&format!("(open \"{path}\" f \"r+\")"));
+        assert_eq!(env.eval_str("(read f)"), Some(Value::symbol("x")));
+        assert_eq!(env.eval_str("(read f)"), Some(Value::symbol("EOF")));
+        env.eval_str("(close)");
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn read_number_reads_a_number_false_or_eof() {
+        let (mut env, _) = env();
+        let path = temp("numbers");
+        let _ = std::fs::write(&path, "1.5 x 7\n3");
+        env.eval_str(&format!("(open \"{path}\" n)"));
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::Float(1.5)));
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::boolean(false)));
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::Integer(7)));
+        // A field cut off by the end of the file is EOF, as in CLIPS.
+        assert_eq!(env.eval_str("(read-number n)"), Some(Value::symbol("EOF")));
+        env.eval_str("(close n)");
+        let _ = std::fs::remove_file(&path);
+    }
 }

@@ -11,6 +11,7 @@ mod console;
 mod constructs;
 mod control;
 mod eval_build;
+mod fact_files;
 mod facts;
 mod files;
 mod format;
@@ -33,6 +34,7 @@ pub fn install(env: &mut Environment) {
     let registry = env.functions_mut();
     control::install(registry);
     facts::install(registry);
+    fact_files::install(registry);
     facts::install_agenda(registry);
     io::install(registry);
     format::install(registry);
