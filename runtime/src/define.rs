@@ -77,7 +77,7 @@ impl Environment {
                         Some(_) => return Err(DefineFailed),
                         None => {
                             let diag = Diagnostic::error(
-                                Some(ErrorId::new("CLIPSX", 7)),
+                                Some(ErrorId::CLIPSX_NO_LIBRARY_LOADER),
                                 "No library loader: install the clipsx function library.",
                                 library.span,
                             );
@@ -90,7 +90,7 @@ impl Environment {
             ConstructKind::Cool(_) => {
                 let keyword = construct_keyword(&pretty);
                 let diag = Diagnostic::error(
-                    Some(ErrorId::new("CLIPSX", 2)),
+                    Some(ErrorId::CLIPSX_COOL),
                     format!("The {keyword} construct is read but not supported yet."),
                     construct.span,
                 );

@@ -31,7 +31,7 @@ impl Environment {
             Ok(p) => p,
             Err(Unsupported(what)) => {
                 let diag = Diagnostic::error(
-                    Some(ErrorId::new("CLIPSX", 6)),
+                    Some(ErrorId::CLIPSX_UNSUPPORTED_RULE),
                     format!("Rule '{name}' uses {what}, which the matcher does not support yet."),
                     rule.name.span,
                 );

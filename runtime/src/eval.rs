@@ -66,7 +66,7 @@ impl Environment {
         if let Some(limit) = self.step_limit {
             if self.steps > limit {
                 return Err(self.error(
-                    ErrorId::new("CLIPSX", 4),
+                    ErrorId::CLIPSX_STEP_LIMIT,
                     format!("Evaluation stopped after {limit} steps (the host's step limit)."),
                 ));
             }
@@ -150,7 +150,7 @@ impl Environment {
         let Some(id) = self.functions.lookup(name) else {
             if self.generic_key(name).is_some() {
                 return Err(self.error(
-                    ErrorId::new("CLIPSX", 3),
+                    ErrorId::CLIPSX_GENERIC_CALL,
                     format!("Generic function '{name}' is defined, but method dispatch is not implemented yet."),
                 ));
             }
@@ -251,7 +251,7 @@ impl Environment {
     pub fn call_deffunction(&mut self, name: &str, def: &Deffunction, values: Vec<Value>) -> Eval {
         if self.call_depth >= MAX_CALL_DEPTH {
             return Err(self.error(
-                ErrorId::new("CLIPSX", 1),
+                ErrorId::CLIPSX_CALL_DEPTH,
                 format!("Deffunction calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
             ));
         }

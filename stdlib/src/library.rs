@@ -49,7 +49,7 @@ fn require(env: &mut Environment, args: &Args) -> Eval {
     let Some(library) = LIBRARIES.iter().find(|l| l.name == name) else {
         let known: Vec<&str> = library_names().collect();
         return Err(env.error(
-            ErrorId::new("CLIPSX", 8),
+            ErrorId::CLIPSX_UNKNOWN_LIBRARY,
             format!(
                 "There is no library called '{name}' (clipsx ships: {}).",
                 known.join(", ")

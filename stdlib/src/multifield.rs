@@ -505,7 +505,7 @@ impl Sorter {
             }
             None => {
                 let message = format!("Function '{}' cannot be called by sort.", self.name);
-                Err(env.error(ErrorId::new("CLIPSX", 6), message))
+                Err(env.error(ErrorId::CLIPSX_SORT_FUNCTION, message))
             }
         }
     }

@@ -31,6 +31,29 @@ impl ErrorId {
     pub const ARGACCES1: ErrorId = ErrorId::new("ARGACCES", 1);
     /// `Expected a '(', constant, or variable.` (a command that is not a form)
     pub const COMMLINE1: ErrorId = ErrorId::new("COMMLINE", 1);
+
+    // clipsx's own ids, for errors CLIPS has no id for. This is the one list of them, so
+    // that numbers never clash; a new one takes the next number.
+    /// Deffunction / method calls nested deeper than the evaluator's limit.
+    pub const CLIPSX_CALL_DEPTH: ErrorId = ErrorId::new("CLIPSX", 1);
+    /// A COOL construct (`defclass`, ...), which clipsx reads but does not run.
+    pub const CLIPSX_COOL: ErrorId = ErrorId::new("CLIPSX", 2);
+    /// A generic function called where only a builtin can be.
+    pub const CLIPSX_GENERIC_CALL: ErrorId = ErrorId::new("CLIPSX", 3);
+    /// The host's evaluation step limit was reached.
+    pub const CLIPSX_STEP_LIMIT: ErrorId = ErrorId::new("CLIPSX", 4);
+    /// A fact form that is not a call (assert's argument).
+    pub const CLIPSX_FACT_FORM: ErrorId = ErrorId::new("CLIPSX", 5);
+    /// A rule the matcher cannot compile.
+    pub const CLIPSX_UNSUPPORTED_RULE: ErrorId = ErrorId::new("CLIPSX", 6);
+    /// `(require ...)` with no library loader installed.
+    pub const CLIPSX_NO_LIBRARY_LOADER: ErrorId = ErrorId::new("CLIPSX", 7);
+    /// `(require NAME)` of a library clipsx does not ship.
+    pub const CLIPSX_UNKNOWN_LIBRARY: ErrorId = ErrorId::new("CLIPSX", 8);
+    /// `sort` given a function it cannot call.
+    pub const CLIPSX_SORT_FUNCTION: ErrorId = ErrorId::new("CLIPSX", 9);
+    /// Execution stopped by an interrupt (Ctrl-C, or the host's interrupt handle).
+    pub const CLIPSX_INTERRUPTED: ErrorId = ErrorId::new("CLIPSX", 10);
 }
 
 impl fmt::Display for ErrorId {

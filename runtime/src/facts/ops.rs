@@ -296,7 +296,7 @@ impl Environment {
     ) -> Eval<(TemplateId, Vec<Value>)> {
         let ExprKind::Call(call) = &form.kind else {
             return Err(self.error(
-                ErrorId::new("CLIPSX", 5),
+                ErrorId::CLIPSX_FACT_FORM,
                 "A fact must be written as (relation ...).",
             ));
         };
