@@ -139,7 +139,7 @@ impl Environment {
             let Some(module) = self.next_focus_with_activations() else {
                 break;
             };
-            if limit.is_some_and(|l| l >= 0 && fired >= l) {
+            if limit.is_some_and(|l| l >= 0 && fired >= l) || self.interrupted() {
                 break;
             }
             let Some(activation) = self.matcher.agenda.pop(module) else {

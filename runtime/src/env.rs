@@ -184,6 +184,8 @@ pub struct Environment {
     /// Evaluation steps taken so far, and the most a host allows (`None`: no limit).
     pub(crate) steps: u64,
     pub(crate) step_limit: Option<u64>,
+    /// Set from another thread to stop `run` and evaluation (`interrupt.rs`).
+    pub(crate) interrupt: crate::interrupt::InterruptHandle,
 }
 
 impl Environment {
@@ -214,6 +216,7 @@ impl Environment {
             exit_code: None,
             steps: 0,
             step_limit: None,
+            interrupt: Default::default(),
         }
     }
 

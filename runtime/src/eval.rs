@@ -63,6 +63,9 @@ impl Frame {
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
         self.steps += 1;
+        if self.interrupted() {
+            return Err(Unwind::Error);
+        }
         if let Some(limit) = self.step_limit {
             if self.steps > limit {
                 return Err(self.error(

@@ -94,7 +94,7 @@ impl Environment {
                 self.write("stdout", &file.text()[range.clone()]);
             }
             self.run_command(&file, range, mode == BatchMode::Echo);
-            if self.exit_code.is_some() {
+            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
                 return;
             }
         }
