@@ -186,6 +186,8 @@ pub struct Environment {
     pub(crate) step_limit: Option<u64>,
     /// The `set-fact-duplication`-style switches.
     pub settings: crate::settings::Settings,
+    /// Set from another thread to stop `run` and evaluation (`interrupt.rs`).
+    pub(crate) interrupt: crate::interrupt::InterruptHandle,
 }
 
 impl Environment {
@@ -217,6 +219,7 @@ impl Environment {
             steps: 0,
             step_limit: None,
             settings: Default::default(),
+            interrupt: Default::default(),
         }
     }
 
