@@ -25,7 +25,8 @@
   ?*SALIENCE-GOAL-SELECT* = -500
   ?*SALIENCE-GOAL-UNEXPANDED* = -5000
   ; Which selector goal-select-next asks: the deffunction goal-select-<name>.
-  ; clipsx run --selector NAME sets it; priority and random are provided here.
+  ; clipsx run --selector NAME sets it; priority (also called central) and random are
+  ; provided here.
   ?*GOAL-SELECTOR* = priority
   ; TRUE: one root goal at a time (a single-robot agent); FALSE: select again as soon as
   ; the last selected goal is dispatched.
@@ -207,6 +208,10 @@
       (bind ?best ?id)
       (bind ?best-priority ?p)))
   ?best)
+
+(deffunction goal-select-central (?candidates)
+  "The central agent's choice: the priority selector (the name RCLL and RL tables use)."
+  (goal-select-priority ?candidates))
 
 (deffunction goal-select-random (?candidates)
   "A candidate drawn uniformly with (random)."

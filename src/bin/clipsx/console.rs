@@ -89,14 +89,14 @@ pub fn run_files(files: &[String], options: &RunOptions) -> ExitCode {
             eprintln!("clipsx: --selector needs a goal-reasoning domain (one that does (require goal-reasoning))");
             return ExitCode::FAILURE;
         }
-        let known = matches!(selector, "priority" | "random")
+        let known = matches!(selector, "priority" | "central" | "random")
             || env
                 .visible_deffunction(&format!("goal-select-{selector}"))
                 .is_some();
         if !known {
             env.flush();
             eprintln!(
-                "clipsx: unknown selector {selector}: the selectors are priority, random, and NAME for a deffunction goal-select-NAME"
+                "clipsx: unknown selector {selector}: the selectors are priority (or central), random, and NAME for a deffunction goal-select-NAME"
             );
             return ExitCode::FAILURE;
         }
