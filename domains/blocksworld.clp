@@ -7,7 +7,12 @@
 ;;; precondition decides the goal's executability and whose effects change the world.
 ;;; A TowerC1 scores 2 in 2 s, a TowerC2 scores 6 in 5 s, and the episode ends after 8 s
 ;;; of (virtual) time or when no goal is executable: which goals are chosen, in which order,
-;;; decides the score. Run with --selector priority (default) or random.
+;;; decides the score. Run with --selector priority (default), random, or rl with a trained
+;;; policy (clipsx run domains/blocksworld.clp --selector rl --policy policies/blocksworld).
+;;; For RL goal selection (stdlib/clp/rl.clp) the domain declares its action space (both
+;;; tower classes, no block twice), a time feature beside the default predicate features,
+;;; reports each tower's points with (rl-reward) and ends the episode with (rl-episode-end):
+;;; clipsx spaces domains/blocksworld.clp prints the spaces.
 ;;; Written on the clipsx goal-reasoning library; no Rust.
 
 (require goal-reasoning)
@@ -34,6 +39,21 @@
 
   (domain-operator (name stack-2) (param-names upper lower))
   (domain-operator (name stack-3) (param-names top middle bottom))
+
+  ; The blocks exist from the reset on (the spaces are built from them); where they start
+  ; is drawn by bw-initial-state.
+  (domain-object (name A) (type block))
+  (domain-object (name B) (type block))
+  (domain-object (name C) (type block))
+  (domain-object (name D) (type block))
+  (domain-object (name E) (type block))
+  (bw-setup)
+
+  ; The RL spaces: the default predicate features (on, ontable, clear over the blocks),
+  ; the time spent, and one action per tower goal.
+  (rl-numeric-feature (name time) (template clock) (slot now) (min 0.0) (max 8.0))
+  (rl-action-class (class TowerC1) (distinct-values TRUE))
+  (rl-action-class (class TowerC2) (distinct-values TRUE))
 
   (bw-score))
 
@@ -95,11 +115,11 @@
 
 (defrule bw-initial-state
   (declare (salience 9000))
-  (not (domain-object (type block)))
+  ?setup <- (bw-setup)
   =>
+  (retract ?setup)
   (bind ?below nil)
   (foreach ?b (bw-shuffle ?*BW-BLOCKS*)
-    (assert (domain-object (name ?b) (type block)))
     (if (and (neq ?below nil) (= (random 1 3) 1))
      then (assert (domain-fact (name on) (param-values ?b ?below)))
           (do-for-fact ((?f domain-fact))
@@ -117,6 +137,7 @@
 (defrule bw-formulate-goals
   (declare (salience 8000))
   (domain-object (type block))
+  (not (bw-setup))
   (not (goal))
   (not (bw-episode-over))
   =>
@@ -157,7 +178,9 @@
   ?s <- (bw-score (points ?p))
   =>
   (assert (bw-scored ?id))
-  (modify ?s (points (+ ?p (if (eq ?class TowerC2) then 6 else 2)))))
+  (bind ?points (if (eq ?class TowerC2) then 6 else 2))
+  (rl-reward ?points)
+  (modify ?s (points (+ ?p ?points))))
 
 ;;; The end of the episode.
 
@@ -183,4 +206,4 @@
   (bw-score (points ?p))
   =>
   (printout t "[bw] episode over at t=" (clock-now) " (" ?why "): score " ?p crlf)
-  (halt))
+  (rl-episode-end))

@@ -38,6 +38,7 @@
 //! function library. An environment is `Send`: many can run on many threads.
 
 pub use clipsx_lang as lang;
+pub use clipsx_rl as rl;
 pub use clipsx_runtime as runtime;
 pub use clipsx_stdlib as stdlib;
 

@@ -195,13 +195,17 @@ fn domain(name: &str) -> String {
 #[test]
 fn run_plays_blocksworld_with_the_priority_selector_by_default() {
     let dir = workspace("bw-priority", &[]);
-    let out = clipsx(&["run", &domain("blocksworld.clp")], &dir, "");
+    let out = clipsx(
+        &["run", &domain("blocksworld.clp"), "--seed", "1"],
+        &dir,
+        "",
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
-    // The priority selector builds the 6-point tower first, then a 2-point one, in 7 of the
-    // 8 seconds of budget.
+    // From seed 1's all-on-table start, the priority selector builds the 6-point tower
+    // first, then a 2-point one, in 7 of the 8 seconds of budget.
     assert!(
-        stdout.contains("[goal] t=0.0 SELECTED TOWER-C2-A-C-D"),
+        stdout.contains("[goal] t=0.0 SELECTED TOWER-C2-A-B-C"),
         "{stdout}"
     );
     assert!(
@@ -250,4 +254,64 @@ fn run_refuses_an_unknown_selector_and_a_domain_without_goals() {
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("needs a goal-reasoning domain"));
     assert_eq!(text(&out.stdout), "");
+}
+
+#[test]
+fn spaces_prints_blocksworlds_features_actions_and_hash() {
+    let dir = workspace("bw-spaces", &[]);
+    let out = clipsx(&["spaces", &domain("blocksworld.clp")], &dir, "");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.starts_with("schema hash 9931b957ad82992f\n"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("observation: 36 features (35 predicate groundings, 1 numeric)"));
+    assert!(stdout.contains("     6 on(A#B)\n"), "{stdout}");
+    assert!(stdout.contains("    35 time\n"), "{stdout}");
+    assert!(stdout.contains("actions: 80\n"), "{stdout}");
+    assert!(
+        stdout.contains("     0 TowerC1#upper#A#lower#B\n"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.ends_with("    79 TowerC2#top#E#middle#D#bottom#C\n"),
+        "{stdout}"
+    );
+    // A file that is not a goal-reasoning domain has no spaces.
+    let dir = workspace(
+        "plain-spaces",
+        &[("plain.clp", "(defrule r => (printout t hi crlf))\n")],
+    );
+    let out = clipsx(&["spaces", "plain.clp"], &dir, "");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("cannot be built"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn run_with_the_rl_selector_needs_a_fitting_policy() {
+    let dir = workspace("bw-rl-policy", &[("bad.json", "{not json")]);
+    let bw = domain("blocksworld.clp");
+    let out = clipsx(&["run", &bw, "--selector", "rl"], &dir, "");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("needs --policy"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = clipsx(
+        &["run", &bw, "--selector", "rl", "--policy", "bad.json"],
+        &dir,
+        "",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("not valid JSON"),
+        "{}",
+        text(&out.stderr)
+    );
 }

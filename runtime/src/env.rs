@@ -188,7 +188,16 @@ pub struct Environment {
     pub settings: crate::settings::Settings,
     /// Set from another thread to stop `run` and evaluation (`interrupt.rs`).
     pub(crate) interrupt: crate::interrupt::InterruptHandle,
+    /// State that a host crate keeps per environment (e.g. the RL selector), by type.
+    pub(crate) extensions: Extensions,
+    /// How many times `(reset)` ran: a host's per-episode state is stale when it changes.
+    pub(crate) resets: u64,
 }
+
+/// A map from a type to one value of it: per-environment state of crates built on the
+/// runtime (they cannot add fields to [`Environment`]).
+#[derive(Default)]
+pub struct Extensions(rustc_hash::FxHashMap<std::any::TypeId, Box<dyn std::any::Any + Send>>);
 
 impl Environment {
     /// An environment with no functions at all, writing to the process's streams. Install a
@@ -220,7 +229,35 @@ impl Environment {
             step_limit: None,
             settings: Default::default(),
             interrupt: Default::default(),
+            extensions: Extensions::default(),
+            resets: 0,
         }
+    }
+
+    /// This environment's value of type `T`, made with `T::default()` on first use.
+    pub fn extension_mut<T: std::any::Any + Send + Default>(&mut self) -> &mut T {
+        self.extensions
+            .0
+            .entry(std::any::TypeId::of::<T>())
+            .or_insert_with(|| Box::new(T::default()))
+            .downcast_mut::<T>()
+            .expect("the map holds a T under T's TypeId")
+    }
+
+    /// Removes this environment's `T` (to use it while borrowing the environment); put it
+    /// back with [`Environment::put_extension`].
+    pub fn take_extension<T: std::any::Any + Send>(&mut self) -> Option<Box<T>> {
+        let b = self.extensions.0.remove(&std::any::TypeId::of::<T>())?;
+        b.downcast::<T>().ok()
+    }
+
+    pub fn put_extension<T: std::any::Any + Send>(&mut self, value: Box<T>) {
+        self.extensions.0.insert(std::any::TypeId::of::<T>(), value);
+    }
+
+    /// How many times `(reset)` has run in this environment.
+    pub fn reset_count(&self) -> u64 {
+        self.resets
     }
 
     /// Registers a Rust closure as the CLIPS function `name`. Calls are checked against

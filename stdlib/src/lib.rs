@@ -52,6 +52,7 @@ pub fn install(env: &mut Environment) {
     constructs::install(registry);
     modules::install(registry);
     library::install(registry);
+    clipsx_rl::install(registry);
 }
 
 /// A new environment with the whole function library, writing to the process's streams.

@@ -24,6 +24,7 @@ const LIBRARIES: &[Library] = &[Library {
         ("goals.clp", include_str!("../clp/goals.clp")),
         ("plans.clp", include_str!("../clp/plans.clp")),
         ("goal-trees.clp", include_str!("../clp/goal-trees.clp")),
+        ("rl.clp", include_str!("../clp/rl.clp")),
     ],
 }];
 

@@ -54,6 +54,14 @@ impl ErrorId {
     pub const CLIPSX_SORT_FUNCTION: ErrorId = ErrorId::new("CLIPSX", 9);
     /// Execution stopped by an interrupt (Ctrl-C, or the host's interrupt handle).
     pub const CLIPSX_INTERRUPTED: ErrorId = ErrorId::new("CLIPSX", 10);
+    /// RL: the domain's space declarations are wrong (unknown predicate, type, class, range).
+    pub const CLIPSX_RL_SPACES: ErrorId = ErrorId::new("CLIPSX", 20);
+    /// RL: `(rl-select-goal)` has no selector to ask (no policy loaded, not training).
+    pub const CLIPSX_RL_NO_SELECTOR: ErrorId = ErrorId::new("CLIPSX", 21);
+    /// RL: a policy file cannot be read, is corrupt, or does not fit the domain's spaces.
+    pub const CLIPSX_RL_POLICY: ErrorId = ErrorId::new("CLIPSX", 22);
+    /// RL: a bad argument to an rl- function (e.g. a reward that is not finite).
+    pub const CLIPSX_RL_ARGUMENT: ErrorId = ErrorId::new("CLIPSX", 23);
 }
 
 impl fmt::Display for ErrorId {

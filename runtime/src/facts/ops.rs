@@ -224,6 +224,7 @@ impl Environment {
     /// `set-reset-globals` is off), the deffacts
     /// asserted again in definition order; fact indices start at 1 again.
     pub fn reset(&mut self) {
+        self.resets += 1;
         self.restart_focus();
         self.unprime_roots();
         let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();

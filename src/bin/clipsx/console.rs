@@ -36,7 +36,7 @@ pub fn compat_flags(args: &[String]) -> Option<Vec<Action>> {
     Some(actions)
 }
 
-fn environment() -> Environment {
+pub fn environment() -> Environment {
     clipsx_stdlib::environment()
 }
 
@@ -67,6 +67,8 @@ pub struct RunOptions<'a> {
     /// `?*GOAL-SELECTOR*` of the goal-reasoning library.
     pub selector: Option<&'a str>,
     pub seed: Option<i64>,
+    /// The policy `--selector rl` follows (`policies/NAME`, `.json` or `.safetensors`).
+    pub policy: Option<&'a str>,
 }
 
 pub fn run_files(files: &[String], options: &RunOptions) -> ExitCode {
@@ -101,6 +103,25 @@ pub fn run_files(files: &[String], options: &RunOptions) -> ExitCode {
             return ExitCode::FAILURE;
         }
         env.set_global("GOAL-SELECTOR", clipsx_runtime::Value::symbol(selector));
+        if selector == "rl" {
+            let Some(path) = options.policy else {
+                env.flush();
+                eprintln!(
+                    "clipsx: --selector rl needs --policy FILE (a policy trained by clipsx train)"
+                );
+                return ExitCode::FAILURE;
+            };
+            if let Err(e) = crate::rl::use_policy(&mut env, path) {
+                env.flush();
+                eprintln!("clipsx: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    if options.policy.is_some() && options.selector != Some("rl") {
+        env.flush();
+        eprintln!("clipsx: --policy goes with --selector rl");
+        return ExitCode::FAILURE;
     }
     if let Some(seed) = options.seed {
         env.rand = clipsx_runtime::random::CRand::new(seed as u32);

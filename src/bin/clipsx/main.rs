@@ -3,6 +3,7 @@
 
 mod check;
 mod console;
+mod rl;
 
 use clap::{Parser as ClapParser, Subcommand};
 use std::process::ExitCode;
@@ -11,6 +12,7 @@ const EXAMPLES: &str = "\
 Examples:
   clipsx run rules.clp                 load rules.clp, reset and run
   clipsx run domains/blocksworld.clp --selector random --seed 3
+  clipsx spaces domains/blocksworld.clp   print the RL observation and action spaces
   clipsx check src/*.clp               report every syntax error, exit 1 if any
   clipsx check --load a.clp b.clp      load the files in order, report what load reports
   clipsx -f2 script.clp                run a batch file silently, as `clips -f2` does
@@ -42,6 +44,15 @@ enum Command {
         /// Seed the random number generator after the reset, as `(seed N)` does.
         #[arg(long, value_name = "N")]
         seed: Option<i64>,
+        /// With --selector rl: the policy to follow (policies/NAME, its .json or .safetensors).
+        #[arg(long, value_name = "FILE")]
+        policy: Option<String>,
+    },
+    /// Print a goal-reasoning domain's RL spaces: every feature and action name, sizes and
+    /// the schema hash (computed after loading and (reset)).
+    Spaces {
+        #[arg(required = true)]
+        files: Vec<String>,
     },
     /// Read the files and report every syntax error with its location.
     Check {
@@ -67,13 +78,16 @@ fn main() -> ExitCode {
             files,
             selector,
             seed,
+            policy,
         }) => console::run_files(
             &files,
             &console::RunOptions {
                 selector: selector.as_deref(),
                 seed,
+                policy: policy.as_deref(),
             },
         ),
+        Some(Command::Spaces { files }) => rl::spaces(&files),
         Some(Command::Check { load, files }) => {
             if load {
                 check::check_loaded(&files)

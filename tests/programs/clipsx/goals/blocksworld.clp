@@ -1,5 +1,5 @@
-; The shipped Blocksworld domain, played by the priority selector from the all-on-table
-; start, then by the random selector on a seeded random start.
+; The shipped Blocksworld domain, played by the priority selector from the unseeded
+; start (some blocks stacked), then by the random selector on a seeded random start.
 (load* "../../../../domains/blocksworld.clp")
 (reset)
 (run)

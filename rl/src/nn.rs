@@ -1,0 +1,338 @@
+//! The network: linear layers with Tanh between them (PyTorch's layout: a weight is
+//! `[out, in]`, row-major), forward and backward over a batch, and the masked categorical
+//! distribution of sb3-contrib (`where(mask, logits, -1e8)`; entropy over legal actions).
+
+use crate::rng::Rng;
+
+/// The logit given to an illegal action, as sb3-contrib's `MaskableCategorical`.
+pub const MASK_FILL: f32 = -1e8;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Linear {
+    pub n_in: usize,
+    pub n_out: usize,
+    /// `[n_out, n_in]`, row-major.
+    pub w: Vec<f32>,
+    pub b: Vec<f32>,
+}
+
+/// The dot product, eight lanes at a time (so the compiler vectorises it).
+#[inline]
+pub fn dot(a: &[f32], b: &[f32]) -> f32 {
+    let mut acc = [0.0f32; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
+#[inline]
+fn axpy(y: &mut [f32], a: f32, x: &[f32]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y += a * x;
+    }
+}
+
+impl Linear {
+    pub fn zeros(n_in: usize, n_out: usize) -> Linear {
+        Linear {
+            n_in,
+            n_out,
+            w: vec![0.0; n_in * n_out],
+            b: vec![0.0; n_out],
+        }
+    }
+
+    /// Orthogonal weights with `gain` (as `torch.nn.init.orthogonal_`), zero bias.
+    pub fn orthogonal(n_in: usize, n_out: usize, gain: f32, rng: &mut Rng) -> Linear {
+        let mut l = Linear::zeros(n_in, n_out);
+        l.w = orthogonal(n_out, n_in, gain, rng);
+        l
+    }
+
+    /// `y = W x + b` for one input.
+    pub fn forward(&self, x: &[f32], y: &mut [f32]) {
+        for o in 0..self.n_out {
+            y[o] = self.b[o] + dot(&self.w[o * self.n_in..(o + 1) * self.n_in], x);
+        }
+    }
+
+    pub fn params(&self) -> usize {
+        self.w.len() + self.b.len()
+    }
+}
+
+/// A rows × cols matrix with orthonormal rows (or columns, whichever are fewer), times gain:
+/// Gram–Schmidt of a Gaussian matrix, as the QR that torch uses (up to the signs, which torch
+/// also fixes to make the factor unique).
+pub fn orthogonal(rows: usize, cols: usize, gain: f32, rng: &mut Rng) -> Vec<f32> {
+    // Orthonormalise the longer side's vectors of length `short`... work on the transpose
+    // when there are more rows than columns.
+    let (n, len, transpose) = if rows <= cols {
+        (rows, cols, false)
+    } else {
+        (cols, rows, true)
+    };
+    let mut q: Vec<Vec<f64>> = Vec::with_capacity(n);
+    while q.len() < n {
+        let mut v: Vec<f64> = (0..len).map(|_| rng.normal()).collect();
+        for u in &q {
+            let d: f64 = v.iter().zip(u).map(|(a, b)| a * b).sum();
+            for (a, b) in v.iter_mut().zip(u) {
+                *a -= d * b;
+            }
+        }
+        let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        if norm > 1e-8 {
+            v.iter_mut().for_each(|a| *a /= norm);
+            q.push(v);
+        }
+    }
+    let mut w = vec![0.0f32; rows * cols];
+    for (i, v) in q.iter().enumerate() {
+        for (j, x) in v.iter().enumerate() {
+            let (r, c) = if transpose { (j, i) } else { (i, j) };
+            w[r * cols + c] = (*x as f32) * gain;
+        }
+    }
+    w
+}
+
+/// Linear layers with Tanh after every one but the last (SB3's `policy_net` or `value_net`
+/// tower followed by `action_net` or `value_net`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mlp {
+    pub layers: Vec<Linear>,
+}
+
+/// The activations of a batch through an [`Mlp`], kept for the backward pass.
+#[derive(Default, Clone)]
+pub struct Trace {
+    /// `acts[0]` is the input; `acts[k]` the output of layer k-1 (after Tanh except the last).
+    pub acts: Vec<Vec<f32>>,
+    pub batch: usize,
+}
+
+impl Mlp {
+    pub fn n_in(&self) -> usize {
+        self.layers[0].n_in
+    }
+
+    pub fn n_out(&self) -> usize {
+        self.layers[self.layers.len() - 1].n_out
+    }
+
+    /// One input through the network; `scratch` avoids allocation.
+    pub fn forward_one(&self, x: &[f32], scratch: &mut [Vec<f32>; 2]) -> Vec<f32> {
+        let last = self.layers.len() - 1;
+        let [a, b] = scratch;
+        a.clear();
+        a.extend_from_slice(x);
+        for (k, l) in self.layers.iter().enumerate() {
+            b.clear();
+            b.resize(l.n_out, 0.0);
+            l.forward(a, b);
+            if k < last {
+                b.iter_mut().for_each(|v| *v = v.tanh());
+            }
+            std::mem::swap(a, b);
+        }
+        a.clone()
+    }
+
+    /// A batch (`batch` rows of `n_in`) through the network, keeping every activation.
+    pub fn forward(&self, x: &[f32], batch: usize, t: &mut Trace) {
+        let last = self.layers.len() - 1;
+        t.batch = batch;
+        t.acts.resize(self.layers.len() + 1, Vec::new());
+        t.acts[0].clear();
+        t.acts[0].extend_from_slice(x);
+        for (k, l) in self.layers.iter().enumerate() {
+            let (before, after) = t.acts.split_at_mut(k + 1);
+            let input = &before[k];
+            let out = &mut after[0];
+            out.clear();
+            out.resize(batch * l.n_out, 0.0);
+            for s in 0..batch {
+                let y = &mut out[s * l.n_out..(s + 1) * l.n_out];
+                l.forward(&input[s * l.n_in..(s + 1) * l.n_in], y);
+                if k < last {
+                    y.iter_mut().for_each(|v| *v = v.tanh());
+                }
+            }
+        }
+    }
+
+    /// The output of the last [`Mlp::forward`].
+    pub fn output<'t>(&self, t: &'t Trace) -> &'t [f32] {
+        &t.acts[self.layers.len()]
+    }
+
+    /// Adds the gradient of the loss into `grads` (one [`Linear`] of gradients per layer),
+    /// given d loss / d output (`batch` rows).
+    pub fn backward(&self, t: &Trace, d_out: &[f32], grads: &mut [Linear]) {
+        let mut g = d_out.to_vec();
+        let mut gin = Vec::new();
+        for k in (0..self.layers.len()).rev() {
+            let l = &self.layers[k];
+            let input = &t.acts[k];
+            let gl = &mut grads[k];
+            gin.clear();
+            gin.resize(t.batch * l.n_in, 0.0);
+            for s in 0..t.batch {
+                let gs = &g[s * l.n_out..(s + 1) * l.n_out];
+                let xs = &input[s * l.n_in..(s + 1) * l.n_in];
+                let gi = &mut gin[s * l.n_in..(s + 1) * l.n_in];
+                for o in 0..l.n_out {
+                    let go = gs[o];
+                    if go == 0.0 {
+                        continue;
+                    }
+                    gl.b[o] += go;
+                    axpy(&mut gl.w[o * l.n_in..(o + 1) * l.n_in], go, xs);
+                    if k > 0 {
+                        axpy(gi, go, &l.w[o * l.n_in..(o + 1) * l.n_in]);
+                    }
+                }
+            }
+            if k > 0 {
+                // Through the Tanh that produced this layer's input: d/dz = 1 - tanh².
+                for (gi, a) in gin.iter_mut().zip(input) {
+                    *gi *= 1.0 - a * a;
+                }
+                std::mem::swap(&mut g, &mut gin);
+            }
+        }
+    }
+
+    pub fn zeros_like(&self) -> Vec<Linear> {
+        self.layers
+            .iter()
+            .map(|l| Linear::zeros(l.n_in, l.n_out))
+            .collect()
+    }
+}
+
+/// The masked categorical distribution over one row of logits.
+pub struct Masked {
+    /// log-probabilities (masked actions get the log-probability of `MASK_FILL`, ≈ -1e8).
+    pub logp: Vec<f32>,
+    pub entropy: f32,
+}
+
+/// log-softmax of `where(mask, logits, -1e8)` and the entropy over legal actions.
+pub fn masked(logits: &[f32], mask: &[bool]) -> Masked {
+    let ml: Vec<f32> = logits
+        .iter()
+        .zip(mask)
+        .map(|(l, m)| if *m { *l } else { MASK_FILL })
+        .collect();
+    let max = ml.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
+    let sum: f32 = ml.iter().map(|l| (l - max).exp()).sum();
+    let lse = max + sum.ln();
+    let logp: Vec<f32> = ml.iter().map(|l| l - lse).collect();
+    let entropy = -logp
+        .iter()
+        .zip(mask)
+        .filter(|(_, m)| **m)
+        .map(|(lp, _)| lp.exp() * lp)
+        .sum::<f32>();
+    Masked { logp, entropy }
+}
+
+/// The legal action with the highest logit (the first among equals); None if none is legal.
+pub fn argmax_masked(logits: &[f32], mask: &[bool]) -> Option<usize> {
+    let mut best: Option<usize> = None;
+    for (i, (l, m)) in logits.iter().zip(mask).enumerate() {
+        if *m && best.is_none_or(|b| *l > logits[b]) {
+            best = Some(i);
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orthogonal_rows_are_orthonormal_times_gain() {
+        let mut rng = Rng::new(1);
+        for (r, c) in [(4, 9), (9, 4), (5, 5)] {
+            let w = orthogonal(r, c, 2.0, &mut rng);
+            let (n, len) = if r <= c { (r, c) } else { (c, r) };
+            for i in 0..n {
+                for j in 0..n {
+                    let d: f32 = (0..len)
+                        .map(|k| {
+                            let (a, b) = if r <= c {
+                                (w[i * c + k], w[j * c + k])
+                            } else {
+                                (w[k * c + i], w[k * c + j])
+                            };
+                            a * b
+                        })
+                        .sum();
+                    let want = if i == j { 4.0 } else { 0.0 };
+                    assert!((d - want).abs() < 1e-4, "{r}x{c} ({i},{j}) = {d}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn masked_distribution_ignores_illegal_actions() {
+        let m = masked(&[1.0, 5.0, 1.0], &[true, false, true]);
+        assert!((m.logp[0] - 0.5f32.ln()).abs() < 1e-6);
+        assert!(m.logp[1] < -1e7);
+        assert!((m.entropy - 2.0f32.ln()).abs() < 1e-6);
+        assert_eq!(
+            argmax_masked(&[1.0, 5.0, 2.0], &[true, false, true]),
+            Some(2)
+        );
+        assert_eq!(argmax_masked(&[1.0], &[false]), None);
+    }
+
+    /// The backward pass against finite differences.
+    #[test]
+    fn gradients_match_finite_differences() {
+        let mut rng = Rng::new(7);
+        let mlp = Mlp {
+            layers: vec![
+                Linear::orthogonal(3, 4, 1.0, &mut rng),
+                Linear::orthogonal(4, 2, 1.0, &mut rng),
+            ],
+        };
+        let x = [0.3f32, -0.2, 0.9, 0.1, 0.5, -0.7];
+        let loss = |m: &Mlp| {
+            let mut t = Trace::default();
+            m.forward(&x, 2, &mut t);
+            let o = m.output(&t);
+            (o[0] * 2.0 + o[1] * o[1] - o[2] + 3.0 * o[3]) as f64
+        };
+        let mut t = Trace::default();
+        mlp.forward(&x, 2, &mut t);
+        let o = mlp.output(&t).to_vec();
+        let d_out = [2.0, 2.0 * o[1], -1.0, 3.0];
+        let mut grads = mlp.zeros_like();
+        mlp.backward(&t, &d_out, &mut grads);
+        for k in 0..2 {
+            for i in 0..mlp.layers[k].w.len() {
+                let mut p = mlp.clone();
+                p.layers[k].w[i] += 1e-3;
+                let mut m = mlp.clone();
+                m.layers[k].w[i] -= 1e-3;
+                let fd = (loss(&p) - loss(&m)) / 2e-3;
+                assert!((fd - grads[k].w[i] as f64).abs() < 1e-2, "layer {k} w{i}");
+            }
+        }
+    }
+}

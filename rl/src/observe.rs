@@ -1,0 +1,161 @@
+//! The observation vector and the action mask, read from the current facts.
+
+use crate::facts::{fields, number, TemplateView};
+use crate::spaces::{NumericSource, Spaces};
+use clipsx_runtime::{Environment, Value};
+
+/// The templates the observation and the mask read, looked up once per episode.
+pub struct Observer {
+    domain_fact: Option<TemplateView>,
+    goal: Option<TemplateView>,
+    numeric: Vec<Option<TemplateView>>,
+    key: String,
+}
+
+const G_ID: usize = 0;
+const G_CLASS: usize = 1;
+const G_MODE: usize = 2;
+const G_EXEC: usize = 3;
+const G_PARENT: usize = 4;
+const G_PARAMS: usize = 5;
+
+/// What a decision sees: the features, which actions are legal, and the goal each legal
+/// action stands for.
+#[derive(Clone, Debug, Default)]
+pub struct Decision {
+    pub obs: Vec<f32>,
+    pub mask: Vec<bool>,
+    /// For each action, the id of the goal it selects (the first asserted of its goals).
+    pub goal: Vec<Option<Value>>,
+}
+
+impl Decision {
+    pub fn legal(&self) -> usize {
+        self.mask.iter().filter(|m| **m).count()
+    }
+}
+
+impl Observer {
+    pub fn new(env: &Environment, spaces: &Spaces) -> Observer {
+        Observer {
+            domain_fact: TemplateView::new(env, "domain-fact", &["name", "param-values"]),
+            goal: TemplateView::new(
+                env,
+                "goal",
+                &["id", "class", "mode", "is-executable", "parent", "params"],
+            ),
+            numeric: spaces
+                .numeric
+                .iter()
+                .map(|n| match &n.source {
+                    NumericSource::Slot { template, slot } => {
+                        TemplateView::new(env, template, &[slot.as_str()])
+                    }
+                    NumericSource::Global(_) => None,
+                })
+                .collect(),
+            key: String::new(),
+        }
+    }
+
+    /// Fills `d` for the current facts. `candidates`, when given, further limits the legal
+    /// goals to those ids.
+    pub fn observe(
+        &mut self,
+        env: &Environment,
+        spaces: &Spaces,
+        candidates: Option<&[Value]>,
+        d: &mut Decision,
+    ) {
+        d.obs.clear();
+        d.obs.resize(spaces.obs_dim(), 0.0);
+        d.mask.clear();
+        d.mask.resize(spaces.n_actions(), false);
+        d.goal.clear();
+        d.goal.resize(spaces.n_actions(), None);
+        let key = &mut self.key;
+        if let Some(v) = &self.domain_fact {
+            for f in v.facts(env) {
+                key.clear();
+                key.push_str(v.get(f, 0).lexeme().unwrap_or(""));
+                key.push('(');
+                for (i, x) in fields(v.get(f, 1)).iter().enumerate() {
+                    if i > 0 {
+                        key.push('#');
+                    }
+                    push_text(key, x);
+                }
+                key.push(')');
+                if let Some(i) = spaces.feature(key) {
+                    d.obs[i] = 1.0;
+                }
+            }
+        }
+        for (k, n) in spaces.numeric.iter().enumerate() {
+            let value = match &n.source {
+                NumericSource::Global(g) => env.global(g).and_then(number),
+                NumericSource::Slot { .. } => self.numeric[k]
+                    .as_ref()
+                    .and_then(|v| v.facts(env).next().map(|f| v.get(f, 0)))
+                    .and_then(number),
+            };
+            let x = value.map_or(0.0, |x| ((x - n.min) / (n.max - n.min)).clamp(0.0, 1.0));
+            d.obs[spaces.n_predicate + k] = x as f32;
+        }
+        let Some(v) = &self.goal else { return };
+        for f in v.facts(env) {
+            if v.get(f, G_MODE).lexeme() != Some("FORMULATED")
+                || v.get(f, G_EXEC).lexeme() != Some("TRUE")
+                || v.get(f, G_PARENT).lexeme() != Some("nil")
+            {
+                continue;
+            }
+            let id = v.get(f, G_ID);
+            if let Some(c) = candidates {
+                if !c.iter().any(|x| x.same(id)) {
+                    continue;
+                }
+            }
+            let Some(class) = spaces.class(v.get(f, G_CLASS).lexeme().unwrap_or("")) else {
+                continue;
+            };
+            let params = fields(v.get(f, G_PARAMS));
+            key.clear();
+            key.push_str(&class.class);
+            let mut complete = true;
+            for p in &class.params {
+                let value = params
+                    .chunks(2)
+                    .find(|kv| kv.len() == 2 && kv[0].lexeme() == Some(p.as_str()))
+                    .map(|kv| &kv[1]);
+                let Some(value) = value else {
+                    complete = false;
+                    break;
+                };
+                key.push('#');
+                key.push_str(p);
+                key.push('#');
+                push_text(key, value);
+            }
+            if !complete {
+                continue;
+            }
+            if let Some(a) = spaces.action(key) {
+                if !d.mask[a] {
+                    d.mask[a] = true;
+                    d.goal[a] = Some(id.clone());
+                }
+            }
+        }
+    }
+}
+
+fn push_text(key: &mut String, v: &Value) {
+    use std::fmt::Write;
+    match v.lexeme() {
+        Some(s) => key.push_str(s),
+        None => {
+            let _ = write!(key, "{}", v.display());
+        }
+    }
+}
