@@ -9,13 +9,17 @@
 //! ([`eval`]). The folder's README has a table of the modules.
 
 pub mod builtins;
+pub mod driver;
+pub mod eval;
 pub mod facts;
 pub mod nn;
 pub mod observe;
 pub mod policy;
+pub mod ppo;
 pub mod rng;
 pub mod select;
 pub mod spaces;
+pub mod train;
 
 pub use builtins::install;
 pub use policy::Policy;

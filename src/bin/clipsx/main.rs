@@ -13,6 +13,9 @@ Examples:
   clipsx run rules.clp                 load rules.clp, reset and run
   clipsx run domains/blocksworld.clp --selector random --seed 3
   clipsx spaces domains/blocksworld.clp   print the RL observation and action spaces
+  clipsx train domains/blocksworld.clp --out policies/blocksworld --steps 200000 --envs 2
+  clipsx eval domains/blocksworld.clp --selector random,central,rl --policy policies/blocksworld
+  clipsx run domains/blocksworld.clp --selector rl --policy policies/blocksworld --seed 4
   clipsx check src/*.clp               report every syntax error, exit 1 if any
   clipsx check --load a.clp b.clp      load the files in order, report what load reports
   clipsx -f2 script.clp                run a batch file silently, as `clips -f2` does
@@ -54,6 +57,59 @@ enum Command {
         #[arg(required = true)]
         files: Vec<String>,
     },
+    /// Train a policy with masked PPO (sb3-contrib MaskablePPO's algorithm and defaults),
+    /// one engine per thread, driving the domain's rules as `run --selector rl` does.
+    Train {
+        #[arg(required = true)]
+        files: Vec<String>,
+        /// The policy's base path: writes OUT.safetensors, OUT.json and OUT.csv.
+        #[arg(long, value_name = "OUT")]
+        out: String,
+        /// Decisions to train for (rounded up to whole rollouts).
+        #[arg(long, value_name = "N", default_value_t = 100_000)]
+        steps: u64,
+        /// Engines (threads) playing episodes at once.
+        #[arg(long, value_name = "N", default_value_t = 1)]
+        envs: usize,
+        #[arg(long, value_name = "S", default_value_t = 0)]
+        seed: u64,
+        /// Decisions per engine per rollout (MaskablePPO's n_steps).
+        #[arg(long, value_name = "N", default_value_t = 2048)]
+        n_steps: usize,
+        /// Minibatch size.
+        #[arg(long, value_name = "N", default_value_t = 64)]
+        batch_size: usize,
+        /// Passes over each rollout.
+        #[arg(long, value_name = "N", default_value_t = 10)]
+        epochs: usize,
+        #[arg(long, value_name = "LR", default_value_t = 3e-4)]
+        learning_rate: f32,
+        /// Entropy coefficient.
+        #[arg(long, value_name = "C", default_value_t = 0.0)]
+        ent_coef: f32,
+        /// Write a checkpoint every N updates (0: only at the end).
+        #[arg(long, value_name = "N", default_value_t = 10)]
+        checkpoint_every: u64,
+    },
+    /// Play the same seeded episodes with each selector and print the score statistics.
+    Eval {
+        #[arg(required = true)]
+        files: Vec<String>,
+        /// Comma-separated selectors (priority or central, random, rl, or a domain's NAME).
+        #[arg(long, value_name = "LIST", default_value = "random,central,rl")]
+        selector: String,
+        /// The policy the rl selector follows.
+        #[arg(long, value_name = "FILE")]
+        policy: Option<String>,
+        #[arg(long, value_name = "N", default_value_t = 100)]
+        games: usize,
+        /// The first game's seed (game i plays seed S + i).
+        #[arg(long, value_name = "S", default_value_t = 1)]
+        seed: u32,
+        /// Print a JSON object keyed by selector instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Read the files and report every syntax error with its location.
     Check {
         /// Load the files in order into one environment and report what `load` reports
@@ -88,6 +144,43 @@ fn main() -> ExitCode {
             },
         ),
         Some(Command::Spaces { files }) => rl::spaces(&files),
+        Some(Command::Train {
+            files,
+            out,
+            steps,
+            envs,
+            seed,
+            n_steps,
+            batch_size,
+            epochs,
+            learning_rate,
+            ent_coef,
+            checkpoint_every,
+        }) => {
+            let mut config = clipsx_rl::train::TrainConfig {
+                out: out.into(),
+                total_steps: steps,
+                envs,
+                seed,
+                checkpoint_every,
+                domain: files.join(" "),
+                ..Default::default()
+            };
+            config.hyper.n_steps = n_steps;
+            config.hyper.batch_size = batch_size;
+            config.hyper.n_epochs = epochs;
+            config.hyper.learning_rate = learning_rate;
+            config.hyper.ent_coef = ent_coef;
+            rl::train(&files, config)
+        }
+        Some(Command::Eval {
+            files,
+            selector,
+            policy,
+            games,
+            seed,
+            json,
+        }) => rl::eval(&files, &selector, policy.as_deref(), games, seed, json),
         Some(Command::Check { load, files }) => {
             if load {
                 check::check_loaded(&files)

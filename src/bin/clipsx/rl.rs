@@ -54,3 +54,105 @@ pub fn spaces(files: &[String]) -> ExitCode {
         }
     }
 }
+
+/// A factory of environments with `files` loaded quietly (for the training threads).
+fn factory(files: &[String]) -> Arc<clipsx_rl::driver::Factory> {
+    let files = files.to_vec();
+    Arc::new(move || {
+        let mut env = crate::console::environment();
+        let errors = clipsx_runtime::router::SharedCapture::default();
+        env.set_output(Box::new(errors.clone()));
+        for path in &files {
+            match env.load_file(path, false) {
+                Ok(true) => {}
+                Ok(false) => {
+                    return Err(format!("{path} did not load cleanly:\n{}", errors.take()));
+                }
+                Err(e) => return Err(format!("cannot read {path}: {e}")),
+            }
+        }
+        errors.take();
+        Ok(env)
+    })
+}
+
+pub fn train(files: &[String], config: clipsx_rl::train::TrainConfig) -> ExitCode {
+    use std::io::Write;
+    let total = config.total_steps;
+    let mut last_line = 0usize;
+    let mut progress = |p: &clipsx_rl::train::Progress| {
+        let line = format!(
+            "steps {:>9}/{total}  episodes {:>8}  mean score {:>8.3}  {:>8.0} steps/s  {:>6.1} s",
+            p.steps, p.episodes, p.mean_score, p.steps_per_sec, p.seconds
+        );
+        let mut err = std::io::stderr();
+        let _ = write!(
+            err,
+            "\r{line}{}",
+            " ".repeat(last_line.saturating_sub(line.len()))
+        );
+        let _ = err.flush();
+        last_line = line.len();
+    };
+    match clipsx_rl::train::train(&config, factory(files), &mut progress) {
+        Ok((_, p)) => {
+            eprintln!();
+            println!(
+                "trained {} steps ({} episodes) in {:.1} s, {:.0} steps/s; mean score of the last 100 episodes {:.3}",
+                p.steps, p.episodes, p.seconds, p.steps_per_sec, p.mean_score
+            );
+            let base = config.out.display();
+            println!("wrote {base}.safetensors, {base}.json, {base}.csv");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!();
+            eprintln!("clipsx: training failed: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+pub fn eval(
+    files: &[String],
+    selectors: &str,
+    policy: Option<&str>,
+    games: usize,
+    seed: u32,
+    json: bool,
+) -> ExitCode {
+    let selectors: Vec<String> = selectors
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect();
+    let policy = match policy {
+        Some(p) => match Policy::load(std::path::Path::new(p)) {
+            Ok(p) => Some(Arc::new(p)),
+            Err(e) => {
+                eprintln!("clipsx: {e}");
+                return ExitCode::FAILURE;
+            }
+        },
+        None => None,
+    };
+    let factory = factory(files);
+    match clipsx_rl::eval::evaluate(&*factory, &selectors, policy, games, seed) {
+        Ok(results) => {
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&clipsx_rl::eval::to_json(&results))
+                        .unwrap_or_default()
+                );
+            } else {
+                print!("{}", clipsx_rl::eval::table(&results));
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("clipsx: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

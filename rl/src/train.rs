@@ -1,0 +1,386 @@
+//! `clipsx train`: MaskablePPO with N engines on N threads. Each thread makes its own
+//! environment (with the domain loaded), plays episodes through [`crate::driver::play`] with
+//! the trainer as the RL selector and, once it has `n_steps` decisions, hands its rollout
+//! to the learner and waits for the updated policy (SB3's synchronous VecEnv rollout).
+//! The learner runs the PPO update, writes the CSV learning curve and atomic checkpoints.
+
+use crate::driver::{play, Factory};
+use crate::nn::masked;
+use crate::observe::Decision;
+use crate::policy::{with_ext, write_atomic, Policy};
+use crate::ppo::{update, Adam, Hyper, Losses, Rollout, Samples};
+use crate::rng::Rng;
+use crate::select::{set_selector, with_state, Choice, Selector};
+use std::collections::VecDeque;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{channel, Receiver, Sender};
+use std::sync::Arc;
+use std::time::Instant;
+
+#[derive(Clone, Debug)]
+pub struct TrainConfig {
+    /// The policy's base path (`policies/NAME`): NAME.safetensors, NAME.json, NAME.csv.
+    pub out: PathBuf,
+    pub total_steps: u64,
+    pub envs: usize,
+    pub seed: u64,
+    pub hyper: Hyper,
+    pub pi: Vec<usize>,
+    pub vf: Vec<usize>,
+    /// Write a checkpoint after every this many updates (0: only at the end).
+    pub checkpoint_every: u64,
+    /// What the JSON records as the domain.
+    pub domain: String,
+}
+
+impl Default for TrainConfig {
+    fn default() -> TrainConfig {
+        TrainConfig {
+            out: PathBuf::from("policies/policy"),
+            total_steps: 100_000,
+            envs: 1,
+            seed: 0,
+            hyper: Hyper::default(),
+            pi: vec![64, 64],
+            vf: vec![64, 64],
+            checkpoint_every: 10,
+            domain: String::new(),
+        }
+    }
+}
+
+/// The learner's state after each update, for the progress line.
+#[derive(Clone, Debug, Default)]
+pub struct Progress {
+    pub steps: u64,
+    pub episodes: u64,
+    /// Mean score of the last 100 finished episodes (SB3's `ep_rew_mean`).
+    pub mean_score: f64,
+    pub steps_per_sec: f64,
+    pub seconds: f64,
+    pub losses: Losses,
+}
+
+enum ToLearner {
+    Rollout {
+        env: usize,
+        rollout: Box<Rollout>,
+        scores: Vec<f64>,
+    },
+    Failed(String),
+}
+
+enum ToWorker {
+    Policy(Arc<Policy>),
+    Stop,
+}
+
+/// The trainer's selector inside one worker's environment.
+struct Collector {
+    policy: Arc<Policy>,
+    rng: Rng,
+    n_steps: usize,
+    buf: Box<Rollout>,
+    tx: Sender<ToLearner>,
+    rx: Receiver<ToWorker>,
+    stop: Arc<AtomicBool>,
+    /// A step of the running episode is in `buf` (rewards go to it).
+    in_episode: bool,
+    score: f64,
+    scores: Vec<f64>,
+    scratch: [Vec<f32>; 2],
+    k: usize,
+}
+
+impl Selector for Collector {
+    fn name(&self) -> &'static str {
+        "trainer"
+    }
+    fn check(&self, spaces: &crate::Spaces) -> Result<(), String> {
+        self.policy.check(spaces)
+    }
+    fn select(&mut self, d: &Decision) -> Result<Choice, String> {
+        if self.stop.load(Ordering::Relaxed) {
+            return Ok(Choice::Stop);
+        }
+        if self.buf.len() >= self.n_steps {
+            self.buf.last_value = self.policy.value(&d.obs, &mut self.scratch);
+            let rollout = std::mem::take(&mut self.buf);
+            let scores = std::mem::take(&mut self.scores);
+            let _ = self.tx.send(ToLearner::Rollout {
+                env: self.k,
+                rollout,
+                scores,
+            });
+            match self.rx.recv() {
+                Ok(ToWorker::Policy(p)) => self.policy = p,
+                Ok(ToWorker::Stop) | Err(_) => {
+                    self.stop.store(true, Ordering::Relaxed);
+                    return Ok(Choice::Stop);
+                }
+            }
+            self.buf.obs_dim = self.policy.obs_dim();
+            self.buf.n_actions = self.policy.n_actions();
+            // Rewards still to come belong to the step about to be taken.
+            self.in_episode = false;
+        }
+        let logits = self.policy.logits(&d.obs, &mut self.scratch);
+        let m = masked(&logits, &d.mask);
+        let Some(a) = self.rng.categorical(&m.logp, &d.mask) else {
+            return Ok(Choice::Decline);
+        };
+        let value = self.policy.value(&d.obs, &mut self.scratch);
+        let b = &mut self.buf;
+        b.obs.extend_from_slice(&d.obs);
+        b.masks.extend_from_slice(&d.mask);
+        b.actions.push(a);
+        b.rewards.push(0.0);
+        b.dones.push(false);
+        b.values.push(value);
+        b.logp.push(m.logp[a]);
+        self.in_episode = true;
+        Ok(Choice::Action(a))
+    }
+    fn reward(&mut self, r: f64) {
+        self.score += r;
+        if self.in_episode {
+            if let Some(last) = self.buf.rewards.last_mut() {
+                *last += r as f32;
+            }
+        }
+    }
+    fn episode_end(&mut self) {
+        if self.in_episode {
+            if let Some(last) = self.buf.dones.last_mut() {
+                *last = true;
+            }
+        }
+        self.in_episode = false;
+        self.scores.push(self.score);
+        self.score = 0.0;
+    }
+}
+
+/// How many episodes in a row may pass without a single decision before training gives up
+/// (a domain whose goals never reach `(rl-select-goal)`).
+const MAX_IDLE_EPISODES: u32 = 1000;
+
+fn worker(
+    k: usize,
+    factory: Arc<Factory>,
+    policy: Arc<Policy>,
+    config: TrainConfig,
+    tx: Sender<ToLearner>,
+    rx: Receiver<ToWorker>,
+) {
+    let mut env = match factory() {
+        Ok(env) => env,
+        Err(e) => {
+            let _ = tx.send(ToLearner::Failed(e));
+            return;
+        }
+    };
+    env.set_output(Box::new(crate::driver::Quiet::new(format!("env {k}"))));
+    let stop = Arc::new(AtomicBool::new(false));
+    let mut buf = Box::<Rollout>::default();
+    buf.obs_dim = policy.obs_dim();
+    buf.n_actions = policy.n_actions();
+    let collector = Collector {
+        policy,
+        rng: Rng::new(
+            config
+                .seed
+                .wrapping_mul(0x9e37_79b9)
+                .wrapping_add(k as u64 * 2 + 1),
+        ),
+        n_steps: config.hyper.n_steps,
+        buf,
+        tx: tx.clone(),
+        rx,
+        stop: stop.clone(),
+        in_episode: false,
+        score: 0.0,
+        scores: Vec::new(),
+        scratch: Default::default(),
+        k,
+    };
+    set_selector(&mut env, Box::new(collector));
+    let mut seeds = Rng::new(config.seed.wrapping_mul(31).wrapping_add(1000 + k as u64));
+    let mut idle = 0;
+    while !stop.load(Ordering::Relaxed) {
+        let ep = play(&mut env, "rl", seeds.next_u64() as u32);
+        // A failure to build the spaces or a policy mismatch is an error of every episode.
+        let error = with_state(&mut env, |s, e| s.spaces(e).err());
+        if let Some(e) = error {
+            let _ = tx.send(ToLearner::Failed(format!("env {k}: the RL spaces: {e}")));
+            return;
+        }
+        if ep.decisions == 0 {
+            idle += 1;
+            if idle >= MAX_IDLE_EPISODES {
+                let _ = tx.send(ToLearner::Failed(format!(
+                    "env {k}: {MAX_IDLE_EPISODES} episodes in a row made no (rl-select-goal) decision: does the domain select goals with --selector rl?"
+                )));
+                return;
+            }
+        } else {
+            idle = 0;
+        }
+    }
+}
+
+/// Trains a policy for the domain the factory loads; calls `progress` after every update.
+pub fn train(
+    config: &TrainConfig,
+    factory: Arc<Factory>,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<(Policy, Progress), String> {
+    let start = Instant::now();
+    // The spaces, from a probe environment after a reset.
+    let spaces = {
+        let mut env = factory()?;
+        env.set_output(Box::new(crate::driver::Quiet::new("probe")));
+        crate::driver::check_selector(&env, "rl")?;
+        env.reset();
+        with_state(&mut env, |s, e| s.spaces(e))?
+    };
+    let hyper = &config.hyper;
+    if config.envs == 0 || hyper.n_steps == 0 || hyper.batch_size == 0 || hyper.n_epochs == 0 {
+        return Err("--envs, n_steps, batch_size and n_epochs must be at least 1".into());
+    }
+    let mut policy = Policy::new(&spaces, &config.pi, &config.vf, config.seed);
+    let mut adam = Adam::new(&mut policy, hyper.learning_rate);
+    let mut rng = Rng::new(config.seed ^ 0x5eed);
+    let csv_path = with_ext(&config.out, "csv");
+    if let Some(dir) = config.out.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        }
+    }
+    let mut csv = String::from(
+        "steps,episodes,mean_score,seconds,steps_per_sec,policy_gradient_loss,value_loss,entropy_loss,approx_kl,clip_fraction\n",
+    );
+
+    let (tx, rx) = channel::<ToLearner>();
+    let mut to_workers = Vec::new();
+    let mut handles = Vec::new();
+    let initial = Arc::new(policy.clone());
+    for k in 0..config.envs {
+        let (wtx, wrx) = channel::<ToWorker>();
+        to_workers.push(wtx);
+        let (factory, initial, config, tx) =
+            (factory.clone(), initial.clone(), config.clone(), tx.clone());
+        handles.push(std::thread::spawn(move || {
+            worker(k, factory, initial, config, tx, wrx)
+        }));
+    }
+    drop(tx);
+
+    let stop_all = |to_workers: &[Sender<ToWorker>]| {
+        for w in to_workers {
+            let _ = w.send(ToWorker::Stop);
+        }
+    };
+    let mut p = Progress::default();
+    let mut recent: VecDeque<f64> = VecDeque::new();
+    let mut updates = 0u64;
+    let result = loop {
+        let mut rollouts = Vec::with_capacity(config.envs);
+        let mut failed = None;
+        while rollouts.len() < config.envs {
+            match rx.recv() {
+                Ok(ToLearner::Rollout {
+                    env,
+                    rollout,
+                    scores,
+                }) => {
+                    for s in scores {
+                        p.episodes += 1;
+                        recent.push_back(s);
+                        if recent.len() > 100 {
+                            recent.pop_front();
+                        }
+                    }
+                    rollouts.push((env, *rollout));
+                }
+                Ok(ToLearner::Failed(e)) => {
+                    failed = Some(e);
+                    break;
+                }
+                Err(_) => {
+                    failed = Some("every training thread stopped".to_string());
+                    break;
+                }
+            }
+        }
+        if let Some(e) = failed {
+            break Err(e);
+        }
+        // In environment order, whichever finished first: the update is reproducible.
+        rollouts.sort_by_key(|(k, _)| *k);
+        let rollouts: Vec<Rollout> = rollouts.into_iter().map(|(_, r)| r).collect();
+        p.steps += rollouts.iter().map(|r| r.len() as u64).sum::<u64>();
+        let samples = Samples::from_rollouts(&rollouts, hyper);
+        p.losses = update(&mut policy, &mut adam, &samples, hyper, &mut rng);
+        updates += 1;
+        p.seconds = start.elapsed().as_secs_f64();
+        p.steps_per_sec = p.steps as f64 / p.seconds.max(1e-9);
+        p.mean_score = if recent.is_empty() {
+            0.0
+        } else {
+            recent.iter().sum::<f64>() / recent.len() as f64
+        };
+        csv += &format!(
+            "{},{},{:.4},{:.3},{:.1},{},{},{},{},{}\n",
+            p.steps,
+            p.episodes,
+            p.mean_score,
+            p.seconds,
+            p.steps_per_sec,
+            p.losses.policy_gradient_loss,
+            p.losses.value_loss,
+            p.losses.entropy_loss,
+            p.losses.approx_kl,
+            p.losses.clip_fraction
+        );
+        progress(&p);
+        let done = p.steps >= config.total_steps;
+        policy.training = training_record(config, &p);
+        if done || (config.checkpoint_every > 0 && updates % config.checkpoint_every == 0) {
+            if let Err(e) = policy
+                .save(&config.out)
+                .and_then(|_| write_atomic(&csv_path, csv.as_bytes()))
+            {
+                break Err(e);
+            }
+        }
+        if done {
+            break Ok(());
+        }
+        let shared = Arc::new(policy.clone());
+        for w in &to_workers {
+            let _ = w.send(ToWorker::Policy(shared.clone()));
+        }
+    };
+    stop_all(&to_workers);
+    for h in handles {
+        let _ = h.join();
+    }
+    result.map(|_| (policy, p))
+}
+
+fn training_record(config: &TrainConfig, p: &Progress) -> serde_json::Value {
+    serde_json::json!({
+        "produced_by": format!("clipsx train (clipsx-rl {})", env!("CARGO_PKG_VERSION")),
+        "domain": config.domain,
+        "steps": p.steps,
+        "episodes": p.episodes,
+        "envs": config.envs,
+        "seed": config.seed,
+        "seconds": (p.seconds * 10.0).round() / 10.0,
+        "mean_score_last_100": p.mean_score,
+        "hyperparameters": config.hyper.to_json(),
+    })
+}

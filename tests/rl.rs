@@ -1,0 +1,154 @@
+//! RL goal selection end to end: training on the bandit domain learns, the policy files
+//! round-trip, mismatched policies are refused, evaluation plays the same episodes.
+
+use clipsx::rl::driver::Factory;
+use clipsx::rl::eval::evaluate;
+use clipsx::rl::policy::with_ext;
+use clipsx::rl::train::{train, TrainConfig};
+use clipsx::rl::Policy;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+fn path(rel: &str) -> String {
+    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn factory(source: String) -> Arc<Factory> {
+    Arc::new(move || {
+        let mut env = clipsx::Environment::new();
+        env.set_output(Box::new(clipsx::runtime::router::Capture::default()));
+        if env.load_str(&source) {
+            Ok(env)
+        } else {
+            Err("the domain did not load".into())
+        }
+    })
+}
+
+fn bandit() -> String {
+    std::fs::read_to_string(path("tests/rl/bandit.clp")).unwrap()
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("clipsx-rl-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn training_learns_the_bandit_and_writes_policy_csv_and_metadata() {
+    let dir = out_dir("train");
+    let mut config = TrainConfig {
+        out: dir.join("bandit"),
+        total_steps: 384,
+        envs: 2,
+        seed: 3,
+        checkpoint_every: 1,
+        domain: "bandit".into(),
+        ..Default::default()
+    };
+    config.hyper.n_steps = 64;
+    config.hyper.batch_size = 32;
+    config.hyper.learning_rate = 3e-3;
+    let mut updates = 0;
+    let (policy, progress) = train(&config, factory(bandit()), &mut |_| updates += 1).unwrap();
+    assert_eq!(progress.steps, 384);
+    assert_eq!(updates, 3);
+    // One decision per episode: as many episodes as steps (give or take the ones running).
+    assert!(progress.episodes >= 380, "{progress:?}");
+    let csv = std::fs::read_to_string(with_ext(&config.out, "csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(csv.starts_with("steps,episodes,mean_score,"));
+    let loaded = Policy::load(&config.out).unwrap();
+    assert_eq!(loaded.actor, policy.actor);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(with_ext(&config.out, "json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["actions"][1], "PULL#arm#right");
+    assert_eq!(meta["training"]["steps"], 384);
+    assert_eq!(meta["net_arch"]["pi"], serde_json::json!([64, 64]));
+    assert!(!dir.join("bandit.json.tmp").exists());
+
+    // The trained policy pulls the hot arm; random does half the time.
+    let results = evaluate(
+        &*factory(bandit()),
+        &["random".into(), "rl".into()],
+        Some(Arc::new(loaded)),
+        40,
+        1,
+    )
+    .unwrap();
+    assert_eq!(results[1].score.n, 40);
+    assert_eq!(results[1].score.mean, 1.0, "{results:?}");
+    assert!(results[0].score.mean < 0.8, "{results:?}");
+    assert_eq!(results[1].decisions.mean, 1.0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_policy_for_other_spaces_is_refused_with_the_difference() {
+    let dir = out_dir("mismatch");
+    let spaces = {
+        let mut env = (factory(bandit()))().unwrap();
+        env.reset();
+        clipsx::rl::select::with_state(&mut env, |s, e| s.spaces(e)).unwrap()
+    };
+    let p = Policy::new(&spaces, &[8], &[8], 1);
+    p.save(&dir.join("p")).unwrap();
+    // The same domain with a third arm.
+    let three = bandit().replace(
+        "(domain-object (name right) (type arm))",
+        "(domain-object (name right) (type arm))\n  (domain-object (name middle) (type arm))",
+    );
+    let err = evaluate(
+        &*factory(three),
+        &["rl".into()],
+        Some(Arc::new(Policy::load(&dir.join("p")).unwrap())),
+        1,
+        1,
+    )
+    .unwrap_err();
+    assert!(err.contains("does not fit"), "{err}");
+    assert!(err.contains("only in the domain: hot(middle)"), "{err}");
+    assert!(err.contains("only in the domain: PULL#arm#middle"), "{err}");
+    // Through the builtin: a CLIPS-style message, FALSE, no panic.
+    let mut env = clipsx::Environment::new();
+    let out = clipsx::runtime::router::SharedCapture::default();
+    env.set_output(Box::new(out.clone()));
+    assert!(env.load_str(&bandit().replace(
+        "(domain-object (name right) (type arm))",
+        "(domain-object (name right) (type arm))\n  (domain-object (name middle) (type arm))"
+    )));
+    env.reset();
+    let call = format!("(rl-use-policy \"{}\")", dir.join("p").display());
+    env.eval_str(&call);
+    env.eval_str("(rl-select-goal)");
+    let text = out.take();
+    assert!(
+        text.contains("[CLIPSX20] rl-select-goal: the policy's schema hash is"),
+        "{text}"
+    );
+    // A truncated tensor file is refused as corrupt.
+    let st = with_ext(&dir.join("p"), "safetensors");
+    let bytes = std::fs::read(&st).unwrap();
+    std::fs::write(&st, &bytes[..bytes.len() / 2]).unwrap();
+    let err = Policy::load(&dir.join("p")).unwrap_err();
+    assert!(err.contains("corrupt"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn evaluation_plays_the_same_seeded_episodes_for_every_selector() {
+    let f = factory(bandit());
+    let a = evaluate(&*f, &["random".into(), "central".into()], None, 20, 5).unwrap();
+    let b = evaluate(&*f, &["random".into(), "central".into()], None, 20, 5).unwrap();
+    assert_eq!(a[0].scores, b[0].scores);
+    assert_eq!(a[1].scores, b[1].scores);
+    // central (priority, first asserted) always pulls left: it scores where left is hot,
+    // which the seed decides the same way for every selector.
+    assert!(a[1].scores.iter().all(|s| *s == 0.0 || *s == 1.0));
+    let err = evaluate(&*f, &["rl".into()], None, 1, 1).unwrap_err();
+    assert!(err.contains("needs --policy"), "{err}");
+    let err = evaluate(&*f, &["nosuch".into()], None, 1, 1).unwrap_err();
+    assert!(err.contains("unknown selector"), "{err}");
+}
