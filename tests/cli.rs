@@ -315,3 +315,114 @@ fn run_with_the_rl_selector_needs_a_fitting_policy() {
         text(&out.stderr)
     );
 }
+
+#[test]
+fn train_then_eval_and_run_with_the_trained_policy() {
+    let dir = workspace("rl-train", &[]);
+    let bandit = format!("{}/tests/rl/bandit.clp", env!("CARGO_MANIFEST_DIR"));
+    let out = clipsx(
+        &[
+            "train",
+            &bandit,
+            "--out",
+            "pol/bandit",
+            "--steps",
+            "256",
+            "--envs",
+            "2",
+            "--n-steps",
+            "64",
+            "--batch-size",
+            "32",
+            "--learning-rate",
+            "0.003",
+            "--seed",
+            "3",
+        ],
+        &dir,
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.starts_with("trained 256 steps ("), "{stdout}");
+    assert!(stdout.contains("wrote pol/bandit.safetensors, pol/bandit.json, pol/bandit.csv"));
+    // The progress line: steps, episodes, mean score, steps/s.
+    let progress = text(&out.stderr);
+    assert!(
+        progress.contains("steps       256/256  episodes"),
+        "{progress}"
+    );
+    assert!(
+        progress.contains("mean score") && progress.contains("steps/s"),
+        "{progress}"
+    );
+    for f in ["bandit.safetensors", "bandit.json", "bandit.csv"] {
+        assert!(dir.join("pol").join(f).exists(), "{f}");
+    }
+
+    let out = clipsx(
+        &[
+            "eval",
+            &bandit,
+            "--selector",
+            "random,central,rl",
+            "--policy",
+            "pol/bandit",
+            "--games",
+            "20",
+            "--json",
+        ],
+        &dir,
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for sel in ["random", "central", "rl"] {
+        let score = &json[sel]["score"];
+        assert_eq!(score["n"], 20, "{json}");
+        for k in ["mean", "median", "stdev", "min", "max"] {
+            assert!(score[k].is_number(), "{sel} {k}: {json}");
+        }
+    }
+    let out = clipsx(
+        &[
+            "eval",
+            &bandit,
+            "--selector",
+            "central,random",
+            "--games",
+            "5",
+        ],
+        &dir,
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    assert!(
+        table.starts_with("selector       N     mean   median    stdev      min      max\n"),
+        "{table}"
+    );
+    assert!(table.contains("\ncentral        5 "), "{table}");
+
+    // run --selector rl follows the policy through the library's selection hook.
+    let out = clipsx(
+        &[
+            "run",
+            &bandit,
+            "--selector",
+            "rl",
+            "--policy",
+            "pol/bandit.json",
+            "--seed",
+            "2",
+        ],
+        &dir,
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("SELECTED PULL-"),
+        "{}",
+        text(&out.stdout)
+    );
+}

@@ -73,9 +73,24 @@ impl Observer {
         d.mask.resize(spaces.n_actions(), false);
         d.goal.clear();
         d.goal.resize(spaces.n_actions(), None);
+        for (k, n) in spaces.numeric.iter().enumerate() {
+            let value = match &n.source {
+                NumericSource::Global(g) => env.global(g).and_then(number),
+                NumericSource::Slot { .. } => self.numeric[k]
+                    .as_ref()
+                    .and_then(|v| v.facts(env).next().map(|f| v.get(f, 0)))
+                    .and_then(number),
+            };
+            let x = value.map_or(0.0, |x| ((x - n.min) / (n.max - n.min)).clamp(0.0, 1.0));
+            d.obs[spaces.n_predicate + k] = x as f32;
+        }
         let key = &mut self.key;
-        if let Some(v) = &self.domain_fact {
-            for f in v.facts(env) {
+        let df = self.domain_fact.as_ref();
+        let goal = self.goal.as_ref();
+        let (df_id, goal_id) = (df.map(|v| v.id), goal.map(|v| v.id));
+        // One pass over the facts: domain facts set features, goals set the mask.
+        for f in env.facts().iter() {
+            if let (Some(v), true) = (df, Some(f.template) == df_id) {
                 key.clear();
                 key.push_str(v.get(f, 0).lexeme().unwrap_or(""));
                 key.push('(');
@@ -89,21 +104,11 @@ impl Observer {
                 if let Some(i) = spaces.feature(key) {
                     d.obs[i] = 1.0;
                 }
+                continue;
             }
-        }
-        for (k, n) in spaces.numeric.iter().enumerate() {
-            let value = match &n.source {
-                NumericSource::Global(g) => env.global(g).and_then(number),
-                NumericSource::Slot { .. } => self.numeric[k]
-                    .as_ref()
-                    .and_then(|v| v.facts(env).next().map(|f| v.get(f, 0)))
-                    .and_then(number),
+            let (Some(v), true) = (goal, Some(f.template) == goal_id) else {
+                continue;
             };
-            let x = value.map_or(0.0, |x| ((x - n.min) / (n.max - n.min)).clamp(0.0, 1.0));
-            d.obs[spaces.n_predicate + k] = x as f32;
-        }
-        let Some(v) = &self.goal else { return };
-        for f in v.facts(env) {
             if v.get(f, G_MODE).lexeme() != Some("FORMULATED")
                 || v.get(f, G_EXEC).lexeme() != Some("TRUE")
                 || v.get(f, G_PARENT).lexeme() != Some("nil")
