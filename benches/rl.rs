@@ -142,8 +142,22 @@ fn main() {
     if !std::env::args().any(|a| a == "--bench") {
         return;
     }
-    select_latency();
-    update_throughput();
-    train_throughput("tests/rl/bandit.clp", 4096);
-    train_throughput("domains/blocksworld.clp", 1024);
+    // `cargo bench --bench rl -- select` runs the benchmarks whose name contains "select".
+    let filter: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
+    if wanted("select") {
+        select_latency();
+    }
+    if wanted("update") {
+        update_throughput();
+    }
+    if wanted("train-bandit") {
+        train_throughput("tests/rl/bandit.clp", 4096);
+    }
+    if wanted("train-blocksworld") {
+        train_throughput("domains/blocksworld.clp", 1024);
+    }
 }
