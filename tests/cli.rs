@@ -426,3 +426,35 @@ fn train_then_eval_and_run_with_the_trained_policy() {
         text(&out.stdout)
     );
 }
+
+#[test]
+fn the_shipped_blocksworld_policy_fits_the_domain_and_plays() {
+    let dir = workspace("bw-shipped-policy", &[]);
+    let policy = format!("{}/policies/blocksworld", env!("CARGO_MANIFEST_DIR"));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{policy}.json")).unwrap()).unwrap();
+    assert_eq!(meta["schema_hash"], "9931b957ad82992f");
+    assert_eq!(meta["format"], "clipsx-policy");
+    let out = clipsx(
+        &[
+            "run",
+            &domain("blocksworld.clp"),
+            "--selector",
+            "rl",
+            "--policy",
+            &policy,
+            "--seed",
+            "1",
+        ],
+        &dir,
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    // From seed 1's all-on-table start it builds the 6-point tower first, then a 2-point one.
+    assert!(
+        stdout.contains("[goal] t=0.0 SELECTED TOWER-C2-"),
+        "{stdout}"
+    );
+    assert!(stdout.ends_with("score 8\n"), "{stdout}");
+}

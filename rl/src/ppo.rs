@@ -42,12 +42,14 @@ impl Default for Hyper {
 
 impl Hyper {
     pub fn to_json(&self) -> serde_json::Value {
+        // f32 settings as their shortest decimal form (0.2, not 0.20000000298).
+        let f = |x: f32| x.to_string().parse::<f64>().unwrap_or(x as f64);
         serde_json::json!({
-            "learning_rate": self.learning_rate, "n_steps": self.n_steps,
-            "batch_size": self.batch_size, "n_epochs": self.n_epochs, "gamma": self.gamma,
-            "gae_lambda": self.gae_lambda, "clip_range": self.clip_range,
-            "normalize_advantage": self.normalize_advantage, "ent_coef": self.ent_coef,
-            "vf_coef": self.vf_coef, "max_grad_norm": self.max_grad_norm,
+            "learning_rate": f(self.learning_rate), "n_steps": self.n_steps,
+            "batch_size": self.batch_size, "n_epochs": self.n_epochs, "gamma": f(self.gamma),
+            "gae_lambda": f(self.gae_lambda), "clip_range": f(self.clip_range),
+            "normalize_advantage": self.normalize_advantage, "ent_coef": f(self.ent_coef),
+            "vf_coef": f(self.vf_coef), "max_grad_norm": f(self.max_grad_norm),
         })
     }
 }
