@@ -32,8 +32,7 @@ impl TemplateView {
 
     /// The facts of this template, in index order.
     pub fn facts<'e>(&self, env: &'e Environment) -> impl Iterator<Item = &'e Arc<Fact>> + 'e {
-        let id = self.id;
-        env.facts().iter().filter(move |f| f.template == id)
+        env.facts().of_template(self.id)
     }
 }
 

@@ -85,12 +85,8 @@ impl Observer {
             d.obs[spaces.n_predicate + k] = x as f32;
         }
         let key = &mut self.key;
-        let df = self.domain_fact.as_ref();
-        let goal = self.goal.as_ref();
-        let (df_id, goal_id) = (df.map(|v| v.id), goal.map(|v| v.id));
-        // One pass over the facts: domain facts set features, goals set the mask.
-        for f in env.facts().iter() {
-            if let (Some(v), true) = (df, Some(f.template) == df_id) {
+        if let Some(v) = &self.domain_fact {
+            for f in v.facts(env) {
                 key.clear();
                 key.push_str(v.get(f, 0).lexeme().unwrap_or(""));
                 key.push('(');
@@ -104,11 +100,10 @@ impl Observer {
                 if let Some(i) = spaces.feature(key) {
                     d.obs[i] = 1.0;
                 }
-                continue;
             }
-            let (Some(v), true) = (goal, Some(f.template) == goal_id) else {
-                continue;
-            };
+        }
+        let Some(v) = &self.goal else { return };
+        for f in v.facts(env) {
             if v.get(f, G_MODE).lexeme() != Some("FORMULATED")
                 || v.get(f, G_EXEC).lexeme() != Some("TRUE")
                 || v.get(f, G_PARENT).lexeme() != Some("nil")

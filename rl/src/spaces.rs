@@ -10,6 +10,7 @@
 
 use crate::facts::{fields, number, text, TemplateView};
 use clipsx_runtime::Environment;
+use rustc_hash::FxHashMap;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// Where a numeric feature reads its value.
@@ -46,8 +47,8 @@ pub struct Spaces {
     pub classes: Vec<ActionClass>,
     /// FNV-1a 64 of the names (see [`schema_hash`]).
     pub hash: u64,
-    feature_index: HashMap<String, usize>,
-    action_index: HashMap<String, usize>,
+    feature_index: FxHashMap<String, usize>,
+    action_index: FxHashMap<String, usize>,
 }
 
 impl Spaces {
@@ -114,7 +115,7 @@ impl Spaces {
     }
 }
 
-fn index(names: &[String]) -> HashMap<String, usize> {
+fn index(names: &[String]) -> FxHashMap<String, usize> {
     names
         .iter()
         .enumerate()

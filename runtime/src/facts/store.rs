@@ -4,7 +4,7 @@ use super::{Fact, FactId, TemplateId};
 use crate::spare::ReleaseSpare;
 use crate::value::Value;
 use rustc_hash::FxHashMap;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
@@ -46,6 +46,8 @@ pub struct FactStore {
     facts: BTreeMap<u64, Arc<Fact>>,
     /// The facts with each identity, oldest first (several only with fact duplication on).
     by_key: FxHashMap<Key, Vec<u64>>,
+    /// The indices of each template's facts (for hosts that read one template's facts).
+    by_template: FxHashMap<TemplateId, BTreeSet<u64>>,
     next_index: u64,
     next_timetag: u64,
 }
@@ -66,6 +68,15 @@ impl FactStore {
     /// Facts in index order.
     pub fn iter(&self) -> impl Iterator<Item = &Arc<Fact>> {
         self.facts.values()
+    }
+
+    /// The facts of one template, in index order.
+    pub fn of_template(&self, template: TemplateId) -> impl Iterator<Item = &Arc<Fact>> {
+        self.by_template
+            .get(&template)
+            .into_iter()
+            .flat_map(|ids| ids.iter())
+            .filter_map(|i| self.facts.get(i))
     }
 
     pub fn len(&self) -> usize {
@@ -98,6 +109,7 @@ impl FactStore {
             .entry(Key(template, fact.fields.clone()))
             .or_default()
             .push(id.0);
+        self.by_template.entry(template).or_default().insert(id.0);
         self.facts.insert(id.0, Arc::clone(&fact));
         fact
     }
@@ -110,6 +122,9 @@ impl FactStore {
 
     pub fn remove(&mut self, id: FactId) -> Option<Arc<Fact>> {
         let fact = self.facts.remove(&id.0)?;
+        if let Some(ids) = self.by_template.get_mut(&fact.template) {
+            ids.remove(&id.0);
+        }
         let key = Key(fact.template, fact.fields.clone());
         if let Some(ids) = self.by_key.get_mut(&key) {
             ids.retain(|&i| i != id.0);
@@ -141,6 +156,10 @@ impl FactStore {
             .entry(Key(fact.template, fact.fields.clone()))
             .or_default()
             .push(id.0);
+        self.by_template
+            .entry(fact.template)
+            .or_default()
+            .insert(id.0);
         self.facts.insert(id.0, fact);
         Some(Modified::Changed { old, slots })
     }
@@ -149,7 +168,32 @@ impl FactStore {
     pub fn clear(&mut self) {
         self.facts.clear();
         self.by_key.clear();
+        self.by_template.clear();
         self.next_index = 1;
         self.next_timetag = 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn of_template_follows_insert_modify_remove_and_clear() {
+        let mut s = FactStore::new();
+        let (a, b) = (TemplateId(0), TemplateId(1));
+        let f1 = s.insert(a, vec![Value::Integer(1)]).id;
+        let f2 = s.insert(b, vec![Value::Integer(2)]).id;
+        let f3 = s.insert(a, vec![Value::Integer(3)]).id;
+        let ids = |s: &FactStore, t| s.of_template(t).map(|f| f.id).collect::<Vec<_>>();
+        assert_eq!(ids(&s, a), vec![f1, f3]);
+        assert_eq!(ids(&s, b), vec![f2]);
+        s.modify(f1, vec![Value::Integer(9)]);
+        assert_eq!(ids(&s, a), vec![f1, f3]);
+        s.remove(f3);
+        assert_eq!(ids(&s, a), vec![f1]);
+        assert!(ids(&s, TemplateId(7)).is_empty());
+        s.clear();
+        assert!(ids(&s, a).is_empty() && ids(&s, b).is_empty());
     }
 }
