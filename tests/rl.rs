@@ -82,6 +82,31 @@ fn training_learns_the_bandit_and_writes_policy_csv_and_metadata() {
     assert_eq!(results[1].score.mean, 1.0, "{results:?}");
     assert!(results[0].score.mean < 0.8, "{results:?}");
     assert_eq!(results[1].decisions.mean, 1.0);
+
+    // In the console: which goal the policy would pick now, and with what probability.
+    let mut env = clipsx::Environment::new();
+    let out = clipsx::runtime::router::SharedCapture::default();
+    env.set_output(Box::new(out.clone()));
+    assert!(env.load_str(&bandit()));
+    env.reset();
+    env.eval_str("(seed 1)");
+    env.run(Some(1)); // bandit-start: the hot arm and the two goals
+    let use_it = format!("(rl-use-policy \"{}\")", config.out.display());
+    assert_eq!(env.eval_str(&use_it), Some(clipsx::Value::boolean(true)));
+    let hot = env.eval_str(
+        "(nth$ 1 (fact-slot-value (nth$ 1 (find-fact ((?f domain-fact)) TRUE)) param-values))",
+    );
+    let Some(clipsx::Value::Multifield(m)) = env.eval_str("(rl-predict)") else {
+        panic!("rl-predict: {}", out.take());
+    };
+    let m = m.as_slice();
+    let hot = hot.unwrap().lexeme().unwrap().to_string();
+    assert_eq!(m[0].lexeme(), Some(format!("PULL-{hot}").as_str()));
+    assert_eq!(m[1].lexeme(), Some(format!("PULL#arm#{hot}").as_str()));
+    let clipsx::Value::Float(prob) = m[2] else {
+        panic!("{m:?}")
+    };
+    assert!(prob > 0.5 && prob <= 1.0, "{prob}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
