@@ -208,6 +208,15 @@ fn product(lists: &[&[String]], distinct: bool) -> Vec<Vec<String>> {
     out
 }
 
+/// How many combinations `product` makes (saturating: a huge space is refused, not a
+/// panic).
+fn combinations(lists: &[&[String]]) -> usize {
+    lists
+        .iter()
+        .try_fold(1usize, |a, l| a.checked_mul(l.len()))
+        .unwrap_or(usize::MAX)
+}
+
 /// More than this many features or actions is refused (a mis-declared type would otherwise
 /// make a space too large to hold).
 pub const MAX_SPACE: usize = 100_000;
@@ -243,8 +252,8 @@ pub fn compute(env: &Environment) -> Result<Spaces, String> {
     let mut features = Vec::new();
     for (name, types) in &predicates {
         let lists: Vec<&[String]> = types.iter().map(|t| objects_of(t).as_slice()).collect();
-        let n: usize = lists.iter().map(|l| l.len()).product();
-        if features.len() + n > MAX_SPACE {
+        let n = combinations(&lists);
+        if features.len().saturating_add(n) > MAX_SPACE {
             return Err(format!(
                 "predicate {name} has {n} groundings: the observation would exceed {MAX_SPACE} features"
             ));
@@ -377,8 +386,8 @@ pub fn compute(env: &Environment) -> Result<Spaces, String> {
             };
             lists.push(objects_of(ty));
         }
-        let n: usize = lists.iter().map(|l| l.len()).product();
-        if actions.len() + n > MAX_SPACE {
+        let n = combinations(&lists);
+        if actions.len().saturating_add(n) > MAX_SPACE {
             return Err(format!(
                 "goal class {class} has {n} parameter combinations: the action space would exceed {MAX_SPACE}"
             ));

@@ -50,3 +50,8 @@
 (assert (rl-numeric-feature (name bad) (global FUEL) (min 5) (max 5)))
 (rl-spaces)
 (printout t "(rl-use-policy \"no/such/policy\") -> " (rl-use-policy "no/such/policy") crlf)
+; A space too large to hold is refused (10^6 groundings), not built.
+(reset)
+(loop-for-count (?i 1 10) (assert (domain-object (name (sym-cat o ?i)) (type thing))))
+(assert (domain-predicate (name big) (param-types thing thing thing thing thing thing)))
+(rl-spaces)
