@@ -251,3 +251,36 @@ fn run_refuses_an_unknown_selector_and_a_domain_without_goals() {
     assert!(text(&out.stderr).contains("needs a goal-reasoning domain"));
     assert_eq!(text(&out.stdout), "");
 }
+
+#[test]
+fn watch_statistics_reports_each_run() {
+    let program = "(deftemplate a (slot x))\n\
+        (defrule r1 (a (x ?x)) => (assert (b ?x)))\n\
+        (defrule r2 (b ?x) => )\n\
+        (watch statistics)\n\
+        (assert (a (x 1)) (a (x 2)))\n\
+        (run)\n\
+        (unwatch statistics)\n\
+        (run)\n\
+        (exit)\n";
+    let dir = workspace("statistics", &[("stats.clp", program)]);
+    let out = clipsx(&["-f2", "stats.clp"], &dir, "");
+    let stdout = text(&out.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    // The run time varies; everything else is what CLIPS 6.4 prints for this program.
+    assert!(lines[0].starts_with("4 rules fired"), "{stdout}");
+    let rest: Vec<&str> = lines
+        .iter()
+        .copied()
+        .skip_while(|l| !l.contains("mean number of facts"))
+        .collect();
+    assert_eq!(
+        rest,
+        [
+            "3 mean number of facts (4 maximum).",
+            "0 mean number of instances (0 maximum).",
+            "1 mean number of activations (2 maximum).",
+        ],
+        "{stdout}"
+    );
+}

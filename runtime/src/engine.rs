@@ -132,6 +132,10 @@ impl Environment {
         if self.modules.focus().is_none() {
             self.focus(ModuleId::MAIN);
         }
+        let mut statistics = self
+            .watch
+            .statistics
+            .then(|| crate::statistics::RunStatistics::start(self));
         loop {
             if self.salience_evaluation == SalienceEvaluation::EveryCycle {
                 self.refresh_agenda();
@@ -176,9 +180,16 @@ impl Environment {
                 }
             }
             self.tms.current = None;
+            if let Some(statistics) = statistics.as_mut() {
+                statistics.sample(self);
+            }
             if self.halted || self.exit_code.is_some() {
                 break;
             }
+        }
+        if let Some(statistics) = statistics {
+            let report = statistics.finish(fired);
+            self.write("stdout", &report);
         }
         fired
     }

@@ -21,6 +21,7 @@ pub mod rete;
 pub mod router;
 pub mod settings;
 mod spare;
+mod statistics;
 pub mod tms;
 pub mod value;
 
