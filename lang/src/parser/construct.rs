@@ -233,6 +233,9 @@ impl<'s> Parser<'s> {
                 head.span,
             ));
         }
+        if relation.text.contains("::") {
+            return Err(module_specifier(head.span));
+        }
         let template = env.template_shape(&relation.text);
         if !matches!(template, TemplateShape::Slots(_)) {
             env.ordered_relation_read(&relation.text);
@@ -984,6 +987,17 @@ fn is_reserved_relation(name: &str) -> bool {
         name,
         "and" | "or" | "not" | "test" | "exists" | "forall" | "logical" | "object" | "declare"
     )
+}
+
+/// `MOD::name` as a fact's or pattern's relation: CLIPS 6.4 accepts no module specifier
+/// there, even for the current module's or an imported template.
+pub(super) fn module_specifier(span: Span) -> Diagnostic {
+    Diagnostic::error(
+        Some(ErrorId::new("MODULDEF", 1)),
+        "Illegal use of the module specifier.",
+        span,
+    )
+    .with_label("a pattern or fact names its template without a module; import it instead")
 }
 
 fn reserved_symbol(name: &str, what: &str, span: Span) -> Diagnostic {

@@ -262,6 +262,9 @@ impl<'s> Parser<'s> {
         if relation.text == "=" || relation.text == ":" {
             return Err(self.syntax_error("the field field of a pattern", head, "a relation name"));
         }
+        if relation.text.contains("::") {
+            return Err(super::construct::module_specifier(head.span));
+        }
         let shape = env.template_shape(&relation.text);
         if !matches!(shape, TemplateShape::Slots(_)) {
             env.ordered_relation_read(&relation.text);
