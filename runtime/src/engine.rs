@@ -143,7 +143,10 @@ impl Environment {
             let Some(module) = self.next_focus_with_activations() else {
                 break;
             };
-            if limit.is_some_and(|l| l >= 0 && fired >= l) || self.interrupted() {
+            if limit.is_some_and(|l| l >= 0 && fired >= l)
+                || self.interrupted()
+                || self.firing_limit_reached(fired)
+            {
                 break;
             }
             let Some(activation) = self.matcher.agenda.pop(module) else {
@@ -164,7 +167,10 @@ impl Environment {
             self.tms.current = self.logical_support(activation.net, activation.token);
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
-            match self.eval_actions(&actions, &mut frame) {
+            let outer = std::mem::replace(&mut self.in_actions, true);
+            let outcome = self.eval_actions(&actions, &mut frame);
+            self.in_actions = outer;
+            match outcome {
                 Ok(_) | Err(Unwind::Break) => {}
                 // `(return)` in a rule's actions also ends its module's focus.
                 Err(Unwind::Return(_)) => {

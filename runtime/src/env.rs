@@ -184,10 +184,16 @@ pub struct Environment {
     /// Evaluation steps taken so far, and the most a host allows (`None`: no limit).
     pub(crate) steps: u64,
     pub(crate) step_limit: Option<u64>,
+    /// The host's limits on facts, firings and call depth (`limits.rs`).
+    pub(crate) limits: crate::limits::Limits,
     /// The `set-fact-duplication`-style switches.
     pub settings: crate::settings::Settings,
     /// Set from another thread to stop `run` and evaluation (`interrupt.rs`).
     pub(crate) interrupt: crate::interrupt::InterruptHandle,
+    /// The step at which the evaluator first saw the standing interrupt request.
+    pub(crate) interrupt_noticed_at: Option<u64>,
+    /// True while `run` evaluates a rule's actions.
+    pub(crate) in_actions: bool,
 }
 
 impl Environment {
@@ -218,8 +224,11 @@ impl Environment {
             exit_code: None,
             steps: 0,
             step_limit: None,
+            limits: Default::default(),
             settings: Default::default(),
             interrupt: Default::default(),
+            interrupt_noticed_at: None,
+            in_actions: false,
         }
     }
 

@@ -63,7 +63,7 @@ impl Frame {
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
         self.steps += 1;
-        if self.interrupted() {
+        if self.interrupted_in_eval() {
             return Err(Unwind::Error);
         }
         if let Some(limit) = self.step_limit {
@@ -252,10 +252,11 @@ impl Environment {
     }
 
     pub fn call_deffunction(&mut self, name: &str, def: &Deffunction, values: Vec<Value>) -> Eval {
-        if self.call_depth >= MAX_CALL_DEPTH {
+        let max_depth = self.limits.max_call_depth;
+        if self.call_depth >= max_depth {
             return Err(self.error(
                 ErrorId::CLIPSX_CALL_DEPTH,
-                format!("Deffunction calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
+                format!("Deffunction calls nested more than {max_depth} deep (in '{name}')."),
             ));
         }
         let mut frame = Frame::new();

@@ -8,15 +8,21 @@
 //! unwinds completely. The first check that sees a request reports it once, as
 //! `[CLIPSX10] Execution interrupted.`.
 //!
-//! What is left afterwards is consistent: stopped between firings, facts, agenda and rules
-//! are as the last completed firing left them; stopped inside a rule's actions, that firing
-//! ends as an error in its actions ends (the activation is gone, what the actions did before
-//! the stop stays), and the environment is usable once the request is cleared.
+//! What is left afterwards is consistent: a rule firing when the request comes is given
+//! [`FIRING_GRACE_STEPS`] more evaluation steps to finish, so `run` normally stops between
+//! firings, with facts, agenda and rules as the last completed firing left them. Only a
+//! firing that is itself runaway (an endless `while` in its actions) is cut inside its
+//! actions; it then ends as an error in its actions ends (the activation is gone, what the
+//! actions did before the stop stays). The environment is usable once the request is cleared.
 
 use crate::env::Environment;
 use clipsx_lang::diagnostic::ErrorId;
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::Arc;
+
+/// How many more evaluation steps a rule firing under way gets to finish after an interrupt
+/// request (a few milliseconds of work), before it is cut inside its actions.
+pub const FIRING_GRACE_STEPS: u64 = 1_000_000;
 
 const CLEAR: u8 = 0;
 const REQUESTED: u8 = 1;
@@ -66,8 +72,26 @@ impl Environment {
     }
 
     /// Withdraws an interrupt request (the same as `interrupt_handle().clear()`).
-    pub fn clear_interrupt(&self) {
+    pub fn clear_interrupt(&mut self) {
         self.interrupt.clear();
+        self.interrupt_noticed_at = None;
+    }
+
+    /// The evaluator's check: as [`Environment::interrupted`], except that inside a rule's
+    /// actions the request waits up to [`FIRING_GRACE_STEPS`] steps for the firing to end.
+    pub(crate) fn interrupted_in_eval(&mut self) -> bool {
+        if !self.interrupt.is_interrupted() {
+            // A request withdrawn through a handle: forget when it was noticed.
+            self.interrupt_noticed_at = None;
+            return false;
+        }
+        if self.in_actions {
+            let noticed = *self.interrupt_noticed_at.get_or_insert(self.steps);
+            if self.steps.saturating_sub(noticed) < FIRING_GRACE_STEPS {
+                return false;
+            }
+        }
+        self.interrupted()
     }
 
     /// True when an interrupt request stands; the first check that sees it prints

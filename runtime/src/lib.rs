@@ -14,6 +14,7 @@ pub mod files;
 mod focus;
 pub mod function;
 pub mod interrupt;
+pub mod limits;
 pub mod load;
 pub mod modules;
 pub mod random;

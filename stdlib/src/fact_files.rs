@@ -149,6 +149,7 @@ fn load_facts(env: &mut Environment, args: &Args) -> Eval {
         };
         match env.eval_fact_form(&fact, &mut Frame::new()) {
             Ok((template, fields)) => {
+                env.check_fact_room(template, &fields)?;
                 env.assert_fact(template, fields);
                 count += 1;
             }
@@ -218,6 +219,9 @@ fn assert_string(env: &mut Environment, args: &Args) -> Eval {
     }
     match env.eval_fact_form(&fact, &mut Frame::new()) {
         Ok((template, fields)) => {
+            if env.check_fact_room(template, &fields).is_err() {
+                return Ok(Value::boolean(false));
+            }
             let count = env.facts().len();
             let id = env.assert_fact(template, fields);
             if env.facts().len() > count {

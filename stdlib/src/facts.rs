@@ -90,6 +90,7 @@ fn assert(env: &mut Environment, frame: &mut Frame, facts: &[Expr]) -> Eval {
     let mut last = Value::boolean(false);
     for fact in facts {
         let (template, fields) = env.eval_fact_form(fact, frame)?;
+        env.check_fact_room(template, &fields)?;
         let count = env.facts().len();
         let id = env.assert_fact(template, fields);
         if env.facts().len() > count {
@@ -198,6 +199,13 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
     let result = if function == "modify" {
         env.modify_fact(id, &updates)
     } else {
+        if let Some(fact) = env.facts().get(id).cloned() {
+            let mut fields = fact.fields.clone();
+            for (slot, value) in &updates {
+                fields[*slot] = value.clone();
+            }
+            env.check_fact_room(fact.template, &fields)?;
+        }
         env.duplicate_fact(id, &updates)
     };
     if let Some(id) = result {

@@ -54,6 +54,11 @@ impl ErrorId {
     pub const CLIPSX_SORT_FUNCTION: ErrorId = ErrorId::new("CLIPSX", 9);
     /// Execution stopped by an interrupt (Ctrl-C, or the host's interrupt handle).
     pub const CLIPSX_INTERRUPTED: ErrorId = ErrorId::new("CLIPSX", 10);
+    // 11-14: generic functions; 20-29: RL selection.
+    /// An assert beyond the host's `max_facts`.
+    pub const CLIPSX_FACT_LIMIT: ErrorId = ErrorId::new("CLIPSX", 30);
+    /// A run stopped at the host's `max_firings_per_run`.
+    pub const CLIPSX_FIRING_LIMIT: ErrorId = ErrorId::new("CLIPSX", 31);
 }
 
 impl fmt::Display for ErrorId {
