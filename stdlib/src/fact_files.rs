@@ -88,7 +88,7 @@ fn save_facts(env: &mut Environment, args: &Args) -> Eval {
             count += 1;
         }
     }
-    if std::fs::write(&path, text).is_err() {
+    if clipsx_runtime::atomic_write::write_atomically(&path, text.as_bytes()).is_err() {
         return cannot_open(env, "save-facts", &path);
     }
     Ok(Value::Integer(count))
