@@ -127,12 +127,21 @@ fn load_facts(env: &mut Environment, args: &Args) -> Eval {
     };
     let file = SourceFile::from_bytes(&path, &bytes);
     let mut parser = Parser::new(&file);
+    // A string cut off by the end of the file is reported, as CLIPS's file scanner does.
+    parser.set_completion_errors(true);
     let mut count = 0;
     loop {
         let next = {
             let mut view = env.parse_env();
             parser.next_fact(&mut view)
         };
+        for warning in parser.take_warnings() {
+            let text = clipsx_lang::diagnostic::render_clips(
+                &warning,
+                clipsx_lang::diagnostic::ClipsLocation::Command,
+            );
+            env.write("stderr", &text);
+        }
         let fact = match next {
             None => break,
             Some(Ok(fact)) if constant_fact(env, &fact) => fact,
@@ -142,7 +151,12 @@ fn load_facts(env: &mut Environment, args: &Args) -> Eval {
             }
             // load-facts reads constants only: whatever else the reader objects to (a call
             // inside an ordered fact, say) is CLIPS's plain syntax error.
-            Some(Err(diag)) if diag.id.is_some_and(|id| id.module == "TMPLTDEF") => {
+            // A template fact's own errors (unknown slot, one value too many, a broken slot
+            // list) are reported as they are.
+            Some(Err(diag))
+                if diag.id.is_some_and(|id| id.module == "TMPLTDEF")
+                    || diag.message.ends_with("syntax for deftemplate pattern.") =>
+            {
                 return Err(load_error(env, &diag));
             }
             Some(Err(diag)) => return Err(load_error(env, &syntax_error(diag.span))),

@@ -323,6 +323,14 @@ impl<'s> Parser<'s> {
             let mut values = Vec::new();
             let close = loop {
                 self.pp.save(" ");
+                // The file ends inside the slot: CLIPS takes the end for one more value.
+                let next = self.peek();
+                if next.kind == TokenKind::Eof {
+                    if !shape.multi && !values.is_empty() {
+                        return Err(single_error(next.span));
+                    }
+                    return Err(self.syntax_error("deftemplate pattern", next, "`)`"));
+                }
                 match self.argument(env)? {
                     Some(value) => {
                         if !shape.multi && !values.is_empty() {

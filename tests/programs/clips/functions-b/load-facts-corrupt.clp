@@ -1,0 +1,28 @@
+; load-facts on damaged files: a string cut short, binary bytes, an undefined template,
+; a missing closing parenthesis. What was read before the damage stays or not, as in CLIPS.
+(deftemplate p (slot name) (multislot kids))
+(println (load-facts "data/facts-truncated-string.txt"))
+(facts)
+(reset)
+(println (load-facts "data/facts-binary.txt"))
+(facts)
+(reset)
+(println (load-facts "data/facts-unknown-template.txt"))
+(facts)
+(reset)
+(println (load-facts "data/facts-missing-paren.txt"))
+(facts)
+(reset)
+; Files cut off at every kind of place: inside a string, after a slot name, after a value,
+; between slots, inside a slot name, inside an ordered fact.
+(println (load-facts "data/facts-cut-string-o.txt"))
+(println (load-facts "data/facts-cut-string-m.txt"))
+(println (load-facts "data/facts-cut-string-s.txt"))
+(println (load-facts "data/facts-cut-string-m2.txt"))
+(println (load-facts "data/facts-cut-a.txt"))
+(println (load-facts "data/facts-cut-b.txt"))
+(println (load-facts "data/facts-cut-c.txt"))
+(println (load-facts "data/facts-cut-d.txt"))
+(println (load-facts "data/facts-cut-e.txt"))
+(println (load-facts "data/facts-cut-f.txt"))
+(facts)
