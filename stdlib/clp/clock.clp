@@ -4,9 +4,12 @@
 ;;; jumps to the earliest future event once no other rule can fire, so an episode of
 ;;; simulated actions runs in no wall time; in WALL mode it follows (time) instead.
 
-(defglobal ?*SALIENCE-CLOCK* = -10000)
+(defglobal
+  ?*SALIENCE-CLOCK* = -10000
+  ; VIRTUAL or WALL; a domain sets it (before reset) to run the same rules in real time.
+  ?*CLOCK-MODE* = VIRTUAL)
 
-(deffacts clock (clock))
+(deffacts clock (clock (mode ?*CLOCK-MODE*)))
 
 (deffunction clock-now ()
   (bind ?now 0.0)
