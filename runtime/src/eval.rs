@@ -659,11 +659,11 @@ fn query_result(kind: QueryKind, found: &[Vec<FactId>], last: Value) -> Value {
 
 pub fn literal_value(lit: &Literal) -> Value {
     match lit {
-        Literal::Symbol(s) => Value::symbol(s),
-        Literal::String(s) => Value::string(s),
+        Literal::Symbol(s) => Value::Symbol(std::sync::Arc::clone(s)),
+        Literal::String(s) => Value::String(std::sync::Arc::clone(s)),
         Literal::Integer(i) => Value::Integer(*i),
         Literal::Float(f) => Value::Float(*f),
-        Literal::InstanceName(s) => Value::InstanceName(s.as_str().into()),
+        Literal::InstanceName(s) => Value::InstanceName(std::sync::Arc::clone(s)),
     }
 }
 

@@ -3,6 +3,7 @@
 //! and the fact-set and instance-set query functions).
 
 use crate::source::Span;
+use std::sync::Arc;
 
 /// A name as written, with where it was written.
 #[derive(Clone, Debug, PartialEq)]
@@ -13,14 +14,16 @@ pub struct Name {
 
 /// A constant as CLIPS reads it. SYMBOL, STRING and INSTANCE-NAME stay distinct.
 #[derive(Clone, Debug, PartialEq)]
+/// Text is shared (`Arc<str>`): evaluating a literal hands out the same text every time
+/// instead of copying it, and equal values then compare by pointer first.
 pub enum Literal {
-    Symbol(String),
+    Symbol(Arc<str>),
     /// The string's contents, escapes already decoded.
-    String(String),
+    String(Arc<str>),
     Integer(i64),
     Float(f64),
     /// The instance name without its brackets.
-    InstanceName(String),
+    InstanceName(Arc<str>),
 }
 
 #[derive(Clone, Debug, PartialEq)]

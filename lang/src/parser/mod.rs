@@ -623,10 +623,10 @@ impl<'s> Parser<'s> {
             }
             TokenKind::Float => Literal::Float(lexer::parse_float(text)),
             TokenKind::String | TokenKind::UnterminatedString => {
-                Literal::String(lexer::unescape_string(text))
+                Literal::String(lexer::unescape_string(text).into())
             }
-            TokenKind::InstanceName => Literal::InstanceName(text[1..text.len() - 1].to_string()),
-            _ => Literal::Symbol(text.to_string()),
+            TokenKind::InstanceName => Literal::InstanceName(text[1..text.len() - 1].into()),
+            _ => Literal::Symbol(text.into()),
         }
     }
 
