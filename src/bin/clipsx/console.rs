@@ -58,7 +58,7 @@ pub fn run_compat(actions: Vec<Action>) -> ExitCode {
             return exit_code(code);
         }
     }
-    command_loop(&mut env)
+    console(&mut env)
 }
 
 /// `clipsx run`: load every file (as `load*`), then `(reset)` and `(run)`.
@@ -96,7 +96,17 @@ pub fn repl(files: &[String]) -> ExitCode {
             eprintln!("clipsx: cannot read {path}");
         }
     }
-    command_loop(&mut env)
+    console(&mut env)
+}
+
+/// The REPL on a terminal; on piped input, the plain command loop, which reads exactly as
+/// CLIPS's console does (only the first form of a command runs).
+fn console(env: &mut Environment) -> ExitCode {
+    if std::io::stdin().is_terminal() && std::io::stdout().is_terminal() {
+        crate::repl::run(env)
+    } else {
+        command_loop(env)
+    }
 }
 
 /// Reads commands from standard input until end of input or `(exit)`.

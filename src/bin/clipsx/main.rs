@@ -3,6 +3,7 @@
 
 mod check;
 mod console;
+mod repl;
 
 use clap::{Parser as ClapParser, Subcommand};
 use std::process::ExitCode;
