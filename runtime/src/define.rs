@@ -3,6 +3,7 @@
 
 use crate::env::{Environment, Global};
 use crate::eval::{Frame, Unwind};
+use crate::value::Value;
 use clipsx_lang::ast::{Construct, ConstructKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 
@@ -68,10 +69,28 @@ impl Environment {
                 }
                 self.methods.push(std::sync::Arc::new(m));
             }
+            ConstructKind::Require(libraries) => {
+                for library in libraries {
+                    let loaded = self.call_by_name("require", vec![Value::symbol(&library.text)]);
+                    match loaded {
+                        Some(Ok(v)) if v.is_true() => {}
+                        Some(_) => return Err(DefineFailed),
+                        None => {
+                            let diag = Diagnostic::error(
+                                Some(ErrorId::CLIPSX_NO_LIBRARY_LOADER),
+                                "No library loader: install the clipsx function library.",
+                                library.span,
+                            );
+                            self.report(&diag);
+                            return Err(DefineFailed);
+                        }
+                    }
+                }
+            }
             ConstructKind::Cool(_) => {
                 let keyword = construct_keyword(&pretty);
                 let diag = Diagnostic::error(
-                    Some(ErrorId::new("CLIPSX", 2)),
+                    Some(ErrorId::CLIPSX_COOL),
                     format!("The {keyword} construct is read but not supported yet."),
                     construct.span,
                 );

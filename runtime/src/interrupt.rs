@@ -6,7 +6,7 @@
 //! it: while it is set every evaluation fails at once and `run` fires nothing, so whatever
 //! catches errors on the way out (a rule's actions, a batch file), the interrupted command
 //! unwinds completely. The first check that sees a request reports it once, as
-//! `[CLIPSX7] Execution interrupted.`.
+//! `[CLIPSX10] Execution interrupted.`.
 //!
 //! What is left afterwards is consistent: stopped between firings, facts, agenda and rules
 //! are as the last completed firing left them; stopped inside a rule's actions, that firing
@@ -71,13 +71,13 @@ impl Environment {
     }
 
     /// True when an interrupt request stands; the first check that sees it prints
-    /// `[CLIPSX7]`. Called by `run` between firings and by the evaluator at each step.
+    /// `[CLIPSX10]`. Called by `run` between firings and by the evaluator at each step.
     pub(crate) fn interrupted(&mut self) -> bool {
         match self.interrupt.check() {
             None => false,
             Some(first) => {
                 if first {
-                    self.error(ErrorId::new("CLIPSX", 7), "Execution interrupted.");
+                    self.error(ErrorId::CLIPSX_INTERRUPTED, "Execution interrupted.");
                 }
                 true
             }
@@ -133,7 +133,7 @@ mod tests {
         let t = interrupt_after(&env, &out, "");
         assert!(env.eval(&forever(), &mut crate::Frame::new()).is_err());
         t.join().unwrap();
-        assert_eq!(out.take().matches("[CLIPSX7]").count(), 1);
+        assert_eq!(out.take().matches("[CLIPSX10]").count(), 1);
         assert!(env.interrupt_handle().is_interrupted());
         env.clear_interrupt();
         let one = Expr {
@@ -166,7 +166,7 @@ mod tests {
         assert_eq!(env.run(None), 1, "the runaway rule fired and was stopped");
         t.join().unwrap();
         let text = out.take();
-        assert!(text.contains("[CLIPSX7]"), "{text}");
+        assert!(text.contains("[CLIPSX10]"), "{text}");
         assert!(text.contains("'spin'"), "{text}");
         // Facts and rules are kept; the other activation was not fired.
         assert_eq!(env.facts().len(), facts_before);
@@ -189,7 +189,7 @@ mod tests {
         assert!(env.interrupted());
         handle.interrupt();
         assert!(env.interrupted());
-        assert_eq!(out.take().matches("[CLIPSX7]").count(), 1);
+        assert_eq!(out.take().matches("[CLIPSX10]").count(), 1);
         handle.clear();
         assert!(!env.interrupted());
         assert_eq!(out.take(), "");

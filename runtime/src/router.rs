@@ -75,17 +75,29 @@ impl Output for SharedCapture {
 /// The router of one environment.
 pub struct Router {
     output: Box<dyn Output>,
+    /// Files opened by `open` (each a logical name of its own) and the dribble file.
+    pub(crate) files: crate::files::Files,
 }
 
 impl Router {
     pub fn new(output: Box<dyn Output>) -> Router {
-        Router { output }
+        Router {
+            output,
+            files: Default::default(),
+        }
     }
 
+    /// Writes to the output (and the dribble); a name that is not the console's may be a
+    /// file opened by `open` (the console's router comes first, as in CLIPS).
     pub fn write(&mut self, logical_name: &str, text: &str) {
-        if !text.is_empty() {
-            self.output.write(logical_name, text);
+        if text.is_empty() {
+            return;
         }
+        if !is_output_name(logical_name) && self.files.write(logical_name, text) {
+            return;
+        }
+        self.files.dribble(text);
+        self.output.write(logical_name, text);
     }
 
     pub fn flush(&mut self) {
