@@ -155,7 +155,7 @@ For a total of 2 activations.
 CLIPS> (watch rules)
 CLIPS> (run)
 FIRE    1 spin: f-3
-[CLIPSX7] Execution interrupted.
+[CLIPSX10] Execution interrupted.
 [PRCCODE4] Execution halted during the actions of defrule 'spin'.
 CLIPS> (facts)
 f-1     (person (name ann) (age 41))
