@@ -188,6 +188,8 @@ pub struct Environment {
     pub settings: crate::settings::Settings,
     /// Set from another thread to stop `run` and evaluation (`interrupt.rs`).
     pub(crate) interrupt: crate::interrupt::InterruptHandle,
+    /// The rule firing under way, whose actions an interrupt lets finish (`interrupt.rs`).
+    pub(crate) firing: crate::interrupt::Firing,
 }
 
 impl Environment {
@@ -220,6 +222,7 @@ impl Environment {
             step_limit: None,
             settings: Default::default(),
             interrupt: Default::default(),
+            firing: Default::default(),
         }
     }
 

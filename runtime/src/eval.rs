@@ -63,7 +63,7 @@ impl Frame {
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
         self.steps += 1;
-        if self.interrupted() {
+        if self.interrupted_in_eval() {
             return Err(Unwind::Error);
         }
         if let Some(limit) = self.step_limit {

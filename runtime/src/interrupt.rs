@@ -1,22 +1,33 @@
 //! Stopping a running engine from outside: an [`InterruptHandle`] that another thread (a
 //! console's Ctrl-C handler, a host's watchdog) uses to stop `(run)` or a runaway expression.
 //!
-//! A request is checked by `run` before each rule firing and by the evaluator at every step,
-//! so a rule that loops forever inside its actions stops too. It holds until the host clears
-//! it: while it is set every evaluation fails at once and `run` fires nothing, so whatever
-//! catches errors on the way out (a rule's actions, a batch file), the interrupted command
-//! unwinds completely. The first check that sees a request reports it once, as
-//! `[CLIPSX10] Execution interrupted.`.
+//! A request is checked by `run` before each rule firing and by the evaluator at every step.
+//! A rule firing already under way is let finish: the evaluator honours the request only once
+//! the firing has taken [`FIRING_GRACE_STEPS`] more steps, so an ordinary firing completes and
+//! `run` stops before the next one, while a rule that loops forever inside its actions is
+//! still stopped. Outside a firing (an expression typed at the prompt) the next step stops.
+//! The count is of evaluation steps, not time, so what an interrupt leaves does not depend
+//! on the machine's speed.
 //!
-//! What is left afterwards is consistent: stopped between firings, facts, agenda and rules
-//! are as the last completed firing left them; stopped inside a rule's actions, that firing
-//! ends as an error in its actions ends (the activation is gone, what the actions did before
-//! the stop stays), and the environment is usable once the request is cleared.
+//! A request holds until the host clears it: while it is set (and honoured) every evaluation
+//! fails at once and `run` fires nothing, so whatever catches errors on the way out (a rule's
+//! actions, a batch file), the interrupted command unwinds completely. The first check that
+//! honours a request reports it once, as `[CLIPSX10] Execution interrupted.`.
+//!
+//! What is left afterwards is consistent: facts, agenda and rules are as the last completed
+//! firing left them; only a runaway firing, stopped inside its actions, ends as an error in
+//! its actions ends (the activation is gone, what the actions did before the stop stays).
+//! The environment is usable once the request is cleared.
 
 use crate::env::Environment;
 use clipsx_lang::diagnostic::ErrorId;
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::Arc;
+
+/// How many more evaluation steps a rule firing may take once an interrupt is requested
+/// before the request stops it (a runaway firing). Far more than ordinary actions take; a
+/// debug build evaluates it in well under a second.
+pub const FIRING_GRACE_STEPS: u64 = 1_000_000;
 
 const CLEAR: u8 = 0;
 const REQUESTED: u8 = 1;
@@ -59,6 +70,14 @@ impl InterruptHandle {
     }
 }
 
+/// Whether a rule firing is under way and, once an interrupt was seen during it, the step
+/// count past which the request is honoured.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Firing {
+    active: bool,
+    deadline: Option<u64>,
+}
+
 impl Environment {
     /// A handle that stops this environment's `run` and evaluation from any thread.
     pub fn interrupt_handle(&self) -> InterruptHandle {
@@ -68,6 +87,40 @@ impl Environment {
     /// Withdraws an interrupt request (the same as `interrupt_handle().clear()`).
     pub fn clear_interrupt(&self) {
         self.interrupt.clear();
+    }
+
+    /// Marks the start of a rule firing's actions; returns what to restore at its end (a
+    /// `(run)` inside actions nests).
+    pub(crate) fn begin_firing(&mut self) -> Firing {
+        std::mem::replace(
+            &mut self.firing,
+            Firing {
+                active: true,
+                deadline: None,
+            },
+        )
+    }
+
+    pub(crate) fn end_firing(&mut self, outer: Firing) {
+        self.firing = outer;
+    }
+
+    /// The evaluator's check: as [`Environment::interrupted`], except that inside a rule
+    /// firing a request waits [`FIRING_GRACE_STEPS`] steps, so the firing can complete.
+    pub(crate) fn interrupted_in_eval(&mut self) -> bool {
+        if !self.interrupt.is_interrupted() {
+            return false;
+        }
+        if self.firing.active {
+            let deadline = *self
+                .firing
+                .deadline
+                .get_or_insert(self.steps.saturating_add(FIRING_GRACE_STEPS));
+            if self.steps <= deadline {
+                return false;
+            }
+        }
+        self.interrupted()
     }
 
     /// True when an interrupt request stands; the first check that sees it prints
