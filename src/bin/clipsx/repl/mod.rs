@@ -2,24 +2,26 @@
 //! of values, through the runtime's `run_command`) on a line editor with history, completion,
 //! multi-line input, Ctrl-C that stops a running command, and `:` inspection commands.
 //!
-//! Input is cut into commands as CLIPS's console cuts it ([`CommandSplitter`]): a command
-//! ends with the line that balances its parentheses; until then the continuation prompt is
-//! shown. Unlike CLIPS, which runs only the first form of such a text, every form on it runs,
-//! in order.
+//! A command is complete at the end of a line that closes every parenthesis it opened
+//! ([`input`]); until then the continuation prompt is shown. Unlike CLIPS, which runs only
+//! the first form of such a text, every form of it runs, in order.
 
 mod helper;
 mod history;
+mod input;
 mod inspect;
 
-use clipsx_lang::command::{top_level_forms, CommandSplitter};
+use clipsx_lang::command::top_level_forms;
 use clipsx_lang::lexer::tokenize;
 use clipsx_lang::SourceFile;
 use clipsx_runtime::load::PROMPT;
+use clipsx_runtime::router::{Output, StdStreams};
 use clipsx_runtime::Environment;
 use rustyline::error::ReadlineError;
 use rustyline::history::FileHistory;
 use rustyline::{CompletionType, Config, Editor};
 use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
 
 /// The prompt while a command's parentheses are still open.
 pub const CONTINUATION: &str = "  ...> ";
@@ -57,33 +59,49 @@ pub fn run(env: &mut Environment) -> ExitCode {
             env!("CARGO_PKG_VERSION")
         ),
     );
-    let mut session = Session::default();
+    let terminal = Terminal::default();
+    env.set_output(Box::new(terminal.clone()));
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("clipsx: internal error ({info}); the command was abandoned. Please report it.");
+    }));
+    let mut session = input::Session::default();
     loop {
         if let Some(h) = editor.helper_mut() {
             h.names = helper::Names::of(env);
         }
         env.flush();
-        let prompt = if session.pending.is_empty() {
+        let prompt = if session.is_empty() {
             PROMPT
         } else {
             CONTINUATION
         };
-        let line = match editor.readline(prompt) {
+        let (before, prompt) = prompt_after(&terminal.take_tail(), prompt);
+        if !before.is_empty() {
+            print!("{before}");
+        }
+        let read = editor.readline(&prompt);
+        terminal.take_tail();
+        let line = match read {
             Ok(line) => line,
             // Ctrl-C at the prompt drops what was typed, unfinished lines included.
             Err(ReadlineError::Interrupted) => {
-                session = Session::default();
+                session = input::Session::default();
                 continue;
             }
-            Err(ReadlineError::Eof) => break,
+            // Ctrl-D: the shell's prompt comes on a line of its own.
+            Err(ReadlineError::Eof) => {
+                println!();
+                break;
+            }
             Err(e) => {
                 eprintln!("clipsx: cannot read the terminal: {e}");
                 break;
             }
         };
-        if session.pending.is_empty() && line.trim_start().starts_with(':') {
+        if session.is_empty() && line.trim_start().starts_with(':') {
             remember(&mut editor, history.as_deref(), line.trim());
-            if inspect::run(env, line.trim()) == inspect::Next::Quit {
+            let next = guarded(|| inspect::run(env, line.trim()));
+            if next == Some(inspect::Next::Quit) {
                 break;
             }
             continue;
@@ -93,7 +111,7 @@ pub fn run(env: &mut Environment) -> ExitCode {
         };
         remember(&mut editor, history.as_deref(), command.trim_end());
         env.clear_interrupt();
-        run_forms(env, command);
+        guarded(|| run_forms(env, command));
         env.clear_interrupt();
         if let Some(code) = env.exit_code() {
             env.flush();
@@ -102,6 +120,58 @@ pub fn run(env: &mut Environment) -> ExitCode {
     }
     env.flush();
     ExitCode::SUCCESS
+}
+
+/// Runs one command so that a bug in clipsx abandons that command, not the session: the
+/// panic hook has already printed what went wrong. `None` when it panicked.
+fn guarded<T>(f: impl FnOnce() -> T) -> Option<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).ok()
+}
+
+/// The console's output on the terminal (CLIPS's streams, as `StdStreams` writes them), and
+/// what was written since the last newline: the next prompt is drawn after it, as CLIPS's
+/// console does after `(printout t "x")`.
+#[derive(Clone, Default)]
+struct Terminal {
+    tail: Arc<Mutex<String>>,
+}
+
+impl Terminal {
+    fn take_tail(&self) -> String {
+        std::mem::take(&mut *self.tail.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+}
+
+impl Output for Terminal {
+    fn write(&mut self, logical_name: &str, text: &str) {
+        StdStreams.write(logical_name, text);
+        let mut tail = self.tail.lock().unwrap_or_else(|e| e.into_inner());
+        match text.rfind('\n') {
+            Some(i) => *tail = text[i + 1..].to_string(),
+            None => tail.push_str(text),
+        }
+    }
+
+    fn flush(&mut self) {
+        StdStreams.flush();
+    }
+}
+
+/// The longest unfinished output line the prompt is drawn after; past it (or when it holds
+/// control characters, whose width the editor cannot know) the prompt starts a new line.
+const MAX_TAIL: usize = 40;
+
+/// What to print before reading, and the prompt to read with, after output that left the
+/// unfinished line `tail`: the editor redraws its prompt from the line's start, so a short
+/// tail becomes part of the prompt (the screen then shows what CLIPS's console shows).
+fn prompt_after(tail: &str, prompt: &str) -> (&'static str, String) {
+    if tail.is_empty() {
+        ("", prompt.to_string())
+    } else if tail.chars().count() <= MAX_TAIL && !tail.chars().any(char::is_control) {
+        ("", format!("{tail}{prompt}"))
+    } else {
+        ("\n", prompt.to_string())
+    }
 }
 
 /// Adds a command to the history and saves the file, so that no session's history is lost.
@@ -117,36 +187,6 @@ fn remember(
     if let Some(path) = path {
         history::prepare(path);
         let _ = editor.save_history(path);
-    }
-}
-
-/// The text typed so far that does not make a complete command yet.
-#[derive(Default)]
-struct Session {
-    pending: String,
-    splitter: CommandSplitter,
-}
-
-impl Session {
-    /// Adds a line (which may hold several lines, from a paste or the history); returns the
-    /// text of the complete commands it finishes, keeping an unfinished rest for later.
-    fn push_line(&mut self, line: &str) -> Option<String> {
-        let start = self.pending.len();
-        self.pending.push_str(line);
-        self.pending.push('\n');
-        let mut complete_to = None;
-        for (i, c) in self.pending[start..].char_indices() {
-            if self.splitter.push(c).is_some() {
-                complete_to = Some(start + i + c.len_utf8());
-            }
-        }
-        let end = complete_to?;
-        let rest = self.pending.split_off(end);
-        let command = std::mem::replace(&mut self.pending, rest);
-        if self.pending.trim().is_empty() && self.splitter.is_empty() {
-            self.pending.clear();
-        }
-        Some(command)
     }
 }
 
@@ -180,24 +220,41 @@ mod tests {
     use clipsx_runtime::router::SharedCapture;
 
     #[test]
-    fn a_command_is_complete_when_its_parentheses_balance() {
-        let mut s = Session::default();
-        assert_eq!(s.push_line("(deftemplate person"), None);
-        assert_eq!(s.pending, "(deftemplate person\n");
+    fn the_prompt_follows_an_unfinished_output_line() {
+        assert_eq!(prompt_after("", PROMPT), ("", "CLIPS> ".to_string()));
+        assert_eq!(prompt_after("x", PROMPT), ("", "xCLIPS> ".to_string()));
         assert_eq!(
-            s.push_line("  (slot name))").as_deref(),
-            Some("(deftemplate person\n  (slot name))\n")
+            prompt_after("abc", CONTINUATION),
+            ("", "abc  ...> ".to_string())
         );
-        assert!(s.pending.is_empty());
-        assert_eq!(s.push_line("(a) (b)").as_deref(), Some("(a) (b)\n"));
+        let long = "y".repeat(MAX_TAIL + 1);
+        assert_eq!(prompt_after(&long, PROMPT), ("\n", "CLIPS> ".to_string()));
+        assert_eq!(
+            prompt_after("\x1b[1mbold", PROMPT),
+            ("\n", "CLIPS> ".to_string())
+        );
     }
 
     #[test]
-    fn a_pasted_text_runs_its_complete_commands_and_keeps_the_rest() {
-        let mut s = Session::default();
-        assert_eq!(s.push_line("(a)\n(b").as_deref(), Some("(a)\n"));
-        assert_eq!(s.pending, "(b\n");
-        assert_eq!(s.push_line(")").as_deref(), Some("(b\n)\n"));
+    fn the_terminal_remembers_the_text_after_the_last_newline() {
+        let mut t = Terminal::default();
+        t.write("stdout", "");
+        assert_eq!(t.take_tail(), "");
+        t.write("stdout", "done\nab");
+        t.write("stderr", "c");
+        assert_eq!(t.take_tail(), "abc");
+        assert_eq!(t.take_tail(), "");
+        t.write("stdout", "line\n");
+        assert_eq!(t.take_tail(), "");
+    }
+
+    #[test]
+    fn a_panicking_command_is_abandoned_not_the_session() {
+        assert_eq!(guarded(|| 1), Some(1));
+        assert_eq!(
+            guarded(|| -> i32 { panic!("a bug (expected by this test)") }),
+            None
+        );
     }
 
     #[test]
