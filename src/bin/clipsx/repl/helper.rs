@@ -13,9 +13,6 @@ use rustyline::{Context, Helper};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 
-/// The REPL's own commands, completed at the start of a line.
-pub const REPL_COMMANDS: &[&str] = &[":facts", ":help", ":quit"];
-
 /// Construct keywords, completed after `(`.
 const CONSTRUCTS: &[&str] = &[
     "defrule",
@@ -28,15 +25,40 @@ const CONSTRUCTS: &[&str] = &[
     "defmethod",
 ];
 
+/// Functions whose arguments are rule names, and those whose arguments are template names:
+/// there only those names are offered.
+const TAKES_RULES: &[&str] = &["ppdefrule", "undefrule", "matches", "refresh"];
+const TAKES_TEMPLATES: &[&str] = &[
+    "ppdeftemplate",
+    "undeftemplate",
+    "facts",
+    "deftemplate-slot-names",
+    "do-for-all-facts",
+];
+
 /// What can be completed, by kind.
 #[derive(Default)]
 pub struct Names {
     /// Builtins with their doc (empty when they have none), and deffunctions and generics.
     functions: BTreeMap<String, &'static str>,
-    /// Templates, rules, deffacts, slot names: completed anywhere.
-    words: Vec<String>,
+    /// Each explicit template's slots, by the template's name.
+    templates: BTreeMap<String, Vec<String>>,
+    rules: Vec<String>,
+    deffacts: Vec<String>,
     /// Globals, completed as `?*name*`.
     globals: Vec<String>,
+}
+
+/// Where the word being completed stands, as far as completion cares.
+#[derive(Debug, PartialEq, Eq)]
+pub enum Place<'a> {
+    /// At the start of a line, after `:`: a REPL command.
+    ReplCommand,
+    /// Directly after `(`, as the head of a form; `slots_of` when that form sits in a form
+    /// headed by a template's name (a fact or pattern), whose slots it then names.
+    Head { slots_of: Option<&'a str> },
+    /// An argument of the form headed by `head` (`""` outside any form).
+    Argument { head: &'a str },
 }
 
 impl Names {
@@ -56,38 +78,58 @@ impl Names {
         for g in env.generics().iter() {
             functions.insert(g.name.clone(), "");
         }
-        let mut words: Vec<String> = Vec::new();
-        for t in env.templates().explicit() {
-            words.push(t.name.clone());
-            words.extend(t.slots.iter().map(|s| s.name.clone()));
-        }
-        words.extend(env.rules().iter().map(|r| r.name.clone()));
-        words.extend(env.deffacts().iter().map(|d| d.name.clone()));
-        words.sort();
-        words.dedup();
-        let globals = env.globals().iter().map(|g| g.name.clone()).collect();
+        let templates = env
+            .templates()
+            .explicit()
+            .map(|t| {
+                (
+                    t.name.clone(),
+                    t.slots.iter().map(|s| s.name.clone()).collect(),
+                )
+            })
+            .collect();
         Names {
             functions,
-            words,
-            globals,
+            templates,
+            rules: env.rules().iter().map(|r| r.name.clone()).collect(),
+            deffacts: env.deffacts().iter().map(|d| d.name.clone()).collect(),
+            globals: env.globals().iter().map(|g| g.name.clone()).collect(),
         }
     }
 
-    /// Completions of `word`; `after_paren` when it directly follows `(`.
-    pub fn complete(&self, word: &str, after_paren: bool, line_start: bool) -> Vec<String> {
+    /// Completions of `word` at `place`, sorted.
+    pub fn complete(&self, word: &str, place: &Place) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
-        if line_start && word.starts_with(':') {
-            out.extend(REPL_COMMANDS.iter().map(|c| c.to_string()));
-        } else if let Some(rest) = word.strip_prefix("?*") {
+        if let Some(rest) = word.strip_prefix("?*") {
             out.extend(self.globals.iter().map(|g| format!("?*{g}*")));
             out.retain(|g| g[2..].starts_with(rest));
             return out;
-        } else {
-            out.extend(self.functions.keys().cloned());
-            if after_paren {
-                out.extend(CONSTRUCTS.iter().map(|c| c.to_string()));
+        }
+        match place {
+            Place::ReplCommand => {
+                out.extend(super::inspect::COMMANDS.iter().map(|c| c.name.to_string()))
             }
-            out.extend(self.words.iter().cloned());
+            Place::Head {
+                slots_of: Some(template),
+            } if self.templates.contains_key(*template) => {
+                out.extend(self.templates[*template].iter().cloned());
+            }
+            Place::Argument { head } if TAKES_RULES.contains(head) => {
+                out.extend(self.rules.iter().cloned());
+            }
+            Place::Argument { head } if TAKES_TEMPLATES.contains(head) => {
+                out.extend(self.templates.keys().cloned());
+            }
+            _ => {
+                out.extend(self.functions.keys().cloned());
+                if matches!(place, Place::Head { .. }) {
+                    out.extend(CONSTRUCTS.iter().map(|c| c.to_string()));
+                }
+                out.extend(self.templates.keys().cloned());
+                out.extend(self.templates.values().flatten().cloned());
+                out.extend(self.rules.iter().cloned());
+                out.extend(self.deffacts.iter().cloned());
+            }
         }
         out.retain(|c| c.starts_with(word));
         out.sort();
@@ -108,6 +150,8 @@ impl Names {
 #[derive(Default)]
 pub struct ReplHelper {
     pub names: Names,
+    /// The lines of the unfinished command typed before this one, for the context.
+    pub pending: String,
 }
 
 /// Where the word that ends at `pos` starts, and whether `(` comes right before it.
@@ -122,6 +166,78 @@ fn word_before(line: &str, pos: usize) -> (usize, bool) {
     (start, after_paren)
 }
 
+/// The heads of the forms still open at the end of `text`, outermost first (`""` for a
+/// form whose head is not written yet). Strings and comments are skipped.
+fn open_heads(text: &str) -> Vec<String> {
+    // Each open form's head, and whether the head is finished.
+    let mut stack: Vec<(String, bool)> = Vec::new();
+    let finish = |stack: &mut Vec<(String, bool)>| {
+        if let Some(top) = stack.last_mut() {
+            top.1 = true;
+        }
+    };
+    let mut chars = text.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => {
+                finish(&mut stack);
+                while let Some(c) = chars.next() {
+                    match c {
+                        '\\' => {
+                            chars.next();
+                        }
+                        '"' => break,
+                        _ => {}
+                    }
+                }
+            }
+            ';' => {
+                for c in chars.by_ref() {
+                    if c == '\n' {
+                        break;
+                    }
+                }
+            }
+            '(' => {
+                finish(&mut stack);
+                stack.push((String::new(), false));
+            }
+            ')' => {
+                stack.pop();
+            }
+            c if c.is_whitespace() => {
+                if stack.last().is_some_and(|top| !top.0.is_empty()) {
+                    finish(&mut stack);
+                }
+            }
+            c => {
+                if let Some((head, false)) = stack.last_mut() {
+                    head.push(c);
+                }
+            }
+        }
+    }
+    stack.into_iter().map(|(head, _)| head).collect()
+}
+
+/// Where a word starting at `start` of `line` stands, after the unfinished lines `pending`.
+fn place<'a>(heads: &'a [String], line: &str, start: usize, after_paren: bool) -> Place<'a> {
+    let word = &line[start..];
+    if heads.is_empty() && line[..start].trim().is_empty() && word.starts_with(':') {
+        return Place::ReplCommand;
+    }
+    if after_paren {
+        // The form just opened is the last head; the one it sits in comes before it.
+        let parent = heads.len().checked_sub(2).map(|i| heads[i].as_str());
+        return Place::Head {
+            slots_of: parent.filter(|p| !p.is_empty()),
+        };
+    }
+    Place::Argument {
+        head: heads.last().map_or("", String::as_str),
+    }
+}
+
 impl Completer for ReplHelper {
     type Candidate = String;
 
@@ -132,12 +248,9 @@ impl Completer for ReplHelper {
         _ctx: &Context<'_>,
     ) -> rustyline::Result<(usize, Vec<String>)> {
         let (start, after_paren) = word_before(line, pos);
-        let line_start = line[..start].trim().is_empty();
-        Ok((
-            start,
-            self.names
-                .complete(&line[start..pos], after_paren, line_start),
-        ))
+        let heads = open_heads(&format!("{}{}", self.pending, &line[..start]));
+        let place = place(&heads, &line[..pos], start, after_paren);
+        Ok((start, self.names.complete(&line[start..pos], &place)))
     }
 }
 
@@ -178,6 +291,7 @@ mod tests {
         let mut env = clipsx_stdlib::environment();
         env.load_str(
             "(deftemplate person (slot name) (slot age))\n\
+             (deftemplate pet (slot kind))\n\
              (defrule greet (person (name ?n)) =>)\n\
              (defglobal ?*limit* = 3)\n\
              (deffunction twice (?x) (* 2 ?x))",
@@ -185,22 +299,59 @@ mod tests {
         Names::of(&env)
     }
 
+    /// What Tab offers at the end of `line`, after the unfinished lines `pending`.
+    fn offered(n: &Names, pending: &str, line: &str) -> Vec<String> {
+        let (start, after_paren) = word_before(line, line.len());
+        let heads = open_heads(&format!("{pending}{}", &line[..start]));
+        n.complete(&line[start..], &place(&heads, line, start, after_paren))
+    }
+
     #[test]
-    fn completes_functions_templates_rules_slots_and_globals() {
+    fn completes_functions_templates_rules_and_globals() {
         let n = names();
-        assert!(n
-            .complete("ass", true, false)
-            .contains(&"assert".to_string()));
-        assert!(n.complete("tw", true, false).contains(&"twice".to_string()));
-        assert!(n
-            .complete("deft", true, false)
-            .contains(&"deftemplate".to_string()));
-        assert_eq!(n.complete("pers", false, false), vec!["person"]);
-        assert_eq!(n.complete("gre", false, false), vec!["greet"]);
-        let ag = n.complete("ag", false, false);
+        assert!(offered(&n, "", "(ass").contains(&"assert".to_string()));
+        assert_eq!(offered(&n, "", "(tw"), vec!["twice"]);
+        assert!(offered(&n, "", "(deft").contains(&"deftemplate".to_string()));
+        assert_eq!(offered(&n, "", "(assert (pers"), vec!["person"]);
+        assert_eq!(offered(&n, "", "(bind ?x gre"), vec!["greet"]);
+        let ag = offered(&n, "", "(bind ?x ag");
         assert!(ag.contains(&"agenda".to_string()) && ag.contains(&"age".to_string()));
-        assert_eq!(n.complete("?*li", false, false), vec!["?*limit*"]);
-        assert_eq!(n.complete(":f", false, true), vec![":facts"]);
+        assert_eq!(offered(&n, "", "(bind ?*li"), vec!["?*limit*"]);
+        assert_eq!(offered(&n, "", ":f"), vec![":facts"]);
+    }
+
+    #[test]
+    fn inside_a_fact_or_pattern_only_its_templates_slots() {
+        let n = names();
+        assert_eq!(
+            offered(&n, "", "(assert (person (name ann) ("),
+            ["age", "name"]
+        );
+        assert_eq!(offered(&n, "", "(assert (person (a"), vec!["age"]);
+        assert_eq!(offered(&n, "", "(assert (pet ("), vec!["kind"]);
+        // The pattern's template is on an earlier line of the unfinished command.
+        assert_eq!(
+            offered(&n, "(defrule r\n  (person\n", "     (na"),
+            vec!["name"]
+        );
+        // A closed pattern no longer counts; strings and comments do not confuse it.
+        assert!(offered(&n, "", "(defrule r (person (name \"(x\")) (as")
+            .contains(&"assert".to_string()));
+        assert_eq!(offered(&n, "; (pet\n", "(assert (person (na"), vec!["name"]);
+    }
+
+    #[test]
+    fn arguments_that_are_rules_or_templates_offer_only_those() {
+        let n = names();
+        assert_eq!(offered(&n, "", "(ppdefrule "), vec!["greet"]);
+        assert_eq!(offered(&n, "", "(ppdeftemplate p"), vec!["person", "pet"]);
+    }
+
+    #[test]
+    fn the_heads_of_the_open_forms() {
+        assert_eq!(open_heads("(a (b c) (d "), vec!["a", "d"]);
+        assert_eq!(open_heads("(a \"(\" ("), vec!["a", ""]);
+        assert_eq!(open_heads("(x) y"), Vec::<String>::new());
     }
 
     #[test]

@@ -70,6 +70,11 @@ impl Session {
         self.pending.is_empty()
     }
 
+    /// The lines of the unfinished command.
+    pub fn pending(&self) -> &str {
+        &self.pending
+    }
+
     /// Adds a typed line (a line from the history may hold several); returns the command
     /// when it is complete.
     pub fn push_line(&mut self, line: &str) -> Option<String> {

@@ -68,6 +68,7 @@ pub fn run(env: &mut Environment) -> ExitCode {
     loop {
         if let Some(h) = editor.helper_mut() {
             h.names = helper::Names::of(env);
+            h.pending = session.pending().to_string();
         }
         env.flush();
         let prompt = if session.is_empty() {
