@@ -26,20 +26,22 @@ pub struct ReplCommand {
 pub const COMMANDS: &[ReplCommand] = &[
     ReplCommand {
         name: ":facts",
-        usage: ":facts TEMPLATE [slot=value ...]",
-        help: "a table of the facts of TEMPLATE whose slots have the given values",
+        usage: ":facts TEMPLATE [FILTER ...]",
+        help: "a table of TEMPLATE's facts, those that pass every FILTER: SLOT=VALUE,\n\
+               SLOT!=VALUE (VALUE as CLIPS prints it, or a string's text), SLOT<N,\n\
+               SLOT<=N, SLOT>N, SLOT>=N (N a number)",
         run: facts_table,
     },
     ReplCommand {
         name: ":help",
-        usage: ":help [name]",
-        help: "these commands, or what the function `name` does",
+        usage: ":help [NAME]",
+        help: "these commands, or what the function or REPL command NAME does",
         run: help,
     },
     ReplCommand {
         name: ":quit",
         usage: ":quit",
-        help: "leave the REPL (also Ctrl-D or (exit))",
+        help: "leave the REPL (as Ctrl-D or (exit) do)",
         run: |_, _| Next::Quit,
     },
 ];
@@ -67,34 +69,65 @@ fn say(env: &mut Environment, text: &str) {
 
 /// `:help` and `:help name`.
 fn help(env: &mut Environment, args: &[&str]) -> Next {
-    let Some(name) = args.first() else {
-        let mut text = String::from(
-            "Type CLIPS commands and constructs; a form spanning lines runs when its \
-             parentheses balance.\nTab completes names. Ctrl-C stops a running command or \
-             clears the line; Ctrl-D leaves.\n",
-        );
-        let width = COMMANDS.iter().map(|c| c.usage.len()).max().unwrap_or(0);
-        for c in COMMANDS {
-            text.push_str(&format!("  {:width$}  {}\n", c.usage, c.help));
-        }
-        say(env, &text);
-        return Next::Continue;
+    let text = match args.first() {
+        None => help_text(super::history::path().as_deref()),
+        Some(name) => help_on(env, name),
     };
+    say(env, &text);
+    Next::Continue
+}
+
+/// What `:help` prints; `history` is the history file.
+fn help_text(history: Option<&std::path::Path>) -> String {
+    let mut text = String::from(
+        "Type CLIPS commands and constructs as at CLIPS's prompt. A command runs once\n\
+         every parenthesis it opened is closed (until then the prompt is `  ...> `), and\n\
+         every form of it runs. Tab completes names: functions, constructs, templates,\n\
+         slots (in a fact or pattern), rules, ?*globals*. Ctrl-C stops a running command\n\
+         (facts, rules and agenda stay) or clears the line; Ctrl-D or (exit) leaves.\n\
+         \n\
+         REPL commands (at the start of a line):\n",
+    );
+    for c in COMMANDS {
+        text.push_str(&format!("  {}\n", c.usage));
+        for line in c.help.lines() {
+            text.push_str(&format!("      {line}\n"));
+        }
+    }
+    text.push('\n');
+    match history {
+        Some(path) => text.push_str(&format!(
+            "History: {} (${} sets another file).\n",
+            path.display(),
+            super::history::HISTORY_VAR
+        )),
+        None => text.push_str(&format!(
+            "History is not kept: set ${} or $HOME.\n",
+            super::history::HISTORY_VAR
+        )),
+    }
+    text
+}
+
+/// `:help name`: a builtin's one-line doc, a deffunction's pretty form, a REPL command.
+fn help_on(env: &Environment, name: &str) -> String {
+    if let Some(c) = COMMANDS.iter().find(|c| c.name == name) {
+        let mut text = format!("{}\n", c.usage);
+        for line in c.help.lines() {
+            text.push_str(&format!("    {line}\n"));
+        }
+        return text;
+    }
     let names = Names::of(env);
-    let text = if let Some(doc) = names.doc(name) {
+    if let Some(doc) = names.doc(name) {
         format!("({name} ...): {doc}\n")
     } else if env.functions().lookup(name).is_some() {
         format!("({name} ...): a builtin function (no description yet)\n")
     } else if let Some(f) = env.deffunctions().get(name) {
         f.pretty.clone()
-    } else if COMMANDS.iter().any(|c| c.name == *name) {
-        let c = COMMANDS.iter().find(|c| c.name == *name).expect("found");
-        format!("{}: {}\n", c.usage, c.help)
     } else {
-        format!("No function named {name}.\n")
-    };
-    say(env, &text);
-    Next::Continue
+        format!("No function or REPL command named {name}.\n")
+    }
 }
 
 /// `:facts TEMPLATE [slot=value ...]`.
@@ -108,7 +141,7 @@ fn facts_table(env: &mut Environment, args: &[&str]) -> Next {
 /// The table, or the message saying why there is none.
 fn facts_text(env: &Environment, args: &[&str]) -> Result<String, String> {
     let Some((written, filters)) = args.split_first() else {
-        return Err("Usage: :facts TEMPLATE [slot=value ...]\n".into());
+        return Err("Usage: :facts TEMPLATE [FILTER ...]\n".into());
     };
     let key = env.template_key(written);
     let Some(template) = env.templates().by_name(&key) else {
@@ -120,19 +153,21 @@ fn facts_text(env: &Environment, args: &[&str]) -> Result<String, String> {
     } else {
         template.slots.iter().map(|s| s.name.clone()).collect()
     };
-    let mut wanted: Vec<(usize, &str)> = Vec::new();
-    for filter in filters {
-        let Some((slot, value)) = filter.split_once('=') else {
-            return Err(format!("Expected slot=value, found {filter}.\n"));
+    let mut wanted: Vec<(usize, Filter)> = Vec::new();
+    for written in filters {
+        let Some((slot, filter)) = Filter::parse(written) else {
+            return Err(format!(
+                "Expected SLOT=VALUE, SLOT!=VALUE, SLOT<N, SLOT<=N, SLOT>N or SLOT>=N, found {written}.\n"
+            ));
         };
         let Some(i) = columns.iter().position(|c| c == slot) else {
-            return Err(format!("Template {written} has no slot {slot}.\n"));
+            return Err(format!("Template {} has no slot {slot}.\n", template.name));
         };
-        wanted.push((i, value));
+        wanted.push((i, filter));
     }
     let mut rows: Vec<Vec<String>> = Vec::new();
     for fact in env.facts().iter().filter(|f| f.template == template.id) {
-        if wanted.iter().all(|(i, v)| matches(&fact.fields[*i], v)) {
+        if wanted.iter().all(|(i, f)| f.accepts(&fact.fields[*i])) {
             let mut row = vec![format!("f-{}", fact.id.0)];
             row.extend(fact.fields.iter().map(cell));
             rows.push(row);
@@ -160,8 +195,59 @@ fn cell(value: &Value) -> String {
     }
 }
 
+/// One `:facts` filter on a slot's value.
+#[derive(Debug, PartialEq)]
+enum Filter<'a> {
+    Is(&'a str),
+    IsNot(&'a str),
+    /// A comparison with a number: `<`, `<=`, `>`, `>=`.
+    Compare(&'static str, f64),
+}
+
+impl<'a> Filter<'a> {
+    /// `slot=value` and the others: the slot's name and the filter.
+    fn parse(text: &'a str) -> Option<(&'a str, Filter<'a>)> {
+        let at = text.find(['=', '!', '<', '>'])?;
+        let (slot, rest) = text.split_at(at);
+        if slot.is_empty() {
+            return None;
+        }
+        for op in ["!=", "<=", ">=", "=", "<", ">"] {
+            if let Some(value) = rest.strip_prefix(op) {
+                let filter = match op {
+                    "=" => Filter::Is(value),
+                    "!=" => Filter::IsNot(value),
+                    _ => Filter::Compare(op, value.parse().ok()?),
+                };
+                return Some((slot, filter));
+            }
+        }
+        None
+    }
+
+    fn accepts(&self, value: &Value) -> bool {
+        match self {
+            Filter::Is(text) => is(value, text),
+            Filter::IsNot(text) => !is(value, text),
+            Filter::Compare(op, n) => {
+                let x = match value {
+                    Value::Integer(i) => *i as f64,
+                    Value::Float(f) => *f,
+                    _ => return false,
+                };
+                match *op {
+                    "<" => x < *n,
+                    "<=" => x <= *n,
+                    ">" => x > *n,
+                    _ => x >= *n,
+                }
+            }
+        }
+    }
+}
+
 /// A filter's text matches a value written as CLIPS prints it, or a string's bare text.
-fn matches(value: &Value, text: &str) -> bool {
+fn is(value: &Value, text: &str) -> bool {
     cell(value) == text || matches!(value, Value::String(s) if &**s == text)
 }
 
@@ -245,11 +331,55 @@ mod tests {
     }
 
     #[test]
+    fn filters_compare_numbers_and_exclude_values() {
+        let env = env();
+        let rows = |args: &[&str]| -> Vec<String> {
+            facts_text(&env, args)
+                .unwrap()
+                .lines()
+                .filter(|l| l.starts_with("f-"))
+                .map(|l| l[..3].to_string())
+                .collect()
+        };
+        assert_eq!(rows(&["person", "age>10"]), ["f-1"]);
+        assert_eq!(rows(&["person", "age<=41"]), ["f-1", "f-2"]);
+        assert_eq!(rows(&["person", "age>=41.5"]), Vec::<String>::new());
+        assert_eq!(rows(&["person", "age<7"]), Vec::<String>::new());
+        assert_eq!(rows(&["person", "name!=ann"]), ["f-2"]);
+        assert_eq!(rows(&["person", "kids=bo"]), Vec::<String>::new());
+        assert_eq!(
+            rows(&["person", "name>3"]),
+            Vec::<String>::new(),
+            "not a number"
+        );
+    }
+
+    #[test]
+    fn help_lists_the_commands_and_the_history_file() {
+        let text = help_text(Some(std::path::Path::new("/tmp/h")));
+        for c in COMMANDS {
+            assert!(text.contains(&format!("\n  {}\n", c.usage)), "{text}");
+        }
+        assert!(text.ends_with("History: /tmp/h ($CLIPSX_HISTORY sets another file).\n"));
+        assert!(help_text(None).ends_with("History is not kept: set $CLIPSX_HISTORY or $HOME.\n"));
+        assert!(text.lines().all(|l| l.chars().count() <= 80), "{text}");
+        let env = env();
+        assert_eq!(
+            help_on(&env, ":quit"),
+            ":quit\n    leave the REPL (as Ctrl-D or (exit) do)\n"
+        );
+        assert_eq!(
+            help_on(&env, "nothing"),
+            "No function or REPL command named nothing.\n"
+        );
+    }
+
+    #[test]
     fn bad_requests_say_what_is_wrong() {
         let env = env();
         assert_eq!(
             facts_text(&env, &[]).unwrap_err(),
-            "Usage: :facts TEMPLATE [slot=value ...]\n"
+            "Usage: :facts TEMPLATE [FILTER ...]\n"
         );
         assert_eq!(
             facts_text(&env, &["nobody"]).unwrap_err(),
@@ -261,7 +391,9 @@ mod tests {
         );
         assert_eq!(
             facts_text(&env, &["person", "age"]).unwrap_err(),
-            "Expected slot=value, found age.\n"
+            "Expected SLOT=VALUE, SLOT!=VALUE, SLOT<N, SLOT<=N, SLOT>N or SLOT>=N, found age.\n"
         );
+        assert!(facts_text(&env, &["person", "age<old"]).is_err());
+        assert!(facts_text(&env, &["person", "=3"]).is_err());
     }
 }
