@@ -3,8 +3,11 @@
 //!
 //! The CLIPS-compatible parts of the expected screen (every command's output, the echo of
 //! values, the error reports) are what CLIPS 6.4's own console printed for the same input
-//! (its `CommandLoop` run on a terminal). The REPL's additions are the continuation prompt,
-//! every form of a line running, `:facts` and the interrupt's report.
+//! (its `CommandLoop` run on a terminal; `/work/shared/tools/clips-ref` gives the same text
+//! for the same commands as a batch file). The REPL's additions are the continuation prompt,
+//! every form of a command running, Tab completion, `:facts`, the interrupt's report, and the
+//! history a second session recalls. (An interrupt that lands between short firings is
+//! checked in `stdlib/tests/interrupt.rs`: the count of firings it allows varies.)
 //!
 //! The pseudo-terminal has echo off (rexpect sets it so), so a Ctrl-C leaves no `^C` on the
 //! screen; the editor draws what is typed itself.
@@ -103,6 +106,14 @@ impl Repl {
         self.session.flush().unwrap();
     }
 
+    /// Types `text`, presses Tab and waits until the line reads `completed`.
+    fn complete(&mut self, text: &str, completed: &str) {
+        self.session.send(text).unwrap();
+        self.session.send("\t").unwrap();
+        self.session.flush().unwrap();
+        self.wait_for(&format!("{text} completed"), |s| s.ends_with(completed));
+    }
+
     fn control(&mut self, c: char) {
         self.session.send_control(c).unwrap();
     }
@@ -122,7 +133,13 @@ CLIPS> (assert (person (name ann) (age 41)))
 CLIPS> (assert (person (name bob) (age 7)) (go))
 <Fact-3>
 CLIPS> (defrule greet (person (name ?n)) => (printout t \"hello \" ?n crlf))
-CLIPS> (agenda)
+CLIPS> (ppdefrule greet)
+(defrule MAIN::greet
+   (person (name ?n))
+   =>
+   (printout t \"hello \" ?n crlf))
+CLIPS> (printout t \"no newline\")
+no newlineCLIPS> (agenda)
 0      greet: f-2
 0      greet: f-1
 For a total of 2 activations.
@@ -139,10 +156,11 @@ CLIPS> (assert (person (age old)))
 CLIPS> (foo 1)
 
 [EXPRNPSR3] Missing function declaration for 'foo'.
-CLIPS> (+ 1 2) (* 3 4)
+CLIPS> (+ 1 2) (* 3
+  ...> 4)
 3
 12
-CLIPS> :facts person age=41
+CLIPS> :facts person age>10
 fact  name  age
 ----  ----  ---
 f-1   ann   41
@@ -183,8 +201,20 @@ fn a_session_at_the_terminal() {
     repl.open_line("  (slot name)");
     repl.line("  (slot age (type INTEGER)))");
     repl.line("(assert (person (name ann) (age 41)))");
-    repl.line("(assert (person (name bob) (age 7)) (go))");
+    // Tab completes a slot of the fact's template, and a rule's name.
+    repl.complete(
+        "(assert (person (name bob) (a",
+        "(assert (person (name bob) (age",
+    );
+    repl.line(" 7)) (go))");
     repl.line("(defrule greet (person (name ?n)) => (printout t \"hello \" ?n crlf))");
+    repl.complete("(ppdefrule gr", "(ppdefrule greet");
+    repl.line(")");
+    // Output that does not end its line leaves the prompt after it, as in CLIPS.
+    repl.type_line("(printout t \"no newline\")");
+    repl.wait_for("the prompt after the output", |s| {
+        s.ends_with("\nno newlineCLIPS>")
+    });
     repl.line("(agenda)");
     repl.line("(run 1)");
     repl.line("(facts)");
@@ -192,8 +222,9 @@ fn a_session_at_the_terminal() {
     repl.line("(assert (person (age old)))");
     repl.line("(foo 1)");
     // Every form of a line runs (CLIPS would run only the first).
-    repl.line("(+ 1 2) (* 3 4)");
-    repl.line(":facts person age=41");
+    repl.open_line("(+ 1 2) (* 3");
+    repl.line("4)");
+    repl.line(":facts person age>10");
 
     // Ctrl-C stops a rule that never ends; facts, rules and the rest of the agenda stay.
     repl.line("(defrule spin (go) => (while (> 1 0)))");
@@ -233,10 +264,28 @@ fn a_session_at_the_terminal() {
     let saved = std::fs::read_to_string(&history).expect("the history file");
     assert!(saved.contains("(agenda)"), "{saved}");
     assert!(saved.contains("(deftemplate person"), "{saved}");
-    assert!(saved.contains(":facts person age=41"), "{saved}");
+    assert!(saved.contains(":facts person age>10"), "{saved}");
     assert!(
         !saved.contains("(asse\n"),
         "a dropped line is not history: {saved}"
+    );
+
+    // The next session starts with that history: Up recalls the last commands.
+    let mut repl = Repl::start(&history);
+    repl.session.send("\x1b[A\x1b[A").unwrap();
+    repl.session.flush().unwrap();
+    repl.wait_for("the recalled command", |s| s.ends_with("CLIPS> (agenda)"));
+    repl.line("");
+    repl.control('d');
+    repl.session.exp_eof().expect("Ctrl-D ends the session");
+    assert_eq!(
+        repl.text(),
+        concat!(
+            "         clipsx ",
+            env!("CARGO_PKG_VERSION"),
+            " (CLIPS 6.4 compatible; :help for the REPL's commands)\n",
+            "CLIPS> (agenda)\nCLIPS>"
+        )
     );
     let _ = std::fs::remove_file(&history);
 }
