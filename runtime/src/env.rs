@@ -190,6 +190,9 @@ pub struct Environment {
     pub(crate) interrupt: crate::interrupt::InterruptHandle,
     /// The rule firing under way, whose actions an interrupt lets finish (`interrupt.rs`).
     pub(crate) firing: crate::interrupt::Firing,
+    /// Variables bound by `bind` at the console's prompt (and under `-f`): they last from
+    /// one command to the next, as in CLIPS's console.
+    pub(crate) console_frame: crate::Frame,
 }
 
 impl Environment {
@@ -223,6 +226,7 @@ impl Environment {
             settings: Default::default(),
             interrupt: Default::default(),
             firing: Default::default(),
+            console_frame: Default::default(),
         }
     }
 

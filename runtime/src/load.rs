@@ -104,7 +104,8 @@ impl Environment {
     }
 
     /// Runs the first form of `file[range]` as a console command; `print_result` prints
-    /// its value as the interactive console does.
+    /// its value as the interactive console does, and keeps the variables it binds for the
+    /// next such command (CLIPS's prompt and `-f` do; `batch*` and `-f2` do not).
     pub fn run_command(
         &mut self,
         file: &SourceFile,
@@ -125,7 +126,16 @@ impl Environment {
             Some(Err(diag)) => self.report(&diag),
             Some(Ok(Item::Construct(construct))) => self.define_command(construct, &mut parser),
             Some(Ok(Item::Expr(expr))) => {
-                let result = self.eval(&expr, &mut Frame::new());
+                // The console's commands share their variables; batch* commands do not.
+                let mut frame = if print_result {
+                    std::mem::take(&mut self.console_frame)
+                } else {
+                    Frame::new()
+                };
+                let result = self.eval(&expr, &mut frame);
+                if print_result {
+                    self.console_frame = frame;
+                }
                 if let (Ok(value), true) = (result, print_result) {
                     if value != Value::Void {
                         let text = format!("{}\n", value.print_form());
