@@ -177,8 +177,10 @@ impl Files {
         self.dribble.is_some()
     }
 
-    /// Console output, copied to the dribble file when one is on.
-    pub(crate) fn dribble(&mut self, text: &str) {
+    /// Console output, copied to the dribble file when one is on; a console that reads its
+    /// input itself (the REPL's line editor) also records the prompt and the typed line here,
+    /// as CLIPS's dribble records what its console reads.
+    pub fn dribble(&mut self, text: &str) {
         if let Some(f) = &mut self.dribble {
             let _ = f.write_all(text.as_bytes());
         }

@@ -83,7 +83,13 @@ pub fn run(env: &mut Environment) -> ExitCode {
         let read = editor.readline(&prompt);
         terminal.take_tail();
         let line = match read {
-            Ok(line) => line,
+            Ok(line) => {
+                // The dribble gets what CLIPS's console would have echoed: its prompt (not the
+                // REPL's continuation prompt) and the line.
+                let shown = if session.is_empty() { PROMPT } else { "" };
+                env.files().dribble(&format!("{shown}{line}\n"));
+                line
+            }
             // Ctrl-C at the prompt drops what was typed, unfinished lines included.
             Err(ReadlineError::Interrupted) => {
                 session = input::Session::default();
