@@ -247,18 +247,22 @@ impl Completer for ReplHelper {
         pos: usize,
         _ctx: &Context<'_>,
     ) -> rustyline::Result<(usize, Vec<String>)> {
-        let (start, after_paren) = word_before(line, pos);
-        let heads = open_heads(&format!("{}{}", self.pending, &line[..start]));
-        let place = place(&heads, &line[..pos], start, after_paren);
-        Ok((start, self.names.complete(&line[start..pos], &place)))
+        Ok(self.candidates(line, pos))
     }
 }
 
-impl Hinter for ReplHelper {
-    type Hint = String;
+impl ReplHelper {
+    /// What Tab offers with the cursor at `pos` of `line`: where the completed word starts,
+    /// and its completions.
+    pub fn candidates(&self, line: &str, pos: usize) -> (usize, Vec<String>) {
+        let (start, after_paren) = word_before(line, pos);
+        let heads = open_heads(&format!("{}{}", self.pending, &line[..start]));
+        let place = place(&heads, &line[..pos], start, after_paren);
+        (start, self.names.complete(&line[start..pos], &place))
+    }
 
     /// After `(name ` at the end of the line, a builtin's doc.
-    fn hint(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> Option<String> {
+    pub fn hint_at(&self, line: &str, pos: usize) -> Option<String> {
         if pos != line.len() || !line.ends_with(' ') {
             return None;
         }
@@ -269,6 +273,14 @@ impl Hinter for ReplHelper {
         }
         let doc = self.names.doc(&head[start..])?;
         Some(format!("; {doc}"))
+    }
+}
+
+impl Hinter for ReplHelper {
+    type Hint = String;
+
+    fn hint(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> Option<String> {
+        self.hint_at(line, pos)
     }
 }
 
@@ -352,6 +364,18 @@ mod tests {
         assert_eq!(open_heads("(a (b c) (d "), vec!["a", "d"]);
         assert_eq!(open_heads("(a \"(\" ("), vec!["a", ""]);
         assert_eq!(open_heads("(x) y"), Vec::<String>::new());
+    }
+
+    #[test]
+    fn a_hint_gives_a_builtins_doc_after_its_name() {
+        let helper = ReplHelper {
+            names: names(),
+            pending: String::new(),
+        };
+        let hint = helper.hint_at("(str-cat ", 9).expect("str-cat has a doc");
+        assert!(hint.starts_with("; "), "{hint}");
+        assert_eq!(helper.hint_at("(str-cat", 8), None);
+        assert_eq!(helper.hint_at("(twice ", 7), None, "no doc");
     }
 
     #[test]

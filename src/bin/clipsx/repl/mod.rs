@@ -264,6 +264,72 @@ mod tests {
         );
     }
 
+    /// Lines a person might type by mistake, half-finished constructs, odd characters.
+    const ODD_LINES: &[&str] = &[
+        ")",
+        "(",
+        "\"",
+        "\\",
+        "?",
+        "?*",
+        "$?",
+        "&|~",
+        "(defrule",
+        "(deftemplate a (slot",
+        "(assert (a (b",
+        "(a))((",
+        "(bind ?*x* 1)",
+        "(defglobal ?*x* = )",
+        "(deffunction f (?x $?y ?z) ?x)",
+        "(printout t \"é ü \u{1F600}\" crlf) ; ü",
+        "(assert (é))",
+        "(facts é)",
+        ":",
+        ": facts",
+        ":facts",
+        ":facts é a=",
+        ":help é",
+        "(defrule r (a ?x&:(> ?x) =>",
+        "(run -1)",
+        "(str-cat \"\\\" x)",
+        "\t\u{0}\u{7f}",
+    ];
+
+    #[test]
+    fn no_typed_line_panics() {
+        let mut env = clipsx_stdlib::environment();
+        let out = SharedCapture::default();
+        env.set_output(Box::new(out.clone()));
+        env.load_str("(deftemplate a (slot b))");
+        for line in ODD_LINES {
+            // Completion and hints at every place of the line, alone and after an open fact.
+            for pending in ["", "(assert (a\n"] {
+                let helper = helper::ReplHelper {
+                    names: helper::Names::of(&env),
+                    pending: pending.to_string(),
+                };
+                for (pos, _) in line.char_indices().chain([(line.len(), ' ')]) {
+                    let (start, _) = helper.candidates(line, pos);
+                    assert!(start <= pos);
+                    let _ = helper.hint_at(&line[..pos], pos);
+                }
+            }
+            let mut session = input::Session::default();
+            if line.starts_with(':') {
+                inspect::run(&mut env, line.trim());
+            } else if let Some(command) = session.push_line(line) {
+                run_forms(&mut env, command);
+            } else {
+                // Never run unfinished by the REPL, but the reader copes with it too.
+                run_forms(&mut env, format!("{line}\n"));
+            }
+        }
+        assert!(!out.take().is_empty());
+        // The environment still works.
+        run_forms(&mut env, "(+ 1 2)\n".into());
+        assert_eq!(out.take(), "3\n");
+    }
+
     #[test]
     fn every_form_of_a_line_runs_with_its_value_echoed() {
         let mut env = clipsx_stdlib::environment();
