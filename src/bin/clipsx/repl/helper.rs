@@ -25,16 +25,31 @@ const CONSTRUCTS: &[&str] = &[
     "defmethod",
 ];
 
-/// Functions whose arguments are rule names, and those whose arguments are template names:
-/// there only those names are offered.
-const TAKES_RULES: &[&str] = &["ppdefrule", "undefrule", "matches", "refresh"];
-const TAKES_TEMPLATES: &[&str] = &[
-    "ppdeftemplate",
-    "undeftemplate",
-    "facts",
-    "deftemplate-slot-names",
-    "do-for-all-facts",
-];
+/// The kind of construct a function's arguments name, for the functions whose arguments are
+/// construct names (`(ppdefrule NAME)`, `(deftemplate-slot-names NAME)`, ...): there only
+/// those names are offered.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Named {
+    Rule,
+    Template,
+    Deffacts,
+    Deffunction,
+    Global,
+}
+
+fn named_by(function: &str) -> Option<Named> {
+    Some(match function {
+        "ppdefrule" | "undefrule" | "matches" | "refresh" | "set-break" | "remove-break" => {
+            Named::Rule
+        }
+        "ppdeftemplate" | "undeftemplate" => Named::Template,
+        f if f.starts_with("deftemplate-slot-") || f == "deftemplate-module" => Named::Template,
+        "ppdeffacts" | "undeffacts" => Named::Deffacts,
+        "ppdeffunction" | "undeffunction" => Named::Deffunction,
+        "ppdefglobal" | "undefglobal" => Named::Global,
+        _ => return None,
+    })
+}
 
 /// What can be completed, by kind.
 #[derive(Default)]
@@ -45,6 +60,7 @@ pub struct Names {
     templates: BTreeMap<String, Vec<String>>,
     rules: Vec<String>,
     deffacts: Vec<String>,
+    deffunctions: Vec<String>,
     /// Globals, completed as `?*name*`.
     globals: Vec<String>,
 }
@@ -93,6 +109,7 @@ impl Names {
             templates,
             rules: env.rules().iter().map(|r| r.name.clone()).collect(),
             deffacts: env.deffacts().iter().map(|d| d.name.clone()).collect(),
+            deffunctions: env.deffunctions().iter().map(|f| f.name.clone()).collect(),
             globals: env.globals().iter().map(|g| g.name.clone()).collect(),
         }
     }
@@ -114,12 +131,13 @@ impl Names {
             } if self.templates.contains_key(*template) => {
                 out.extend(self.templates[*template].iter().cloned());
             }
-            Place::Argument { head } if TAKES_RULES.contains(head) => {
-                out.extend(self.rules.iter().cloned());
-            }
-            Place::Argument { head } if TAKES_TEMPLATES.contains(head) => {
-                out.extend(self.templates.keys().cloned());
-            }
+            Place::Argument { head } if named_by(head).is_some() => match named_by(head) {
+                Some(Named::Rule) => out.extend(self.rules.iter().cloned()),
+                Some(Named::Template) => out.extend(self.templates.keys().cloned()),
+                Some(Named::Deffacts) => out.extend(self.deffacts.iter().cloned()),
+                Some(Named::Deffunction) => out.extend(self.deffunctions.iter().cloned()),
+                Some(Named::Global) | None => out.extend(self.globals.iter().cloned()),
+            },
             _ => {
                 out.extend(self.functions.keys().cloned());
                 if matches!(place, Place::Head { .. }) {
@@ -306,6 +324,7 @@ mod tests {
              (deftemplate pet (slot kind))\n\
              (defrule greet (person (name ?n)) =>)\n\
              (defglobal ?*limit* = 3)\n\
+             (deffacts people (person (name ann)))\n\
              (deffunction twice (?x) (* 2 ?x))",
         );
         Names::of(&env)
@@ -353,10 +372,17 @@ mod tests {
     }
 
     #[test]
-    fn arguments_that_are_rules_or_templates_offer_only_those() {
+    fn arguments_that_name_constructs_offer_only_those_names() {
         let n = names();
         assert_eq!(offered(&n, "", "(ppdefrule "), vec!["greet"]);
         assert_eq!(offered(&n, "", "(ppdeftemplate p"), vec!["person", "pet"]);
+        assert_eq!(
+            offered(&n, "", "(deftemplate-slot-names pe"),
+            vec!["person", "pet"]
+        );
+        assert_eq!(offered(&n, "", "(ppdeffunction "), vec!["twice"]);
+        assert_eq!(offered(&n, "", "(ppdefglobal l"), vec!["limit"]);
+        assert_eq!(offered(&n, "", "(ppdeffacts "), vec!["people"]);
     }
 
     #[test]
