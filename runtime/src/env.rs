@@ -184,12 +184,16 @@ pub struct Environment {
     /// Evaluation steps taken so far, and the most a host allows (`None`: no limit).
     pub(crate) steps: u64,
     pub(crate) step_limit: Option<u64>,
+    /// The host's limits on facts, firings and call depth (`limits.rs`).
+    pub(crate) limits: crate::limits::Limits,
     /// The `set-fact-duplication`-style switches.
     pub settings: crate::settings::Settings,
     /// Set from another thread to stop `run` and evaluation (`interrupt.rs`).
     pub(crate) interrupt: crate::interrupt::InterruptHandle,
-    /// The rule firing under way, whose actions an interrupt lets finish (`interrupt.rs`).
-    pub(crate) firing: crate::interrupt::Firing,
+    /// The step at which the evaluator first saw the standing interrupt request.
+    pub(crate) interrupt_noticed_at: Option<u64>,
+    /// True while `run` evaluates a rule's actions.
+    pub(crate) in_actions: bool,
     /// Variables bound by `bind` at the console's prompt (and under `-f`): they last from
     /// one command to the next, as in CLIPS's console.
     pub(crate) console_frame: crate::Frame,
@@ -223,9 +227,11 @@ impl Environment {
             exit_code: None,
             steps: 0,
             step_limit: None,
+            limits: Default::default(),
             settings: Default::default(),
             interrupt: Default::default(),
-            firing: Default::default(),
+            interrupt_noticed_at: None,
+            in_actions: false,
             console_frame: Default::default(),
         }
     }

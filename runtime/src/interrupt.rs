@@ -1,32 +1,27 @@
 //! Stopping a running engine from outside: an [`InterruptHandle`] that another thread (a
 //! console's Ctrl-C handler, a host's watchdog) uses to stop `(run)` or a runaway expression.
 //!
-//! A request is checked by `run` before each rule firing and by the evaluator at every step.
-//! A rule firing already under way is let finish: the evaluator honours the request only once
-//! the firing has taken [`FIRING_GRACE_STEPS`] more steps, so an ordinary firing completes and
-//! `run` stops before the next one, while a rule that loops forever inside its actions is
-//! still stopped. Outside a firing (an expression typed at the prompt) the next step stops.
-//! The count is of evaluation steps, not time, so what an interrupt leaves does not depend
-//! on the machine's speed.
+//! A request is checked by `run` before each rule firing and by the evaluator at every step,
+//! so a rule that loops forever inside its actions stops too. It holds until the host clears
+//! it: while it is set every evaluation fails at once and `run` fires nothing, so whatever
+//! catches errors on the way out (a rule's actions, a batch file), the interrupted command
+//! unwinds completely. The first check that sees a request reports it once, as
+//! `[CLIPSX10] Execution interrupted.`.
 //!
-//! A request holds until the host clears it: while it is set (and honoured) every evaluation
-//! fails at once and `run` fires nothing, so whatever catches errors on the way out (a rule's
-//! actions, a batch file), the interrupted command unwinds completely. The first check that
-//! honours a request reports it once, as `[CLIPSX10] Execution interrupted.`.
-//!
-//! What is left afterwards is consistent: facts, agenda and rules are as the last completed
-//! firing left them; only a runaway firing, stopped inside its actions, ends as an error in
-//! its actions ends (the activation is gone, what the actions did before the stop stays).
-//! The environment is usable once the request is cleared.
+//! What is left afterwards is consistent: a rule firing when the request comes is given
+//! [`FIRING_GRACE_STEPS`] more evaluation steps to finish, so `run` normally stops between
+//! firings, with facts, agenda and rules as the last completed firing left them. Only a
+//! firing that is itself runaway (an endless `while` in its actions) is cut inside its
+//! actions; it then ends as an error in its actions ends (the activation is gone, what the
+//! actions did before the stop stays). The environment is usable once the request is cleared.
 
 use crate::env::Environment;
 use clipsx_lang::diagnostic::ErrorId;
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::Arc;
 
-/// How many more evaluation steps a rule firing may take once an interrupt is requested
-/// before the request stops it (a runaway firing). Far more than ordinary actions take; a
-/// debug build evaluates it in well under a second.
+/// How many more evaluation steps a rule firing under way gets to finish after an interrupt
+/// request (a few milliseconds of work), before it is cut inside its actions.
 pub const FIRING_GRACE_STEPS: u64 = 1_000_000;
 
 const CLEAR: u8 = 0;
@@ -70,14 +65,6 @@ impl InterruptHandle {
     }
 }
 
-/// Whether a rule firing is under way and, once an interrupt was seen during it, the step
-/// count past which the request is honoured.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Firing {
-    active: bool,
-    deadline: Option<u64>,
-}
-
 impl Environment {
     /// A handle that stops this environment's `run` and evaluation from any thread.
     pub fn interrupt_handle(&self) -> InterruptHandle {
@@ -85,38 +72,22 @@ impl Environment {
     }
 
     /// Withdraws an interrupt request (the same as `interrupt_handle().clear()`).
-    pub fn clear_interrupt(&self) {
+    pub fn clear_interrupt(&mut self) {
         self.interrupt.clear();
+        self.interrupt_noticed_at = None;
     }
 
-    /// Marks the start of a rule firing's actions; returns what to restore at its end (a
-    /// `(run)` inside actions nests).
-    pub(crate) fn begin_firing(&mut self) -> Firing {
-        std::mem::replace(
-            &mut self.firing,
-            Firing {
-                active: true,
-                deadline: None,
-            },
-        )
-    }
-
-    pub(crate) fn end_firing(&mut self, outer: Firing) {
-        self.firing = outer;
-    }
-
-    /// The evaluator's check: as [`Environment::interrupted`], except that inside a rule
-    /// firing a request waits [`FIRING_GRACE_STEPS`] steps, so the firing can complete.
+    /// The evaluator's check: as [`Environment::interrupted`], except that inside a rule's
+    /// actions the request waits up to [`FIRING_GRACE_STEPS`] steps for the firing to end.
     pub(crate) fn interrupted_in_eval(&mut self) -> bool {
         if !self.interrupt.is_interrupted() {
+            // A request withdrawn through a handle: forget when it was noticed.
+            self.interrupt_noticed_at = None;
             return false;
         }
-        if self.firing.active {
-            let deadline = *self
-                .firing
-                .deadline
-                .get_or_insert(self.steps.saturating_add(FIRING_GRACE_STEPS));
-            if self.steps <= deadline {
+        if self.in_actions {
+            let noticed = *self.interrupt_noticed_at.get_or_insert(self.steps);
+            if self.steps.saturating_sub(noticed) < FIRING_GRACE_STEPS {
                 return false;
             }
         }
