@@ -194,6 +194,9 @@ pub struct Environment {
     pub(crate) interrupt_noticed_at: Option<u64>,
     /// True while `run` evaluates a rule's actions.
     pub(crate) in_actions: bool,
+    /// Variables bound by `bind` at the console's prompt (and under `-f`): they last from
+    /// one command to the next, as in CLIPS's console.
+    pub(crate) console_frame: crate::Frame,
 }
 
 impl Environment {
@@ -229,6 +232,7 @@ impl Environment {
             interrupt: Default::default(),
             interrupt_noticed_at: None,
             in_actions: false,
+            console_frame: Default::default(),
         }
     }
 
