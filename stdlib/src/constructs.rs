@@ -197,11 +197,7 @@ fn list(env: &mut Environment, args: &Args, kind: &str) -> Eval {
             }
         }
         Scope::All => {
-            let modules: Vec<(ModuleId, String)> = env
-                .modules()
-                .iter()
-                .map(|(id, m)| (id, m.name.clone()))
-                .collect();
+            let modules = module_names(env);
             for (id, module) in modules {
                 text.push_str(&format!("{module}:\n"));
                 for name in names_in(env, kind, id) {
@@ -244,11 +240,7 @@ fn show_defglobals(env: &mut Environment, args: &Args) -> Eval {
             }
         }
         Scope::All => {
-            let modules: Vec<(ModuleId, String)> = env
-                .modules()
-                .iter()
-                .map(|(id, m)| (id, m.name.clone()))
-                .collect();
+            let modules = module_names(env);
             for (id, module) in modules {
                 text.push_str(&format!("{module}:\n"));
                 for key in keys_in(env, "defglobal", id) {
@@ -342,4 +334,13 @@ fn not_found(env: &mut Environment, kind: &str, name: &str) -> Unwind {
         ErrorId::new("PRNTUTIL", 1),
         format!("Unable to find {kind} '{name}'."),
     )
+}
+
+/// Every module with its name, in definition order (owned, so the environment can be used
+/// while walking them).
+fn module_names(env: &Environment) -> Vec<(ModuleId, String)> {
+    env.modules()
+        .iter()
+        .map(|(id, m)| (id, m.name.clone()))
+        .collect()
 }
