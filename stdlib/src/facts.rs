@@ -6,11 +6,12 @@ use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::agenda::SalienceEvaluation;
-use clipsx_runtime::facts::FactId;
+use clipsx_runtime::facts::{FactId, SlotDefault};
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value,
 };
 
+/// A fact address or index first (fact-slot-value, ppfact).
 const FACT_THEN_SLOT: [Types; 1] = [Types::INTEGER.or(Types::FACT_ADDRESS)];
 
 pub fn install(r: &mut Registry) {
@@ -49,6 +50,16 @@ pub fn install(r: &mut Registry) {
         fact_index,
     );
     r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp);
+    r.strict_typed(
+        "ppfact",
+        Arity::between(1, 3),
+        ArgTypes {
+            default: Types::ANY,
+            each: &FACT_THEN_SLOT,
+        },
+        ppfact,
+    )
+    .doc("prints a fact one slot per line (to a logical name; nil: returns the text)");
     r.strict_typed(
         "fact-relation",
         Arity::exactly(1),
@@ -411,4 +422,55 @@ pub fn install_agenda(r: &mut Registry) {
         e.refresh_agenda();
         Ok(Value::Void)
     });
+}
+
+/// `(ppfact <fact> [<logical-name> [<ignore-defaults>]])`: the fact with one slot per line;
+/// with ignore-defaults TRUE, slots holding their static default are left out.
+fn ppfact(env: &mut Environment, args: &Args) -> Eval {
+    let fact = fact_id(args.get(0)).and_then(|id| env.facts().get(id).cloned());
+    let Some(fact) = fact else {
+        unable_to_find(env, args.get(0));
+        return Ok(Value::Void);
+    };
+    let router = match args.values.get(1) {
+        None => Some("stdout".to_string()),
+        Some(_) => match crate::io::output_name(env, args, 1)? {
+            Some(router) => router,
+            None => return Ok(Value::Void),
+        },
+    };
+    let ignore_defaults = args
+        .values
+        .get(2)
+        .is_some_and(|v| !matches!(v, Value::Symbol(s) if &**s == "FALSE"));
+    let template = env.templates().get(fact.template);
+    let text = if template.implied {
+        fact.print(template, None)
+    } else {
+        let mut text = format!("({}", template.name);
+        for (slot, value) in template.slots.iter().zip(&fact.fields) {
+            let is_default = matches!(&slot.default, SlotDefault::Value(d) if d.same(value));
+            if ignore_defaults && is_default {
+                continue;
+            }
+            let shown = match value {
+                Value::Multifield(m) => m
+                    .as_slice()
+                    .iter()
+                    .map(|v| format!(" {}", v.listing_form()))
+                    .collect(),
+                v => format!(" {}", v.listing_form()),
+            };
+            text.push_str(&format!(" \n   ({}{shown})", slot.name));
+        }
+        text.push(')');
+        text
+    };
+    match router {
+        Some(router) => {
+            env.write(&router, &format!("{text}\n"));
+            Ok(Value::Void)
+        }
+        None => Ok(Value::string(&text)),
+    }
 }
