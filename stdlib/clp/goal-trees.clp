@@ -14,6 +14,11 @@
 ;;;                             num-tries counts); FAILED (or REJECTED) on the last try.
 ;;;   TIMEOUT-SUBGOAL           one sub-goal; if it has not finished params timeout seconds
 ;;;                             after dispatch, it is FAILED with error TIMEOUT.
+;;;   CENTRAL-RUN-ALL-OF-SUBGOALS  (the CX's central-run-all) once DISPATCHED, its executable
+;;;                             FORMULATED sub-goals are candidates of the selector, as root
+;;;                             goals are (goal-select-next); COMPLETED when every sub-goal
+;;;                             completed, FAILED/REJECTED as soon as one is. Not with
+;;;                             ?*GOAL-SERIAL*.
 ;;;   RUN-SUBGOALS-IN-PARALLEL  all sub-goals of the highest remaining priority at once, a
 ;;;                             batch when the previous one is under way; after a failure or
 ;;;                             rejection the rest are rejected, unless params continue-on
@@ -228,6 +233,31 @@
    else (modify ?p (mode FINISHED) (outcome ?o)
                    (error (if (member$ TIMEOUT ?err) then TIMEOUT else SUB-GOAL-FAILED) ?child))))
 
+;;; CENTRAL-RUN-ALL-OF-SUBGOALS: the selector picks the sub-goals (goals.clp).
+
+(defrule goal-tree-central-commit
+  (declare (salience ?*SALIENCE-GOAL-TREE*))
+  ?p <- (goal (id ?parent) (sub-type CENTRAL-RUN-ALL-OF-SUBGOALS) (mode EXPANDED))
+  =>
+  (modify ?p (mode COMMITTED)))
+
+(defrule goal-tree-central-sub-goal-failed
+  (declare (salience (+ ?*SALIENCE-GOAL-TREE* 1)))
+  ?p <- (goal (id ?parent) (sub-type CENTRAL-RUN-ALL-OF-SUBGOALS) (mode DISPATCHED))
+  (goal (id ?child) (parent ?parent) (type ACHIEVE) (mode RETRACTED) (outcome ?o&FAILED|REJECTED)
+        (acquired-resources))
+  =>
+  (modify ?p (mode FINISHED) (outcome ?o)
+             (error (if (eq ?o FAILED) then SUB-GOAL-FAILED else SUB-GOAL-REJECTED) ?child)))
+
+(defrule goal-tree-central-all-done
+  (declare (salience (- ?*SALIENCE-GOAL-TREE* 1)))
+  ?p <- (goal (id ?parent) (sub-type CENTRAL-RUN-ALL-OF-SUBGOALS) (mode DISPATCHED))
+  (not (goal (parent ?parent) (type ACHIEVE) (mode ~RETRACTED)))
+  (not (goal (parent ?parent) (type ACHIEVE) (mode RETRACTED) (acquired-resources ? $?)))
+  =>
+  (modify ?p (mode FINISHED) (outcome COMPLETED)))
+
 ;;; RUN-SUBGOALS-IN-PARALLEL
 
 (defrule goal-tree-parallel-commit
@@ -309,3 +339,11 @@
 (deffunction goal-tree-assert-run-parallel (?class ?continue-on $?children)
   (goal-tree-assert RUN-SUBGOALS-IN-PARALLEL RUN-PARALLEL- ?class (create$ continue-on ?continue-on)
                     ?children FALSE))
+
+(deffunction goal-tree-assert-central-run-all (?class $?children)
+  "A CENTRAL-RUN-ALL-OF-SUBGOALS goal over ?children (their priorities are kept)."
+  (bind ?id (sym-cat CENTRAL-RUN-ALL- (gensym*)))
+  (assert (goal (id ?id) (class ?class) (sub-type CENTRAL-RUN-ALL-OF-SUBGOALS) (mode FORMULATED)))
+  (foreach ?child ?children
+    (do-for-fact ((?g goal)) (eq ?g:id ?child) (modify ?g (parent ?id))))
+  ?id)

@@ -93,7 +93,8 @@
 
 (deffunction goal-compound-sub-type (?sub-type)
   (if (member$ ?sub-type (create$ RUN-ALL-OF-SUBGOALS RUN-ONE-OF-SUBGOALS TRY-ALL-OF-SUBGOALS
-                                   RETRY-SUBGOAL TIMEOUT-SUBGOAL RUN-SUBGOALS-IN-PARALLEL))
+                                   RETRY-SUBGOAL TIMEOUT-SUBGOAL RUN-SUBGOALS-IN-PARALLEL
+                                   CENTRAL-RUN-ALL-OF-SUBGOALS))
    then TRUE else FALSE))
 
 (deffunction goal-retract-tree (?id)
@@ -184,12 +185,20 @@
 ;;; when no root goal is under way at all), the selector picks one executable FORMULATED
 ;;; root goal.
 
+(deffunction goal-central-parent (?parent)
+  "Whether ?parent is a DISPATCHED CENTRAL-RUN-ALL-OF-SUBGOALS goal, whose sub-goals the
+   selector chooses (goal-trees.clp)."
+  (any-factp ((?p goal))
+    (and (eq ?p:id ?parent) (eq ?p:mode DISPATCHED) (eq ?p:sub-type CENTRAL-RUN-ALL-OF-SUBGOALS))))
+
 (deffunction goal-selection-candidates ()
-  "The ids of the goals a selector may choose: executable FORMULATED root goals, in the
+  "The ids of the goals a selector may choose: executable FORMULATED root goals and
+   executable FORMULATED sub-goals of DISPATCHED CENTRAL-RUN-ALL-OF-SUBGOALS goals, in the
    order they were asserted."
   (bind ?ids (create$))
   (do-for-all-facts ((?g goal))
-    (and (eq ?g:mode FORMULATED) (eq ?g:is-executable TRUE) (eq ?g:parent nil))
+    (and (eq ?g:mode FORMULATED) (eq ?g:is-executable TRUE)
+         (or (eq ?g:parent nil) (goal-central-parent ?g:parent)))
     (bind ?ids (create$ ?ids ?g:id)))
   ?ids)
 
@@ -249,6 +258,16 @@
   (declare (salience ?*SALIENCE-GOAL-SELECT*))
   (test (not ?*GOAL-SERIAL*))
   (exists (goal (mode FORMULATED) (is-executable TRUE) (parent nil)))
+  (not (goal (mode SELECTED|EXPANDED|COMMITTED)))
+  =>
+  (goal-select-and-mark))
+
+(defrule goal-select-central-sub-goal
+  "A sub-goal of a CENTRAL-RUN-ALL-OF-SUBGOALS goal is a candidate like a root goal."
+  (declare (salience ?*SALIENCE-GOAL-SELECT*))
+  (test (not ?*GOAL-SERIAL*))
+  (goal (id ?parent) (sub-type CENTRAL-RUN-ALL-OF-SUBGOALS) (mode DISPATCHED))
+  (exists (goal (parent ?parent) (mode FORMULATED) (is-executable TRUE)))
   (not (goal (mode SELECTED|EXPANDED|COMMITTED)))
   =>
   (goal-select-and-mark))
