@@ -170,8 +170,6 @@
 
 ;;; The production strategy: which orders get a production tree.
 
-(deffunction rcll-ahead-time (?c)
-  (switch ?c (case C0 then 150) (case C1 then 250) (case C2 then 350) (default 450)))
 
 (deffunction rcll-latest-start (?c)
   (switch ?c (case C0 then 1020) (case C1 then 960) (case C2 then 960) (default 900)))
@@ -253,12 +251,6 @@
   (assert (rcll-order-ready ?o))
   (assert (rcll-strategy-check)))
 
-(defrule rcll-strategy-ahead-events
-  (declare (salience ?*RCLL-SAL-GAME*))
-  (rcll-game (state PRODUCTION))
-  (rcll-order (id ?o) (complexity ?c) (start ?s))
-  =>
-  (clock-at (max 0 (- ?s (rcll-ahead-time ?c))) (sym-cat ahead- ?o)))
 
 (defrule rcll-strategy
   (declare (salience 50))

@@ -22,8 +22,8 @@
 (defrule rcll-exec-wait
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (goal (id ?id) (class WAIT-NOTHING-EXECUTABLE) (mode FORMULATED))
     (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (goal (id ?id) (class WAIT-NOTHING-EXECUTABLE) (mode FORMULATED))
     (not (rcll-exec ~?id)))
   =>
   (assert (rcll-exec ?id)))
@@ -31,8 +31,8 @@
 (defrule rcll-exec-buffer-cap
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (goal (id ?id) (class BUFFER-CAP) (mode FORMULATED) (params target-mps ?cs $?))
     (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (goal (id ?id) (class BUFFER-CAP) (mode FORMULATED) (params target-mps ?cs $?))
     (rcll-machine (name ?cs) (state IDLE) (down FALSE) (cap nil))
     (not (rcll-reserved (machine ?cs) (side INPUT))))
   =>
@@ -41,8 +41,8 @@
 (defrule rcll-exec-discard
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (goal (id ?id) (class DISCARD) (mode FORMULATED) (params wp-loc ?cs $?))
     (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (goal (id ?id) (class DISCARD) (mode FORMULATED) (params wp-loc ?cs $?))
     (rcll-machine (name ?cs) (state PROCESSING|READY-AT-OUTPUT) (wp ?w))
     (rcll-wp (id ?w) (base CLEAR))
     (not (rcll-reserved (machine ?cs) (side OUTPUT))))
@@ -52,8 +52,8 @@
 (defrule rcll-exec-pay-with-base
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (goal (id ?id) (class PAY-FOR-RINGS-WITH-BASE) (mode FORMULATED) (params wp-loc ?bs target-mps ?rs))
     (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (goal (id ?id) (class PAY-FOR-RINGS-WITH-BASE) (mode FORMULATED) (params wp-loc ?bs target-mps ?rs))
     (rcll-machine (name ?bs) (state IDLE))
     (not (rcll-reserved (machine ?bs)))
     (rcll-machine (name ?rs) (state ~BROKEN) (slide ?s)
@@ -64,9 +64,9 @@
 (defrule rcll-exec-pay-with-cap-carrier
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class PAY-FOR-RINGS-WITH-CAP-CARRIER) (mode FORMULATED)
           (params wp-loc ?cs target-mps ?rs))
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-machine (name ?cs) (state PROCESSING|READY-AT-OUTPUT) (wp ?w))
     (rcll-wp (id ?w) (base CLEAR))
     (not (rcll-reserved (machine ?cs) (side OUTPUT)))
@@ -78,9 +78,9 @@
 (defrule rcll-exec-pay-with-carrier-from-shelf
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class PAY-FOR-RINGS-WITH-CARRIER-FROM-SHELF) (mode FORMULATED)
           (params wp-loc ?cs target-mps ?rs))
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-machine (name ?rs) (state ~BROKEN) (slide ?s)
                   (slide-pending ?p&:(< (+ ?s ?p) ?*RCLL-SLIDE-MAX*))))
   =>
@@ -94,10 +94,10 @@
 (defrule rcll-exec-mount-ring-from-bs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class MOUNT-RING) (mode FORMULATED)
           (params order ?o ring-nr 1 ring-color ?col wp-loc C-BS target-mps ?rs then ?then $?))
     (rcll-order (id ?o) (step 0))
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-machine (name C-BS) (state IDLE))
     (not (rcll-reserved (machine C-BS)))
     (rcll-ring-cost (color ?col) (cost ?cost))
@@ -110,11 +110,11 @@
 (defrule rcll-exec-mount-ring-from-rs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class MOUNT-RING) (mode FORMULATED)
           (params order ?o ring-nr ?k ring-color ?col wp-loc ?src&~C-BS target-mps ?rs&~?src
                   then ?then wp ?w))
     (rcll-order (id ?o) (step ?s&:(= ?s (- ?k 1))))
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-machine (name ?src) (state PROCESSING|READY-AT-OUTPUT) (wp ?w))
     (not (rcll-reserved (machine ?src) (side OUTPUT)))
     (rcll-ring-cost (color ?col) (cost ?cost))
@@ -128,10 +128,10 @@
   "The next ring is on the same RS: take the workpiece from its output to its input."
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class MOUNT-RING) (mode FORMULATED)
           (params order ?o ring-nr ?k ring-color ?col wp-loc ?rs target-mps ?rs then ?then wp ?w))
     (rcll-order (id ?o) (step ?s&:(= ?s (- ?k 1))))
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-ring-cost (color ?col) (cost ?cost))
     (rcll-machine (name ?rs) (state READY-AT-OUTPUT) (wp ?w) (down FALSE)
                   (slide ?sl&:(>= ?sl ?cost)))
@@ -143,9 +143,9 @@
 (defrule rcll-exec-mount-cap-from-bs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class MOUNT-CAP) (mode FORMULATED) (params order ?o wp-loc C-BS target-mps ?cs $?))
     (rcll-order (id ?o) (step 0))
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-machine (name C-BS) (state IDLE))
     (not (rcll-reserved (machine C-BS)))
     (rcll-machine (name ?cs) (state IDLE) (down FALSE) (cap ~nil))
@@ -156,10 +156,10 @@
 (defrule rcll-exec-mount-cap-from-rs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class MOUNT-CAP) (mode FORMULATED)
           (params order ?o wp-loc ?src&~C-BS target-mps ?cs cap-color ? wp ?w))
     (rcll-order (id ?o) (rings $?rings) (step ?s&:(= ?s (length$ ?rings))))
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-machine (name ?src) (state PROCESSING|READY-AT-OUTPUT) (wp ?w))
     (not (rcll-reserved (machine ?src) (side OUTPUT)))
     (rcll-machine (name ?cs) (state IDLE) (down FALSE) (cap ~nil))
@@ -170,10 +170,10 @@
 (defrule rcll-exec-deliver
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
+    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class DELIVER) (mode FORMULATED) (params order ?o wp-loc ?cs target-mps ?ds wp ?w))
     (rcll-order (id ?o) (rings $?rings) (step ?s&:(= ?s (+ 1 (length$ ?rings)))))
     (rcll-window-open ?o)
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
     (rcll-machine (name ?cs) (state PROCESSING|READY-AT-OUTPUT) (wp ?w))
     (not (rcll-reserved (machine ?cs) (side OUTPUT)))
     (rcll-machine (name ?ds) (state IDLE) (down FALSE))
@@ -201,8 +201,9 @@
   (bind ?p (rcll-point ?m ?side))
   (bind ?best FALSE)
   (bind ?best-d 0)
-  (do-for-all-facts ((?r rcll-robot)) (and (eq ?r:state IDLE) (eq ?r:entered TRUE))
-    (bind ?d (rcll-travel-time ?r:x ?r:y (nth$ 1 ?p) (nth$ 2 ?p)))
+  (do-for-all-facts ((?r rcll-robot) (?at rcll-robot-pos))
+    (and (eq ?r:state IDLE) (eq ?r:entered TRUE) (eq ?at:robot ?r:name))
+    (bind ?d (rcll-travel-time ?at:x ?at:y (nth$ 1 ?p) (nth$ 2 ?p)))
     (if (or (not ?best) (< ?d ?best-d)) then (bind ?best ?r:name) (bind ?best-d ?d)))
   ?best)
 

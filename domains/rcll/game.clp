@@ -107,6 +107,10 @@
   (do-for-fact ((?r rcll-ring-cost)) (eq ?r:color ?color) (bind ?c ?r:cost))
   ?c)
 
+(deffunction rcll-ahead-time (?c)
+  "The agent starts an order at most this long before its delivery window (agent.clp)."
+  (switch ?c (case C0 then 150) (case C1 then 250) (case C2 then 350) (default 450)))
+
 (deffunction rcll-complexity-rings (?complexity)
   (switch ?complexity (case C0 then 0) (case C1 then 1) (case C2 then 2) (default 3)))
 
@@ -257,6 +261,10 @@
   (modify ?g (state PRODUCTION))
   (clock-at ?*RCLL-GAME-TIME* game-over)
   (do-for-all-facts ((?o rcll-order)) TRUE
+    (clock-at ?o:activate-at (sym-cat activate- ?o:id))
+    (clock-at (max 0 (- ?o:start 60)) (sym-cat deliver-ahead- ?o:id))
+    (clock-at (max 0 (- ?o:start (rcll-ahead-time ?o:complexity))) (sym-cat ahead- ?o:id)))
+  (do-for-all-facts ((?o rcll-order)) TRUE
     (rcll-log "order " ?o:id " " ?o:complexity " " ?o:base " " (implode$ ?o:rings)
               (if (> (length$ ?o:rings) 0) then " " else "") ?o:cap " window " ?o:start "-" ?o:end
               " active " ?o:activate-at (if ?o:competitive then " competitive" else ""))))
@@ -271,13 +279,6 @@
   =>
   (modify ?o (active TRUE)))
 
-(defrule rcll-order-activation-events
-  (declare (salience ?*RCLL-SAL-GAME*))
-  (rcll-game (state PRODUCTION))
-  (rcll-order (id ?id) (activate-at ?t) (start ?s))
-  =>
-  (clock-at ?t (sym-cat activate- ?id))
-  (clock-at (max 0 (- ?s 60)) (sym-cat deliver-ahead- ?id)))
 
 ;;; Scoring. ?*RCLL-SCORING* 2019: the pre-2023 table (delivery in the window 20, late
 ;;; 20 - 1.5 floor(d) within 10 s, else 5; too early 0; pre-cap points). 2023: delivery

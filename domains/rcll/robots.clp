@@ -34,10 +34,13 @@
   (slot name (type SYMBOL))
   (slot state (type SYMBOL) (allowed-values IDLE BUSY) (default IDLE))
   (slot entered (type SYMBOL) (default FALSE))
-  (slot x (type NUMBER))
-  (slot y (type NUMBER))
-  (slot holding (type SYMBOL) (default nil))
   (slot goal (type SYMBOL) (default nil)))
+
+(deftemplate rcll-robot-pos
+  "Where a robot is (apart from rcll-robot, whose changes the agent's rules watch)."
+  (slot robot (type SYMBOL))
+  (slot x (type NUMBER))
+  (slot y (type NUMBER)))
 
 (defrule rcll-robots
   (declare (salience ?*RCLL-SAL-GAME*))
@@ -45,7 +48,8 @@
   (not (rcll-robot))
   =>
   (loop-for-count (?i 1 (max 1 (min 3 ?*RCLL-ROBOTS*)))
-    (assert (rcll-robot (name (sym-cat robot ?i)) (x ?*RCLL-START-X*) (y ?*RCLL-START-Y*)))))
+    (assert (rcll-robot (name (sym-cat robot ?i))))
+    (assert (rcll-robot-pos (robot (sym-cat robot ?i)) (x ?*RCLL-START-X*) (y ?*RCLL-START-Y*)))))
 
 ;;; Durations.
 
@@ -70,7 +74,7 @@
 (deffunction rcll-robot-travel (?r ?m ?side)
   (bind ?to (rcll-point ?m ?side))
   (bind ?t 0)
-  (do-for-fact ((?b rcll-robot)) (eq ?b:name ?r)
+  (do-for-fact ((?b rcll-robot-pos)) (eq ?b:robot ?r)
     (bind ?t (rcll-travel-time ?b:x ?b:y (nth$ 1 ?to) (nth$ 2 ?to))))
   ?t)
 
@@ -122,14 +126,8 @@
 
 ;;; Effects, when a skill succeeded (before the library makes the action FINAL).
 
-(deffunction rcll-robot-set (?r ?slot ?value)
-  (do-for-fact ((?b rcll-robot)) (eq ?b:name ?r)
-    (switch ?slot
-      (case holding then (modify ?b (holding ?value)))
-      (case entered then (modify ?b (entered ?value))))))
-
 (deffunction rcll-robot-at (?r ?x ?y)
-  (do-for-fact ((?b rcll-robot)) (eq ?b:name ?r) (modify ?b (x ?x) (y ?y))))
+  (do-for-fact ((?b rcll-robot-pos)) (eq ?b:robot ?r) (modify ?b (x ?x) (y ?y))))
 
 (deffunction rcll-release (?m ?side)
   (do-for-all-facts ((?l rcll-reserved)) (and (eq ?l:machine ?m) (eq ?l:side ?side))
@@ -147,31 +145,28 @@
   (plan-action (state EXECUTION-SUCCEEDED) (action-name enter-field) (param-values ?r ?x ?y))
   =>
   (rcll-robot-at ?r ?x ?y)
-  (rcll-robot-set ?r entered TRUE)
+  (do-for-fact ((?b rcll-robot)) (eq ?b:name ?r) (modify ?b (entered TRUE)))
   (rcll-log ?r " entered the field"))
 
 (defrule rcll-effect-get-base
   (declare (salience ?*RCLL-SAL-EFFECT*))
   (plan-action (state EXECUTION-SUCCEEDED) (action-name get-base) (param-values ?r ?bs ?w))
   =>
-  (rcll-release ?bs OUTPUT)
-  (rcll-robot-set ?r holding ?w))
+  (rcll-release ?bs OUTPUT))
 
 (defrule rcll-effect-wp-get
   (declare (salience ?*RCLL-SAL-EFFECT*))
   (plan-action (state EXECUTION-SUCCEEDED) (action-name wp-get) (param-values ?r ?m ?w))
   =>
   (rcll-station-taken ?m)
-  (rcll-release ?m OUTPUT)
-  (rcll-robot-set ?r holding ?w))
+  (rcll-release ?m OUTPUT))
 
 (defrule rcll-effect-wp-put
   (declare (salience ?*RCLL-SAL-EFFECT*))
   (plan-action (state EXECUTION-SUCCEEDED) (action-name wp-put) (param-values ?r ?m ?w ?op))
   =>
   (rcll-station-start ?m ?w ?op)
-  (rcll-release ?m INPUT)
-  (rcll-robot-set ?r holding nil))
+  (rcll-release ?m INPUT))
 
 (defrule rcll-effect-get-shelf
   (declare (salience ?*RCLL-SAL-EFFECT*))
@@ -180,8 +175,7 @@
   (do-for-fact ((?s rcll-machine)) (eq ?s:name ?cs)
     ; a human refills the shelf, all three spots, once it is empty
     (assert (rcll-wp (id ?w) (base CLEAR) (cap ?s:cap-color) (site ?cs)))
-    (modify ?s (shelf (if (<= ?s:shelf 1) then 3 else (- ?s:shelf 1)))))
-  (rcll-robot-set ?r holding ?w))
+    (modify ?s (shelf (if (<= ?s:shelf 1) then 3 else (- ?s:shelf 1))))))
 
 (defrule rcll-effect-put-slide
   (declare (salience ?*RCLL-SAL-EFFECT*))
@@ -190,12 +184,10 @@
   (do-for-fact ((?s rcll-machine)) (eq ?s:name ?rs)
     (modify ?s (slide-pending (max 0 (- ?s:slide-pending 1)))))
   (do-for-fact ((?f rcll-wp)) (eq ?f:id ?w) (retract ?f))
-  (rcll-station-slide ?rs)
-  (rcll-robot-set ?r holding nil))
+  (rcll-station-slide ?rs))
 
 (defrule rcll-effect-discard
   (declare (salience ?*RCLL-SAL-EFFECT*))
   (plan-action (state EXECUTION-SUCCEEDED) (action-name discard) (param-values ?r ?w))
   =>
-  (do-for-fact ((?f rcll-wp)) (eq ?f:id ?w) (retract ?f))
-  (rcll-robot-set ?r holding nil))
+  (do-for-fact ((?f rcll-wp)) (eq ?f:id ?w) (retract ?f)))

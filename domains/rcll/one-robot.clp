@@ -1,0 +1,1 @@
+(defglobal ?*RCLL-ROBOTS* = 1 ?*RCLL-ROBOT-SPEED* = 3.0)
