@@ -251,3 +251,47 @@ fn run_refuses_an_unknown_selector_and_a_domain_without_goals() {
     assert!(text(&out.stderr).contains("needs a goal-reasoning domain"));
     assert_eq!(text(&out.stdout), "");
 }
+
+/// The final line of an RCLL game: `[rcll] game over: points N deliveries D late L`.
+fn rcll_final_line(stdout: &str) -> (i64, i64, i64) {
+    let last = stdout.lines().last().unwrap_or("");
+    let words: Vec<&str> = last.split(' ').collect();
+    assert_eq!(
+        words.len(),
+        9,
+        "final line has the wrong shape: {last:?}\n{stdout}"
+    );
+    assert_eq!(
+        (words[0], words[1], words[2], words[3], words[5], words[7]),
+        ("[rcll]", "game", "over:", "points", "deliveries", "late"),
+        "final line has the wrong shape: {last:?}"
+    );
+    let n = |w: &str| w.parse::<i64>().expect("a number in the final line");
+    (n(words[4]), n(words[6]), n(words[8]))
+}
+
+#[test]
+fn run_plays_an_rcll_game_deterministically_for_a_seed() {
+    // Run from the repository root, as documented: rcll.clp finds domains/rcll/ from there.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let play = |selector: &str, seed: &str| {
+        let out = clipsx(
+            &["run", "domains/rcll.clp", "--selector", selector, "--seed", seed],
+            root,
+            "",
+        );
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_eq!(text(&out.stderr), "");
+        text(&out.stdout)
+    };
+    let first = play("central", "1");
+    assert!(first.contains("[rcll] ---- game report ----"), "{first}");
+    assert!(first.contains("[rcll] points by reason:"), "{first}");
+    let (points, deliveries, late) = rcll_final_line(&first);
+    assert!(points > 0 && deliveries > 0 && late <= deliveries, "{first}");
+    assert_eq!(first, play("central", "1"));
+    assert_ne!(first, play("central", "2"));
+    let random = play("random", "1");
+    rcll_final_line(&random);
+    assert_eq!(random, play("random", "1"));
+}

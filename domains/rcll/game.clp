@@ -349,6 +349,7 @@
    tracking, as the referee box's default: every step is scored at delivery)."
   (declare (salience ?*RCLL-SAL-STATION*))
   ?d <- (rcll-delivery (order ?id) (time ?t))
+  (not (rcll-delivery (time ?t2&:(< ?t2 ?t))))
   ?o <- (rcll-order (id ?id) (complexity ?c) (rings $?rings) (start ?s) (end ?e)
                     (quantity ?q) (delivered ?n) (competitive ?comp))
   =>

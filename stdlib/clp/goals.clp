@@ -250,8 +250,11 @@
   (bind ?id (goal-select-next))
   (if ?id then
     (do-for-fact ((?g goal)) (eq ?g:id ?id)
-      (goal-trace (str-cat "SELECTED " ?id " (" ?g:class (if (> (length$ ?g:params) 0) then " " else "")
-                           (implode$ ?g:params) ") priority " ?g:priority))
+      ; a sub-goal's selection is traced by the guard (goal-guard-legal-transition)
+      (if (eq ?g:parent nil) then
+        (goal-trace (str-cat "SELECTED " ?id " (" ?g:class
+                             (if (> (length$ ?g:params) 0) then " " else "")
+                             (implode$ ?g:params) ") priority " ?g:priority)))
       (modify ?g (mode SELECTED)))))
 
 (defrule goal-select
