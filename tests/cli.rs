@@ -276,7 +276,14 @@ fn run_plays_an_rcll_game_deterministically_for_a_seed() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let play = |selector: &str, seed: &str| {
         let out = clipsx(
-            &["run", "domains/rcll.clp", "--selector", selector, "--seed", seed],
+            &[
+                "run",
+                "domains/rcll.clp",
+                "--selector",
+                selector,
+                "--seed",
+                seed,
+            ],
             root,
             "",
         );
@@ -288,7 +295,10 @@ fn run_plays_an_rcll_game_deterministically_for_a_seed() {
     assert!(first.contains("[rcll] ---- game report ----"), "{first}");
     assert!(first.contains("[rcll] points by reason:"), "{first}");
     let (points, deliveries, late) = rcll_final_line(&first);
-    assert!(points > 0 && deliveries > 0 && late <= deliveries, "{first}");
+    assert!(
+        points > 0 && deliveries > 0 && late <= deliveries,
+        "{first}"
+    );
     assert_eq!(first, play("central", "1"));
     assert_ne!(first, play("central", "2"));
     let random = play("random", "1");
