@@ -27,7 +27,6 @@
   ?*RCLL-SAL-EXEC* = 4000
   ?*RCLL-SAL-EXEC-SYNC* = 3900
   ?*RCLL-SAL-FINISHED* = 100
-  ?*RCLL-DELIVER-AHEAD* = 60
   ?*RCLL-GOAL-SEQ* = 0
   ?*RCLL-WP-SEQ* = 0)
 
@@ -239,18 +238,13 @@
   (rcll-update-priorities))
 
 (defrule rcll-strategy-trigger
-  "Whenever an order may become startable: its produce-ahead time, its activation, a
-   tree that finished."
+  "Whenever an order may become startable: its produce-ahead time (and its activation,
+   game.clp, and a tree that finished, below)."
   (declare (salience 50))
-  (rcll-game (state PRODUCTION))
-  (clock (now ?now))
-  (rcll-order (id ?o) (active TRUE) (started FALSE) (complexity ?c)
-              (start ?s&:(>= ?now (- ?s (rcll-ahead-time ?c)))))
-  (not (rcll-order-ready ?o))
+  ?f <- (rcll-timer-fired (kind ahead) (what ?o))
   =>
-  (assert (rcll-order-ready ?o))
+  (retract ?f)
   (assert (rcll-strategy-check)))
-
 
 (defrule rcll-strategy
   (declare (salience 50))
@@ -273,8 +267,7 @@
 (defrule rcll-deliver-ahead
   "DELIVER becomes possible ?*RCLL-DELIVER-AHEAD* s before the window opens."
   (declare (salience 50))
-  (clock (now ?now))
-  (rcll-order (id ?o) (start ?s&:(>= ?now (- ?s ?*RCLL-DELIVER-AHEAD*))))
-  (not (rcll-window-open ?o))
+  ?f <- (rcll-timer-fired (kind deliver-ahead) (what ?o))
   =>
+  (retract ?f)
   (assert (rcll-window-open ?o)))

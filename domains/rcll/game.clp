@@ -11,6 +11,7 @@
   ?*RCLL-SAL-STATION* = 5000     ; station state machines (stations.clp)
   ?*RCLL-SAL-EFFECT* = 210       ; skill effects, above the library's plan rules (200)
   ?*RCLL-POINTS-SEQ* = 0
+  ?*RCLL-DELIVER-AHEAD* = 60     ; the agent delivers at most this early (agent.clp)
   ?*RCLL-RING-COLORS* = (create$ BLUE GREEN ORANGE YELLOW)
   ?*RCLL-BASE-COLORS* = (create$ RED BLACK SILVER)
   ?*RCLL-CAP-COLORS* = (create$ BLACK GREY))
@@ -243,6 +244,54 @@
     (bind ?from (random 180 (- 1200 ?d)))
     (assert (rcll-downtime (machine ?m) (from ?from) (until (+ ?from ?d))))))
 
+;;; Timers: the game's far-future times (activations, produce-ahead times, downtimes, the
+;;; end) wait as rcll-timer facts, and only the earliest is a clock-event at a time; when
+;;; it is due, it becomes an rcll-timer-fired fact that the rules of its kind consume. (The
+;;; library's clock joins every pending clock-event on each advance, and a rule joining the
+;;; clock with all orders builds a token per order on each advance: both would cost more
+;;; than the rest of the game's work.)
+
+(deftemplate rcll-timer
+  (slot time (type NUMBER))
+  (slot kind (type SYMBOL))
+  (slot what))
+
+(deftemplate rcll-timer-armed
+  (slot time (type NUMBER))
+  (slot kind (type SYMBOL))
+  (slot what))
+
+(deftemplate rcll-timer-fired
+  (slot kind (type SYMBOL))
+  (slot what))
+
+(deffunction rcll-timer (?time ?kind ?what)
+  (assert (rcll-timer (time ?time) (kind ?kind) (what ?what))))
+
+(defrule rcll-timer-arm
+  (declare (salience ?*RCLL-SAL-GAME*))
+  (not (rcll-timer-armed))
+  ?t <- (rcll-timer (time ?at) (kind ?k) (what ?w))
+  (not (rcll-timer (time ?t2&:(< ?t2 ?at))))
+  =>
+  (retract ?t)
+  (assert (rcll-timer-armed (time ?at) (kind ?k) (what ?w)))
+  (clock-at ?at (sym-cat ?k - ?w)))
+
+(defrule rcll-timer-due
+  (declare (salience ?*RCLL-SAL-GAME*))
+  (clock (now ?now))
+  ?a <- (rcll-timer-armed (time ?at&:(<= ?at ?now)) (kind ?k) (what ?w))
+  =>
+  (retract ?a)
+  (assert (rcll-timer-fired (kind ?k) (what ?w))))
+
+(defrule rcll-timer-game-over
+  (declare (salience ?*RCLL-SAL-GAME*))
+  ?f <- (rcll-timer-fired (kind game-over))
+  =>
+  (retract ?f))
+
 ;;; The start of the game: draw it (or load it), then production starts at t = 0.
 
 (defrule rcll-game-setup
@@ -259,11 +308,11 @@
   (if (neq ?*RCLL-SAVE-GAME* "") then
     (save-facts ?*RCLL-SAVE-GAME* visible rcll-layout rcll-ring-cost rcll-order rcll-downtime))
   (modify ?g (state PRODUCTION))
-  (clock-at ?*RCLL-GAME-TIME* game-over)
+  (rcll-timer ?*RCLL-GAME-TIME* game-over nil)
   (do-for-all-facts ((?o rcll-order)) TRUE
-    (clock-at ?o:activate-at (sym-cat activate- ?o:id))
-    (clock-at (max 0 (- ?o:start 60)) (sym-cat deliver-ahead- ?o:id))
-    (clock-at (max 0 (- ?o:start (rcll-ahead-time ?o:complexity))) (sym-cat ahead- ?o:id)))
+    (rcll-timer ?o:activate-at activate ?o:id)
+    (rcll-timer (max 0 (- ?o:start ?*RCLL-DELIVER-AHEAD*)) deliver-ahead ?o:id)
+    (rcll-timer (max 0 (- ?o:start (rcll-ahead-time ?o:complexity))) ahead ?o:id))
   (do-for-all-facts ((?o rcll-order)) TRUE
     (rcll-log "order " ?o:id " " ?o:complexity " " ?o:base " " (implode$ ?o:rings)
               (if (> (length$ ?o:rings) 0) then " " else "") ?o:cap " window " ?o:start "-" ?o:end
@@ -273,11 +322,12 @@
 
 (defrule rcll-order-activate
   (declare (salience ?*RCLL-SAL-GAME*))
-  (rcll-game (state PRODUCTION))
-  (clock (now ?now))
-  ?o <- (rcll-order (active FALSE) (activate-at ?t&:(<= ?t ?now)))
+  ?f <- (rcll-timer-fired (kind activate) (what ?id))
+  ?o <- (rcll-order (id ?id) (active FALSE))
   =>
-  (modify ?o (active TRUE)))
+  (retract ?f)
+  (modify ?o (active TRUE))
+  (assert (rcll-strategy-check)))
 
 
 ;;; Scoring. ?*RCLL-SCORING* 2019: the pre-2023 table (delivery in the window 20, late

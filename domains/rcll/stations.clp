@@ -84,6 +84,13 @@
                                                 (case C-RS2 then (create$ BLUE YELLOW))
                                                 (default (create$)))))))
 
+(deffunction rcll-down-until (?m ?t)
+  "The end of ?m's downtime if it is down at ?t, else ?t."
+  (bind ?r ?t)
+  (do-for-all-facts ((?d rcll-downtime)) (and (eq ?d:machine ?m) (<= ?d:from ?t) (> ?d:until ?t))
+    (bind ?r ?d:until))
+  ?r)
+
 ;;; Downtimes.
 
 (defrule rcll-downtime-events
@@ -91,33 +98,26 @@
   (rcll-game (state PRODUCTION))
   (rcll-downtime (machine ?m) (from ?f) (until ?u))
   =>
-  (clock-at ?f (sym-cat down- ?m))
-  (clock-at ?u (sym-cat up- ?m)))
+  (rcll-timer ?f down ?m)
+  (rcll-timer ?u up ?m))
 
 (defrule rcll-station-goes-down
   (declare (salience ?*RCLL-SAL-STATION*))
-  (clock (now ?now))
-  (rcll-downtime (machine ?m) (from ?f&:(<= ?f ?now)) (until ?u&:(> ?u ?now)))
-  ?s <- (rcll-machine (name ?m) (down FALSE))
+  ?f <- (rcll-timer-fired (kind down) (what ?m))
   =>
-  (rcll-log ?m " DOWN until " ?u)
-  (modify ?s (down TRUE)))
+  (retract ?f)
+  (do-for-fact ((?s rcll-machine)) (eq ?s:name ?m)
+    (rcll-log ?m " DOWN until " (rcll-down-until ?m (clock-now)))
+    (modify ?s (down TRUE))))
 
 (defrule rcll-station-comes-up
   (declare (salience ?*RCLL-SAL-STATION*))
-  (clock (now ?now))
-  ?s <- (rcll-machine (name ?m) (down TRUE))
-  (not (rcll-downtime (machine ?m) (from ?f&:(<= ?f ?now)) (until ?u&:(> ?u ?now))))
+  ?f <- (rcll-timer-fired (kind up) (what ?m))
   =>
-  (rcll-log ?m " up again")
-  (modify ?s (down FALSE)))
-
-(deffunction rcll-down-until (?m ?t)
-  "The end of ?m's downtime if it is down at ?t, else ?t."
-  (bind ?r ?t)
-  (do-for-all-facts ((?d rcll-downtime)) (and (eq ?d:machine ?m) (<= ?d:from ?t) (> ?d:until ?t))
-    (bind ?r ?d:until))
-  ?r)
+  (retract ?f)
+  (do-for-fact ((?s rcll-machine)) (eq ?s:name ?m)
+    (rcll-log ?m " up again")
+    (modify ?s (down FALSE))))
 
 (deffunction rcll-processing-end (?m ?start ?duration)
   "When processing that starts at ?start ends: shifted by a downtime that begins inside."
