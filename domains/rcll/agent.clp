@@ -18,10 +18,11 @@
 ;;; priority of the requests an order made when it started (pay per additional base,
 ;;; buffer and discard for its cap), else a small one. --selector central picks the
 ;;; highest; random a uniformly random executable goal.
-;;; Which orders get a tree (production-strategy.clp): the highest complexity among the
-;;; orders that are active, within their produce-ahead time, not too late to start,
-;;; and within the limits of concurrent orders (per complexity 1/2/2/2, in total one per
-;;; robot).
+;;; Which orders are produced (production-strategy.clp's filters): an order gets its tree
+;;; while it is open (active, within its produce-ahead time, not too late to start); its
+;;; first step is executable within the limits of concurrent orders (per complexity
+;;; 1/2/2/2, in total one per robot, at most 3), so which open order starts is the
+;;; selector's decision: central takes the highest complexity first.
 
 (defglobal
   ?*RCLL-SAL-EXEC* = 4000
@@ -86,6 +87,13 @@
   (bind ?out (create$))
   (foreach ?r ?rings (bind ?out (create$ ?out (rcll-rs-of ?r))))
   (create$ ?out (rcll-cs-of ?cap) C-DS))
+
+(deffunction rcll-next-other (?route ?k)
+  "The first station after step ?k of ?route that is not step ?k's: where the workpiece
+   must go once it leaves that station (the agent's deadlock check, execution.clp)."
+  (loop-for-count (?j (+ ?k 1) (length$ ?route))
+    (if (neq (nth$ ?j ?route) (nth$ ?k ?route)) then (return (nth$ ?j ?route))))
+  nil)
 
 (deffunction rcll-order-priority (?complexity)
   (switch ?complexity (case C0 then 30) (case C1 then 40) (case C2 then 50) (default 60)))
@@ -167,8 +175,20 @@
   (assert (goal (id (sym-cat ENTER-FIELD- ?r)) (class ENTER-FIELD) (mode FORMULATED)
                 (priority 2000) (params robot ?r zone (nth$ ?n (create$ C-Z33 C-Z23 C-Z43))))))
 
-;;; The production strategy: which orders get a production tree.
+;;; The production strategy. An order gets its production tree once it is open: active,
+;;; within its produce-ahead time, and neither later than 60 s before its window ends nor
+;;; than the latest start of its complexity (then it closes, and an unstarted tree goes).
+;;; Which open order is started is the selector's choice among the first steps, which are
+;;; executable while fewer orders than robots (at most 3, and 1/2/2/2 per complexity C0-C3)
+;;; are in production: the priority selector takes the highest complexity first.
 
+(deftemplate rcll-production
+  "How many orders are in production (their first step taken), in total and per
+   complexity C0 C1 C2 C3."
+  (slot total (type INTEGER) (default 0))
+  (multislot counts (type INTEGER) (default 0 0 0 0)))
+
+(deffacts rcll-production (rcll-production))
 
 (deffunction rcll-latest-start (?c)
   (switch ?c (case C0 then 1020) (case C1 then 960) (case C2 then 960) (default 900)))
@@ -176,33 +196,25 @@
 (deffunction rcll-max-concurrent (?c)
   (if (eq ?c C0) then 1 else 2))
 
-(deffunction rcll-producing (?c)
-  "How many orders (of complexity ?c, or all for nil) have a production tree now."
-  (bind ?n 0)
-  (do-for-all-facts ((?g goal)) (eq ?g:class PRODUCE-ORDER)
-    (if (or (eq ?c nil) (eq (goal-param ?g:meta complexity) ?c)) then (bind ?n (+ ?n 1))))
-  ?n)
+(deffunction rcll-max-orders ()
+  (max 1 (min 3 ?*RCLL-ROBOTS*)))
 
-(deffunction rcll-strategy-pick ()
-  (bind ?now (clock-now))
-  (if (>= (rcll-producing nil) (max 1 (min 3 ?*RCLL-ROBOTS*))) then (return FALSE))
-  (bind ?best FALSE)
-  (bind ?best-rank 0)
-  (do-for-all-facts ((?o rcll-order))
-    (and (eq ?o:active TRUE) (eq ?o:started FALSE)
-         (>= ?now (- ?o:start (rcll-ahead-time ?o:complexity)))
-         (<= ?now (- ?o:end 60))
-         (<= ?now (rcll-latest-start ?o:complexity))
-         (< (rcll-producing ?o:complexity) (rcll-max-concurrent ?o:complexity)))
-    ; highest complexity first, then the earliest end of the window
-    (bind ?rank (- (* 10000 (rcll-order-priority ?o:complexity)) ?o:end))
-    (if (or (not ?best) (> ?rank ?best-rank)) then
-      (bind ?best ?o:id)
-      (bind ?best-rank ?rank)))
-  ?best)
+(deffunction rcll-complexity-index (?c)
+  (switch ?c (case C0 then 1) (case C1 then 2) (case C2 then 3) (default 4)))
 
-(deffunction rcll-start-order (?id)
-  "Formulates the production tree of order ?id and its support requests."
+(deffunction rcll-may-start (?c ?total ?counts)
+  "Whether one more order of complexity ?c may go into production."
+  (and (< ?total (rcll-max-orders))
+       (< (nth$ (rcll-complexity-index ?c) ?counts) (rcll-max-concurrent ?c))))
+
+(deffunction rcll-count-production (?c ?delta)
+  (do-for-fact ((?p rcll-production)) TRUE
+    (bind ?i (rcll-complexity-index ?c))
+    (modify ?p (total (+ ?p:total ?delta))
+               (counts (replace$ ?p:counts ?i ?i (+ (nth$ ?i ?p:counts) ?delta))))))
+
+(deffunction rcll-order-tree (?id)
+  "Formulates the production tree of order ?id: MOUNT-RING per ring, MOUNT-CAP, DELIVER."
   (do-for-fact ((?o rcll-order)) (eq ?o:id ?id)
     (bind ?c ?o:complexity)
     (bind ?route (rcll-route ?o:rings ?o:cap))
@@ -211,35 +223,55 @@
     (bind ?w (sym-cat WP- ?id))
     (bind ?from C-BS)
     (loop-for-count (?k 1 ?n)
-      (bind ?color (nth$ ?k ?o:rings))
       (bind ?rs (nth$ ?k ?route))
-      (bind ?prio (rcll-step-priority ?c ?k FALSE))
-      (bind ?gid (sym-cat MOUNT-RING- ?id - ?k))
-      (assert (goal (id ?gid) (class MOUNT-RING) (mode FORMULATED) (priority ?prio) (parent ?root)
-                    (params order ?id ring-nr ?k ring-color ?color wp-loc ?from target-mps ?rs
-                            then (nth$ (+ ?k 1) ?route) wp ?w)))
-      (loop-for-count (?i 1 (rcll-ring-cost-of ?color))
-        (rcll-request PAY ?rs ?id ?k (rcll-order-priority ?c)))
+      (assert (goal (id (sym-cat MOUNT-RING- ?id - ?k)) (class MOUNT-RING) (mode FORMULATED)
+                    (priority (rcll-step-priority ?c ?k FALSE)) (parent ?root)
+                    (params order ?id ring-nr ?k ring-color (nth$ ?k ?o:rings) wp-loc ?from
+                            target-mps ?rs then (rcll-next-other ?route ?k) wp ?w)))
       (bind ?from ?rs))
     (bind ?cs (nth$ (+ ?n 1) ?route))
     (assert (goal (id (sym-cat MOUNT-CAP- ?id)) (class MOUNT-CAP) (mode FORMULATED) (parent ?root)
                   (priority (rcll-step-priority ?c (+ ?n 1) FALSE))
                   (params order ?id wp-loc ?from target-mps ?cs cap-color ?o:cap wp ?w)))
-    (rcll-request BUFFER ?cs ?id (+ ?n 1) (rcll-order-priority ?c))
-    (rcll-request DISCARD ?cs ?id (+ ?n 1) (rcll-order-priority ?c))
     (assert (goal (id (sym-cat DELIVER- ?id)) (class DELIVER) (mode FORMULATED) (parent ?root)
                   (priority (rcll-step-priority ?c (+ ?n 2) TRUE))
                   (params order ?id wp-loc ?cs target-mps C-DS wp ?w)))
     (assert (goal (id ?root) (class PRODUCE-ORDER) (sub-type CENTRAL-RUN-ALL-OF-SUBGOALS)
                   (mode FORMULATED) (priority (rcll-order-priority ?c))
                   (params order ?id) (meta complexity ?c)))
+    (assert (rcll-order-open ?id))
+    (rcll-log "open " ?id " " ?c " (window " ?o:start "-" ?o:end ")")))
+
+(deffunction rcll-open-orders ()
+  "Formulates the trees of the orders that are open now."
+  (bind ?now (clock-now))
+  (do-for-all-facts ((?o rcll-order))
+    (and (eq ?o:active TRUE) (eq ?o:started FALSE)
+         (>= ?now (- ?o:start (rcll-ahead-time ?o:complexity)))
+         (< ?now (min (- ?o:end 60) (rcll-latest-start ?o:complexity)))
+         (not (any-factp ((?g goal)) (eq ?g:id (sym-cat PRODUCE-ORDER- ?o:id)))))
+    (rcll-timer (min (- ?o:end 60) (rcll-latest-start ?o:complexity)) close ?o:id)
+    (rcll-order-tree ?o:id)))
+
+(deffunction rcll-order-started (?id)
+  "The first step of order ?id is under way: it is in production, and asks for support
+   (a PAY request per additional base of each ring, BUFFER and DISCARD for its cap)."
+  (do-for-fact ((?o rcll-order)) (eq ?o:id ?id)
+    (bind ?prio (rcll-order-priority ?o:complexity))
+    (bind ?route (rcll-route ?o:rings ?o:cap))
+    (loop-for-count (?k 1 (length$ ?o:rings))
+      (loop-for-count (?i 1 (rcll-ring-cost-of (nth$ ?k ?o:rings)))
+        (rcll-request PAY (nth$ ?k ?route) ?id ?k ?prio)))
+    (bind ?cap-step (+ 1 (length$ ?o:rings)))
+    (rcll-request BUFFER (nth$ ?cap-step ?route) ?id ?cap-step ?prio)
+    (rcll-request DISCARD (nth$ ?cap-step ?route) ?id ?cap-step ?prio)
+    (rcll-count-production ?o:complexity 1)
     (modify ?o (started TRUE))
-    (rcll-log "start " ?id " " ?c " (window " ?o:start "-" ?o:end ")"))
+    (rcll-log "start " ?id " " ?o:complexity))
   (rcll-update-priorities))
 
 (defrule rcll-strategy-trigger
-  "Whenever an order may become startable: its produce-ahead time (and its activation,
-   game.clp, and a tree that finished, below)."
+  "An order may open at its activation (game.clp) and its produce-ahead time."
   (declare (salience 50))
   ?f <- (rcll-timer-fired (kind ahead) (what ?o))
   =>
@@ -251,18 +283,27 @@
   ?f <- (rcll-strategy-check)
   =>
   (retract ?f)
-  (bind ?o (rcll-strategy-pick))
-  (while ?o
-    (rcll-start-order ?o)
-    (bind ?o (rcll-strategy-pick))))
+  (rcll-open-orders))
+
+(defrule rcll-order-close
+  "Too late to start: the order closes, and its tree goes unless it was started."
+  (declare (salience 50))
+  ?f <- (rcll-timer-fired (kind close) (what ?o))
+  ?x <- (rcll-order-open ?o)
+  =>
+  (retract ?f ?x)
+  (do-for-fact ((?r rcll-order)) (and (eq ?r:id ?o) (eq ?r:started FALSE))
+    (rcll-log "close " ?o " unstarted")
+    (goal-retract-tree (sym-cat PRODUCE-ORDER- ?o))))
 
 (defrule rcll-order-tree-done
   (declare (salience ?*RCLL-SAL-FINISHED*))
   (goal (class PRODUCE-ORDER) (mode FINISHED) (outcome ?out) (params order ?o))
+  (rcll-order (id ?o) (complexity ?c) (started ?started))
   =>
+  (if ?started then (rcll-count-production ?c -1))
   (rcll-drop-requests ?o 0)
-  (rcll-update-priorities)
-  (assert (rcll-strategy-check)))
+  (rcll-update-priorities))
 
 (defrule rcll-deliver-ahead
   "DELIVER becomes possible ?*RCLL-DELIVER-AHEAD* s before the window opens."

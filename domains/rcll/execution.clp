@@ -88,8 +88,9 @@
 
 ;; Production steps. A step is next when the order's step count says so; its workpiece
 ;; is a fresh base at the BS or is (or will be) at the output of the previous station.
-;; MOUNT-RING keeps the two RSs from waiting for each other: no workpiece may wait at
-;; the station this one needs next while needing this one's station.
+;; MOUNT-RING keeps the two RSs from waiting for each other: a workpiece may not go to
+;; an RS if, once it leaves it, it needs the other RS (param then: the next station that is
+;; not this one) while a workpiece at (or heading for) that other RS needs this one.
 
 (defrule rcll-exec-mount-ring-from-bs
   (declare (salience ?*RCLL-SAL-EXEC*))
@@ -97,7 +98,9 @@
     (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class MOUNT-RING) (mode FORMULATED)
           (params order ?o ring-nr 1 ring-color ?col wp-loc C-BS target-mps ?rs then ?then $?))
-    (rcll-order (id ?o) (step 0))
+    (rcll-order (id ?o) (step 0) (complexity ?c))
+    (rcll-order-open ?o)
+    (rcll-production (total ?total) (counts $?counts&:(rcll-may-start ?c ?total ?counts)))
     (rcll-machine (name C-BS) (state IDLE))
     (not (rcll-reserved (machine C-BS)))
     (rcll-ring-cost (color ?col) (cost ?cost))
@@ -145,7 +148,9 @@
   (logical
     (exists (rcll-robot (state IDLE) (entered TRUE)))
     (goal (id ?id) (class MOUNT-CAP) (mode FORMULATED) (params order ?o wp-loc C-BS target-mps ?cs $?))
-    (rcll-order (id ?o) (step 0))
+    (rcll-order (id ?o) (step 0) (complexity ?c))
+    (rcll-order-open ?o)
+    (rcll-production (total ?total) (counts $?counts&:(rcll-may-start ?c ?total ?counts)))
     (rcll-machine (name C-BS) (state IDLE))
     (not (rcll-reserved (machine C-BS)))
     (rcll-machine (name ?cs) (state IDLE) (down FALSE) (cap ~nil))
@@ -325,7 +330,10 @@
   (bind ?r (rcll-nearest-robot ?from OUTPUT))
   (rcll-reserve ?from OUTPUT ?id)
   (rcll-reserve ?rs INPUT ?id)
-  (if (eq ?from C-BS) then (rcll-start-product ?o ?w ?rs ?then) else (rcll-set-site ?w ?rs ?then))
+  (if (eq ?from C-BS)
+   then (rcll-start-product ?o ?w ?rs ?then)
+        (rcll-order-started ?o)
+   else (rcll-set-site ?w ?rs ?then))
   (rcll-plan ?id ?r (create$ (rcll-fetch-steps ?from ?w) THEN move ?rs INPUT THEN wp-put ?rs ?w ?col))
   (modify ?g (mode EXPANDED) (meta robot ?r)))
 
@@ -336,7 +344,10 @@
   (bind ?r (rcll-nearest-robot ?from OUTPUT))
   (rcll-reserve ?from OUTPUT ?id)
   (rcll-reserve ?cs INPUT ?id)
-  (if (eq ?from C-BS) then (rcll-start-product ?o ?w ?cs C-DS) else (rcll-set-site ?w ?cs C-DS))
+  (if (eq ?from C-BS)
+   then (rcll-start-product ?o ?w ?cs C-DS)
+        (rcll-order-started ?o)
+   else (rcll-set-site ?w ?cs C-DS))
   (rcll-plan ?id ?r (create$ (rcll-fetch-steps ?from ?w) THEN move ?cs INPUT THEN wp-put ?cs ?w MOUNT))
   (modify ?g (mode EXPANDED) (meta robot ?r)))
 

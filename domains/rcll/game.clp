@@ -252,6 +252,8 @@
 ;;; than the rest of the game's work.)
 
 (deftemplate rcll-timer
+  "A game time something waits for: kind (activate, ahead, deliver-ahead, close, down, up,
+   game-over) and what it is about (an order, a station)."
   (slot time (type NUMBER))
   (slot kind (type SYMBOL))
   (slot what))
