@@ -144,13 +144,16 @@
   (bind ?best FALSE)
   (do-for-all-facts ((?r rcll-request)) (and (eq ?r:kind ?kind) (eq ?r:machine ?machine))
     (if (or (not ?best) (> ?r:prio (fact-slot-value ?best prio))) then (bind ?best ?r)))
-  (if ?best then (retract ?best)))
+  (if ?best then (retract ?best) TRUE else FALSE))
 
 (deffunction rcll-drop-requests (?order ?step)
   "The requests of a step that is done (?step 0: every request of the order)."
+  (bind ?dropped FALSE)
   (do-for-all-facts ((?r rcll-request))
     (and (eq ?r:order ?order) (or (= ?step 0) (= ?r:step ?step)))
-    (retract ?r)))
+    (retract ?r)
+    (bind ?dropped TRUE))
+  ?dropped)
 
 ;;; The permanent goals.
 
@@ -158,13 +161,22 @@
   (bind ?*RCLL-GOAL-SEQ* (+ ?*RCLL-GOAL-SEQ* 1))
   (sym-cat ?class - ?*RCLL-GOAL-SEQ*))
 
-(defrule rcll-formulate-support-goal
-  (rcll-game (state PRODUCTION))
-  (rcll-support-spec (class ?c) (params $?p))
-  (not (goal (class ?c) (params $?p)))
-  =>
+(deffunction rcll-formulate-support-goal (?c ?p)
   (assert (goal (id (rcll-goal-id ?c)) (class ?c) (mode FORMULATED) (params ?p)
                 (priority (rcll-support-priority ?c ?p)))))
+
+(defrule rcll-formulate-support-goals
+  (rcll-game (state PRODUCTION))
+  (rcll-support-spec (class ?c) (params $?p))
+  =>
+  (rcll-formulate-support-goal ?c ?p))
+
+(defrule rcll-reformulate-support-goal
+  "A support goal is formulated again as soon as it is done (RETRACTED, about to go)."
+  (goal (class ?c) (mode RETRACTED) (parent nil) (params $?p))
+  (rcll-support-spec (class ?c) (params $?p))
+  =>
+  (rcll-formulate-support-goal ?c ?p))
 
 (defrule rcll-formulate-enter-field
   (rcll-game (state PRODUCTION))
@@ -302,8 +314,7 @@
   (rcll-order (id ?o) (complexity ?c) (started ?started))
   =>
   (if ?started then (rcll-count-production ?c -1))
-  (rcll-drop-requests ?o 0)
-  (rcll-update-priorities))
+  (if (rcll-drop-requests ?o 0) then (rcll-update-priorities)))
 
 (defrule rcll-deliver-ahead
   "DELIVER becomes possible ?*RCLL-DELIVER-AHEAD* s before the window opens."

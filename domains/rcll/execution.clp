@@ -5,8 +5,9 @@
 ;;; A goal is executable while (rcll-exec <id>) holds; each rule below derives it under
 ;;; logical support from the goal (FORMULATED) and the world facts, so it disappears as
 ;;; soon as a condition stops holding; two rules copy it into the goal's is-executable.
-;;; Every robot goal needs an idle robot in the field; a station side a goal heads for is
-;;; reserved (rcll-reserved) until the skill that uses it is done.
+;;; Every robot goal needs an idle robot in the field (or one in WAIT-NOTHING-EXECUTABLE,
+;;; which the goal interrupts); a station side a goal heads for is reserved (rcll-reserved)
+;;; until the skill that uses it is done.
 
 ;;; Executability.
 
@@ -31,7 +32,7 @@
 (defrule rcll-exec-buffer-cap
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class BUFFER-CAP) (mode FORMULATED) (params target-mps ?cs $?))
     (rcll-machine (name ?cs) (state IDLE) (down FALSE) (cap nil))
     (not (rcll-reserved (machine ?cs) (side INPUT))))
@@ -41,7 +42,7 @@
 (defrule rcll-exec-discard
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class DISCARD) (mode FORMULATED) (params wp-loc ?cs $?))
     (rcll-machine (name ?cs) (state PROCESSING|READY-AT-OUTPUT) (wp ?w))
     (rcll-wp (id ?w) (base CLEAR))
@@ -52,7 +53,7 @@
 (defrule rcll-exec-pay-with-base
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class PAY-FOR-RINGS-WITH-BASE) (mode FORMULATED) (params wp-loc ?bs target-mps ?rs))
     (rcll-machine (name ?bs) (state IDLE))
     (not (rcll-reserved (machine ?bs)))
@@ -64,7 +65,7 @@
 (defrule rcll-exec-pay-with-cap-carrier
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class PAY-FOR-RINGS-WITH-CAP-CARRIER) (mode FORMULATED)
           (params wp-loc ?cs target-mps ?rs))
     (rcll-machine (name ?cs) (state PROCESSING|READY-AT-OUTPUT) (wp ?w))
@@ -78,7 +79,7 @@
 (defrule rcll-exec-pay-with-carrier-from-shelf
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class PAY-FOR-RINGS-WITH-CARRIER-FROM-SHELF) (mode FORMULATED)
           (params wp-loc ?cs target-mps ?rs))
     (rcll-machine (name ?rs) (state ~BROKEN) (slide ?s)
@@ -95,7 +96,7 @@
 (defrule rcll-exec-mount-ring-from-bs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class MOUNT-RING) (mode FORMULATED)
           (params order ?o ring-nr 1 ring-color ?col wp-loc C-BS target-mps ?rs then ?then $?))
     (rcll-order (id ?o) (step 0) (complexity ?c))
@@ -113,7 +114,7 @@
 (defrule rcll-exec-mount-ring-from-rs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class MOUNT-RING) (mode FORMULATED)
           (params order ?o ring-nr ?k ring-color ?col wp-loc ?src&~C-BS target-mps ?rs&~?src
                   then ?then wp ?w))
@@ -131,7 +132,7 @@
   "The next ring is on the same RS: take the workpiece from its output to its input."
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class MOUNT-RING) (mode FORMULATED)
           (params order ?o ring-nr ?k ring-color ?col wp-loc ?rs target-mps ?rs then ?then wp ?w))
     (rcll-order (id ?o) (step ?s&:(= ?s (- ?k 1))))
@@ -146,7 +147,7 @@
 (defrule rcll-exec-mount-cap-from-bs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class MOUNT-CAP) (mode FORMULATED) (params order ?o wp-loc C-BS target-mps ?cs $?))
     (rcll-order (id ?o) (step 0) (complexity ?c))
     (rcll-order-open ?o)
@@ -161,7 +162,7 @@
 (defrule rcll-exec-mount-cap-from-rs
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class MOUNT-CAP) (mode FORMULATED)
           (params order ?o wp-loc ?src&~C-BS target-mps ?cs cap-color ? wp ?w))
     (rcll-order (id ?o) (rings $?rings) (step ?s&:(= ?s (length$ ?rings))))
@@ -175,7 +176,7 @@
 (defrule rcll-exec-deliver
   (declare (salience ?*RCLL-SAL-EXEC*))
   (logical
-    (exists (rcll-robot (state IDLE) (entered TRUE)))
+    (exists (rcll-robot (state IDLE|WAITING) (entered TRUE)))
     (goal (id ?id) (class DELIVER) (mode FORMULATED) (params order ?o wp-loc ?cs target-mps ?ds wp ?w))
     (rcll-order (id ?o) (rings $?rings) (step ?s&:(= ?s (+ 1 (length$ ?rings)))))
     (rcll-window-open ?o)
@@ -202,20 +203,37 @@
 
 ;;; Expansion: the robot nearest to where the goal starts, a fixed sequence of skills.
 
+(deffunction rcll-interrupt-wait (?robot)
+  "Ends the wait of a WAITING robot now (its WAIT-NOTHING-EXECUTABLE goal completes)."
+  (do-for-fact ((?r rcll-robot)) (and (eq ?r:name ?robot) (eq ?r:state WAITING))
+    (bind ?now (clock-now))
+    (do-for-all-facts ((?a plan-action)) (and (eq ?a:goal-id ?r:goal) (eq ?a:state RUNNING))
+      (modify ?a (end-time ?now)))))
+
 (deffunction rcll-nearest-robot (?m ?side)
+  "The idle robot nearest to ?m's ?side, or a waiting one (whose wait ends)."
   (bind ?p (rcll-point ?m ?side))
   (bind ?best FALSE)
   (bind ?best-d 0)
   (do-for-all-facts ((?r rcll-robot) (?at rcll-robot-pos))
-    (and (eq ?r:state IDLE) (eq ?r:entered TRUE) (eq ?at:robot ?r:name))
+    (and (or (eq ?r:state IDLE) (eq ?r:state WAITING)) (eq ?r:entered TRUE)
+         (eq ?at:robot ?r:name))
     (bind ?d (rcll-travel-time ?at:x ?at:y (nth$ 1 ?p) (nth$ 2 ?p)))
     (if (or (not ?best) (< ?d ?best-d)) then (bind ?best ?r:name) (bind ?best-d ?d)))
+  (if ?best then (rcll-interrupt-wait ?best))
+  ?best)
+
+(deffunction rcll-idle-robot ()
+  (bind ?best FALSE)
+  (do-for-fact ((?r rcll-robot)) (and (eq ?r:state IDLE) (eq ?r:entered TRUE))
+    (bind ?best ?r:name))
   ?best)
 
 (deffunction rcll-plan (?goal ?robot ?steps)
   "Asserts the plan of ?goal: ?steps are skills (name and arguments without the robot)
    separated by THEN; the robot becomes busy with the goal."
   (bind ?plan (sym-cat ?goal -PLAN))
+  (bind ?waiting (eq (nth$ 1 ?steps) wait))
   (assert (plan (id ?plan) (goal-id ?goal)))
   (bind ?n 0)
   (while (> (length$ ?steps) 0)
@@ -225,7 +243,8 @@
     (bind ?n (+ ?n 1))
     (assert (plan-action (id ?n) (goal-id ?goal) (plan-id ?plan) (action-name (nth$ 1 ?step))
                          (param-values ?robot (rest$ ?step)) (precondition rcll))))
-  (do-for-fact ((?r rcll-robot)) (eq ?r:name ?robot) (modify ?r (state BUSY) (goal ?goal))))
+  (do-for-fact ((?r rcll-robot)) (eq ?r:name ?robot)
+    (modify ?r (state (if ?waiting then WAITING else BUSY)) (goal ?goal))))
 
 (deffunction rcll-reserve (?m ?side ?goal)
   (assert (rcll-reserved (machine ?m) (side ?side) (goal ?goal))))
@@ -266,7 +285,7 @@
 (defrule rcll-expand-wait
   ?g <- (goal (id ?id) (class WAIT-NOTHING-EXECUTABLE) (mode SELECTED))
   =>
-  (bind ?r (rcll-nearest-robot C-BS OUTPUT))
+  (bind ?r (rcll-idle-robot))
   (rcll-plan ?id ?r (create$ wait ?*RCLL-T-WAIT*))
   (modify ?g (mode EXPANDED) (meta robot ?r)))
 
@@ -374,20 +393,22 @@
   (do-for-all-facts ((?l rcll-reserved)) (eq ?l:goal ?id) (retract ?l))
   (if (eq ?out COMPLETED) then
     (bind ?o (goal-param ?params order))
+    (bind ?changed FALSE)
     (switch ?class
       (case MOUNT-RING then
-        (rcll-drop-requests ?o (goal-param ?params ring-nr)))
+        (bind ?changed (rcll-drop-requests ?o (goal-param ?params ring-nr))))
       (case MOUNT-CAP then
         (do-for-fact ((?f rcll-order)) (eq ?f:id ?o)
-          (rcll-drop-requests ?o (+ 1 (length$ ?f:rings)))))
-      (case BUFFER-CAP then (rcll-fulfil BUFFER (goal-param ?params target-mps)))
-      (case DISCARD then (rcll-fulfil DISCARD (goal-param ?params wp-loc)))
+          (bind ?changed (rcll-drop-requests ?o (+ 1 (length$ ?f:rings))))))
+      (case BUFFER-CAP then (bind ?changed (rcll-fulfil BUFFER (goal-param ?params target-mps))))
+      (case DISCARD then (bind ?changed (rcll-fulfil DISCARD (goal-param ?params wp-loc))))
       (case PAY-FOR-RINGS-WITH-CAP-CARRIER then
-        (rcll-fulfil PAY (goal-param ?params target-mps))
-        (rcll-fulfil DISCARD (goal-param ?params wp-loc)))
-      (case PAY-FOR-RINGS-WITH-BASE then (rcll-fulfil PAY (goal-param ?params target-mps)))
+        (bind ?changed (rcll-fulfil PAY (goal-param ?params target-mps)))
+        (bind ?changed (or (rcll-fulfil DISCARD (goal-param ?params wp-loc)) ?changed)))
+      (case PAY-FOR-RINGS-WITH-BASE then
+        (bind ?changed (rcll-fulfil PAY (goal-param ?params target-mps))))
       (case PAY-FOR-RINGS-WITH-CARRIER-FROM-SHELF then
-        (rcll-fulfil PAY (goal-param ?params target-mps))))
+        (bind ?changed (rcll-fulfil PAY (goal-param ?params target-mps)))))
     (if (member$ ?class (create$ MOUNT-RING MOUNT-CAP DELIVER)) then
       (do-for-fact ((?f rcll-order)) (eq ?f:id ?o) (modify ?f (step (+ ?f:step 1)))))
-    (rcll-update-priorities)))
+    (if ?changed then (rcll-update-priorities))))

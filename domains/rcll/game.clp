@@ -271,12 +271,18 @@
   (assert (rcll-timer (time ?time) (kind ?kind) (what ?what))))
 
 (defrule rcll-timer-arm
+  "The earliest timer (the first asserted among equals) becomes the pending clock-event."
   (declare (salience ?*RCLL-SAL-GAME*))
   (not (rcll-timer-armed))
-  ?t <- (rcll-timer (time ?at) (kind ?k) (what ?w))
-  (not (rcll-timer (time ?t2&:(< ?t2 ?at))))
+  (exists (rcll-timer))
   =>
-  (retract ?t)
+  (bind ?first FALSE)
+  (do-for-all-facts ((?t rcll-timer)) TRUE
+    (if (or (not ?first) (< ?t:time (fact-slot-value ?first time))) then (bind ?first ?t)))
+  (bind ?at (fact-slot-value ?first time))
+  (bind ?k (fact-slot-value ?first kind))
+  (bind ?w (fact-slot-value ?first what))
+  (retract ?first)
   (assert (rcll-timer-armed (time ?at) (kind ?k) (what ?w)))
   (clock-at ?at (sym-cat ?k - ?w)))
 

@@ -26,13 +26,14 @@
   ?*RCLL-T-PUT-SLIDE* = 23.49
   ?*RCLL-T-DISCARD* = 8.25
   ?*RCLL-T-ENTER-FIELD* = 12.68
-  ?*RCLL-T-WAIT* = 6.0
+  ?*RCLL-T-WAIT* = 30.0          ; WAIT-NOTHING-EXECUTABLE: at most this long (the CX: 6 s); any goal that needs the robot ends it
   ?*RCLL-START-X* = 6.0
   ?*RCLL-START-Y* = 0.5)
 
 (deftemplate rcll-robot
   (slot name (type SYMBOL))
-  (slot state (type SYMBOL) (allowed-values IDLE BUSY) (default IDLE))
+  ; WAITING: in WAIT-NOTHING-EXECUTABLE, which any other goal interrupts
+  (slot state (type SYMBOL) (allowed-values IDLE BUSY WAITING) (default IDLE))
   (slot entered (type SYMBOL) (default FALSE))
   (slot goal (type SYMBOL) (default nil)))
 

@@ -32,7 +32,9 @@
   ; the last selected goal is dispatched.
   ?*GOAL-SERIAL* = FALSE
   ; Print a line for each selection and each outcome.
-  ?*GOAL-TRACE* = TRUE)
+  ?*GOAL-TRACE* = TRUE
+  ; The selector deffunction goal-select-next last found (internal).
+  ?*GOAL-SELECTOR-FOUND* = nil)
 
 ;;; The legal transitions. Besides the lifecycle itself: a goal may be rejected (or fail)
 ;;; before it is dispatched; a compound parent returns to EXPANDED for its next sub-goal; a
@@ -234,11 +236,14 @@
   (bind ?candidates (goal-selection-candidates))
   (if (= (length$ ?candidates) 0) then (return FALSE))
   (bind ?selector (sym-cat goal-select- ?*GOAL-SELECTOR*))
-  (if (not (member$ ?selector (get-deffunction-list *))) then
-    (if (not (member$ (sym-cat MAIN:: ?selector) (get-deffunction-list *))) then
-      (printout werror "[GOAL] unknown selector " ?*GOAL-SELECTOR* ": no deffunction "
-                ?selector "." crlf)
-      (return FALSE)))
+  ; the selector's deffunction is looked up once per selector name (the list is long)
+  (if (neq ?selector ?*GOAL-SELECTOR-FOUND*) then
+    (if (not (member$ ?selector (get-deffunction-list *))) then
+      (if (not (member$ (sym-cat MAIN:: ?selector) (get-deffunction-list *))) then
+        (printout werror "[GOAL] unknown selector " ?*GOAL-SELECTOR* ": no deffunction "
+                  ?selector "." crlf)
+        (return FALSE)))
+    (bind ?*GOAL-SELECTOR-FOUND* ?selector))
   (bind ?chosen (funcall ?selector ?candidates))
   (if (and ?chosen (not (member$ ?chosen ?candidates))) then
     (printout werror "[GOAL] selector " ?*GOAL-SELECTOR* " chose " ?chosen
