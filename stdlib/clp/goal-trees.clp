@@ -32,34 +32,34 @@
   "A compound root goal is as executable as its first step: selecting it is always possible."
   (declare (salience ?*SALIENCE-GOAL-TREE*))
   ?g <- (goal (mode FORMULATED) (is-executable FALSE)
-              (sub-type ?st&:(goal-compound-sub-type ?st)))
+              (sub-type ?st&RUN-ALL-OF-SUBGOALS|RUN-ONE-OF-SUBGOALS|TRY-ALL-OF-SUBGOALS|RETRY-SUBGOAL|TIMEOUT-SUBGOAL|RUN-SUBGOALS-IN-PARALLEL|CENTRAL-RUN-ALL-OF-SUBGOALS))
   =>
   (modify ?g (is-executable TRUE)))
 
 (defrule goal-tree-expand
   (declare (salience ?*SALIENCE-GOAL-TREE*))
-  ?g <- (goal (id ?id) (mode SELECTED) (sub-type ?st&:(goal-compound-sub-type ?st)))
+  ?g <- (goal (id ?id) (mode SELECTED) (sub-type ?st&RUN-ALL-OF-SUBGOALS|RUN-ONE-OF-SUBGOALS|TRY-ALL-OF-SUBGOALS|RETRY-SUBGOAL|TIMEOUT-SUBGOAL|RUN-SUBGOALS-IN-PARALLEL|CENTRAL-RUN-ALL-OF-SUBGOALS))
   (exists (goal (parent ?id) (type ACHIEVE)))
   =>
   (modify ?g (mode EXPANDED)))
 
 (defrule goal-tree-no-sub-goals
   (declare (salience ?*SALIENCE-GOAL-TREE*))
-  ?g <- (goal (id ?id) (mode SELECTED|EXPANDED) (sub-type ?st&:(goal-compound-sub-type ?st)))
+  ?g <- (goal (id ?id) (mode SELECTED|EXPANDED) (sub-type ?st&RUN-ALL-OF-SUBGOALS|RUN-ONE-OF-SUBGOALS|TRY-ALL-OF-SUBGOALS|RETRY-SUBGOAL|TIMEOUT-SUBGOAL|RUN-SUBGOALS-IN-PARALLEL|CENTRAL-RUN-ALL-OF-SUBGOALS))
   (not (goal (parent ?id) (type ACHIEVE)))
   =>
   (modify ?g (mode FINISHED) (outcome FAILED) (error NO-SUB-GOALS)))
 
 (defrule goal-tree-retract-evaluated-sub-goal
   (declare (salience ?*SALIENCE-GOAL-TREE*))
-  (goal (id ?parent) (sub-type ?st&:(goal-compound-sub-type ?st)))
+  (goal (id ?parent) (sub-type ?st&RUN-ALL-OF-SUBGOALS|RUN-ONE-OF-SUBGOALS|TRY-ALL-OF-SUBGOALS|RETRY-SUBGOAL|TIMEOUT-SUBGOAL|RUN-SUBGOALS-IN-PARALLEL|CENTRAL-RUN-ALL-OF-SUBGOALS))
   ?c <- (goal (parent ?parent) (type ACHIEVE) (mode EVALUATED))
   =>
   (modify ?c (mode RETRACTED)))
 
 (defrule goal-tree-dispatch
   (declare (salience ?*SALIENCE-GOAL-TREE*))
-  ?g <- (goal (mode COMMITTED) (sub-type ?st&:(goal-compound-sub-type ?st))
+  ?g <- (goal (mode COMMITTED) (sub-type ?st&RUN-ALL-OF-SUBGOALS|RUN-ONE-OF-SUBGOALS|TRY-ALL-OF-SUBGOALS|RETRY-SUBGOAL|TIMEOUT-SUBGOAL|RUN-SUBGOALS-IN-PARALLEL|CENTRAL-RUN-ALL-OF-SUBGOALS)
               (required-resources $?req) (acquired-resources $?acq&:(subsetp ?req ?acq)))
   =>
   (modify ?g (mode DISPATCHED)))

@@ -90,6 +90,9 @@
     (bind ?i (+ ?i 2)))
   (create$ ?meta ?key ?value))
 
+;;; Rules test these sub-types with literal constraints (?st&nil|SIMPLE and the list below),
+;;; which match without a function call on every change of a goal: keep them in step.
+
 (deffunction goal-leaf-sub-type (?sub-type)
   (or (eq ?sub-type nil) (eq ?sub-type SIMPLE)))
 
@@ -149,7 +152,7 @@
   "A leaf goal can be rejected before it runs, not once it is dispatched."
   (declare (salience (+ ?*SALIENCE-GOAL-GUARD* 1)))
   (goal-mode-seen (id ?id) (mode DISPATCHED))
-  ?g <- (goal (id ?id) (sub-type ?st&:(goal-leaf-sub-type ?st)) (mode FINISHED)
+  ?g <- (goal (id ?id) (sub-type ?st&nil|SIMPLE) (mode FINISHED)
               (outcome REJECTED))
   =>
   (goal-error ?id "a dispatched goal cannot be REJECTED, only COMPLETED or FAILED")
@@ -169,7 +172,7 @@
 (defrule goal-check-unknown-class
   (declare (salience ?*SALIENCE-GOAL-CHECK*))
   (exists (goal-class))
-  ?g <- (goal (id ?id) (class ?c) (sub-type ?st&:(goal-leaf-sub-type ?st)) (mode FORMULATED))
+  ?g <- (goal (id ?id) (class ?c) (sub-type ?st&nil|SIMPLE) (mode FORMULATED))
   (not (goal-class (class ?c)))
   =>
   (goal-error ?id (str-cat "unknown goal class " ?c))
@@ -293,7 +296,7 @@
 
 (defrule goal-unexpanded
   (declare (salience ?*SALIENCE-GOAL-UNEXPANDED*))
-  ?g <- (goal (id ?id) (class ?c) (mode SELECTED) (sub-type ?st&:(goal-leaf-sub-type ?st)))
+  ?g <- (goal (id ?id) (class ?c) (mode SELECTED) (sub-type ?st&nil|SIMPLE))
   (not (goal (parent ?id)))
   =>
   (goal-error ?id (str-cat "was selected, but no rule expanded it (class " ?c ")"))
@@ -301,7 +304,7 @@
 
 (defrule goal-commit-to-plan
   (declare (salience ?*SALIENCE-GOAL-COMMIT*))
-  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&:(goal-leaf-sub-type ?st)))
+  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&nil|SIMPLE))
   (plan (id ?plan) (goal-id ?id) (cost ?cost))
   (not (plan (goal-id ?id) (cost ?c2&:(< ?c2 ?cost))))
   =>
@@ -309,7 +312,7 @@
 
 (defrule goal-expanded-without-plan
   (declare (salience ?*SALIENCE-GOAL-UNEXPANDED*))
-  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&:(goal-leaf-sub-type ?st)))
+  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&nil|SIMPLE))
   (not (plan (goal-id ?id)))
   =>
   (goal-error ?id "is EXPANDED but has no plan")
@@ -345,7 +348,7 @@
 
 (defrule goal-dispatch-leaf
   (declare (salience ?*SALIENCE-GOAL-COMMIT*))
-  ?g <- (goal (id ?id) (mode COMMITTED) (sub-type ?st&:(goal-leaf-sub-type ?st))
+  ?g <- (goal (id ?id) (mode COMMITTED) (sub-type ?st&nil|SIMPLE)
               (committed-to ?plan&~nil) (required-resources $?req)
               (acquired-resources $?acq&:(subsetp ?req ?acq)))
   =>

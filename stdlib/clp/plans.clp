@@ -76,7 +76,7 @@
 (defrule plan-completed
   (declare (salience ?*SALIENCE-ACTION-EXECUTION*))
   ?g <- (goal (id ?goal) (mode DISPATCHED) (committed-to ?plan)
-              (sub-type ?st&:(goal-leaf-sub-type ?st)))
+              (sub-type ?st&nil|SIMPLE))
   (plan (id ?plan) (goal-id ?goal))
   (not (plan-action (goal-id ?goal) (plan-id ?plan) (state ~FINAL)))
   =>
@@ -85,7 +85,7 @@
 (defrule plan-failed
   (declare (salience ?*SALIENCE-ACTION-EXECUTION*))
   ?g <- (goal (id ?goal) (mode DISPATCHED) (committed-to ?plan)
-              (sub-type ?st&:(goal-leaf-sub-type ?st)))
+              (sub-type ?st&nil|SIMPLE))
   (plan (id ?plan) (goal-id ?goal))
   (plan-action (goal-id ?goal) (plan-id ?plan) (id ?id) (action-name ?name) (state FAILED)
                (error-msg ?msg))
