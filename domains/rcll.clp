@@ -43,9 +43,13 @@
   "domains/rcll/")
 
 (deffunction rcll-load-parts ()
+  "Loads the parts once: (reset) evaluates this global's initial value again, and loading
+   the parts again would undo what later files (option files) redefined."
   (bind ?dir (rcll-find-dir))
-  (foreach ?part (create$ "game.clp" "stations.clp" "robots.clp" "agent.clp" "execution.clp")
-    (load* (str-cat ?dir ?part)))
+  (bind ?loaded (get-deffunction-list *))
+  (if (not (or (member$ rcll-report ?loaded) (member$ MAIN::rcll-report ?loaded))) then
+    (foreach ?part (create$ "game.clp" "stations.clp" "robots.clp" "agent.clp" "execution.clp")
+      (load* (str-cat ?dir ?part))))
   ?dir)
 
 (defglobal ?*RCLL-DIR* = (rcll-load-parts))
