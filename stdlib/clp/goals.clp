@@ -32,7 +32,9 @@
   ; the last selected goal is dispatched.
   ?*GOAL-SERIAL* = FALSE
   ; Print a line for each selection and each outcome.
-  ?*GOAL-TRACE* = TRUE)
+  ?*GOAL-TRACE* = TRUE
+  ; The selector deffunction goal-select-next last found (internal).
+  ?*GOAL-SELECTOR-FOUND* = nil)
 
 ;;; The legal transitions. Besides the lifecycle itself: a goal may be rejected (or fail)
 ;;; before it is dispatched; a compound parent returns to EXPANDED for its next sub-goal; a
@@ -88,12 +90,16 @@
     (bind ?i (+ ?i 2)))
   (create$ ?meta ?key ?value))
 
+;;; Rules test these sub-types with literal constraints (?st&nil|SIMPLE and the list below),
+;;; which match without a function call on every change of a goal: keep them in step.
+
 (deffunction goal-leaf-sub-type (?sub-type)
   (or (eq ?sub-type nil) (eq ?sub-type SIMPLE)))
 
 (deffunction goal-compound-sub-type (?sub-type)
   (if (member$ ?sub-type (create$ RUN-ALL-OF-SUBGOALS RUN-ONE-OF-SUBGOALS TRY-ALL-OF-SUBGOALS
-                                   RETRY-SUBGOAL TIMEOUT-SUBGOAL RUN-SUBGOALS-IN-PARALLEL))
+                                   RETRY-SUBGOAL TIMEOUT-SUBGOAL RUN-SUBGOALS-IN-PARALLEL
+                                   CENTRAL-RUN-ALL-OF-SUBGOALS))
    then TRUE else FALSE))
 
 (deffunction goal-retract-tree (?id)
@@ -146,7 +152,7 @@
   "A leaf goal can be rejected before it runs, not once it is dispatched."
   (declare (salience (+ ?*SALIENCE-GOAL-GUARD* 1)))
   (goal-mode-seen (id ?id) (mode DISPATCHED))
-  ?g <- (goal (id ?id) (sub-type ?st&:(goal-leaf-sub-type ?st)) (mode FINISHED)
+  ?g <- (goal (id ?id) (sub-type ?st&nil|SIMPLE) (mode FINISHED)
               (outcome REJECTED))
   =>
   (goal-error ?id "a dispatched goal cannot be REJECTED, only COMPLETED or FAILED")
@@ -166,7 +172,7 @@
 (defrule goal-check-unknown-class
   (declare (salience ?*SALIENCE-GOAL-CHECK*))
   (exists (goal-class))
-  ?g <- (goal (id ?id) (class ?c) (sub-type ?st&:(goal-leaf-sub-type ?st)) (mode FORMULATED))
+  ?g <- (goal (id ?id) (class ?c) (sub-type ?st&nil|SIMPLE) (mode FORMULATED))
   (not (goal-class (class ?c)))
   =>
   (goal-error ?id (str-cat "unknown goal class " ?c))
@@ -184,12 +190,20 @@
 ;;; when no root goal is under way at all), the selector picks one executable FORMULATED
 ;;; root goal.
 
+(deffunction goal-central-parent (?parent)
+  "Whether ?parent is a DISPATCHED CENTRAL-RUN-ALL-OF-SUBGOALS goal, whose sub-goals the
+   selector chooses (goal-trees.clp)."
+  (any-factp ((?p goal))
+    (and (eq ?p:id ?parent) (eq ?p:mode DISPATCHED) (eq ?p:sub-type CENTRAL-RUN-ALL-OF-SUBGOALS))))
+
 (deffunction goal-selection-candidates ()
-  "The ids of the goals a selector may choose: executable FORMULATED root goals, in the
+  "The ids of the goals a selector may choose: executable FORMULATED root goals and
+   executable FORMULATED sub-goals of DISPATCHED CENTRAL-RUN-ALL-OF-SUBGOALS goals, in the
    order they were asserted."
   (bind ?ids (create$))
   (do-for-all-facts ((?g goal))
-    (and (eq ?g:mode FORMULATED) (eq ?g:is-executable TRUE) (eq ?g:parent nil))
+    (and (eq ?g:mode FORMULATED) (eq ?g:is-executable TRUE)
+         (or (eq ?g:parent nil) (goal-central-parent ?g:parent)))
     (bind ?ids (create$ ?ids ?g:id)))
   ?ids)
 
@@ -225,11 +239,14 @@
   (bind ?candidates (goal-selection-candidates))
   (if (= (length$ ?candidates) 0) then (return FALSE))
   (bind ?selector (sym-cat goal-select- ?*GOAL-SELECTOR*))
-  (if (not (member$ ?selector (get-deffunction-list *))) then
-    (if (not (member$ (sym-cat MAIN:: ?selector) (get-deffunction-list *))) then
-      (printout werror "[GOAL] unknown selector " ?*GOAL-SELECTOR* ": no deffunction "
-                ?selector "." crlf)
-      (return FALSE)))
+  ; the selector's deffunction is looked up once per selector name (the list is long)
+  (if (neq ?selector ?*GOAL-SELECTOR-FOUND*) then
+    (if (not (member$ ?selector (get-deffunction-list *))) then
+      (if (not (member$ (sym-cat MAIN:: ?selector) (get-deffunction-list *))) then
+        (printout werror "[GOAL] unknown selector " ?*GOAL-SELECTOR* ": no deffunction "
+                  ?selector "." crlf)
+        (return FALSE)))
+    (bind ?*GOAL-SELECTOR-FOUND* ?selector))
   (bind ?chosen (funcall ?selector ?candidates))
   (if (and ?chosen (not (member$ ?chosen ?candidates))) then
     (printout werror "[GOAL] selector " ?*GOAL-SELECTOR* " chose " ?chosen
@@ -241,14 +258,27 @@
   (bind ?id (goal-select-next))
   (if ?id then
     (do-for-fact ((?g goal)) (eq ?g:id ?id)
-      (goal-trace (str-cat "SELECTED " ?id " (" ?g:class (if (> (length$ ?g:params) 0) then " " else "")
-                           (implode$ ?g:params) ") priority " ?g:priority))
+      ; a sub-goal's selection is traced by the guard (goal-guard-legal-transition)
+      (if (eq ?g:parent nil) then
+        (goal-trace (str-cat "SELECTED " ?id " (" ?g:class
+                             (if (> (length$ ?g:params) 0) then " " else "")
+                             (implode$ ?g:params) ") priority " ?g:priority)))
       (modify ?g (mode SELECTED)))))
 
 (defrule goal-select
   (declare (salience ?*SALIENCE-GOAL-SELECT*))
   (test (not ?*GOAL-SERIAL*))
   (exists (goal (mode FORMULATED) (is-executable TRUE) (parent nil)))
+  (not (goal (mode SELECTED|EXPANDED|COMMITTED)))
+  =>
+  (goal-select-and-mark))
+
+(defrule goal-select-central-sub-goal
+  "A sub-goal of a CENTRAL-RUN-ALL-OF-SUBGOALS goal is a candidate like a root goal."
+  (declare (salience ?*SALIENCE-GOAL-SELECT*))
+  (test (not ?*GOAL-SERIAL*))
+  (goal (id ?parent) (sub-type CENTRAL-RUN-ALL-OF-SUBGOALS) (mode DISPATCHED))
+  (exists (goal (parent ?parent) (mode FORMULATED) (is-executable TRUE)))
   (not (goal (mode SELECTED|EXPANDED|COMMITTED)))
   =>
   (goal-select-and-mark))
@@ -266,7 +296,7 @@
 
 (defrule goal-unexpanded
   (declare (salience ?*SALIENCE-GOAL-UNEXPANDED*))
-  ?g <- (goal (id ?id) (class ?c) (mode SELECTED) (sub-type ?st&:(goal-leaf-sub-type ?st)))
+  ?g <- (goal (id ?id) (class ?c) (mode SELECTED) (sub-type ?st&nil|SIMPLE))
   (not (goal (parent ?id)))
   =>
   (goal-error ?id (str-cat "was selected, but no rule expanded it (class " ?c ")"))
@@ -274,7 +304,7 @@
 
 (defrule goal-commit-to-plan
   (declare (salience ?*SALIENCE-GOAL-COMMIT*))
-  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&:(goal-leaf-sub-type ?st)))
+  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&nil|SIMPLE))
   (plan (id ?plan) (goal-id ?id) (cost ?cost))
   (not (plan (goal-id ?id) (cost ?c2&:(< ?c2 ?cost))))
   =>
@@ -282,7 +312,7 @@
 
 (defrule goal-expanded-without-plan
   (declare (salience ?*SALIENCE-GOAL-UNEXPANDED*))
-  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&:(goal-leaf-sub-type ?st)))
+  ?g <- (goal (id ?id) (mode EXPANDED) (sub-type ?st&nil|SIMPLE))
   (not (plan (goal-id ?id)))
   =>
   (goal-error ?id "is EXPANDED but has no plan")
@@ -318,7 +348,7 @@
 
 (defrule goal-dispatch-leaf
   (declare (salience ?*SALIENCE-GOAL-COMMIT*))
-  ?g <- (goal (id ?id) (mode COMMITTED) (sub-type ?st&:(goal-leaf-sub-type ?st))
+  ?g <- (goal (id ?id) (mode COMMITTED) (sub-type ?st&nil|SIMPLE)
               (committed-to ?plan&~nil) (required-resources $?req)
               (acquired-resources $?acq&:(subsetp ?req ?acq)))
   =>
