@@ -28,12 +28,16 @@
   (retract ?e))
 
 (defrule clock-advance-virtual
+  "Jumps to the earliest pending event. The minimum is found in the actions, one pass over
+   the events, so the cost stays linear in the number of pending events."
   (declare (salience ?*SALIENCE-CLOCK*))
   ?c <- (clock (now ?now) (mode VIRTUAL))
-  (clock-event (time ?t&:(> ?t ?now)))
-  (not (clock-event (time ?t2&:(and (> ?t2 ?now) (< ?t2 ?t)))))
+  (exists (clock-event (time ?t&:(> ?t ?now))))
   =>
-  (modify ?c (now ?t)))
+  (bind ?next FALSE)
+  (do-for-all-facts ((?e clock-event)) (> ?e:time ?now)
+    (if (or (not ?next) (< ?e:time ?next)) then (bind ?next ?e:time)))
+  (modify ?c (now ?next)))
 
 (defrule clock-start-wall
   (declare (salience 10000))
