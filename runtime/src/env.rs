@@ -179,6 +179,10 @@ pub struct Environment {
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
+    /// How many `batch` files are being read, and the files a `(batch ...)` command asked
+    /// for while one was: as in CLIPS, they are read after the command that asked.
+    pub(crate) batch_depth: usize,
+    pub(crate) pending_batches: Vec<Arc<SourceFile>>,
     pub(crate) call_depth: usize,
     pub(crate) exit_code: Option<i32>,
     /// Evaluation steps taken so far, and the most a host allows (`None`: no limit).
@@ -210,6 +214,8 @@ impl Environment {
             methods: Vec::new(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
+            batch_depth: 0,
+            pending_batches: Vec::new(),
             call_depth: 0,
             exit_code: None,
             steps: 0,

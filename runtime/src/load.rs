@@ -78,28 +78,50 @@ impl Environment {
     }
 
     /// `(batch FILE)` / `(batch* FILE)`: runs the file's commands. `Err` when it cannot be
-    /// read.
+    /// read. A `batch` asked for while a batch file is being read becomes CLIPS's next input:
+    /// the command that asked finishes (and prints its TRUE) first.
     pub fn batch_file(&mut self, path: &str, mode: BatchMode) -> std::io::Result<()> {
         let bytes = std::fs::read(path)?;
-        self.batch_source(Arc::new(SourceFile::from_bytes(path, &bytes)), mode);
+        let file = Arc::new(SourceFile::from_bytes(path, &bytes));
+        if mode == BatchMode::Echo && self.batch_depth > 0 {
+            self.pending_batches.push(file);
+        } else {
+            self.batch_source(file, mode);
+        }
         Ok(())
     }
 
     /// Runs every command of `file` as CLIPS's batch reader cuts them: a command ends with
     /// the line that balances it, and only its first form runs.
     pub fn batch_source(&mut self, file: Arc<SourceFile>, mode: BatchMode) {
+        let outermost = self.batch_depth == 0;
+        self.batch_depth += 1;
+        self.batch_commands_of(&file, mode);
+        self.batch_depth -= 1;
+        if outermost {
+            self.pending_batches.clear();
+        }
+        if mode == BatchMode::Echo && outermost && self.exit_code.is_none() {
+            self.write("stdout", PROMPT);
+        }
+    }
+
+    fn batch_commands_of(&mut self, file: &Arc<SourceFile>, mode: BatchMode) {
         for range in batch_commands(file.text()) {
             if mode == BatchMode::Echo {
                 self.write("stdout", PROMPT);
                 self.write("stdout", &file.text()[range.clone()]);
             }
-            self.run_command(&file, range, mode == BatchMode::Echo);
+            self.run_command(file, range, mode == BatchMode::Echo);
+            while let Some(next) = self.pending_batches.pop() {
+                if self.exit_code.is_some() {
+                    break;
+                }
+                self.batch_commands_of(&next, BatchMode::Echo);
+            }
             if self.exit_code.is_some() {
                 return;
             }
-        }
-        if mode == BatchMode::Echo {
-            self.write("stdout", PROMPT);
         }
     }
 

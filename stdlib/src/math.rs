@@ -39,6 +39,8 @@ pub fn install(r: &mut Registry) {
     .doc("TRUE if all the numbers are equal");
     r.strict_typed("<>", Arity::at_least(2), NUMBERS, not_equal)
         .doc("TRUE if the first number differs from every other");
+    r.strict_typed("!=", Arity::at_least(2), NUMBERS, not_equal)
+        .doc("the same as <>");
     r.strict_typed("<", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Less)
     })
