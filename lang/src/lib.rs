@@ -17,6 +17,7 @@
 //! ```
 
 pub mod ast;
+pub mod classes;
 pub mod command;
 pub mod diagnostic;
 pub mod lexer;

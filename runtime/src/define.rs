@@ -53,21 +53,8 @@ impl Environment {
             ConstructKind::Defmodule(m) => {
                 self.modules.define(m, pretty);
             }
-            ConstructKind::Defgeneric(g) => {
-                let key = self.defining_key(&g.name);
-                self.generics.define(&key, g, pretty);
-            }
-            ConstructKind::Defmethod(m) => {
-                let name = self.defining_key(&m.name);
-                if self.generics.get(&name).is_none() {
-                    let generic = clipsx_lang::ast::Defgeneric {
-                        name: m.name.clone(),
-                        comment: None,
-                    };
-                    self.generics.define(&name, generic, String::new());
-                }
-                self.methods.push(std::sync::Arc::new(m));
-            }
+            ConstructKind::Defgeneric(g) => self.define_generic(g, pretty),
+            ConstructKind::Defmethod(m) => self.define_method(m, pretty),
             ConstructKind::Cool(_) => {
                 let keyword = construct_keyword(&pretty);
                 let diag = Diagnostic::error(

@@ -173,9 +173,11 @@ pub struct Environment {
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
     pub(crate) globals: Globals,
-    /// Generic functions and their methods: defined, but method dispatch is not there yet.
+    /// Generic functions (their `defgeneric` text) and, by the same key, their methods.
     pub(crate) generics: Table<clipsx_lang::ast::Defgeneric>,
-    pub(crate) methods: Vec<Arc<clipsx_lang::ast::Defmethod>>,
+    pub(crate) methods: HashMap<String, crate::generic::Methods>,
+    /// The generic function methods being executed, innermost last.
+    pub(crate) generic_calls: Vec<crate::generic::GenericCall>,
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
@@ -211,7 +213,8 @@ impl Environment {
             deffacts: Table::default(),
             globals: Globals::default(),
             generics: Table::default(),
-            methods: Vec::new(),
+            methods: HashMap::new(),
+            generic_calls: Vec::new(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
             batch_depth: 0,
@@ -502,7 +505,7 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn check_constant_arguments(&self, name: &str, args: &[Expr]) -> Option<Diagnostic> {
-        if self.env.visible_deffunction(name).is_some() {
+        if self.env.visible_deffunction(name).is_some() || self.env.generic_key(name).is_some() {
             return None;
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
@@ -525,6 +528,20 @@ impl ParseEnv for EnvView<'_> {
                 .without_newline()
             })
         })
+    }
+
+    fn check_procedure_name(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        self.env.procedure_name_error(keyword, name)
+    }
+
+    fn check_method(
+        &self,
+        name: &str,
+        index: Option<i64>,
+        params: &[clipsx_lang::ast::MethodParam],
+        rest: Option<&clipsx_lang::ast::MethodParam>,
+    ) -> Option<Diagnostic> {
+        self.env.method_error(name, index, params, rest)
     }
 
     fn module_exports_constructs(&self, name: &str) -> bool {

@@ -144,16 +144,14 @@ impl Environment {
             .and_then(|k| self.deffunctions.get(&k))
             .map(|d| Arc::clone(&d.def));
         if let Some(def) = deffunction {
-            let values = self.eval_args(&call.args, frame)?;
+            let values = self.procedure_args(&call.args, frame, "deffunction", name)?;
             return self.call_deffunction(name, &def, values);
         }
+        if let Some(key) = self.generic_key(name).map(|k| k.into_owned()) {
+            let values = self.procedure_args(&call.args, frame, "generic function", name)?;
+            return self.call_generic(&key, values);
+        }
         let Some(id) = self.functions.lookup(name) else {
-            if self.generic_key(name).is_some() {
-                return Err(self.error(
-                    ErrorId::new("CLIPSX", 3),
-                    format!("Generic function '{name}' is defined, but method dispatch is not implemented yet."),
-                ));
-            }
             return Err(self.error(
                 ErrorId::new("EVALUATN", 2),
                 format!("No function, generic function or deffunction of name {name} exists for external call."),
@@ -177,13 +175,33 @@ impl Environment {
                 }
                 result
             }
-            Implementation::Host(f) => {
+            Implementation::Host(_) => {
                 let values = self.eval_args(&call.args, frame)?;
-                let args = Args {
-                    function: name,
-                    values,
-                };
-                let types = self.functions.get(id).arg_types;
+                self.call_builtin(name, values)
+            }
+            Implementation::Lazy(f) => f(self, frame, &call.args),
+            Implementation::SpecialForm => self.special_call(name, &call.args, frame),
+        }
+    }
+
+    /// Calls the builtin `name` with arguments already evaluated (a generic's implicit
+    /// method). Host functions get their argument types checked first.
+    pub(crate) fn call_builtin(&mut self, name: &str, values: Vec<Value>) -> Eval {
+        let Some(id) = self.functions.lookup(name) else {
+            return Err(self.error(
+                ErrorId::new("EVALUATN", 2),
+                format!("No function, generic function or deffunction of name {name} exists for external call."),
+            ));
+        };
+        let builtin = self.functions.get(id);
+        let types = builtin.arg_types;
+        let args = Args {
+            function: name,
+            values,
+        };
+        match builtin.implementation.clone() {
+            Implementation::Strict(f) => f(self, &args),
+            Implementation::Host(f) => {
                 for (i, v) in args.values.iter().enumerate() {
                     let expected = types.of(i);
                     if !expected.contains(crate::function::Types::of(v)) {
@@ -192,8 +210,7 @@ impl Environment {
                 }
                 f(self, &args)
             }
-            Implementation::Lazy(f) => f(self, frame, &call.args),
-            Implementation::SpecialForm => self.special_call(name, &call.args, frame),
+            Implementation::Lazy(_) | Implementation::SpecialForm => Ok(Value::boolean(false)),
         }
     }
 
@@ -209,6 +226,27 @@ impl Environment {
             }
             "break" => Err(Unwind::Break),
             _ => self.eval_actions(args, frame),
+        }
+    }
+
+    /// The arguments of a deffunction or generic function call; an error while evaluating
+    /// them is followed by CLIPS's `[PRCCODE6]` naming the procedure.
+    fn procedure_args(
+        &mut self,
+        args: &[Expr],
+        frame: &mut Frame,
+        kind: &str,
+        name: &str,
+    ) -> Eval<Vec<Value>> {
+        match self.eval_args(args, frame) {
+            Err(Unwind::Error) => {
+                let bare = name.rsplit("::").next().unwrap_or(name);
+                Err(self.error(
+                    ErrorId::new("PRCCODE", 6),
+                    format!("This error occurred while evaluating arguments for the {kind} '{bare}'."),
+                ))
+            }
+            other => other,
         }
     }
 

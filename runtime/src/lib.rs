@@ -12,6 +12,7 @@ pub mod eval;
 pub mod facts;
 mod focus;
 pub mod function;
+pub mod generic;
 pub mod load;
 pub mod modules;
 pub mod random;

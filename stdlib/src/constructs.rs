@@ -47,6 +47,12 @@ pub fn install(r: &mut Registry) {
     r.strict("list-defglobals", Arity::between(0, 1), |e, a| {
         list(e, a, "defglobal")
     });
+    r.strict("list-defgenerics", Arity::between(0, 1), |e, a| {
+        list(e, a, "defgeneric")
+    });
+    r.strict("get-defgeneric-list", Arity::between(0, 1), |e, a| {
+        names_value(e, a, "defgeneric")
+    });
     r.strict("show-defglobals", Arity::between(0, 1), show_defglobals)
         .doc("prints the values of a module's globals (the current module's, or all for *)");
     r.strict("get-defrule-list", Arity::between(0, 1), |e, a| {
@@ -163,6 +169,7 @@ fn keys(env: &Environment, kind: &str) -> Vec<String> {
         "deffacts" => env.deffacts().iter().map(|c| c.name.clone()).collect(),
         "deffunction" => env.deffunctions().iter().map(|c| c.name.clone()).collect(),
         "defglobal" => env.globals().iter().map(|g| g.name.clone()).collect(),
+        "defgeneric" => env.generics().iter().map(|g| g.name.clone()).collect(),
         _ => Vec::new(),
     }
 }

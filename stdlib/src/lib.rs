@@ -12,6 +12,7 @@ mod constructs;
 mod control;
 mod eval_build;
 mod facts;
+mod generics;
 mod io;
 mod math;
 mod misc;
@@ -41,6 +42,7 @@ pub fn install(env: &mut Environment) {
     multifield::install(registry);
     console::install(registry);
     constructs::install(registry);
+    generics::install(registry);
     modules::install(registry);
 }
 

@@ -453,6 +453,9 @@ impl<'s> Parser<'s> {
     fn deffunction(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let (name, comment, open) = self.name_and_comment("deffunction", true, env)?;
+        if let Some(diag) = env.check_procedure_name("deffunction", &name.name) {
+            return Err(diag);
+        }
         let (params, rest) = self.parameter_list(open)?;
         let arity = Arity {
             min: params.len(),
@@ -678,6 +681,9 @@ impl<'s> Parser<'s> {
             )
             .without_newline());
         }
+        if let Some(diag) = env.check_procedure_name("defgeneric", &name.name) {
+            return Err(diag);
+        }
         self.pp.save("\n");
         Ok(ConstructKind::Defgeneric(Defgeneric { name, comment }))
     }
@@ -714,6 +720,14 @@ impl<'s> Parser<'s> {
         if next.kind == TokenKind::Integer {
             self.respace(next);
             if let Literal::Integer(i) = self.literal(next) {
+                if i < 1 || i > i64::from(u16::MAX) {
+                    return Err(Diagnostic::error(
+                        Some(ErrorId::new("GENRCPSR", 6)),
+                        "Method index out of range.",
+                        next.span,
+                    )
+                    .without_newline());
+                }
                 index = Some(i);
             }
             next = self.next_token();
@@ -728,6 +742,9 @@ impl<'s> Parser<'s> {
         self.pp.newline();
         let form = self.print_form(next);
         self.pp.save(&form);
+        if let Some(diag) = env.check_procedure_name("defmethod", &name.name) {
+            return Err(diag);
+        }
         if next.kind != TokenKind::LParen {
             return Err(Diagnostic::error(
                 Some(ErrorId::new("GENRCPSR", 7)),
@@ -747,11 +764,20 @@ impl<'s> Parser<'s> {
         };
         self.defining = Some((name.name.clone(), arity));
         self.pp.newline();
+        if let Some(diag) = env.check_method(&name.name, index, &params, rest.as_ref()) {
+            return Err(diag);
+        }
         (self.ctx_return, self.ctx_break) = (true, false);
         let actions = self.group_actions(None, None, env)?;
         if actions.end.kind != TokenKind::RParen {
             return Err(self.syntax_error("defmethod", actions.end, "an action or `)`"));
         }
+        let known = params
+            .iter()
+            .chain(rest.iter())
+            .map(|p| p.name.text.clone())
+            .collect();
+        super::scope::check_actions(&actions.exprs, &known, "method", env)?;
         self.pp.rewrite_tail(")");
         self.pp.save("\n");
         Ok(ConstructKind::Defmethod(Defmethod {
@@ -831,9 +857,29 @@ impl<'s> Parser<'s> {
                                     )
                                     .without_newline());
                                 }
+                                let class = self.text(t);
+                                if let Some(diag) = restriction_class_error(&types, class, t.span)
+                                {
+                                    return Err(diag);
+                                }
                                 types.push(self.name(t));
                             }
-                            TokenKind::LParen => query = Some(self.call_after_lparen(t, env)?),
+                            TokenKind::LParen => {
+                                let q = self.call_after_lparen(t, env)?;
+                                let mut binds = false;
+                                super::special::visit(&q, &mut |e| {
+                                    binds |= matches!(e.kind, ExprKind::Bind(_))
+                                });
+                                if binds {
+                                    return Err(Diagnostic::error(
+                                        Some(ErrorId::new("GENRCPSR", 12)),
+                                        "Binds are not allowed in query expressions.",
+                                        q.span,
+                                    )
+                                    .without_newline());
+                                }
+                                query = Some(q);
+                            }
                             TokenKind::GlobalVar => query = Some(self.atom(t)?),
                             _ => {
                                 return Err(Diagnostic::error(
@@ -958,4 +1004,25 @@ fn local_variable(fact: &Expr) -> Option<Span> {
         }
     });
     found
+}
+
+/// `[GENRCPSR11]` when a restriction names a class twice, `[GENRCPSR15]` when it names a
+/// class and one of its superclasses.
+fn restriction_class_error(earlier: &[Name], class: &str, span: Span) -> Option<Diagnostic> {
+    for other in earlier.iter().map(|n| n.text.as_str()) {
+        let message = if other == class {
+            "Duplicate classes not allowed in parameter restriction.".to_string()
+        } else if crate::classes::is_subclass(class, other) {
+            format!("Class '{class}' is redundant.")
+        } else if crate::classes::is_subclass(other, class) {
+            format!("Class '{other}' is redundant.")
+        } else {
+            continue;
+        };
+        let id = if other == class { 11 } else { 15 };
+        return Some(
+            Diagnostic::error(Some(ErrorId::new("GENRCPSR", id)), message, span).without_newline(),
+        );
+    }
+    None
 }

@@ -176,6 +176,27 @@ pub trait ParseEnv {
         SYSTEM_CLASSES.contains(&name)
     }
 
+    /// A deffunction, defgeneric or defmethod (`keyword`) called `name` is being read: the
+    /// error CLIPS gives when a construct of that kind cannot have that name (a generic
+    /// cannot replace a deffunction, some system functions cannot be overloaded, ...).
+    fn check_procedure_name(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        let _ = (keyword, name);
+        None
+    }
+
+    /// A defmethod's parameters have been read: the error CLIPS gives when the method
+    /// cannot be added with that index and these restrictions.
+    fn check_method(
+        &self,
+        name: &str,
+        index: Option<i64>,
+        params: &[crate::ast::MethodParam],
+        rest: Option<&crate::ast::MethodParam>,
+    ) -> Option<Diagnostic> {
+        let _ = (name, index, params, rest);
+        None
+    }
+
     /// Checks a rule's salience expression when it has been read (CLIPS evaluates it then).
     fn check_salience(&mut self, salience: &Expr) -> Result<(), Diagnostic> {
         let _ = salience;

@@ -1,0 +1,787 @@
+//! Generic functions: each generic's methods, kept in CLIPS's precedence order (most
+//! specific first), dispatch to the first applicable method, and the `call-next-method`
+//! family. A generic that overloads a builtin gets implicit "system" methods that call it.
+//!
+//! Precedence between two methods (Basic Programming Guide, "Method Precedence"): their
+//! parameters are compared left to right. A regular parameter precedes a wildcard one; a
+//! more specific class list precedes a more general one (a subclass precedes its
+//! superclass, a restricted parameter an unrestricted one, a shorter list a longer one);
+//! a parameter with a query precedes one without. When every compared parameter ties, the
+//! method with more required parameters precedes, then the one without a wildcard. A new
+//! method that ties with none goes after every method it does not precede.
+
+use crate::env::Environment;
+use crate::eval::{Eval, Frame, Unwind, MAX_CALL_DEPTH};
+use crate::function::{Builtin, Implementation, Types};
+use crate::value::{Multifield, Value};
+use clipsx_lang::ast::{Defgeneric, Defmethod, Expr, MethodParam, QualifiedName};
+use clipsx_lang::classes::{is_a, is_subclass};
+use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
+use clipsx_lang::Span;
+use std::sync::Arc;
+
+/// A parameter's query.
+#[derive(Clone, Debug)]
+pub enum Query {
+    /// The user's expression, with its shape (the expression without source positions)
+    /// for telling restrictions apart.
+    Expr { expr: Expr, shape: String },
+    /// An implicit method's wildcard takes at most this many arguments.
+    AtMost(usize),
+}
+
+impl Query {
+    fn shape(&self) -> String {
+        match self {
+            Query::Expr { shape, .. } => shape.clone(),
+            Query::AtMost(n) => format!("at most {n}"),
+        }
+    }
+}
+
+/// What one parameter accepts: any of `classes` (any value when empty) that passes `query`.
+#[derive(Clone, Debug, Default)]
+pub struct Restriction {
+    pub classes: Vec<String>,
+    pub query: Option<Query>,
+}
+
+#[derive(Debug)]
+pub struct Method {
+    pub index: u32,
+    /// An implicit method standing for the builtin the generic overloads.
+    pub system: bool,
+    /// One per parameter; the last is the wildcard's when `wildcard`.
+    pub restrictions: Vec<Restriction>,
+    /// The parameters' names, as `restrictions` (none for a system method).
+    pub names: Vec<String>,
+    pub wildcard: bool,
+    pub body: Vec<Expr>,
+    pub pretty: String,
+}
+
+impl Method {
+    fn required(&self) -> usize {
+        self.restrictions.len() - usize::from(self.wildcard)
+    }
+}
+
+/// A generic's methods in precedence order, and the index the next new method gets.
+#[derive(Debug)]
+pub struct Methods {
+    pub list: Vec<Arc<Method>>,
+    next_index: u32,
+}
+
+impl Default for Methods {
+    fn default() -> Self {
+        Methods {
+            list: Vec::new(),
+            next_index: 1,
+        }
+    }
+}
+
+impl Methods {
+    pub fn by_index(&self, index: u32) -> Option<&Arc<Method>> {
+        self.list.iter().find(|m| m.index == index)
+    }
+}
+
+/// A method being executed: its generic, its index and the arguments of the call.
+#[derive(Clone, Debug)]
+pub(crate) struct GenericCall {
+    key: String,
+    method: u32,
+    args: Vec<Value>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Precedence {
+    Higher,
+    Identical,
+    Lower,
+}
+
+/// Where a new method goes among `methods`.
+enum Placement {
+    /// It has the same restrictions as the method at this position.
+    Same(usize),
+    Insert(usize),
+}
+
+fn compare_classes(new: &[String], old: &[String]) -> Precedence {
+    match (new.is_empty(), old.is_empty()) {
+        (true, true) => return Precedence::Identical,
+        (true, false) => return Precedence::Lower,
+        (false, true) => return Precedence::Higher,
+        _ => {}
+    }
+    let mut differ = false;
+    for (a, b) in new.iter().zip(old) {
+        if a != b {
+            differ = true;
+            if is_subclass(a, b) {
+                return Precedence::Higher;
+            }
+            if is_subclass(b, a) {
+                return Precedence::Lower;
+            }
+        }
+    }
+    match new.len().cmp(&old.len()) {
+        std::cmp::Ordering::Less => Precedence::Higher,
+        std::cmp::Ordering::Greater => Precedence::Lower,
+        _ if differ => Precedence::Lower,
+        _ => Precedence::Identical,
+    }
+}
+
+/// How a new method with `new` restrictions ranks against `old`.
+fn compare(new: &[Restriction], wildcard: bool, old: &Method) -> Precedence {
+    let (n, o) = (new.len(), old.restrictions.len());
+    let mut differ = false;
+    for i in 0..n.min(o) {
+        if wildcard && i == n - 1 && !old.wildcard {
+            return Precedence::Lower;
+        }
+        if old.wildcard && i == o - 1 && !wildcard {
+            return Precedence::Higher;
+        }
+        let (a, b) = (&new[i], &old.restrictions[i]);
+        let by_class = compare_classes(&a.classes, &b.classes);
+        if by_class != Precedence::Identical {
+            return by_class;
+        }
+        match (&a.query, &b.query) {
+            (None, Some(_)) => return Precedence::Lower,
+            (Some(_), None) => return Precedence::Higher,
+            (Some(x), Some(y)) if x.shape() != y.shape() => differ = true,
+            _ => {}
+        }
+    }
+    if n == o {
+        return if differ {
+            Precedence::Lower
+        } else {
+            Precedence::Identical
+        };
+    }
+    // With equal leading parameters, more required parameters rank higher; otherwise, as
+    // CLIPS 6.4 decides it, a method with a wildcard ranks lower and one without higher.
+    if n - usize::from(wildcard) > old.required() || !wildcard {
+        Precedence::Higher
+    } else {
+        Precedence::Lower
+    }
+}
+
+fn placement(methods: &[Arc<Method>], new: &[Restriction], wildcard: bool) -> Placement {
+    for (i, m) in methods.iter().enumerate() {
+        match compare(new, wildcard, m) {
+            Precedence::Identical => return Placement::Same(i),
+            Precedence::Higher => return Placement::Insert(i),
+            Precedence::Lower => {}
+        }
+    }
+    Placement::Insert(methods.len())
+}
+
+/// The class a value belongs to, as method restrictions see it.
+pub fn class_of(value: &Value) -> &'static str {
+    match value {
+        Value::Integer(_) => "INTEGER",
+        Value::Float(_) => "FLOAT",
+        Value::Symbol(_) => "SYMBOL",
+        Value::String(_) => "STRING",
+        Value::InstanceName(_) => "INSTANCE-NAME",
+        Value::Multifield(_) => "MULTIFIELD",
+        Value::Fact(_) | Value::DummyFact => "FACT-ADDRESS",
+        Value::Void => "",
+    }
+}
+
+/// The classes of an implicit method's parameter that accepts `types`, in the order CLIPS
+/// lists them.
+fn classes_of(types: Types) -> Vec<String> {
+    let every = [
+        Types::INTEGER,
+        Types::FLOAT,
+        Types::SYMBOL,
+        Types::STRING,
+        Types::INSTANCE_NAME,
+        Types::MULTIFIELD,
+        Types::FACT_ADDRESS,
+    ];
+    if every.iter().all(|t| types.contains(*t)) {
+        return Vec::new();
+    }
+    let mut classes = Vec::new();
+    let mut group = |all: Types, both: &str, parts: [(Types, &str); 2]| {
+        if types.contains(all) {
+            classes.push(both.to_string());
+        } else {
+            for (t, name) in parts {
+                if types.contains(t) {
+                    classes.push(name.to_string());
+                }
+            }
+        }
+    };
+    group(
+        Types::LEXEME,
+        "LEXEME",
+        [(Types::SYMBOL, "SYMBOL"), (Types::STRING, "STRING")],
+    );
+    group(
+        Types::NUMBER,
+        "NUMBER",
+        [(Types::INTEGER, "INTEGER"), (Types::FLOAT, "FLOAT")],
+    );
+    for (t, name) in [
+        (Types::INSTANCE_NAME, "INSTANCE-NAME"),
+        (Types::FACT_ADDRESS, "FACT-ADDRESS"),
+        (Types::MULTIFIELD, "MULTIFIELD"),
+    ] {
+        if types.contains(t) {
+            classes.push(name.to_string());
+        }
+    }
+    classes.reverse();
+    classes
+}
+
+/// The implicit method of a generic that overloads `builtin`: its arity and argument
+/// types as restrictions.
+fn implicit_method(builtin: &Builtin) -> Method {
+    let min = builtin.arity.min;
+    let mut restrictions: Vec<Restriction> = (0..min)
+        .map(|i| Restriction {
+            classes: classes_of(builtin.arg_types.of(i)),
+            query: None,
+        })
+        .collect();
+    let wildcard = builtin.arity.max != Some(min);
+    if wildcard {
+        restrictions.push(Restriction {
+            classes: classes_of(builtin.arg_types.of(min)),
+            query: builtin.arity.max.map(|max| Query::AtMost(max - min)),
+        });
+    }
+    Method {
+        index: 0,
+        system: true,
+        restrictions,
+        names: Vec::new(),
+        wildcard,
+        body: Vec::new(),
+        pretty: String::new(),
+    }
+}
+
+/// The `Debug` text of an expression without its source positions.
+fn shape_of(expr: &Expr) -> String {
+    let text = format!("{expr:?}");
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text.as_str();
+    while let Some(at) = rest.find("span: Span {") {
+        out.push_str(&rest[..at]);
+        rest = &rest[at..];
+        rest = rest.find('}').map_or("", |end| &rest[end + 1..]);
+    }
+    out.push_str(rest);
+    out
+}
+
+fn restrictions_of(params: &[MethodParam], rest: Option<&MethodParam>) -> Vec<Restriction> {
+    params
+        .iter()
+        .chain(rest)
+        .map(|p| Restriction {
+            classes: p.types.iter().map(|t| t.text.clone()).collect(),
+            query: p.query.as_ref().map(|q| Query::Expr {
+                expr: q.clone(),
+                shape: shape_of(q),
+            }),
+        })
+        .collect()
+}
+
+/// `name #N  (TYPE ...) ...`: a method as `list-defmethods` and `preview-generic` show it.
+pub fn describe_method(name: &str, method: &Method) -> String {
+    let mut text = format!("{name} #");
+    if method.system {
+        text.push_str("SYS");
+    }
+    text.push_str(&format!("{:<2} ", method.index));
+    let n = method.restrictions.len();
+    let parts: Vec<String> = method
+        .restrictions
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let last_wild = method.wildcard && i + 1 == n;
+            if last_wild && r.classes.is_empty() && r.query.is_none() {
+                return "$?".to_string();
+            }
+            let mut items = r.classes.clone();
+            if r.query.is_some() {
+                items.push("<qry>".to_string());
+            }
+            let open = if last_wild { "($? " } else { "(" };
+            format!("{open}{})", items.join(" "))
+        })
+        .collect();
+    text.push_str(&parts.join(" "));
+    text
+}
+
+fn bare(key: &str) -> &str {
+    key.rsplit("::").next().unwrap_or(key)
+}
+
+impl Environment {
+    /// The methods of the generic filed under `key`.
+    pub fn generic_methods(&self, key: &str) -> Option<&Methods> {
+        self.methods.get(key)
+    }
+
+    /// The generic filed under `key` exists from now on: a new one gets the implicit
+    /// method of the builtin it overloads.
+    fn ensure_generic(&mut self, key: &str, name: &QualifiedName) {
+        if self.generics.get(key).is_some() {
+            return;
+        }
+        let module = self.modules.name(self.modules.module_of_key(key)).to_string();
+        let pretty = format!("(defgeneric {module}::{})\n", name.name);
+        let generic = Defgeneric {
+            name: name.clone(),
+            comment: None,
+        };
+        self.generics.define(key, generic, pretty);
+        let mut methods = Methods::default();
+        if let Some(id) = self.functions.lookup(bare(key)) {
+            let mut method = implicit_method(self.functions.get(id));
+            method.index = methods.next_index;
+            methods.next_index += 1;
+            methods.list.push(Arc::new(method));
+        }
+        self.methods.insert(key.to_string(), methods);
+    }
+
+    pub(crate) fn define_generic(&mut self, g: Defgeneric, pretty: String) {
+        let key = self.defining_key(&g.name);
+        self.ensure_generic(&key, &g.name);
+        self.generics.define(&key, g, pretty);
+    }
+
+    pub(crate) fn define_method(&mut self, m: Defmethod, pretty: String) {
+        let key = self.defining_key(&m.name);
+        self.ensure_generic(&key, &m.name);
+        let restrictions = restrictions_of(&m.params, m.rest.as_ref());
+        let names = m
+            .params
+            .iter()
+            .chain(m.rest.as_ref())
+            .map(|p| p.name.text.clone())
+            .collect();
+        let wildcard = m.rest.is_some();
+        let methods = self.methods.entry(key).or_default();
+        let mut method = Method {
+            index: 0,
+            system: false,
+            restrictions,
+            names,
+            wildcard,
+            body: m.body,
+            pretty,
+        };
+        match placement(&methods.list, &method.restrictions, wildcard) {
+            Placement::Same(i) => {
+                method.index = methods.list[i].index;
+                methods.list[i] = Arc::new(method);
+            }
+            Placement::Insert(mut at) => {
+                let wanted = m.index.map(|i| i as u32);
+                if let Some(old) = wanted.and_then(|i| methods.list.iter().position(|x| x.index == i)) {
+                    methods.list.remove(old);
+                    if old < at {
+                        at -= 1;
+                    }
+                }
+                method.index = match wanted {
+                    Some(i) => {
+                        methods.next_index = methods.next_index.max(i + 1);
+                        i
+                    }
+                    None => {
+                        methods.next_index += 1;
+                        methods.next_index - 1
+                    }
+                };
+                methods.list.insert(at, Arc::new(method));
+            }
+        }
+    }
+
+    /// The error CLIPS gives for a deffunction, defgeneric or defmethod of this name.
+    pub(crate) fn procedure_name_error(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        let key = self.modules.key(self.modules.current, name);
+        let (id, message) = if keyword == "deffunction" {
+            if self.generics.get(&key).is_none() {
+                return None;
+            }
+            (
+                ErrorId::new("DFFNXPSR", 3),
+                "Deffunctions are not allowed to replace generic functions.".to_string(),
+            )
+        } else if self.deffunctions.get(&key).is_some() {
+            (
+                ErrorId::new("GENRCPSR", 5),
+                "Defgenerics are not allowed to replace deffunctions.".to_string(),
+            )
+        } else {
+            let id = self.functions.lookup(name)?;
+            match self.functions.get(id).implementation {
+                Implementation::Strict(_) | Implementation::Host(_) => return None,
+                _ => (
+                    ErrorId::new("GENRCPSR", 16),
+                    format!("The system function '{name}' cannot be overloaded."),
+                ),
+            }
+        };
+        Some(Diagnostic::error(Some(id), message, Span::default()).without_newline())
+    }
+
+    /// The error CLIPS gives when a method with this index and these parameters cannot be
+    /// added to the generic `name`.
+    pub(crate) fn method_error(
+        &self,
+        name: &str,
+        index: Option<i64>,
+        params: &[MethodParam],
+        rest: Option<&MethodParam>,
+    ) -> Option<Diagnostic> {
+        let key = self.modules.key(self.modules.current, name);
+        let implicit;
+        let list: &[Arc<Method>] = match self.methods.get(key.as_ref()) {
+            Some(m) => &m.list,
+            None => {
+                implicit = self
+                    .functions
+                    .lookup(name)
+                    .map(|id| {
+                        let mut m = implicit_method(self.functions.get(id));
+                        m.index = 1;
+                        vec![Arc::new(m)]
+                    })
+                    .unwrap_or_default();
+                &implicit
+            }
+        };
+        let restrictions = restrictions_of(params, rest);
+        let system = |i: u32| format!("Cannot replace the implicit system method #{i}.");
+        let (id, message) = match placement(list, &restrictions, rest.is_some()) {
+            Placement::Same(at) => {
+                let old = &list[at];
+                if old.system {
+                    (17, system(old.index))
+                } else if index.is_some_and(|i| i as u32 != old.index) {
+                    (
+                        2,
+                        format!(
+                            "New method #{} would be indistinguishable from method #{}.",
+                            index.unwrap_or(0),
+                            old.index
+                        ),
+                    )
+                } else {
+                    return None;
+                }
+            }
+            Placement::Insert(_) => {
+                let i = index? as u32;
+                if !list.iter().any(|m| m.index == i && m.system) {
+                    return None;
+                }
+                (17, system(i))
+            }
+        };
+        Some(
+            Diagnostic::error(Some(ErrorId::new("GENRCPSR", id)), message, Span::default())
+                .without_newline(),
+        )
+    }
+
+    /// Whether `method` applies to `args`: arity, classes, then queries (evaluated with the
+    /// parameters bound and `?current-argument` the argument being tested).
+    fn applicable(&mut self, method: &Method, args: &[Value]) -> Eval<bool> {
+        let n = method.restrictions.len();
+        let arity_ok = if method.wildcard {
+            args.len() + 1 >= n
+        } else {
+            args.len() == n
+        };
+        if !arity_ok {
+            return Ok(false);
+        }
+        let mut frame: Option<Frame> = None;
+        for (i, arg) in args.iter().enumerate() {
+            let r = &method.restrictions[i.min(n - 1)];
+            if !r.classes.is_empty() && !r.classes.iter().any(|c| is_a(class_of(arg), c)) {
+                return Ok(false);
+            }
+            match &r.query {
+                None => {}
+                Some(Query::AtMost(k)) => {
+                    if args.len() + 1 - n > *k {
+                        return Ok(false);
+                    }
+                }
+                Some(Query::Expr { expr, .. }) => {
+                    let frame = frame.get_or_insert_with(|| bind_parameters(method, args));
+                    frame.set("current-argument", arg.clone());
+                    let value = match self.eval(expr, frame) {
+                        Ok(v) | Err(Unwind::Return(v)) => v,
+                        Err(e) => return Err(e),
+                    };
+                    if value == Value::boolean(false) {
+                        return Ok(false);
+                    }
+                }
+            }
+        }
+        Ok(true)
+    }
+
+    /// The first method of the generic `key` after the one with index `after` (from the
+    /// start when `None`) that applies to `args`.
+    fn next_applicable(
+        &mut self,
+        key: &str,
+        after: Option<u32>,
+        args: &[Value],
+    ) -> Eval<Option<Arc<Method>>> {
+        let list = match self.methods.get(key) {
+            Some(m) => m.list.clone(),
+            None => return Ok(None),
+        };
+        let start = match after {
+            Some(i) => list.iter().position(|m| m.index == i).map_or(list.len(), |p| p + 1),
+            None => 0,
+        };
+        for method in &list[start..] {
+            if self.applicable(method, args)? {
+                return Ok(Some(Arc::clone(method)));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Every method of the generic `key` that applies to `args`, most specific first.
+    pub fn applicable_methods(&mut self, key: &str, args: &[Value]) -> Eval<Vec<Arc<Method>>> {
+        let list = self.methods.get(key).map(|m| m.list.clone()).unwrap_or_default();
+        let mut found = Vec::new();
+        for method in list {
+            if self.applicable(&method, args)? {
+                found.push(method);
+            }
+        }
+        Ok(found)
+    }
+
+    /// A call of the generic `key`: its most specific applicable method runs.
+    pub(crate) fn call_generic(&mut self, key: &str, args: Vec<Value>) -> Eval {
+        self.dispatch(key, None, args)
+    }
+
+    fn dispatch(&mut self, key: &str, after: Option<u32>, args: Vec<Value>) -> Eval {
+        match self.next_applicable(key, after, &args)? {
+            Some(method) => self.run_method(key, &method, args),
+            None => Err(self.error(
+                ErrorId::new("GENRCEXE", 1),
+                format!("No applicable methods for '{}'.", bare(key)),
+            )),
+        }
+    }
+
+    fn run_method(&mut self, key: &str, method: &Method, args: Vec<Value>) -> Eval {
+        let name = bare(key).to_string();
+        if self.call_depth >= MAX_CALL_DEPTH {
+            return Err(self.error(
+                ErrorId::new("CLIPSX", 1),
+                format!("Generic function calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
+            ));
+        }
+        self.generic_calls.push(GenericCall {
+            key: key.to_string(),
+            method: method.index,
+            args: args.clone(),
+        });
+        self.call_depth += 1;
+        let result = if method.system {
+            self.call_builtin(&name, args)
+        } else {
+            let mut frame = bind_parameters(method, &args);
+            self.eval_actions(&method.body, &mut frame)
+        };
+        self.call_depth -= 1;
+        self.generic_calls.pop();
+        match result {
+            Ok(v) | Err(Unwind::Return(v)) => Ok(v),
+            Err(Unwind::Break) => Ok(Value::boolean(false)),
+            Err(Unwind::Error) => {
+                if !method.system {
+                    self.error(
+                        ErrorId::new("PRCCODE", 4),
+                        format!(
+                            "Execution halted during the actions of generic function '{name}' method #{}.",
+                            method.index
+                        ),
+                    );
+                }
+                Err(Unwind::Error)
+            }
+        }
+    }
+
+    fn shadowed_error(&mut self) -> Unwind {
+        self.error(
+            ErrorId::new("GENRCEXE", 2),
+            "Shadowed methods not applicable in current context.",
+        )
+    }
+
+    /// `(call-next-method)`: the next applicable method, with the same arguments.
+    pub fn call_next_method(&mut self) -> Eval {
+        let Some(call) = self.generic_calls.last().cloned() else {
+            return Err(self.shadowed_error());
+        };
+        match self.next_applicable(&call.key, Some(call.method), &call.args)? {
+            Some(method) => self.run_method(&call.key, &method, call.args),
+            None => Err(self.shadowed_error()),
+        }
+    }
+
+    /// `(override-next-method <arg>*)`: the next applicable method for new arguments.
+    pub fn override_next_method(&mut self, args: Vec<Value>) -> Eval {
+        let Some(call) = self.generic_calls.last().cloned() else {
+            return Err(self.shadowed_error());
+        };
+        self.dispatch(&call.key, Some(call.method), args)
+    }
+
+    /// `(next-methodp)`: whether a shadowed method applies.
+    pub fn next_methodp(&mut self) -> Eval<bool> {
+        let Some(call) = self.generic_calls.last().cloned() else {
+            return Ok(false);
+        };
+        Ok(self
+            .next_applicable(&call.key, Some(call.method), &call.args)?
+            .is_some())
+    }
+
+    /// `(call-specific-method <generic> <index> <arg>*)`, the method already found.
+    pub fn call_specific_method(&mut self, key: &str, index: u32, args: Vec<Value>) -> Eval {
+        let Some(method) = self.methods.get(key).and_then(|m| m.by_index(index)).cloned() else {
+            return Ok(Value::boolean(false));
+        };
+        if !self.applicable(&method, &args)? {
+            return Err(self.error(
+                ErrorId::new("GENRCEXE", 4),
+                format!(
+                    "Generic function '{}' method #{index} is not applicable to the given arguments.",
+                    bare(key)
+                ),
+            ));
+        }
+        self.run_method(key, &method, args)
+    }
+
+    /// Removes method `index` of the generic `key` (every user method for `None`). The
+    /// implicit method of an overloaded builtin stays: false if it was asked for.
+    pub fn undefine_method(&mut self, key: &str, index: Option<u32>) -> bool {
+        let Some(methods) = self.methods.get_mut(key) else {
+            return false;
+        };
+        match index {
+            None => {
+                methods.list.retain(|m| m.system);
+                true
+            }
+            Some(i) => match methods.list.iter().position(|m| m.index == i) {
+                Some(at) if !methods.list[at].system => {
+                    methods.list.remove(at);
+                    true
+                }
+                _ => false,
+            },
+        }
+    }
+
+    /// Removes the generic `key` and its methods; false if there is none.
+    pub fn undefine_generic(&mut self, key: &str) -> bool {
+        self.methods.remove(key);
+        self.generics.remove(key)
+    }
+
+    /// Whether a method of a generic is running (CLIPS refuses to change it then).
+    pub fn generic_busy(&self, key: &str) -> bool {
+        self.generic_calls.iter().any(|c| c.key == key)
+    }
+}
+
+/// A frame with a method's parameters bound to `args` (the wildcard to the rest).
+fn bind_parameters(method: &Method, args: &[Value]) -> Frame {
+    let mut frame = Frame::new();
+    let required = method.required();
+    for (name, value) in method.names.iter().zip(args).take(required) {
+        frame.set(name, value.clone());
+    }
+    if method.wildcard {
+        if let Some(name) = method.names.last() {
+            let rest = args.get(required..).unwrap_or(&[]).to_vec();
+            frame.set(name, Value::Multifield(Multifield::new(rest)));
+        }
+    }
+    frame
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn r(classes: &[&str]) -> Restriction {
+        Restriction {
+            classes: classes.iter().map(|c| c.to_string()).collect(),
+            query: None,
+        }
+    }
+
+    fn method(restrictions: Vec<Restriction>, wildcard: bool) -> Method {
+        Method {
+            index: 1,
+            system: false,
+            restrictions,
+            names: Vec::new(),
+            wildcard,
+            body: Vec::new(),
+            pretty: String::new(),
+        }
+    }
+
+    #[test]
+    fn a_subclass_precedes_its_superclass_and_a_regular_parameter_a_wildcard() {
+        let number = method(vec![r(&["NUMBER"])], false);
+        assert_eq!(compare(&[r(&["INTEGER"])], false, &number), Precedence::Higher);
+        assert_eq!(compare(&[r(&[])], false, &number), Precedence::Lower);
+        assert_eq!(compare(&[r(&["NUMBER"])], false, &number), Precedence::Identical);
+        assert_eq!(compare(&[r(&["INTEGER"])], true, &number), Precedence::Lower);
+    }
+
+    #[test]
+    fn implicit_methods_list_their_classes_as_clips_does() {
+        assert_eq!(classes_of(Types::LEXEME.or(Types::INSTANCE_NAME)), ["INSTANCE-NAME", "LEXEME"]);
+        assert!(classes_of(Types::ANY).is_empty());
+    }
+}
