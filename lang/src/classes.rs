@@ -33,10 +33,7 @@ pub fn direct_superclasses(class: &str) -> &'static [&'static str] {
 
 /// Whether `class` is `ancestor` or inherits from it.
 pub fn is_a(class: &str, ancestor: &str) -> bool {
-    class == ancestor
-        || direct_superclasses(class)
-            .iter()
-            .any(|s| is_a(s, ancestor))
+    class == ancestor || direct_superclasses(class).iter().any(|s| is_a(s, ancestor))
 }
 
 /// Whether `class` is a proper subclass of `ancestor`.

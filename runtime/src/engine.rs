@@ -31,7 +31,7 @@ impl Environment {
             Ok(p) => p,
             Err(Unsupported(what)) => {
                 let diag = Diagnostic::error(
-                    Some(ErrorId::new("CLIPSX", 6)),
+                    Some(ErrorId::CLIPSX_UNSUPPORTED_RULE),
                     format!("Rule '{name}' uses {what}, which the matcher does not support yet."),
                     rule.name.span,
                 );
@@ -139,7 +139,7 @@ impl Environment {
             let Some(module) = self.next_focus_with_activations() else {
                 break;
             };
-            if limit.is_some_and(|l| l >= 0 && fired >= l) {
+            if limit.is_some_and(|l| l >= 0 && fired >= l) || self.interrupted() {
                 break;
             }
             let Some(activation) = self.matcher.agenda.pop(module) else {

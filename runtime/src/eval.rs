@@ -63,10 +63,13 @@ impl Frame {
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
         self.steps += 1;
+        if self.interrupted() {
+            return Err(Unwind::Error);
+        }
         if let Some(limit) = self.step_limit {
             if self.steps > limit {
                 return Err(self.error(
-                    ErrorId::new("CLIPSX", 4),
+                    ErrorId::CLIPSX_STEP_LIMIT,
                     format!("Evaluation stopped after {limit} steps (the host's step limit)."),
                 ));
             }
@@ -243,15 +246,17 @@ impl Environment {
                 let bare = name.rsplit("::").next().unwrap_or(name);
                 Err(self.error(
                     ErrorId::new("PRCCODE", 6),
-                    format!("This error occurred while evaluating arguments for the {kind} '{bare}'."),
+                    format!(
+                        "This error occurred while evaluating arguments for the {kind} '{bare}'."
+                    ),
                 ))
             }
             other => other,
         }
     }
 
-    /// Evaluates arguments, splicing `$?x` multifield arguments into the list as CLIPS's
-    /// sequence expansion does.
+    /// Evaluates arguments. A `$?x` argument is passed as one multifield value: CLIPS 6.4
+    /// does not expand it into the call (`(nth$ 1 $?x)`, `(length$ $?x)`).
     pub fn eval_args(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
         self.eval_args_inner(args, frame, false)
             .map(|(values, _)| values)
@@ -268,6 +273,12 @@ impl Environment {
         let mut values = Vec::with_capacity(args.len());
         let mut unbound = false;
         for arg in args {
+            // After an unbound variable, CLIPS's function stops reading its arguments at its
+            // first type check, so the rest are not evaluated (nor reported) at all.
+            if unbound {
+                values.push(Value::boolean(false));
+                continue;
+            }
             let value = match self.eval(arg, frame) {
                 Err(Unwind::Error) if past_unbound && matches!(arg.kind, ExprKind::Variable(_)) => {
                     unbound = true;
@@ -275,12 +286,7 @@ impl Environment {
                 }
                 other => other?,
             };
-            match (&arg.kind, value) {
-                (ExprKind::MultiVariable(_) | ExprKind::MultiGlobal(_), Value::Multifield(m)) => {
-                    values.extend(m.as_slice().iter().cloned())
-                }
-                (_, v) => values.push(v),
-            }
+            values.push(value);
         }
         Ok((values, unbound))
     }
@@ -288,7 +294,7 @@ impl Environment {
     pub fn call_deffunction(&mut self, name: &str, def: &Deffunction, values: Vec<Value>) -> Eval {
         if self.call_depth >= MAX_CALL_DEPTH {
             return Err(self.error(
-                ErrorId::new("CLIPSX", 1),
+                ErrorId::CLIPSX_CALL_DEPTH,
                 format!("Deffunction calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
             ));
         }
@@ -298,10 +304,15 @@ impl Environment {
             frame.set(&param.text, values.next().unwrap_or(Value::Void));
         }
         if let Some(rest) = &def.rest {
-            frame.set(
-                &rest.text,
-                Value::Multifield(Multifield::new(values.collect())),
-            );
+            // Multifield arguments are spliced into the wildcard: multifields do not nest.
+            let mut fields = Vec::new();
+            for v in values {
+                match v {
+                    Value::Multifield(m) => fields.extend(m.as_slice().iter().cloned()),
+                    other => fields.push(other),
+                }
+            }
+            frame.set(&rest.text, Value::Multifield(Multifield::new(fields)));
         }
         self.call_depth += 1;
         let result = self.eval_actions(&def.body, &mut frame);
@@ -316,6 +327,45 @@ impl Environment {
                 );
                 Err(Unwind::Error)
             }
+        }
+    }
+
+    /// Calls the function called `name` (a deffunction or a builtin that takes evaluated
+    /// arguments) with already evaluated arguments, as builtins such as `sort` or `funcall`
+    /// need. `None` when no such function can be called this way (none of that name, or a
+    /// special form or a builtin that evaluates its own arguments).
+    pub fn call_by_name(&mut self, name: &str, values: Vec<Value>) -> Option<Eval> {
+        let deffunction = self
+            .deffunction_key(name)
+            .and_then(|k| self.deffunctions.get(&k))
+            .map(|d| Arc::clone(&d.def));
+        if let Some(def) = deffunction {
+            return Some(self.call_deffunction(name, &def, values));
+        }
+        let id = self.functions.lookup(name)?;
+        let builtin = self.functions.get(id);
+        let (arity, types) = (builtin.arity, builtin.arg_types);
+        let implementation = builtin.implementation.clone();
+        let args = Args {
+            function: name,
+            values,
+        };
+        if args.len() < arity.min || arity.max.is_some_and(|max| args.len() > max) {
+            return Some(Err(self.error(
+                ErrorId::new("ARGACCES", 1),
+                format!("Function '{name}' {}.", arity_phrase(arity, args.len())),
+            )));
+        }
+        for (i, v) in args.values.iter().enumerate() {
+            let expected = types.of(i);
+            if !expected.contains(crate::function::Types::of(v)) {
+                return Some(Err(self.type_error(&args, i, &expected.describe())));
+            }
+        }
+        match implementation {
+            Implementation::Strict(f) => Some(f(self, &args)),
+            Implementation::Host(f) => Some(f(self, &args)),
+            Implementation::Lazy(_) | Implementation::SpecialForm => None,
         }
     }
 
@@ -439,8 +489,18 @@ impl Environment {
         let mut values = self.eval_args(&form.values, frame)?;
         let value = match values.len() {
             0 => None,
-            1 if !matches!(form.values[0].kind, ExprKind::MultiVariable(_)) => values.pop(),
-            _ => Some(Value::Multifield(Multifield::new(values))),
+            1 => values.pop(),
+            // Several values make one multifield, multifield values spliced in.
+            _ => {
+                let mut fields = Vec::with_capacity(values.len());
+                for v in values {
+                    match v {
+                        Value::Multifield(m) => fields.extend(m.as_slice().iter().cloned()),
+                        other => fields.push(other),
+                    }
+                }
+                Some(Value::Multifield(Multifield::new(fields)))
+            }
         };
         match &form.target {
             BindTarget::Local(name) => match value {
@@ -599,6 +659,23 @@ impl Environment {
             }
             None => false,
         }
+    }
+}
+
+/// CLIPS's `[ARGACCES1]` wording for `count` arguments: "expected exactly 2 arguments",
+/// "expected at least 1 argument", "expected no more than 3 arguments".
+fn arity_phrase(arity: clipsx_lang::Arity, count: usize) -> String {
+    let n = |n: usize| {
+        if n == 1 {
+            "1 argument".to_string()
+        } else {
+            format!("{n} arguments")
+        }
+    };
+    match arity.max {
+        Some(max) if max == arity.min => format!("expected exactly {}", n(max)),
+        Some(max) if count > max => format!("expected no more than {}", n(max)),
+        _ => format!("expected at least {}", n(arity.min)),
     }
 }
 

@@ -352,7 +352,10 @@ impl Environment {
         if self.generics.get(key).is_some() {
             return;
         }
-        let module = self.modules.name(self.modules.module_of_key(key)).to_string();
+        let module = self
+            .modules
+            .name(self.modules.module_of_key(key))
+            .to_string();
         let pretty = format!("(defgeneric {module}::{})\n", name.name);
         let generic = Defgeneric {
             name: name.clone(),
@@ -403,7 +406,9 @@ impl Environment {
             }
             Placement::Insert(mut at) => {
                 let wanted = m.index.map(|i| i as u32);
-                if let Some(old) = wanted.and_then(|i| methods.list.iter().position(|x| x.index == i)) {
+                if let Some(old) =
+                    wanted.and_then(|i| methods.list.iter().position(|x| x.index == i))
+                {
                     methods.list.remove(old);
                     if old < at {
                         at -= 1;
@@ -567,7 +572,10 @@ impl Environment {
             None => return Ok(None),
         };
         let start = match after {
-            Some(i) => list.iter().position(|m| m.index == i).map_or(list.len(), |p| p + 1),
+            Some(i) => list
+                .iter()
+                .position(|m| m.index == i)
+                .map_or(list.len(), |p| p + 1),
             None => 0,
         };
         for method in &list[start..] {
@@ -580,7 +588,11 @@ impl Environment {
 
     /// Every method of the generic `key` that applies to `args`, most specific first.
     pub fn applicable_methods(&mut self, key: &str, args: &[Value]) -> Eval<Vec<Arc<Method>>> {
-        let list = self.methods.get(key).map(|m| m.list.clone()).unwrap_or_default();
+        let list = self
+            .methods
+            .get(key)
+            .map(|m| m.list.clone())
+            .unwrap_or_default();
         let mut found = Vec::new();
         for method in list {
             if self.applicable(&method, args)? {
@@ -609,8 +621,10 @@ impl Environment {
         let name = bare(key).to_string();
         if self.call_depth >= MAX_CALL_DEPTH {
             return Err(self.error(
-                ErrorId::new("CLIPSX", 1),
-                format!("Generic function calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
+                ErrorId::CLIPSX_CALL_DEPTH,
+                format!(
+                    "Generic function calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."
+                ),
             ));
         }
         self.generic_calls.push(GenericCall {
@@ -683,7 +697,12 @@ impl Environment {
 
     /// `(call-specific-method <generic> <index> <arg>*)`, the method already found.
     pub fn call_specific_method(&mut self, key: &str, index: u32, args: Vec<Value>) -> Eval {
-        let Some(method) = self.methods.get(key).and_then(|m| m.by_index(index)).cloned() else {
+        let Some(method) = self
+            .methods
+            .get(key)
+            .and_then(|m| m.by_index(index))
+            .cloned()
+        else {
             return Ok(Value::boolean(false));
         };
         if !self.applicable(&method, &args)? {
@@ -773,15 +792,27 @@ mod tests {
     #[test]
     fn a_subclass_precedes_its_superclass_and_a_regular_parameter_a_wildcard() {
         let number = method(vec![r(&["NUMBER"])], false);
-        assert_eq!(compare(&[r(&["INTEGER"])], false, &number), Precedence::Higher);
+        assert_eq!(
+            compare(&[r(&["INTEGER"])], false, &number),
+            Precedence::Higher
+        );
         assert_eq!(compare(&[r(&[])], false, &number), Precedence::Lower);
-        assert_eq!(compare(&[r(&["NUMBER"])], false, &number), Precedence::Identical);
-        assert_eq!(compare(&[r(&["INTEGER"])], true, &number), Precedence::Lower);
+        assert_eq!(
+            compare(&[r(&["NUMBER"])], false, &number),
+            Precedence::Identical
+        );
+        assert_eq!(
+            compare(&[r(&["INTEGER"])], true, &number),
+            Precedence::Lower
+        );
     }
 
     #[test]
     fn implicit_methods_list_their_classes_as_clips_does() {
-        assert_eq!(classes_of(Types::LEXEME.or(Types::INSTANCE_NAME)), ["INSTANCE-NAME", "LEXEME"]);
+        assert_eq!(
+            classes_of(Types::LEXEME.or(Types::INSTANCE_NAME)),
+            ["INSTANCE-NAME", "LEXEME"]
+        );
         assert!(classes_of(Types::ANY).is_empty());
     }
 }

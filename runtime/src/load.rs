@@ -101,7 +101,11 @@ impl Environment {
         if outermost {
             self.pending_batches.clear();
         }
-        if mode == BatchMode::Echo && outermost && self.exit_code.is_none() {
+        if mode == BatchMode::Echo
+            && outermost
+            && self.exit_code.is_none()
+            && !self.interrupt.is_interrupted()
+        {
             self.write("stdout", PROMPT);
         }
     }
@@ -114,12 +118,12 @@ impl Environment {
             }
             self.run_command(file, range, mode == BatchMode::Echo);
             while let Some(next) = self.pending_batches.pop() {
-                if self.exit_code.is_some() {
+                if self.exit_code.is_some() || self.interrupt.is_interrupted() {
                     break;
                 }
                 self.batch_commands_of(&next, BatchMode::Echo);
             }
-            if self.exit_code.is_some() {
+            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
                 return;
             }
         }

@@ -81,7 +81,12 @@ pub fn install(r: &mut Registry) {
 }
 
 /// `[GENRCFUN3]`: no generic of that name (`quoted`: the function's name in quotes).
-fn no_generic(env: &mut Environment, name: &str, function: &str, quoted: bool) -> clipsx_runtime::Unwind {
+fn no_generic(
+    env: &mut Environment,
+    name: &str,
+    function: &str,
+    quoted: bool,
+) -> clipsx_runtime::Unwind {
     let function = if quoted {
         format!("'{function}'")
     } else {
@@ -93,7 +98,12 @@ fn no_generic(env: &mut Environment, name: &str, function: &str, quoted: bool) -
     )
 }
 
-fn no_method(env: &mut Environment, name: &str, index: i64, function: &str) -> clipsx_runtime::Unwind {
+fn no_method(
+    env: &mut Environment,
+    name: &str,
+    index: i64,
+    function: &str,
+) -> clipsx_runtime::Unwind {
     env.error(
         ErrorId::new("GENRCFUN", 2),
         format!("Unable to find method '{name}' #{index} in function '{function}'."),

@@ -11,14 +11,19 @@ mod console;
 mod constructs;
 mod control;
 mod eval_build;
+mod fact_files;
 mod facts;
+mod files;
+mod format;
 mod generics;
 mod io;
+mod library;
 mod math;
 mod misc;
 mod modules;
 mod multifield;
 mod predicate;
+mod settings;
 mod string;
 mod templates;
 mod trig;
@@ -30,8 +35,11 @@ pub fn install(env: &mut Environment) {
     let registry = env.functions_mut();
     control::install(registry);
     facts::install(registry);
+    fact_files::install(registry);
     facts::install_agenda(registry);
     io::install(registry);
+    format::install(registry);
+    files::install(registry);
     math::install(registry);
     trig::install(registry);
     misc::install(registry);
@@ -40,10 +48,12 @@ pub fn install(env: &mut Environment) {
     eval_build::install(registry);
     templates::install(registry);
     multifield::install(registry);
+    settings::install(registry);
     console::install(registry);
     constructs::install(registry);
     generics::install(registry);
     modules::install(registry);
+    library::install(registry);
 }
 
 /// A new environment with the whole function library, writing to the process's streams.

@@ -27,6 +27,7 @@ pub(super) fn parse(
         "defmodule" => p.defmodule(env)?,
         "defgeneric" => p.defgeneric(env)?,
         "defmethod" => p.defmethod(env)?,
+        "require" => p.require()?,
         _ => p.cool_construct(keyword)?,
     };
     Ok(Construct {
@@ -179,6 +180,30 @@ impl<'s> Parser<'s> {
             comment,
             facts,
         }))
+    }
+
+    /// The next fact of a text of facts (`assert-string`, `load-facts`), as `assert` reads
+    /// one; `None` when the next token is not a `(` (the end of the text, or whatever follows
+    /// the facts).
+    pub fn next_fact(&mut self, env: &mut dyn ParseEnv) -> Option<PResult<Expr>> {
+        let open = self.next_token();
+        if open.kind != TokenKind::LParen {
+            return None;
+        }
+        let fact = match self.rhs_pattern(open, env) {
+            Ok(fact) => fact,
+            Err(e) => return Some(Err(e)),
+        };
+        match env.check_fact(&fact, "assert") {
+            Some(diag) => Some(Err(diag)),
+            None => Some(Ok(fact)),
+        }
+    }
+
+    /// The syntax error `assert-string` reports for a text that holds no fact.
+    pub fn not_a_fact(&self) -> crate::Diagnostic {
+        let at = self.tokens[self.pos.saturating_sub(1)];
+        self.syntax_error("RHS patterns", at, "a fact `(relation ...)`")
     }
 
     /// A fact written in a deffacts or an `assert`: `(relation field*)` or
@@ -670,6 +695,26 @@ impl<'s> Parser<'s> {
         })
     }
 
+    /// `(require LIBRARY+)`: the names of clipsx libraries to load.
+    fn require(&mut self) -> PResult<ConstructKind> {
+        let mut libraries = Vec::new();
+        loop {
+            let tok = self.next_token();
+            match tok.kind {
+                TokenKind::Symbol => {
+                    self.pp.save(self.text(tok));
+                    self.pp.save(" ");
+                    libraries.push(self.name(tok));
+                }
+                TokenKind::RParen if !libraries.is_empty() => break,
+                _ => return Err(self.syntax_error("require", tok, "a library name")),
+            }
+        }
+        self.pp.backup();
+        self.pp.save(")");
+        Ok(ConstructKind::Require(libraries))
+    }
+
     fn defgeneric(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let (name, comment, close) = self.name_and_comment("defgeneric", true, env)?;
@@ -858,8 +903,7 @@ impl<'s> Parser<'s> {
                                     .without_newline());
                                 }
                                 let class = self.text(t);
-                                if let Some(diag) = restriction_class_error(&types, class, t.span)
-                                {
+                                if let Some(diag) = restriction_class_error(&types, class, t.span) {
                                     return Err(diag);
                                 }
                                 types.push(self.name(t));

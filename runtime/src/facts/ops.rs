@@ -74,10 +74,14 @@ impl Environment {
         Ok(())
     }
 
-    /// Asserts a fact; an identical fact already present is returned instead (CLIPS's fact
-    /// duplication is off by default).
+    /// Asserts a fact; an identical fact already present is returned instead, unless fact
+    /// duplication is on (it is off by default).
     pub fn assert_fact(&mut self, template: TemplateId, fields: Vec<Value>) -> FactId {
-        if let Some(existing) = self.facts.find(template, &fields) {
+        let existing = match self.settings.fact_duplication {
+            true => None,
+            false => self.facts.find(template, &fields),
+        };
+        if let Some(existing) = existing {
             self.tms_asserted(existing, false);
             return existing;
         }
@@ -117,6 +121,15 @@ impl Environment {
         let mut fields = fact.fields.clone();
         for (slot, value) in updates {
             fields[*slot] = value.clone();
+        }
+        // Without fact duplication, a change that makes the fact equal to another one
+        // retracts it and answers the other, as CLIPS's retract-and-assert does.
+        let changed = fields.iter().zip(&fact.fields).any(|(a, b)| !a.same(b));
+        if changed && !self.settings.fact_duplication {
+            if let Some(existing) = self.facts.find(fact.template, &fields) {
+                self.retract_fact(id);
+                return Some(existing);
+            }
         }
         if let Modified::Changed { old, slots } = self.facts.modify(id, fields)? {
             let template = old.template;
@@ -207,7 +220,8 @@ impl Environment {
         visible
     }
 
-    /// `(reset)`: every fact retracted, globals back to their initial values, the deffacts
+    /// `(reset)`: every fact retracted, globals back to their initial values (unless
+    /// `set-reset-globals` is off), the deffacts
     /// asserted again in definition order; fact indices start at 1 again.
     pub fn reset(&mut self) {
         self.restart_focus();
@@ -217,7 +231,9 @@ impl Environment {
             self.retract_fact(id);
         }
         self.facts.clear();
-        self.reset_globals();
+        if self.settings.reset_globals {
+            self.reset_globals();
+        }
         self.rematch_roots();
         // Module by module (in definition order of the modules), then in definition order.
         let mut deffacts: Vec<_> = self
@@ -280,7 +296,7 @@ impl Environment {
     ) -> Eval<(TemplateId, Vec<Value>)> {
         let ExprKind::Call(call) = &form.kind else {
             return Err(self.error(
-                ErrorId::new("CLIPSX", 5),
+                ErrorId::CLIPSX_FACT_FORM,
                 "A fact must be written as (relation ...).",
             ));
         };
