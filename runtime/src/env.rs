@@ -178,6 +178,8 @@ pub struct Environment {
     pub(crate) methods: HashMap<String, crate::generic::Methods>,
     /// The generic function methods being executed, innermost last.
     pub(crate) generic_calls: Vec<crate::generic::GenericCall>,
+    /// A method query failed during the method search under way (see `generic.rs`).
+    pub(crate) query_failed: bool,
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
@@ -219,6 +221,7 @@ impl Environment {
             generics: Table::default(),
             methods: HashMap::new(),
             generic_calls: Vec::new(),
+            query_failed: false,
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
             batch_depth: 0,
@@ -386,6 +389,25 @@ impl Environment {
             .resolve_anywhere(Portable::Deffunction, written, &exists)
     }
 
+    /// The key of the generic function a name written in the current module means: its own
+    /// or an imported one (what the reader and the generic commands accept).
+    pub fn visible_generic<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
+        let exists = |k: &str| self.generics.get(k).is_some();
+        self.modules.resolve(Portable::Defgeneric, written, &exists)
+    }
+
+    /// The generic function a call of `written` runs: a visible one; failing that, when no
+    /// builtin has the name, any module's (a method body runs in its caller's module).
+    pub fn generic_to_call(&self, written: &str) -> Option<String> {
+        if let Some(key) = self.visible_generic(written) {
+            return Some(key.into_owned());
+        }
+        if self.functions.lookup(written).is_some() {
+            return None;
+        }
+        self.generic_key(written).map(Cow::into_owned)
+    }
+
     /// The key of the generic function a name written in the current module calls.
     pub fn generic_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
         let exists = |k: &str| self.generics.get(k).is_some();
@@ -493,7 +515,7 @@ impl ParseEnv for EnvView<'_> {
         if let Some(id) = self.env.functions.lookup(name) {
             return Some(self.env.functions.get(id).arity);
         }
-        self.env.generic_key(name).map(|_| Arity::ANY)
+        self.env.visible_generic(name).map(|_| Arity::ANY)
     }
 
     fn ordered_relation_read(&mut self, name: &str) {
@@ -511,7 +533,8 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn check_constant_arguments(&self, name: &str, args: &[Expr]) -> Option<Diagnostic> {
-        if self.env.visible_deffunction(name).is_some() || self.env.generic_key(name).is_some() {
+        if self.env.visible_deffunction(name).is_some() || self.env.visible_generic(name).is_some()
+        {
             return None;
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
@@ -534,6 +557,10 @@ impl ParseEnv for EnvView<'_> {
                 .without_newline()
             })
         })
+    }
+
+    fn check_import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        self.env.import_conflict(keyword, name)
     }
 
     fn check_procedure_name(&self, keyword: &str, name: &str) -> Option<Diagnostic> {

@@ -150,7 +150,7 @@ impl Environment {
             let values = self.procedure_args(&call.args, frame, "deffunction", name)?;
             return self.call_deffunction(name, &def, values);
         }
-        if let Some(key) = self.generic_key(name).map(|k| k.into_owned()) {
+        if let Some(key) = self.generic_to_call(name) {
             let values = self.procedure_args(&call.args, frame, "generic function", name)?;
             return self.call_generic(&key, values);
         }
@@ -341,6 +341,9 @@ impl Environment {
             .map(|d| Arc::clone(&d.def));
         if let Some(def) = deffunction {
             return Some(self.call_deffunction(name, &def, values));
+        }
+        if let Some(key) = self.generic_to_call(name) {
+            return Some(self.call_generic(&key, values));
         }
         let id = self.functions.lookup(name)?;
         let builtin = self.functions.get(id);

@@ -430,6 +430,24 @@ impl Environment {
     }
 
     /// The error CLIPS gives for a deffunction, defgeneric or defmethod of this name.
+    /// `[CSTRCPSR3]`: defining the generic `name` in the current module while another
+    /// module's generic of that name is imported. (Generics only, so far.)
+    pub(crate) fn import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        if keyword != "defgeneric" {
+            return None;
+        }
+        let key = self.modules.key(self.modules.current, name);
+        let visible = self.visible_generic(name)?;
+        if *visible == *key {
+            return None;
+        }
+        Some(Diagnostic::error(
+            Some(ErrorId::new("CSTRCPSR", 3)),
+            format!("Cannot define {keyword} '{name}' because of an import/export conflict."),
+            Span::default(),
+        ))
+    }
+
     pub(crate) fn procedure_name_error(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
         let key = self.modules.key(self.modules.current, name);
         let (id, message) = if keyword == "deffunction" {
@@ -439,6 +457,13 @@ impl Environment {
             (
                 ErrorId::new("DFFNXPSR", 3),
                 "Deffunctions are not allowed to replace generic functions.".to_string(),
+            )
+        } else if self.generic_busy(&key) {
+            (
+                ErrorId::new("GENRCFUN", 1),
+                format!(
+                    "Defgeneric '{name}' cannot be modified while one of its methods is executing."
+                ),
             )
         } else if self.deffunctions.get(&key).is_some() {
             (
@@ -548,6 +573,12 @@ impl Environment {
                     frame.set("current-argument", arg.clone());
                     let value = match self.eval(expr, frame) {
                         Ok(v) | Err(Unwind::Return(v)) => v,
+                        Err(Unwind::Error) => {
+                            // As in CLIPS, a failing query makes its method not applicable
+                            // and leaves the error set for the rest of the dispatch.
+                            self.query_failed = true;
+                            return Ok(false);
+                        }
                         Err(e) => return Err(e),
                     };
                     if value == Value::boolean(false) {
@@ -578,12 +609,37 @@ impl Environment {
                 .map_or(list.len(), |p| p + 1),
             None => 0,
         };
+        let outer = std::mem::replace(&mut self.query_failed, false);
+        let mut found = None;
         for method in &list[start..] {
-            if self.applicable(method, args)? {
-                return Ok(Some(Arc::clone(method)));
+            match self.applicable(method, args) {
+                Ok(false) => {}
+                Ok(true) => {
+                    found = Some(Arc::clone(method));
+                    break;
+                }
+                Err(e) => {
+                    self.query_failed = outer;
+                    return Err(e);
+                }
             }
         }
-        Ok(None)
+        if !std::mem::replace(&mut self.query_failed, outer) {
+            return Ok(found);
+        }
+        // A query failed on the way: the method found starts with the error set, so it
+        // halts at once, as CLIPS reports it; with none found there is no other message.
+        if let Some(method) = found.filter(|m| !m.system) {
+            self.error(
+                ErrorId::new("PRCCODE", 4),
+                format!(
+                    "Execution halted during the actions of generic function '{}' method #{}.",
+                    bare(key),
+                    method.index
+                ),
+            );
+        }
+        Err(Unwind::Error)
     }
 
     /// Every method of the generic `key` that applies to `args`, most specific first.
@@ -593,11 +649,20 @@ impl Environment {
             .get(key)
             .map(|m| m.list.clone())
             .unwrap_or_default();
+        let outer = std::mem::replace(&mut self.query_failed, false);
         let mut found = Vec::new();
         for method in list {
-            if self.applicable(&method, args)? {
-                found.push(method);
+            match self.applicable(&method, args) {
+                Ok(true) => found.push(method),
+                Ok(false) => {}
+                Err(e) => {
+                    self.query_failed = outer;
+                    return Err(e);
+                }
             }
+        }
+        if std::mem::replace(&mut self.query_failed, outer) {
+            return Err(Unwind::Error);
         }
         Ok(found)
     }
@@ -705,7 +770,10 @@ impl Environment {
         else {
             return Ok(Value::boolean(false));
         };
-        if !self.applicable(&method, &args)? {
+        let outer = std::mem::replace(&mut self.query_failed, false);
+        let applies = self.applicable(&method, &args);
+        self.query_failed = outer;
+        if !applies? {
             return Err(self.error(
                 ErrorId::new("GENRCEXE", 4),
                 format!(

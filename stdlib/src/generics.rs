@@ -115,7 +115,7 @@ fn name_arg(args: &Args, i: usize) -> String {
 }
 
 fn key_of(env: &Environment, name: &str) -> Option<String> {
-    env.generic_key(name).map(|k| k.into_owned())
+    env.visible_generic(name).map(|k| k.into_owned())
 }
 
 /// The index argument `i` of a method of `key`, if the generic has such a method.
@@ -163,6 +163,17 @@ fn undefmethod(env: &mut Environment, args: &Args) -> Eval {
             ))
         }
     };
+    if env.generic_busy(&key) {
+        // Reported, but evaluation goes on, as in CLIPS.
+        let _ = env.error(
+            ErrorId::new("GENRCFUN", 1),
+            format!(
+                "Defgeneric '{}' cannot be modified while one of its methods is executing.",
+                bare_name(&key)
+            ),
+        );
+        return Ok(Value::Void);
+    }
     if !env.undefine_method(&key, index) {
         return Err(env.error(
             ErrorId::new("GENRCCOM", 4),
@@ -185,6 +196,14 @@ fn undefgeneric(env: &mut Environment, args: &Args) -> Eval {
         return Ok(Value::Void);
     }
     match key_of(env, &name) {
+        Some(key) if env.generic_busy(&key) => {
+            // Reported, but evaluation goes on, as in CLIPS.
+            let _ = env.error(
+                ErrorId::new("PRNTUTIL", 4),
+                format!("Unable to delete defgeneric '{name}'."),
+            );
+            Ok(Value::Void)
+        }
         Some(key) if env.undefine_generic(&key) => Ok(Value::Void),
         _ => Err(env.error(
             ErrorId::new("PRNTUTIL", 1),

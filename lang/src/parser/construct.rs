@@ -91,6 +91,9 @@ impl<'s> Parser<'s> {
                 }
             }
         };
+        if let Some(diag) = env.check_import_conflict(keyword, &name.name) {
+            return Err(diag);
+        }
         self.named = Some(keyword);
         let mut next = self.next_token();
         let mut comment = None;
@@ -759,6 +762,9 @@ impl<'s> Parser<'s> {
                 }
             }
         };
+        if let Some(diag) = env.check_import_conflict("defgeneric", &name.name) {
+            return Err(diag);
+        }
         self.named = Some("defmethod");
         let mut next = self.next_token();
         let mut index = None;
@@ -783,10 +789,12 @@ impl<'s> Parser<'s> {
             comment = Some(crate::lexer::unescape_string(self.text(next)));
             next = self.next_token();
         }
-        self.pp.backup();
-        self.pp.newline();
-        let form = self.print_form(next);
-        self.pp.save(&form);
+        if next.kind != TokenKind::RParen {
+            self.pp.backup();
+            self.pp.newline();
+            let form = self.print_form(next);
+            self.pp.save(&form);
+        }
         if let Some(diag) = env.check_procedure_name("defmethod", &name.name) {
             return Err(diag);
         }
@@ -809,6 +817,18 @@ impl<'s> Parser<'s> {
         };
         self.defining = Some((name.name.clone(), arity));
         self.pp.newline();
+        let mut known: std::collections::HashSet<String> = params
+            .iter()
+            .chain(rest.iter())
+            .map(|p| p.name.text.clone())
+            .collect();
+        known.insert("current-argument".to_string());
+        let queries: Vec<Expr> = params
+            .iter()
+            .chain(rest.iter())
+            .filter_map(|p| p.query.clone())
+            .collect();
+        super::scope::check_actions(&queries, &known, "method", env)?;
         if let Some(diag) = env.check_method(&name.name, index, &params, rest.as_ref()) {
             return Err(diag);
         }
@@ -873,11 +893,21 @@ impl<'s> Parser<'s> {
                 TokenKind::LParen => {
                     let var = self.next_token();
                     if !matches!(var.kind, TokenKind::SfVar | TokenKind::MfVar) {
-                        return Err(self.syntax_error(
-                            "method parameter",
-                            var,
-                            "a parameter variable",
-                        ));
+                        return Err(Diagnostic::error(
+                            Some(ErrorId::new("GENRCPSR", 8)),
+                            "Expected a variable for parameter specification.",
+                            var.span,
+                        )
+                        .without_newline());
+                    }
+                    // CLIPS reports a repeated name as soon as it reads it.
+                    let var_name = self.var_name(var).text;
+                    if params
+                        .iter()
+                        .chain(rest.iter())
+                        .any(|p| p.name.text == var_name)
+                    {
+                        return Err(super::errors::duplicate_parameter(var.span));
                     }
                     let mut types = Vec::new();
                     let mut query = None;

@@ -179,6 +179,13 @@ pub trait ParseEnv {
         SYSTEM_CLASSES.contains(&name)
     }
 
+    /// A `keyword` construct called `name` (bare) is being defined in the current module:
+    /// CLIPS's `[CSTRCPSR3]` when a construct of that kind is already imported by that name.
+    fn check_import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        let _ = (keyword, name);
+        None
+    }
+
     /// A deffunction, defgeneric or defmethod (`keyword`) called `name` is being read: the
     /// error CLIPS gives when a construct of that kind cannot have that name (a generic
     /// cannot replace a deffunction, some system functions cannot be overloaded, ...).
