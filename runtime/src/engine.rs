@@ -160,7 +160,10 @@ impl Environment {
             self.tms.current = self.logical_support(activation.net, activation.token);
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
-            match self.eval_actions(&actions, &mut frame) {
+            self.eval_depth += 1;
+            let result = self.eval_actions(&actions, &mut frame);
+            self.eval_depth -= 1;
+            match result {
                 Ok(_) | Err(Unwind::Break) => {}
                 // `(return)` in a rule's actions also ends its module's focus.
                 Err(Unwind::Return(_)) => {

@@ -144,6 +144,8 @@ pub struct Watch {
     pub compilations: bool,
     pub statistics: bool,
     pub focus: bool,
+    pub generic_functions: bool,
+    pub methods: bool,
 }
 
 /// What is being loaded, so that messages can name the file (as CLIPS does during `load`).
@@ -180,6 +182,9 @@ pub struct Environment {
     pub(crate) generic_calls: Vec<crate::generic::GenericCall>,
     /// A method query failed during the method search under way (see `generic.rs`).
     pub(crate) query_failed: bool,
+    /// CLIPS's evaluation depth, as watch traces show it (`ED:n`): one per deffunction call,
+    /// generic function dispatch and rule firing under way.
+    pub(crate) eval_depth: usize,
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
@@ -222,6 +227,7 @@ impl Environment {
             methods: HashMap::new(),
             generic_calls: Vec::new(),
             query_failed: false,
+            eval_depth: 0,
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
             batch_depth: 0,

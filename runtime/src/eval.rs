@@ -146,13 +146,19 @@ impl Environment {
             .deffunction_key(name)
             .and_then(|k| self.deffunctions.get(&k))
             .map(|d| Arc::clone(&d.def));
+        // As in CLIPS, a procedure's arguments are evaluated one level deeper (watch traces
+        // show the depth).
         if let Some(def) = deffunction {
-            let values = self.procedure_args(&call.args, frame, "deffunction", name)?;
-            return self.call_deffunction(name, &def, values);
+            self.eval_depth += 1;
+            let values = self.procedure_args(&call.args, frame, "deffunction", name);
+            self.eval_depth -= 1;
+            return self.call_deffunction(name, &def, values?);
         }
         if let Some(key) = self.generic_to_call(name) {
-            let values = self.procedure_args(&call.args, frame, "generic function", name)?;
-            return self.call_generic(&key, values);
+            self.eval_depth += 1;
+            let values = self.procedure_args(&call.args, frame, "generic function", name);
+            self.eval_depth -= 1;
+            return self.call_generic(&key, values?);
         }
         let Some(id) = self.functions.lookup(name) else {
             return Err(self.error(
@@ -255,6 +261,15 @@ impl Environment {
         }
     }
 
+    /// `eval_args` one evaluation level deeper, as CLIPS evaluates the arguments of a
+    /// dispatch such as `override-next-method`.
+    pub fn eval_args_deeper(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
+        self.eval_depth += 1;
+        let values = self.eval_args(args, frame);
+        self.eval_depth -= 1;
+        values
+    }
+
     /// Evaluates arguments. A `$?x` argument is passed as one multifield value: CLIPS 6.4
     /// does not expand it into the call (`(nth$ 1 $?x)`, `(length$ $?x)`).
     pub fn eval_args(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
@@ -298,6 +313,11 @@ impl Environment {
                 format!("Deffunction calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
             ));
         }
+        let arguments = if self.watch.deffunctions {
+            values.clone()
+        } else {
+            Vec::new()
+        };
         let mut frame = Frame::new();
         let mut values = values.into_iter();
         for param in &def.params {
@@ -314,8 +334,17 @@ impl Environment {
             }
             frame.set(&rest.text, Value::Multifield(Multifield::new(fields)));
         }
+        let bare = name.rsplit("::").next().unwrap_or(name).to_string();
         self.call_depth += 1;
+        self.eval_depth += 1;
+        if self.watch.deffunctions {
+            self.trace_call(&format!("DFN >> {bare} "), &arguments);
+        }
         let result = self.eval_actions(&def.body, &mut frame);
+        if self.watch.deffunctions {
+            self.trace_call(&format!("DFN << {bare} "), &arguments);
+        }
+        self.eval_depth -= 1;
         self.call_depth -= 1;
         match result {
             Ok(v) | Err(Unwind::Return(v)) => Ok(v),
@@ -328,6 +357,19 @@ impl Environment {
                 Err(Unwind::Error)
             }
         }
+    }
+
+    /// A watch trace line: `head`, the evaluation depth and the arguments (`ED:1 (a "b")`).
+    pub(crate) fn trace_call(&mut self, head: &str, args: &[Value]) {
+        let mut line = format!("{head}ED:{} (", self.eval_depth);
+        for (i, v) in args.iter().enumerate() {
+            if i > 0 {
+                line.push(' ');
+            }
+            line.push_str(&v.listing_form().to_string());
+        }
+        line.push_str(")\n");
+        self.write("stdout", &line);
     }
 
     /// Calls the function called `name` (a deffunction or a builtin that takes evaluated

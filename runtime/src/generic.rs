@@ -673,13 +673,32 @@ impl Environment {
     }
 
     fn dispatch(&mut self, key: &str, after: Option<u32>, args: Vec<Value>) -> Eval {
-        match self.next_applicable(key, after, &args)? {
-            Some(method) => self.run_method(key, &method, args),
+        self.eval_depth += 1;
+        let found = self.next_applicable(key, after, &args);
+        self.eval_depth -= 1;
+        match found? {
+            Some(method) => self.run_dispatched(key, &method, args),
             None => Err(self.error(
                 ErrorId::new("GENRCEXE", 1),
                 format!("No applicable methods for '{}'.", bare(key)),
             )),
         }
+    }
+
+    /// A method chosen by a dispatch runs one evaluation level deeper, traced by
+    /// `(watch generic-functions)`.
+    fn run_dispatched(&mut self, key: &str, method: &Method, args: Vec<Value>) -> Eval {
+        self.eval_depth += 1;
+        let traced = self.watch.generic_functions.then(|| args.clone());
+        if let Some(args) = &traced {
+            self.trace_call(&format!("GNC >> {}  ", bare(key)), args);
+        }
+        let result = self.run_method(key, method, args);
+        if let Some(args) = &traced {
+            self.trace_call(&format!("GNC << {}  ", bare(key)), args);
+        }
+        self.eval_depth -= 1;
+        result
     }
 
     fn run_method(&mut self, key: &str, method: &Method, args: Vec<Value>) -> Eval {
@@ -697,6 +716,17 @@ impl Environment {
             method: method.index,
             args: args.clone(),
         });
+        let traced = self.watch.methods.then(|| {
+            let index = if method.system {
+                format!("SYS{}", method.index)
+            } else {
+                method.index.to_string()
+            };
+            (format!("{name}:#{index}  "), args.clone())
+        });
+        if let Some((head, args)) = &traced {
+            self.trace_call(&format!("MTH >> {head}"), args);
+        }
         self.call_depth += 1;
         let result = if method.system {
             self.call_builtin(&name, args)
@@ -705,6 +735,9 @@ impl Environment {
             self.eval_actions(&method.body, &mut frame)
         };
         self.call_depth -= 1;
+        if let Some((head, args)) = &traced {
+            self.trace_call(&format!("MTH << {head}"), args);
+        }
         self.generic_calls.pop();
         match result {
             Ok(v) | Err(Unwind::Return(v)) => Ok(v),
@@ -782,7 +815,7 @@ impl Environment {
                 ),
             ));
         }
-        self.run_method(key, &method, args)
+        self.run_dispatched(key, &method, args)
     }
 
     /// Removes method `index` of the generic `key` (every user method for `None`). The
@@ -827,7 +860,15 @@ fn bind_parameters(method: &Method, args: &[Value]) -> Frame {
     }
     if method.wildcard {
         if let Some(name) = method.names.last() {
-            let rest = args.get(required..).unwrap_or(&[]).to_vec();
+            // Multifield arguments are spliced into the wildcard (multifields do not nest),
+            // as for deffunctions.
+            let mut rest = Vec::new();
+            for v in args.get(required..).unwrap_or(&[]) {
+                match v {
+                    Value::Multifield(m) => rest.extend(m.as_slice().iter().cloned()),
+                    other => rest.push(other.clone()),
+                }
+            }
             frame.set(name, Value::Multifield(Multifield::new(rest)));
         }
     }

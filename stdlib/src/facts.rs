@@ -302,6 +302,8 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
             "compilations" => w.compilations = on,
             "statistics" => w.statistics = on,
             "focus" => w.focus = on,
+            "generic-functions" => w.generic_functions = on,
+            "methods" => w.methods = on,
             "all" => {
                 *w = clipsx_runtime::env::Watch {
                     facts: on,
@@ -312,6 +314,8 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
                     compilations: on,
                     statistics: on,
                     focus: on,
+                    generic_functions: on,
+                    methods: on,
                 }
             }
             _ => {

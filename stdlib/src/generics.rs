@@ -16,8 +16,9 @@ pub fn install(r: &mut Registry) {
         e.call_next_method()
     })
     .doc("the value of the next most specific applicable method");
-    r.strict("override-next-method", Arity::ANY, |e, a| {
-        e.override_next_method(a.values.clone())
+    r.lazy("override-next-method", Arity::ANY, |e, frame, args| {
+        let values = e.eval_args_deeper(args, frame)?;
+        e.override_next_method(values)
     })
     .doc("the value of the next applicable method for new arguments");
     r.strict("next-methodp", Arity::exactly(0), |e, _| {

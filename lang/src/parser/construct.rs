@@ -985,7 +985,14 @@ impl<'s> Parser<'s> {
                         },
                     )
                 }
-                _ => return Err(self.syntax_error("parameter list", tok, "a parameter")),
+                _ => {
+                    return Err(Diagnostic::error(
+                        Some(ErrorId::new("GENRCPSR", 9)),
+                        "Expected a variable or '(' for parameter specification.",
+                        tok.span,
+                    )
+                    .without_newline())
+                }
             };
             if params
                 .iter()
