@@ -565,6 +565,16 @@ impl ParseEnv for EnvView<'_> {
         })
     }
 
+    fn binds_to_builtin(&self, name: &str) -> bool {
+        self.env.functions.lookup(name).is_some()
+            && self.env.visible_deffunction(name).is_none()
+            && self.env.visible_generic(name).is_none()
+    }
+
+    fn sequence_expansion(&self) -> bool {
+        self.env.settings.sequence_operator_recognition
+    }
+
     fn check_import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
         self.env.import_conflict(keyword, name)
     }

@@ -8,6 +8,7 @@ use crate::function::{Args, Implementation};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
 use clipsx_lang::diagnostic::ErrorId;
+use clipsx_lang::Arity;
 use std::sync::Arc;
 
 /// The deepest nesting of deffunction calls; deeper recursion is an error, not a crash.
@@ -142,19 +143,39 @@ impl Environment {
 
     fn call(&mut self, call: &Call, frame: &mut Frame) -> Eval {
         let name = call.name.text.as_str();
-        let deffunction = self
-            .deffunction_key(name)
-            .and_then(|k| self.deffunctions.get(&k))
-            .map(|d| Arc::clone(&d.def));
+        if name == SEQUENCE_EXPANSION {
+            // Outside an argument list the expansion is its value.
+            return match call.args.first() {
+                Some(e) => self.eval(e, frame),
+                None => Ok(Value::Void),
+            };
+        }
+        let deffunction = match call.builtin {
+            true => None,
+            false => self
+                .deffunction_key(name)
+                .and_then(|k| self.deffunctions.get(&k))
+                .map(|d| Arc::clone(&d.def)),
+        };
         // As in CLIPS, a procedure's arguments are evaluated one level deeper (watch traces
         // show the depth).
         if let Some(def) = deffunction {
             self.eval_depth += 1;
             let values = self.procedure_args(&call.args, frame, "deffunction", name);
             self.eval_depth -= 1;
-            return self.call_deffunction(name, &def, values?);
+            let values = values?;
+            if call.expands() {
+                let n = def.params.len();
+                let arity = if def.rest.is_some() {
+                    Arity::at_least(n)
+                } else {
+                    Arity::exactly(n)
+                };
+                self.check_spliced_arity(name, arity, values.len())?;
+            }
+            return self.call_deffunction(name, &def, values);
         }
-        if let Some(key) = self.generic_to_call(name) {
+        if let Some(key) = self.generic_to_call(name).filter(|_| !call.builtin) {
             self.eval_depth += 1;
             let values = self.procedure_args(&call.args, frame, "generic function", name);
             self.eval_depth -= 1;
@@ -172,6 +193,10 @@ impl Environment {
                 // with FALSE in its place (so its own type check may report too); the call
                 // then fails all the same.
                 let (values, unbound) = self.eval_args_inner(&call.args, frame, true)?;
+                if call.expands() {
+                    let arity = self.functions.get(id).arity;
+                    self.check_spliced_arity(name, arity, values.len())?;
+                }
                 let result = f(
                     self,
                     &Args {
@@ -186,7 +211,30 @@ impl Environment {
             }
             Implementation::Host(_) => {
                 let values = self.eval_args(&call.args, frame)?;
+                if call.expands() {
+                    let arity = self.functions.get(id).arity;
+                    self.check_spliced_arity(name, arity, values.len())?;
+                }
                 self.call_builtin(name, values)
+            }
+            Implementation::Lazy(f) if call.expands() => {
+                // As CLIPS does, a call with sequence expansions gets its arguments evaluated
+                // first and passed as values (here through frame variables no source can
+                // name).
+                let values = self.eval_args(&call.args, frame)?;
+                let args: Vec<Expr> = values
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, v)| {
+                        let name = format!("(arg{i})");
+                        frame.set(&name, v);
+                        Expr {
+                            kind: ExprKind::Variable(name),
+                            span: call.name.span,
+                        }
+                    })
+                    .collect();
+                f(self, frame, &args)
             }
             Implementation::Lazy(f) => f(self, frame, &call.args),
             Implementation::SpecialForm => self.special_call(name, &call.args, frame),
@@ -261,6 +309,18 @@ impl Environment {
         }
     }
 
+    /// The arity check of a call whose arguments were spliced (the reader could not count
+    /// them): CLIPS's `[ARGACCES1]`.
+    fn check_spliced_arity(&mut self, name: &str, arity: Arity, count: usize) -> Eval<()> {
+        if count < arity.min || arity.max.is_some_and(|max| count > max) {
+            return Err(self.error(
+                ErrorId::new("ARGACCES", 1),
+                format!("Function '{name}' {}.", arity_phrase(arity, count)),
+            ));
+        }
+        Ok(())
+    }
+
     /// `eval_args` one evaluation level deeper, as CLIPS evaluates the arguments of a
     /// dispatch such as `override-next-method`.
     pub fn eval_args_deeper(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
@@ -293,6 +353,16 @@ impl Environment {
             if unbound {
                 values.push(Value::boolean(false));
                 continue;
+            }
+            if let ExprKind::Call(c) = &arg.kind {
+                if c.is_expansion() {
+                    match c.args.first().map(|e| self.eval(e, frame)).transpose()? {
+                        Some(Value::Multifield(m)) => values.extend(m.as_slice().iter().cloned()),
+                        Some(v) => values.push(v),
+                        None => {}
+                    }
+                    continue;
+                }
             }
             let value = match self.eval(arg, frame) {
                 Err(Unwind::Error) if past_unbound && matches!(arg.kind, ExprKind::Variable(_)) => {

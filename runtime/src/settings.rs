@@ -11,6 +11,10 @@ pub struct Settings {
     /// `set-dynamic-constraint-checking`: slot values computed at run time are checked
     /// against their constraints when a fact is asserted or changed.
     pub dynamic_constraint_checking: bool,
+    /// `set-sequence-operator-recognition`: a `$?x` argument of a call read while it is on
+    /// is spliced into the call's arguments (the reader marks it, see
+    /// [`clipsx_lang::ast::SEQUENCE_EXPANSION`]).
+    pub sequence_operator_recognition: bool,
 }
 
 impl Default for Settings {
@@ -19,6 +23,7 @@ impl Default for Settings {
             fact_duplication: false,
             reset_globals: true,
             dynamic_constraint_checking: false,
+            sequence_operator_recognition: false,
         }
     }
 }

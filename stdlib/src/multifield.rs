@@ -13,6 +13,15 @@ const INT: Types = Types::INTEGER;
 pub fn install(r: &mut Registry) {
     r.strict("create$", Arity::ANY, create)
         .doc("a multifield of its arguments' fields, multifields spliced in");
+    r.strict_typed("expand$", Arity::exactly(1), ArgTypes::all(MF), |e, _| {
+        // In an argument list the evaluator splices the fields instead of calling this.
+        let _ = e.error(
+            ErrorId::new("MISCFUN", 1),
+            "The function 'expand$' must be used in the argument list of a function call.",
+        );
+        Ok(Value::boolean(false))
+    })
+    .doc("in an argument list, its multifield's fields as separate arguments");
     r.strict_typed("length$", Arity::exactly(1), ArgTypes::all(MF), length)
         .doc("the number of fields of a multifield");
     r.strict_typed(

@@ -1,5 +1,6 @@
 //! Behaviour switches: `set-fact-duplication`, `get-fact-duplication`, `set-reset-globals`,
-//! `get-reset-globals`, `set-dynamic-constraint-checking`, `get-dynamic-constraint-checking`.
+//! `get-reset-globals`, `set-dynamic-constraint-checking`, `get-dynamic-constraint-checking`,
+//! `set-sequence-operator-recognition`, `get-sequence-operator-recognition`.
 //! Each `set-` function returns the previous value; any value but FALSE turns the switch on.
 //! (CLIPS 6.4 has no `set-static-constraint-checking`: literal values are always checked.)
 
@@ -11,6 +12,18 @@ use clipsx_runtime::settings::Settings;
 use clipsx_runtime::{Args, Environment, Eval, Registry, Unwind, Value};
 
 pub fn install(r: &mut Registry) {
+    r.strict(
+        "set-sequence-operator-recognition",
+        Arity::exactly(1),
+        |e, a| set(e, a, |s| &mut s.sequence_operator_recognition),
+    )
+    .doc("the previous setting; TRUE makes calls read from then on splice $?x arguments");
+    r.strict(
+        "get-sequence-operator-recognition",
+        Arity::exactly(0),
+        |e, _| Ok(Value::boolean(e.settings.sequence_operator_recognition)),
+    )
+    .doc("TRUE when $?x arguments of calls being read are spliced into the call");
     r.strict("set-fact-duplication", Arity::exactly(1), |e, a| {
         set(e, a, |s| &mut s.fact_duplication)
     })

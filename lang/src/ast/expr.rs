@@ -59,6 +59,29 @@ pub enum ExprKind {
 pub struct Call {
     pub name: Name,
     pub args: Vec<Expr>,
+    /// The reader bound the call to the builtin of that name: no deffunction or generic
+    /// function had the name then, and as in CLIPS one defined later does not take over.
+    pub builtin: bool,
+}
+
+/// The name of the call the reader wraps a `$?x` argument in while sequence-operator
+/// recognition is on: its one argument's fields are spliced into the enclosing call's
+/// arguments (CLIPS's hidden `expand$`). No source text can name it.
+pub const SEQUENCE_EXPANSION: &str = "(expand$)";
+
+impl Call {
+    /// Whether some argument is a sequence expansion (its count is known only at run time).
+    pub fn expands(&self) -> bool {
+        self.args
+            .iter()
+            .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.is_expansion()))
+    }
+
+    /// Whether this call is a sequence expansion: the reader's hidden one or a written
+    /// `(expand$ ...)`.
+    pub fn is_expansion(&self) -> bool {
+        self.name.text == SEQUENCE_EXPANSION || self.name.text == "expand$"
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -266,6 +266,7 @@ impl<'s> Parser<'s> {
             kind: ExprKind::Call(Call {
                 name: relation,
                 args,
+                builtin: false,
             }),
             span,
         })
@@ -341,7 +342,11 @@ impl<'s> Parser<'s> {
             }
             let span = Span::new(tok.span.start, close.span.end);
             let slot = Expr {
-                kind: ExprKind::Call(Call { name, args: values }),
+                kind: ExprKind::Call(Call {
+                    name,
+                    args: values,
+                    builtin: false,
+                }),
                 span,
             };
             if let Some(diag) = env.check_fact_slot(&relation.text, &slot) {
@@ -485,15 +490,9 @@ impl<'s> Parser<'s> {
             return Err(diag);
         }
         let (params, rest) = self.parameter_list(open)?;
-        let arity = Arity {
-            min: params.len(),
-            max: if rest.is_some() {
-                None
-            } else {
-                Some(params.len())
-            },
-        };
-        self.defining = Some((name.name.clone(), arity));
+        // A call of the generic itself in the body is a generic call: dispatch, not the
+        // reader, decides whether some method takes its arguments.
+        self.defining = Some((name.name.clone(), Arity::ANY));
         self.pp.newline();
         (self.ctx_return, self.ctx_break) = (true, false);
         let actions = self.group_actions(None, None, env)?;
@@ -807,15 +806,9 @@ impl<'s> Parser<'s> {
             .without_newline());
         }
         let (params, rest) = self.method_params(env)?;
-        let arity = Arity {
-            min: params.len(),
-            max: if rest.is_some() {
-                None
-            } else {
-                Some(params.len())
-            },
-        };
-        self.defining = Some((name.name.clone(), arity));
+        // A call of the generic itself in the body is a generic call: dispatch, not the
+        // reader, decides whether some method takes its arguments.
+        self.defining = Some((name.name.clone(), Arity::ANY));
         self.pp.newline();
         let mut known: std::collections::HashSet<String> = params
             .iter()
@@ -942,7 +935,8 @@ impl<'s> Parser<'s> {
                                 let q = self.call_after_lparen(t, env)?;
                                 let mut binds = false;
                                 super::special::visit(&q, &mut |e| {
-                                    binds |= matches!(e.kind, ExprKind::Bind(_))
+                                    // A global may be bound (CLIPS records local binds only).
+                                    binds |= matches!(&e.kind, ExprKind::Bind(b) if matches!(b.target, BindTarget::Local(_)))
                                 });
                                 if binds {
                                     return Err(Diagnostic::error(

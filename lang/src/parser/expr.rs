@@ -1,7 +1,7 @@
 //! Expressions: atoms, function calls and action lists, with CLIPS's name and arity checks.
 
 use super::{special, Arity, PResult, ParseEnv, Parser};
-use crate::ast::{Call, Expr, ExprKind};
+use crate::ast::{Call, Expr, ExprKind, Name, SEQUENCE_EXPANSION};
 use crate::diagnostic::{Diagnostic, ErrorId};
 use crate::lexer::{Token, TokenKind};
 use crate::source::Span;
@@ -137,16 +137,52 @@ impl<'s> Parser<'s> {
         if let Some(expr) = special::parse(self, name, start, outer, env)? {
             return Ok(expr);
         }
-        let (args, close) = self.collect_arguments(env)?;
-        self.check_arity(text, arity, args.len(), Span::new(start, close.span.end))?;
+        let (mut args, close) = self.collect_arguments(env)?;
+        let mut expanded = false;
+        if env.sequence_expansion() {
+            args = args
+                .into_iter()
+                .map(|arg| {
+                    if !matches!(
+                        arg.kind,
+                        ExprKind::MultiVariable(_) | ExprKind::MultiGlobal(_)
+                    ) {
+                        return arg;
+                    }
+                    expanded = true;
+                    let span = arg.span;
+                    Expr {
+                        kind: ExprKind::Call(Call {
+                            name: Name {
+                                text: SEQUENCE_EXPANSION.to_string(),
+                                span,
+                            },
+                            args: vec![arg],
+                            builtin: false,
+                        }),
+                        span,
+                    }
+                })
+                .collect();
+        }
+        expanded |= args
+            .iter()
+            .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.is_expansion()));
+        // With expansions the count is known only at run time, where it is checked.
+        if !expanded {
+            self.check_arity(text, arity, args.len(), Span::new(start, close.span.end))?;
+        }
         if let Some(diag) = env.check_constant_arguments(text, &args) {
             return Err(diag);
         }
         let span = Span::new(start, close.span.end);
+        let defining = matches!(&self.defining, Some((d, _)) if d == text);
+        let builtin = !defining && env.binds_to_builtin(text);
         Ok(Expr {
             kind: ExprKind::Call(Call {
                 name: self.name(name),
                 args,
+                builtin,
             }),
             span,
         })

@@ -179,6 +179,18 @@ pub trait ParseEnv {
         SYSTEM_CLASSES.contains(&name)
     }
 
+    /// Whether a call of `name` read now means the builtin of that name for good: no
+    /// deffunction or generic function of that name is visible.
+    fn binds_to_builtin(&self, name: &str) -> bool {
+        let _ = name;
+        false
+    }
+
+    /// Whether `$?x` arguments of calls are spliced (`set-sequence-operator-recognition`).
+    fn sequence_expansion(&self) -> bool {
+        false
+    }
+
     /// A `keyword` construct called `name` (bare) is being defined in the current module:
     /// CLIPS's `[CSTRCPSR3]` when a construct of that kind is already imported by that name.
     fn check_import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
@@ -570,6 +582,7 @@ impl<'s> Parser<'s> {
             kind: crate::ast::ExprKind::Call(crate::ast::Call {
                 name: self.name(name),
                 args,
+                builtin: false,
             }),
             span,
         })

@@ -320,6 +320,7 @@ impl<'s> Parser<'s> {
             kind: ExprKind::Call(Call {
                 name: self.name(name),
                 args: actions.exprs,
+                builtin: false,
             }),
             span,
         })
@@ -560,6 +561,7 @@ impl<'s> Parser<'s> {
                 kind: ExprKind::Call(Call {
                     name: self.name(slot),
                     args: values,
+                    builtin: false,
                 }),
                 span,
             });
@@ -587,6 +589,7 @@ impl<'s> Parser<'s> {
             kind: ExprKind::Call(Call {
                 name: self.name(name),
                 args: Vec::new(),
+                builtin: false,
             }),
             span,
         })

@@ -1,0 +1,17 @@
+; a call is bound when it is read: a method on a builtin defined later does not change
+; code read before it, but code read after it dispatches; expand$ splices arguments.
+(deffunction early (?a ?b) (str-cat ?a ?b))
+(defmethod str-cat ((?a SYMBOL) (?b SYMBOL)) (sym-cat overloaded- ?a ?b))
+(deffunction late (?a ?b) (str-cat ?a ?b))
+(printout t (early x y) " " (late x y) " " (str-cat x y) crlf)
+(defmethod total ($?n) (+ (expand$ ?n) 0))
+(printout t (total 1 2 3) " " (total) crlf)
+(defmethod + ((?a SYMBOL) $?rest) (create$ ?a (length$ ?rest)))
+(printout t (total 4 5) " " (+ a (expand$ (create$ b c))) crlf)
+(defmethod more ($?n) (+ (expand$ ?n)))
+(printout t (more a b c) " " (more 1 2) crlf)
+(expand$ (create$ 1 2))
+(printout t (expand$ (create$ 1 2)) crlf)
+(defmethod self-call ((?n INTEGER)) (if (> ?n 0) then (self-call (- ?n 1)) else done))
+(defmethod self-call ((?n INTEGER) (?m INTEGER)) (self-call (+ ?n ?m)))
+(printout t (self-call 2 3) crlf)
