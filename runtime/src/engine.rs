@@ -161,7 +161,9 @@ impl Environment {
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             self.eval_depth += 1;
+            self.unbound_context.push(String::new());
             let result = self.eval_actions(&actions, &mut frame);
+            self.unbound_context.pop();
             self.eval_depth -= 1;
             match result {
                 Ok(_) | Err(Unwind::Break) => {}

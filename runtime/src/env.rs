@@ -185,6 +185,10 @@ pub struct Environment {
     /// CLIPS's evaluation depth, as watch traces show it (`ED:n`): one per deffunction call,
     /// generic function dispatch and rule firing under way.
     pub(crate) eval_depth: usize,
+    /// What CLIPS's `[PRCCODE5]` names for an unbound variable in the procedure running
+    /// (` in deffunction 'f'`, empty in a rule's actions); at the top level it is
+    /// `[EVALUATN1]` instead.
+    pub(crate) unbound_context: Vec<String>,
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
@@ -228,6 +232,7 @@ impl Environment {
             generic_calls: Vec::new(),
             query_failed: false,
             eval_depth: 0,
+            unbound_context: Vec::new(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
             batch_depth: 0,

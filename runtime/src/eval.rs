@@ -92,6 +92,10 @@ impl Environment {
                     } else {
                         "?"
                     };
+                    if let Some(context) = self.unbound_context.last() {
+                        let message = format!("Variable {sigil}{name} unbound{context}.");
+                        return Err(self.error(ErrorId::new("PRCCODE", 5), message));
+                    }
                     Err(self.error(
                         ErrorId::new("EVALUATN", 1),
                         format!("Variable {sigil}{name} is unbound."),
@@ -410,7 +414,10 @@ impl Environment {
         if self.watch.deffunctions {
             self.trace_call(&format!("DFN >> {bare} "), &arguments);
         }
+        self.unbound_context
+            .push(format!(" in deffunction '{bare}'"));
         let result = self.eval_actions(&def.body, &mut frame);
+        self.unbound_context.pop();
         if self.watch.deffunctions {
             self.trace_call(&format!("DFN << {bare} "), &arguments);
         }

@@ -20,6 +20,41 @@ use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Span;
 use std::sync::Arc;
 
+/// The construct keywords, which no deffunction or generic function may be named.
+const CONSTRUCTS: &[&str] = &[
+    "defmodule",
+    "defrule",
+    "deffacts",
+    "deftemplate",
+    "defglobal",
+    "deffunction",
+    "defgeneric",
+    "defmethod",
+    "defclass",
+    "defmessage-handler",
+    "definstances",
+];
+
+/// System functions CLIPS does not let methods overload beyond those that parse their own
+/// arguments (which clipsx knows by their implementation): the method-calling functions,
+/// `expand$`, and COOL's, which clipsx does not have yet.
+const NOT_OVERLOADABLE: &[&str] = &[
+    "call-next-method",
+    "next-methodp",
+    "expand$",
+    "call-next-handler",
+    "next-handlerp",
+    "override-next-handler",
+    "any-instancep",
+    "find-instance",
+    "find-all-instances",
+    "do-for-instance",
+    "do-for-all-instances",
+    "delayed-do-for-all-instances",
+    "make-instance",
+    "initialize-instance",
+];
+
 /// A parameter's query.
 #[derive(Clone, Debug)]
 pub enum Query {
@@ -279,15 +314,18 @@ fn implicit_method(builtin: &Builtin) -> Method {
     }
 }
 
-/// The `Debug` text of an expression without its source positions.
+/// The `Debug` text of an expression without its source positions (`span: 3..9`).
 fn shape_of(expr: &Expr) -> String {
     let text = format!("{expr:?}");
     let mut out = String::with_capacity(text.len());
     let mut rest = text.as_str();
-    while let Some(at) = rest.find("span: Span {") {
+    while let Some(at) = rest.find("span: ") {
         out.push_str(&rest[..at]);
-        rest = &rest[at..];
-        rest = rest.find('}').map_or("", |end| &rest[end + 1..]);
+        rest = &rest[at + "span: ".len()..];
+        let end = rest
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(rest.len());
+        rest = &rest[end..];
     }
     out.push_str(rest);
     out
@@ -450,7 +488,25 @@ impl Environment {
 
     pub(crate) fn procedure_name_error(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
         let key = self.modules.key(self.modules.current, name);
+        if CONSTRUCTS.contains(&name) {
+            let (id, what) = match keyword {
+                "deffunction" => (ErrorId::new("DFFNXPSR", 1), "Deffunctions"),
+                _ => (ErrorId::new("GENRCPSR", 3), "Defgenerics"),
+            };
+            let message = format!("{what} are not allowed to replace constructs.");
+            return Some(Diagnostic::error(Some(id), message, Span::default()).without_newline());
+        }
         let (id, message) = if keyword == "deffunction" {
+            if self.functions.lookup(name).is_some() {
+                return Some(
+                    Diagnostic::error(
+                        Some(ErrorId::new("DFFNXPSR", 2)),
+                        "Deffunctions are not allowed to replace external functions.",
+                        Span::default(),
+                    )
+                    .without_newline(),
+                );
+            }
             if self.generics.get(&key).is_none() {
                 return None;
             }
@@ -469,6 +525,11 @@ impl Environment {
             (
                 ErrorId::new("GENRCPSR", 5),
                 "Defgenerics are not allowed to replace deffunctions.".to_string(),
+            )
+        } else if NOT_OVERLOADABLE.contains(&name) {
+            (
+                ErrorId::new("GENRCPSR", 16),
+                format!("The system function '{name}' cannot be overloaded."),
             )
         } else {
             let id = self.functions.lookup(name)?;
@@ -732,7 +793,11 @@ impl Environment {
             self.call_builtin(&name, args)
         } else {
             let mut frame = bind_parameters(method, &args);
-            self.eval_actions(&method.body, &mut frame)
+            let context = format!(" in generic function '{name}' method #{}", method.index);
+            self.unbound_context.push(context);
+            let result = self.eval_actions(&method.body, &mut frame);
+            self.unbound_context.pop();
+            result
         };
         self.call_depth -= 1;
         if let Some((head, args)) = &traced {

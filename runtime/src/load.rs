@@ -152,14 +152,39 @@ impl Environment {
             Some(Ok(Item::Construct(construct))) => self.define_command(construct, &mut parser),
             Some(Ok(Item::Expr(expr))) => {
                 let result = self.eval(&expr, &mut Frame::new());
-                if let (Ok(value), true) = (result, print_result) {
-                    if value != Value::Void {
+                if !print_result {
+                    return;
+                }
+                match result {
+                    Ok(value) if value != Value::Void => {
                         let text = format!("{}\n", value.print_form());
                         self.write("stdout", &text);
                     }
+                    // A deffunction or generic function that fails still answers FALSE,
+                    // and the console prints it.
+                    Err(crate::eval::Unwind::Error) if self.is_procedure_call(&expr) => {
+                        self.write("stdout", "FALSE\n");
+                    }
+                    _ => {}
                 }
             }
         }
+    }
+
+    /// Whether `expr` calls a deffunction or a generic function (or a method).
+    fn is_procedure_call(&self, expr: &clipsx_lang::ast::Expr) -> bool {
+        let clipsx_lang::ast::ExprKind::Call(call) = &expr.kind else {
+            return false;
+        };
+        let name = call.name.text.as_str();
+        let dispatches = [
+            "call-next-method",
+            "override-next-method",
+            "call-specific-method",
+        ];
+        dispatches.contains(&name)
+            || (!call.builtin
+                && (self.deffunction_key(name).is_some() || self.generic_to_call(name).is_some()))
     }
 
     /// Defines a construct given as a command, with the rest of a multi-part construct.

@@ -145,6 +145,20 @@ fn call_specific_method(env: &mut Environment, args: &Args) -> Eval {
 
 fn undefmethod(env: &mut Environment, args: &Args) -> Eval {
     let name = name_arg(args, 0);
+    if name == "*" {
+        if !matches!(args.get(1), Value::Symbol(s) if &**s == "*") {
+            return Err(env.error(
+                ErrorId::new("GENRCCOM", 3),
+                "Incomplete method specification for deletion.",
+            ));
+        }
+        for key in current_module_keys(env) {
+            if !env.generic_busy(&key) {
+                env.undefine_method(&key, None);
+            }
+        }
+        return Ok(Value::Void);
+    }
     let Some(key) = key_of(env, &name) else {
         return Err(env.error(
             ErrorId::new("GENRCCOM", 1),
