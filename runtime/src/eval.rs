@@ -226,18 +226,7 @@ impl Environment {
                 // first and passed as values (here through frame variables no source can
                 // name).
                 let values = self.eval_args(&call.args, frame)?;
-                let args: Vec<Expr> = values
-                    .into_iter()
-                    .enumerate()
-                    .map(|(i, v)| {
-                        let name = format!("(arg{i})");
-                        frame.set(&name, v);
-                        Expr {
-                            kind: ExprKind::Variable(name),
-                            span: call.name.span,
-                        }
-                    })
-                    .collect();
+                let args = values_as_args(values, frame, call.name.span);
                 f(self, frame, &args)
             }
             Implementation::Lazy(f) => f(self, frame, &call.args),
@@ -271,7 +260,14 @@ impl Environment {
                 }
                 f(self, &args)
             }
-            Implementation::Lazy(_) | Implementation::SpecialForm => Ok(Value::boolean(false)),
+            Implementation::Lazy(f) => {
+                // Its arguments, already values, reach it through frame variables no source
+                // can name.
+                let mut frame = Frame::new();
+                let exprs = values_as_args(args.values, &mut frame, clipsx_lang::Span::default());
+                f(self, &mut frame, &exprs)
+            }
+            Implementation::SpecialForm => Ok(Value::boolean(false)),
         }
     }
 
@@ -299,18 +295,34 @@ impl Environment {
         kind: &str,
         name: &str,
     ) -> Eval<Vec<Value>> {
-        match self.eval_args(args, frame) {
-            Err(Unwind::Error) => {
+        let mut values = Vec::with_capacity(args.len());
+        for i in 0..args.len() {
+            let failed = match self.eval_args(&args[i..=i], frame) {
+                Ok(v) if v.contains(&Value::Void) => {
+                    let message = format!(
+                        "Functions without a return value are illegal as {kind} arguments."
+                    );
+                    let _ = self.error(ErrorId::new("PRCCODE", 2), message);
+                    true
+                }
+                Ok(v) => {
+                    values.extend(v);
+                    false
+                }
+                Err(Unwind::Error) => true,
+                Err(other) => return Err(other),
+            };
+            if failed {
                 let bare = name.rsplit("::").next().unwrap_or(name);
-                Err(self.error(
+                return Err(self.error(
                     ErrorId::new("PRCCODE", 6),
                     format!(
                         "This error occurred while evaluating arguments for the {kind} '{bare}'."
                     ),
-                ))
+                ));
             }
-            other => other,
         }
+        Ok(values)
     }
 
     /// The arity check of a call whose arguments were spliced (the reader could not count
@@ -786,6 +798,23 @@ impl Environment {
 
 /// CLIPS's `[ARGACCES1]` wording for `count` arguments: "expected exactly 2 arguments",
 /// "expected at least 1 argument", "expected no more than 3 arguments".
+/// Argument expressions standing for `values`: variables of `frame` that no source can
+/// name (`(arg0)`, ...), for a lazily evaluated builtin called with values.
+fn values_as_args(values: Vec<Value>, frame: &mut Frame, span: clipsx_lang::Span) -> Vec<Expr> {
+    values
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let name = format!("(arg{i})");
+            frame.set(&name, v);
+            Expr {
+                kind: ExprKind::Variable(name),
+                span,
+            }
+        })
+        .collect()
+}
+
 fn arity_phrase(arity: clipsx_lang::Arity, count: usize) -> String {
     let n = |n: usize| {
         if n == 1 {

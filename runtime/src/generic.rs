@@ -55,6 +55,10 @@ const NOT_OVERLOADABLE: &[&str] = &[
     "initialize-instance",
 ];
 
+/// Builtins that clipsx evaluates lazily but CLIPS lets methods overload (their implicit
+/// method gets its arguments as values).
+const OVERLOADABLE_LAZY: &[&str] = &["and", "or", "printout", "print", "println"];
+
 /// A parameter's query.
 #[derive(Clone, Debug)]
 pub enum Query {
@@ -252,8 +256,9 @@ fn classes_of(types: Types) -> Vec<String> {
         return Vec::new();
     }
     let mut classes = Vec::new();
-    let mut group = |all: Types, both: &str, parts: [(Types, &str); 2]| {
-        if types.contains(all) {
+    let mut group = |_all: Types, both: &str, parts: [(Types, &str); 2]| {
+        // (`contains` tells whether types overlap: both parts must be there.)
+        if parts.iter().all(|(t, _)| types.contains(*t)) {
             classes.push(both.to_string());
         } else {
             for (t, name) in parts {
@@ -535,6 +540,7 @@ impl Environment {
             let id = self.functions.lookup(name)?;
             match self.functions.get(id).implementation {
                 Implementation::Strict(_) | Implementation::Host(_) => return None,
+                Implementation::Lazy(_) if OVERLOADABLE_LAZY.contains(&name) => return None,
                 _ => (
                     ErrorId::new("GENRCPSR", 16),
                     format!("The system function '{name}' cannot be overloaded."),
