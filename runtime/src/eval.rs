@@ -448,6 +448,18 @@ impl Environment {
         }
     }
 
+    /// `(undeffunction name)`: whether the deffunction `name` (as written in the current
+    /// module) exists, and if so whether it could be removed (not while it runs).
+    pub fn undefine_deffunction(&mut self, name: &str) -> Option<bool> {
+        let key = self.visible_deffunction(name)?.into_owned();
+        let running = format!(" in deffunction '{}'", bare_name_of(&key));
+        if self.unbound_context.contains(&running) {
+            return Some(false);
+        }
+        self.deffunctions.remove(&key);
+        Some(true)
+    }
+
     /// A watch trace line: `head`, the evaluation depth and the arguments (`ED:1 (a "b")`).
     pub(crate) fn trace_call(&mut self, head: &str, args: &[Value]) {
         let mut line = format!("{head}ED:{} (", self.eval_depth);
@@ -798,6 +810,10 @@ impl Environment {
 
 /// CLIPS's `[ARGACCES1]` wording for `count` arguments: "expected exactly 2 arguments",
 /// "expected at least 1 argument", "expected no more than 3 arguments".
+fn bare_name_of(key: &str) -> &str {
+    key.rsplit("::").next().unwrap_or(key)
+}
+
 /// Argument expressions standing for `values`: variables of `frame` that no source can
 /// name (`(arg0)`, ...), for a lazily evaluated builtin called with values.
 fn values_as_args(values: Vec<Value>, frame: &mut Frame, span: clipsx_lang::Span) -> Vec<Expr> {

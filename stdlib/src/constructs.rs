@@ -1,4 +1,4 @@
-//! Construct commands: `ppdeftemplate`, `ppdefrule`, `ppdeffacts`, `ppdeffunction`,
+//! Construct commands (and `undeffunction`): `ppdeftemplate`, `ppdefrule`, `ppdeffacts`, `ppdeffunction`,
 //! `ppdefglobal`, `ppdefmodule`, `ppdefgeneric`: each prints the construct's text as it was
 //! read (CLIPS's canonical layout).
 
@@ -18,6 +18,12 @@ pub fn install(r: &mut Registry) {
         Arity::exactly(1),
         ArgTypes::all(Types::SYMBOL),
         undefrule,
+    );
+    r.strict_typed(
+        "undeffunction",
+        Arity::exactly(1),
+        ArgTypes::all(Types::SYMBOL),
+        undeffunction,
     );
     r.strict_typed(
         "refresh",
@@ -302,6 +308,30 @@ fn undefrule(env: &mut Environment, args: &Args) -> Eval {
     }
     if !env.undefine_rule(&name) {
         return Err(not_found(env, "defrule", &name));
+    }
+    Ok(Value::Void)
+}
+
+/// `(undeffunction <name> | *)`: a running deffunction is reported and kept, and
+/// evaluation goes on, as in CLIPS.
+fn undeffunction(env: &mut Environment, args: &Args) -> Eval {
+    let name = args.get(0).lexeme().unwrap_or("").to_string();
+    let names = if name == "*" {
+        names_in(env, "deffunction", env.modules().current)
+    } else {
+        vec![name]
+    };
+    for name in names {
+        match env.undefine_deffunction(&name) {
+            Some(true) => {}
+            Some(false) => {
+                let _ = env.error(
+                    ErrorId::new("PRNTUTIL", 4),
+                    format!("Unable to delete deffunction '{name}'."),
+                );
+            }
+            None => return Err(not_found(env, "deffunction", &name)),
+        }
     }
     Ok(Value::Void)
 }
