@@ -171,10 +171,15 @@ impl Environment {
         }
     }
 
-    /// Whether `expr` calls a deffunction or a generic function (or a method).
+    /// Whether `expr`, failing, still has FALSE for its value at the console: a call of a
+    /// deffunction, a generic function or a method, or a variable.
     fn is_procedure_call(&self, expr: &clipsx_lang::ast::Expr) -> bool {
-        let clipsx_lang::ast::ExprKind::Call(call) = &expr.kind else {
-            return false;
+        use clipsx_lang::ast::ExprKind;
+        let call = match &expr.kind {
+            // An unbound variable typed at the prompt answers FALSE too.
+            ExprKind::Variable(_) | ExprKind::MultiVariable(_) => return true,
+            ExprKind::Call(call) => call,
+            _ => return false,
         };
         let name = call.name.text.as_str();
         let dispatches = [
