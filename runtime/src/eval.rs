@@ -449,11 +449,12 @@ impl Environment {
     }
 
     /// `(undeffunction name)`: whether the deffunction `name` (as written in the current
-    /// module) exists, and if so whether it could be removed (not while it runs).
+    /// module) exists, and if so whether it could be removed (not while it runs, nor while
+    /// another construct calls it).
     pub fn undefine_deffunction(&mut self, name: &str) -> Option<bool> {
         let key = self.visible_deffunction(name)?.into_owned();
         let running = format!(" in deffunction '{}'", bare_name_of(&key));
-        if self.unbound_context.contains(&running) {
+        if self.unbound_context.contains(&running) || self.procedure_referenced(&key) {
             return Some(false);
         }
         self.deffunctions.remove(&key);

@@ -18,6 +18,7 @@ pub mod interrupt;
 pub mod load;
 pub mod modules;
 pub mod random;
+pub mod references;
 pub mod rete;
 pub mod router;
 pub mod settings;

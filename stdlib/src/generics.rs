@@ -211,8 +211,9 @@ fn undefgeneric(env: &mut Environment, args: &Args) -> Eval {
         return Ok(Value::Void);
     }
     match key_of(env, &name) {
-        Some(key) if env.generic_busy(&key) => {
-            // Reported, but evaluation goes on, as in CLIPS.
+        Some(key) if env.generic_busy(&key) || env.procedure_referenced(&key) => {
+            // Running or used by another construct: reported, and evaluation goes on, as
+            // in CLIPS.
             let _ = env.error(
                 ErrorId::new("PRNTUTIL", 4),
                 format!("Unable to delete defgeneric '{name}'."),
