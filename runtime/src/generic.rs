@@ -512,6 +512,17 @@ impl Environment {
                     .without_newline(),
                 );
             }
+            let running = format!(" in deffunction '{name}'");
+            if self.deffunctions.get(&key).is_some() && self.unbound_context.contains(&running) {
+                return Some(
+                    Diagnostic::error(
+                        Some(ErrorId::new("DFFNXPSR", 4)),
+                        format!("Deffunction '{name}' may not be redefined while it is executing."),
+                        Span::default(),
+                    )
+                    .without_newline(),
+                );
+            }
             if self.generics.get(&key).is_none() {
                 return None;
             }
