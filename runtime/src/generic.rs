@@ -12,52 +12,12 @@
 
 use crate::env::Environment;
 use crate::eval::{Eval, Frame, Unwind, MAX_CALL_DEPTH};
-use crate::function::{Builtin, Implementation, Types};
+use crate::function::{Builtin, Types};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::{Defgeneric, Defmethod, Expr, MethodParam, QualifiedName};
 use clipsx_lang::classes::{is_a, is_subclass};
-use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
-use clipsx_lang::Span;
+use clipsx_lang::diagnostic::ErrorId;
 use std::sync::Arc;
-
-/// The construct keywords, which no deffunction or generic function may be named.
-const CONSTRUCTS: &[&str] = &[
-    "defmodule",
-    "defrule",
-    "deffacts",
-    "deftemplate",
-    "defglobal",
-    "deffunction",
-    "defgeneric",
-    "defmethod",
-    "defclass",
-    "defmessage-handler",
-    "definstances",
-];
-
-/// System functions CLIPS does not let methods overload beyond those that parse their own
-/// arguments (which clipsx knows by their implementation): the method-calling functions,
-/// `expand$`, and COOL's, which clipsx does not have yet.
-const NOT_OVERLOADABLE: &[&str] = &[
-    "call-next-method",
-    "next-methodp",
-    "expand$",
-    "call-next-handler",
-    "next-handlerp",
-    "override-next-handler",
-    "any-instancep",
-    "find-instance",
-    "find-all-instances",
-    "do-for-instance",
-    "do-for-all-instances",
-    "delayed-do-for-all-instances",
-    "make-instance",
-    "initialize-instance",
-];
-
-/// Builtins that clipsx evaluates lazily but CLIPS lets methods overload (their implicit
-/// method gets its arguments as values).
-const OVERLOADABLE_LAZY: &[&str] = &["and", "or", "printout", "print", "println"];
 
 /// A parameter's query.
 #[derive(Clone, Debug)]
@@ -143,7 +103,7 @@ enum Precedence {
 }
 
 /// Where a new method goes among `methods`.
-enum Placement {
+pub(crate) enum Placement {
     /// It has the same restrictions as the method at this position.
     Same(usize),
     Insert(usize),
@@ -215,7 +175,7 @@ fn compare(new: &[Restriction], wildcard: bool, old: &Method) -> Precedence {
     }
 }
 
-fn placement(methods: &[Arc<Method>], new: &[Restriction], wildcard: bool) -> Placement {
+pub(crate) fn placement(methods: &[Arc<Method>], new: &[Restriction], wildcard: bool) -> Placement {
     for (i, m) in methods.iter().enumerate() {
         match compare(new, wildcard, m) {
             Precedence::Identical => return Placement::Same(i),
@@ -293,7 +253,7 @@ fn classes_of(types: Types) -> Vec<String> {
 
 /// The implicit method of a generic that overloads `builtin`: its arity and argument
 /// types as restrictions.
-fn implicit_method(builtin: &Builtin) -> Method {
+pub(crate) fn implicit_method(builtin: &Builtin) -> Method {
     let min = builtin.arity.min;
     let mut restrictions: Vec<Restriction> = (0..min)
         .map(|i| Restriction {
@@ -336,7 +296,10 @@ fn shape_of(expr: &Expr) -> String {
     out
 }
 
-fn restrictions_of(params: &[MethodParam], rest: Option<&MethodParam>) -> Vec<Restriction> {
+pub(crate) fn restrictions_of(
+    params: &[MethodParam],
+    rest: Option<&MethodParam>,
+) -> Vec<Restriction> {
     params
         .iter()
         .chain(rest)
@@ -379,7 +342,7 @@ pub fn describe_method(name: &str, method: &Method) -> String {
     text
 }
 
-fn bare(key: &str) -> &str {
+pub(crate) fn bare(key: &str) -> &str {
     key.rsplit("::").next().unwrap_or(key)
 }
 
@@ -470,155 +433,6 @@ impl Environment {
                 methods.list.insert(at, Arc::new(method));
             }
         }
-    }
-
-    /// The error CLIPS gives for a deffunction, defgeneric or defmethod of this name.
-    /// `[CSTRCPSR3]`: defining the generic `name` in the current module while another
-    /// module's generic of that name is imported. (Generics only, so far.)
-    pub(crate) fn import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
-        if keyword != "defgeneric" {
-            return None;
-        }
-        let key = self.modules.key(self.modules.current, name);
-        let visible = self.visible_generic(name)?;
-        if *visible == *key {
-            return None;
-        }
-        Some(Diagnostic::error(
-            Some(ErrorId::new("CSTRCPSR", 3)),
-            format!("Cannot define {keyword} '{name}' because of an import/export conflict."),
-            Span::default(),
-        ))
-    }
-
-    pub(crate) fn procedure_name_error(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
-        let key = self.modules.key(self.modules.current, name);
-        if CONSTRUCTS.contains(&name) {
-            let (id, what) = match keyword {
-                "deffunction" => (ErrorId::new("DFFNXPSR", 1), "Deffunctions"),
-                _ => (ErrorId::new("GENRCPSR", 3), "Defgenerics"),
-            };
-            let message = format!("{what} are not allowed to replace constructs.");
-            return Some(Diagnostic::error(Some(id), message, Span::default()).without_newline());
-        }
-        let (id, message) = if keyword == "deffunction" {
-            if self.functions.lookup(name).is_some() {
-                return Some(
-                    Diagnostic::error(
-                        Some(ErrorId::new("DFFNXPSR", 2)),
-                        "Deffunctions are not allowed to replace external functions.",
-                        Span::default(),
-                    )
-                    .without_newline(),
-                );
-            }
-            let running = format!(" in deffunction '{name}'");
-            if self.deffunctions.get(&key).is_some() && self.unbound_context.contains(&running) {
-                return Some(
-                    Diagnostic::error(
-                        Some(ErrorId::new("DFFNXPSR", 4)),
-                        format!("Deffunction '{name}' may not be redefined while it is executing."),
-                        Span::default(),
-                    )
-                    .without_newline(),
-                );
-            }
-            if self.generics.get(&key).is_none() {
-                return None;
-            }
-            (
-                ErrorId::new("DFFNXPSR", 3),
-                "Deffunctions are not allowed to replace generic functions.".to_string(),
-            )
-        } else if self.generic_busy(&key) {
-            (
-                ErrorId::new("GENRCFUN", 1),
-                format!(
-                    "Defgeneric '{name}' cannot be modified while one of its methods is executing."
-                ),
-            )
-        } else if self.deffunctions.get(&key).is_some() {
-            (
-                ErrorId::new("GENRCPSR", 5),
-                "Defgenerics are not allowed to replace deffunctions.".to_string(),
-            )
-        } else if NOT_OVERLOADABLE.contains(&name) {
-            (
-                ErrorId::new("GENRCPSR", 16),
-                format!("The system function '{name}' cannot be overloaded."),
-            )
-        } else {
-            let id = self.functions.lookup(name)?;
-            match self.functions.get(id).implementation {
-                Implementation::Strict(_) | Implementation::Host(_) => return None,
-                Implementation::Lazy(_) if OVERLOADABLE_LAZY.contains(&name) => return None,
-                _ => (
-                    ErrorId::new("GENRCPSR", 16),
-                    format!("The system function '{name}' cannot be overloaded."),
-                ),
-            }
-        };
-        Some(Diagnostic::error(Some(id), message, Span::default()).without_newline())
-    }
-
-    /// The error CLIPS gives when a method with this index and these parameters cannot be
-    /// added to the generic `name`.
-    pub(crate) fn method_error(
-        &self,
-        name: &str,
-        index: Option<i64>,
-        params: &[MethodParam],
-        rest: Option<&MethodParam>,
-    ) -> Option<Diagnostic> {
-        let key = self.modules.key(self.modules.current, name);
-        let implicit;
-        let list: &[Arc<Method>] = match self.methods.get(key.as_ref()) {
-            Some(m) => &m.list,
-            None => {
-                implicit = self
-                    .functions
-                    .lookup(name)
-                    .map(|id| {
-                        let mut m = implicit_method(self.functions.get(id));
-                        m.index = 1;
-                        vec![Arc::new(m)]
-                    })
-                    .unwrap_or_default();
-                &implicit
-            }
-        };
-        let restrictions = restrictions_of(params, rest);
-        let system = |i: u32| format!("Cannot replace the implicit system method #{i}.");
-        let (id, message) = match placement(list, &restrictions, rest.is_some()) {
-            Placement::Same(at) => {
-                let old = &list[at];
-                if old.system {
-                    (17, system(old.index))
-                } else if index.is_some_and(|i| i as u32 != old.index) {
-                    (
-                        2,
-                        format!(
-                            "New method #{} would be indistinguishable from method #{}.",
-                            index.unwrap_or(0),
-                            old.index
-                        ),
-                    )
-                } else {
-                    return None;
-                }
-            }
-            Placement::Insert(_) => {
-                let i = index? as u32;
-                if !list.iter().any(|m| m.index == i && m.system) {
-                    return None;
-                }
-                (17, system(i))
-            }
-        };
-        Some(
-            Diagnostic::error(Some(ErrorId::new("GENRCPSR", id)), message, Span::default())
-                .without_newline(),
-        )
     }
 
     /// Whether `method` applies to `args`: arity, classes, then queries (evaluated with the

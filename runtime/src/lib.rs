@@ -14,6 +14,7 @@ pub mod files;
 mod focus;
 pub mod function;
 pub mod generic;
+mod generic_checks;
 pub mod interrupt;
 pub mod load;
 pub mod modules;

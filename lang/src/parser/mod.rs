@@ -19,6 +19,7 @@ mod construct;
 mod errors;
 mod expr;
 mod lhs;
+mod method;
 mod scope;
 mod slot_check;
 mod special;
