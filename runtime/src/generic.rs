@@ -70,6 +70,8 @@ impl Method {
 pub struct Methods {
     pub list: Vec<Arc<Method>>,
     next_index: u32,
+    /// What `watch generic-functions` / `watch methods` trace.
+    pub traces: crate::generic_watch::Traces,
 }
 
 impl Default for Methods {
@@ -77,6 +79,7 @@ impl Default for Methods {
         Methods {
             list: Vec::new(),
             next_index: 1,
+            traces: Default::default(),
         }
     }
 }
@@ -369,10 +372,14 @@ impl Environment {
         };
         self.generics.define(key, generic, pretty);
         let mut methods = Methods::default();
+        methods.traces.generic = self.watch.generic_functions;
         if let Some(id) = self.functions.lookup(bare(key)) {
             let mut method = implicit_method(self.functions.get(id));
             method.index = methods.next_index;
             methods.next_index += 1;
+            if self.watch.methods {
+                methods.traces.methods.insert(method.index);
+            }
             methods.list.push(Arc::new(method));
         }
         self.methods.insert(key.to_string(), methods);
@@ -395,6 +402,7 @@ impl Environment {
             .map(|p| p.name.text.clone())
             .collect();
         let wildcard = m.rest.is_some();
+        let watched = self.watch.methods;
         let methods = self.methods.entry(key).or_default();
         let mut method = Method {
             index: 0,
@@ -430,6 +438,9 @@ impl Environment {
                         methods.next_index - 1
                     }
                 };
+                if watched {
+                    methods.traces.methods.insert(method.index);
+                }
                 methods.list.insert(at, Arc::new(method));
             }
         }
@@ -581,7 +592,7 @@ impl Environment {
     /// `(watch generic-functions)`.
     fn run_dispatched(&mut self, key: &str, method: &Method, args: Vec<Value>) -> Eval {
         self.eval_depth += 1;
-        let traced = self.watch.generic_functions.then(|| args.clone());
+        let traced = self.generic_traced(key).then(|| args.clone());
         if let Some(args) = &traced {
             self.trace_call(&format!("GNC >> {}  ", bare(key)), args);
         }
@@ -608,7 +619,7 @@ impl Environment {
             method: method.index,
             args: args.clone(),
         });
-        let traced = self.watch.methods.then(|| {
+        let traced = self.method_traced(key, method.index).then(|| {
             let index = if method.system {
                 format!("SYS{}", method.index)
             } else {

@@ -15,6 +15,7 @@ mod focus;
 pub mod function;
 pub mod generic;
 mod generic_checks;
+pub mod generic_watch;
 pub mod interrupt;
 pub mod load;
 pub mod modules;

@@ -73,13 +73,21 @@ pub fn install(r: &mut Registry) {
     r.strict_typed(
         "watch",
         Arity::at_least(1),
-        ArgTypes::all(Types::SYMBOL),
+        // The item, then construct names (and, for methods, method indices).
+        ArgTypes {
+            default: Types::SYMBOL.or(Types::INTEGER),
+            each: &[Types::SYMBOL],
+        },
         |e, a| watch(e, a, true),
     );
     r.strict_typed(
         "unwatch",
         Arity::at_least(1),
-        ArgTypes::all(Types::SYMBOL),
+        // The item, then construct names (and, for methods, method indices).
+        ArgTypes {
+            default: Types::SYMBOL.or(Types::INTEGER),
+            each: &[Types::SYMBOL],
+        },
         |e, a| watch(e, a, false),
     );
 }
@@ -290,6 +298,20 @@ fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
 
 /// `(watch <item>+)` / `(unwatch <item>+)`.
 fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
+    let first = args.values.first().and_then(Value::lexeme).unwrap_or("");
+    if matches!(first, "generic-functions" | "methods") {
+        let methods = first == "methods";
+        if args.values.len() == 1 {
+            env.watch_all_generics(methods, on);
+        } else if let Err(bad) = env.watch_generics_named(methods, on, &args.values[1..]) {
+            let message = format!(
+                "Function '{}' expected argument #{} to be of type {}.",
+                args.function, bad.position, bad.expected
+            );
+            return Err(env.error(ErrorId::new("ARGACCES", 2), message));
+        }
+        return Ok(Value::Void);
+    }
     for (i, value) in args.values.iter().enumerate() {
         let item = value.lexeme().unwrap_or("");
         let w = env.watch_mut();
@@ -302,8 +324,8 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
             "compilations" => w.compilations = on,
             "statistics" => w.statistics = on,
             "focus" => w.focus = on,
-            "generic-functions" => w.generic_functions = on,
-            "methods" => w.methods = on,
+            "generic-functions" => env.watch_all_generics(false, on),
+            "methods" => env.watch_all_generics(true, on),
             "all" => {
                 *w = clipsx_runtime::env::Watch {
                     facts: on,
@@ -316,7 +338,9 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
                     focus: on,
                     generic_functions: on,
                     methods: on,
-                }
+                };
+                env.watch_all_generics(false, on);
+                env.watch_all_generics(true, on);
             }
             _ => {
                 let function = args.function;

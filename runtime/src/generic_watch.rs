@@ -1,0 +1,121 @@
+//! `(watch generic-functions [<generic>...])` and `(watch methods [<generic> [<index>...]])`:
+//! which generics and methods are traced. As in CLIPS each generic and method has its own
+//! flag; the item without names sets every flag and the default that new ones get.
+
+use crate::env::Environment;
+use crate::value::Value;
+use std::collections::HashSet;
+
+/// The trace flags of one generic function and its methods.
+#[derive(Debug, Default)]
+pub struct Traces {
+    pub generic: bool,
+    pub methods: HashSet<u32>,
+}
+
+/// Why a watch argument was refused: the argument's position and what it should be.
+pub struct BadWatchArgument {
+    pub position: usize,
+    pub expected: &'static str,
+}
+
+impl Environment {
+    /// Whether calls of the generic `key` are traced.
+    pub(crate) fn generic_traced(&self, key: &str) -> bool {
+        self.methods.get(key).is_some_and(|m| m.traces.generic)
+    }
+
+    /// Whether the method `index` of the generic `key` is traced.
+    pub(crate) fn method_traced(&self, key: &str, index: u32) -> bool {
+        self.methods
+            .get(key)
+            .is_some_and(|m| m.traces.methods.contains(&index))
+    }
+
+    /// Every generic (`methods` false) or method (`methods` true) traced or not, and the
+    /// default for those defined later: the item without names.
+    pub fn watch_all_generics(&mut self, methods: bool, on: bool) {
+        if methods {
+            self.watch.methods = on;
+        } else {
+            self.watch.generic_functions = on;
+        }
+        for m in self.methods.values_mut() {
+            if methods {
+                m.traces.methods = if on {
+                    m.list.iter().map(|x| x.index).collect()
+                } else {
+                    HashSet::new()
+                };
+            } else {
+                m.traces.generic = on;
+            }
+        }
+    }
+
+    /// The item with names: `args` are what follows the item (positions count from the
+    /// item's own, 1). generic-functions takes generic names; methods takes one generic
+    /// name and optionally method indices.
+    pub fn watch_generics_named(
+        &mut self,
+        methods: bool,
+        on: bool,
+        args: &[Value],
+    ) -> Result<(), BadWatchArgument> {
+        let key_of = |env: &Environment, v: &Value| {
+            v.lexeme()
+                .and_then(|n| env.visible_generic(n))
+                .map(|k| k.into_owned())
+        };
+        if !methods {
+            let mut keys = Vec::new();
+            for (i, v) in args.iter().enumerate() {
+                let key = key_of(self, v).ok_or(BadWatchArgument {
+                    position: i + 2,
+                    expected: "defgeneric",
+                })?;
+                keys.push(key);
+            }
+            for key in keys {
+                if let Some(m) = self.methods.get_mut(&key) {
+                    m.traces.generic = on;
+                }
+            }
+            return Ok(());
+        }
+        let Some(key) = args.first().and_then(|v| key_of(self, v)) else {
+            return Err(BadWatchArgument {
+                position: 2,
+                expected: "defgeneric",
+            });
+        };
+        let Some(m) = self.methods.get_mut(&key) else {
+            return Ok(());
+        };
+        let mut indices = Vec::new();
+        for (i, v) in args.iter().enumerate().skip(1) {
+            match v {
+                Value::Integer(n) if m.list.iter().any(|x| i64::from(x.index) == *n) => {
+                    indices.push(*n as u32)
+                }
+                _ => {
+                    return Err(BadWatchArgument {
+                        position: i + 2,
+                        expected: "'method index'",
+                    })
+                }
+            }
+        }
+        if args.len() == 1 {
+            indices = m.list.iter().map(|x| x.index).collect();
+        }
+        for i in indices {
+            if on {
+                m.traces.methods.insert(i);
+            } else {
+                m.traces.methods.remove(&i);
+            }
+        }
+        Ok(())
+    }
+}
