@@ -734,11 +734,14 @@ impl Environment {
         match index {
             None => {
                 methods.list.retain(|m| m.system);
+                let kept: Vec<u32> = methods.list.iter().map(|m| m.index).collect();
+                methods.traces.methods.retain(|i| kept.contains(i));
                 true
             }
             Some(i) => match methods.list.iter().position(|m| m.index == i) {
                 Some(at) if !methods.list[at].system => {
                     methods.list.remove(at);
+                    methods.traces.methods.remove(&i);
                     true
                 }
                 _ => false,
