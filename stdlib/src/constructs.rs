@@ -181,7 +181,7 @@ fn keys(env: &Environment, kind: &str) -> Vec<String> {
 }
 
 /// The keys of the constructs of one kind in `module`, in definition order.
-fn keys_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
+pub(crate) fn keys_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
     let modules = env.modules();
     keys(env, kind)
         .into_iter()

@@ -27,6 +27,7 @@ mod settings;
 mod string;
 mod templates;
 mod trig;
+mod watch_items;
 
 use clipsx_runtime::Environment;
 
@@ -52,6 +53,7 @@ pub fn install(env: &mut Environment) {
     console::install(registry);
     constructs::install(registry);
     generics::install(registry);
+    watch_items::install(registry);
     modules::install(registry);
     library::install(registry);
 }
