@@ -159,10 +159,26 @@ fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
             } else {
                 format!("{text}\n")
             };
-            env.write("stdout", &text);
-            Ok(Value::Void)
+            pretty_output(env, args, 1, text)
         }
         None => Err(not_found(env, kind, &name)),
+    }
+}
+
+/// Where a `ppdef*` command's text goes: its optional logical name argument `i` (the console
+/// without one); for `nil`, the text is the command's value instead, as in CLIPS.
+pub(crate) fn pretty_output(env: &mut Environment, args: &Args, i: usize, text: String) -> Eval {
+    if args.values.len() <= i {
+        env.write("stdout", &text);
+        return Ok(Value::Void);
+    }
+    match crate::io::output_name(env, args, i)? {
+        Some(None) => Ok(Value::string(&text)),
+        Some(Some(router)) => {
+            env.write(&router, &text);
+            Ok(Value::Void)
+        }
+        None => Ok(Value::boolean(false)),
     }
 }
 

@@ -57,13 +57,30 @@ pub fn install(r: &mut Registry) {
     );
     r.strict_typed(
         "ppdefmethod",
-        Arity::exactly(2),
+        Arity::between(2, 3),
         ArgTypes {
             default: Types::ANY,
             each: &[NAME, Types::INTEGER],
         },
         ppdefmethod,
     );
+    r.strict_typed(
+        "get-method-restrictions",
+        Arity::exactly(2),
+        ArgTypes {
+            default: Types::ANY,
+            each: &[NAME, Types::INTEGER],
+        },
+        get_method_restrictions,
+    )
+    .doc("a method's restrictions: counts, offsets, then each parameter's query flag and classes");
+    r.strict_typed(
+        "defgeneric-module",
+        Arity::exactly(1),
+        ArgTypes::all(NAME),
+        defgeneric_module,
+    )
+    .doc("the module a generic function is defined in");
     r.strict_typed(
         "get-defmethod-list",
         Arity::between(0, 1),
@@ -297,8 +314,65 @@ fn ppdefmethod(env: &mut Environment, args: &Args) -> Eval {
         .and_then(|m| m.by_index(index))
         .map(|m| m.pretty.clone())
         .unwrap_or_default();
-    env.write("stdout", &pretty);
-    Ok(Value::Void)
+    crate::constructs::pretty_output(env, args, 2, pretty)
+}
+
+/// `(get-method-restrictions <generic> <index>)`: as CLIPS lays it out, the minimum and
+/// maximum argument counts (-1: no maximum), the number of restrictions, the 1-based position
+/// of each restriction's description, then each description: TRUE if it has a query, the
+/// number of classes, the classes.
+fn get_method_restrictions(env: &mut Environment, args: &Args) -> Eval {
+    let name = name_arg(args, 0);
+    let Some(key) = key_of(env, &name) else {
+        return Err(no_generic(env, &name, args.function, true));
+    };
+    let Some(index) = method_index(env, &key, args, 1) else {
+        let n = match args.get(1) {
+            Value::Integer(n) => *n,
+            _ => 0,
+        };
+        return Err(no_method(env, &name, n, args.function));
+    };
+    let Some(method) = env
+        .generic_methods(&key)
+        .and_then(|m| m.by_index(index))
+        .cloned()
+    else {
+        return Ok(Value::boolean(false));
+    };
+    let count = method.restrictions.len();
+    let required = count - usize::from(method.wildcard);
+    let max = if method.wildcard { -1 } else { count as i64 };
+    let mut head = vec![
+        Value::Integer(required as i64),
+        Value::Integer(max),
+        Value::Integer(count as i64),
+    ];
+    let mut body = Vec::new();
+    let mut at = 3 + count as i64 + 1;
+    for r in &method.restrictions {
+        head.push(Value::Integer(at));
+        body.push(Value::boolean(r.query.is_some()));
+        body.push(Value::Integer(r.classes.len() as i64));
+        body.extend(r.classes.iter().map(|c| Value::symbol(c)));
+        at += 2 + r.classes.len() as i64;
+    }
+    head.extend(body);
+    Ok(Value::Multifield(Multifield::new(head)))
+}
+
+/// `(defgeneric-module <generic>)`.
+fn defgeneric_module(env: &mut Environment, args: &Args) -> Eval {
+    let name = name_arg(args, 0);
+    let Some(key) = key_of(env, &name) else {
+        return Err(env.error(
+            ErrorId::new("PRNTUTIL", 1),
+            format!("Unable to find defgeneric '{name}'."),
+        ));
+    };
+    let modules = env.modules();
+    let module = modules.name(modules.module_of_key(&key)).to_string();
+    Ok(Value::symbol(&module))
 }
 
 fn get_defmethod_list(env: &mut Environment, args: &Args) -> Eval {
