@@ -189,6 +189,8 @@ pub struct Environment {
     /// (` in deffunction 'f'`, empty in a rule's actions); at the top level it is
     /// `[EVALUATN1]` instead.
     pub(crate) unbound_context: Vec<String>,
+    /// A `(reset)` is under way.
+    pub(crate) resetting: bool,
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
@@ -233,6 +235,7 @@ impl Environment {
             query_failed: false,
             eval_depth: 0,
             unbound_context: Vec::new(),
+            resetting: false,
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
             batch_depth: 0,

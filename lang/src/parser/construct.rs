@@ -250,6 +250,10 @@ impl<'s> Parser<'s> {
                     match tok.kind {
                         TokenKind::RParen => break,
                         TokenKind::LParen => fields.push(self.call_after_lparen(tok, env)?),
+                        _ if self.is_value_call(self.pos - 1) => {
+                            let open = self.next_token();
+                            fields.push(self.call_after_lparen(open, env)?);
+                        }
                         kind if kind.is_constant() || kind.is_variable() => {
                             fields.push(self.atom(tok)?)
                         }
@@ -270,6 +274,18 @@ impl<'s> Parser<'s> {
             }),
             span,
         })
+    }
+
+    /// `=(...)` in a fact: the call's value is the field (`=` written right before `(`).
+    /// `i` is the position of the `=` token.
+    fn is_value_call(&self, i: usize) -> bool {
+        let (Some(eq), Some(open)) = (self.tokens.get(i), self.tokens.get(i + 1)) else {
+            return false;
+        };
+        eq.kind == TokenKind::Symbol
+            && self.text(*eq) == "="
+            && open.kind == TokenKind::LParen
+            && open.span.start == eq.span.end
     }
 
     /// The slots of a fact of a known template; each slot is kept as a call-shaped
@@ -324,6 +340,16 @@ impl<'s> Parser<'s> {
             let mut values = Vec::new();
             let close = loop {
                 self.pp.save(" ");
+                if self.is_value_call(self.pos) {
+                    self.next_token();
+                    let open = self.next_token();
+                    let value = self.call_after_lparen(open, env)?;
+                    if !shape.multi && !values.is_empty() {
+                        return Err(single_error(value.span));
+                    }
+                    values.push(value);
+                    continue;
+                }
                 match self.argument(env)? {
                     Some(value) => {
                         if !shape.multi && !values.is_empty() {

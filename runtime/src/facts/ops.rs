@@ -224,6 +224,17 @@ impl Environment {
     /// `set-reset-globals` is off), the deffacts
     /// asserted again in definition order; fact indices start at 1 again.
     pub fn reset(&mut self) {
+        // A (reset) evaluated during the reset (in a deffacts or global expression) does
+        // nothing, as in CLIPS, instead of starting over without end.
+        if self.resetting {
+            return;
+        }
+        self.resetting = true;
+        self.reset_now();
+        self.resetting = false;
+    }
+
+    fn reset_now(&mut self) {
         self.restart_focus();
         self.unprime_roots();
         let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();

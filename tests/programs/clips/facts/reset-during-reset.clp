@@ -1,0 +1,10 @@
+; a (reset) evaluated while (reset) runs does nothing (it used to start the reset over without end).
+(deffacts first (fact1 =(reset)))
+(reset)
+(facts)
+(defglobal ?*r* = (reset))
+(reset)
+(facts)
+(deffacts second (fact2 =(create$ a b)))
+(reset)
+(facts)

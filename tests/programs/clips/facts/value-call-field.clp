@@ -1,0 +1,11 @@
+; =(...) in a fact: the value of the call is the field, in assert, rule actions and deffacts.
+(deftemplate bar (slot a) (multislot b))
+(assert (bar (a g) (b =(create$ h i) j)))
+(assert (bar (a =(sym-cat x y))))
+(facts)
+(defrule r => (assert (rel2 =(+ 1 1))))
+(ppdefrule r)
+(deffacts d (rel3 =(+ 5 5)))
+(ppdeffacts d)
+(assert (rel =(+ 1 2) x =(create$ a b)))
+(facts)
