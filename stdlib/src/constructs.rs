@@ -178,7 +178,8 @@ pub(crate) fn pretty_output(env: &mut Environment, args: &Args, i: usize, text: 
             env.write(&router, &text);
             Ok(Value::Void)
         }
-        None => Ok(Value::boolean(false)),
+        // An unknown logical name is reported (ROUTER1) and the command has no value.
+        None => Ok(Value::Void),
     }
 }
 
