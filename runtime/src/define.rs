@@ -24,6 +24,11 @@ impl Environment {
             }
             ConstructKind::Deffunction(f) => {
                 let key = self.defining_key(&f.name);
+                if self.watch.deffunctions {
+                    self.traced_deffunctions.insert(key.clone());
+                } else {
+                    self.traced_deffunctions.remove(&key);
+                }
                 self.deffunctions.define(&key, f, pretty);
             }
             ConstructKind::Defglobal(g) => {

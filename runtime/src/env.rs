@@ -189,6 +189,8 @@ pub struct Environment {
     /// (` in deffunction 'f'`, empty in a rule's actions); at the top level it is
     /// `[EVALUATN1]` instead.
     pub(crate) unbound_context: Vec<String>,
+    /// The deffunctions `watch deffunctions` traces (their keys).
+    pub(crate) traced_deffunctions: std::collections::HashSet<String>,
     /// A `(reset)` is under way.
     pub(crate) resetting: bool,
     /// The defmodules, the current module and the focus stack.
@@ -236,6 +238,7 @@ impl Environment {
             eval_depth: 0,
             unbound_context: Vec::new(),
             resetting: false,
+            traced_deffunctions: Default::default(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
             batch_depth: 0,

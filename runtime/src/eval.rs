@@ -399,11 +399,11 @@ impl Environment {
                 format!("Deffunction calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
             ));
         }
-        let arguments = if self.watch.deffunctions {
-            values.clone()
-        } else {
-            Vec::new()
-        };
+        let traced = !self.traced_deffunctions.is_empty()
+            && self
+                .deffunction_key(name)
+                .is_some_and(|k| self.traced_deffunctions.contains(k.as_ref()));
+        let arguments = if traced { values.clone() } else { Vec::new() };
         let mut frame = Frame::new();
         let mut values = values.into_iter();
         for param in &def.params {
@@ -423,14 +423,14 @@ impl Environment {
         let bare = name.rsplit("::").next().unwrap_or(name).to_string();
         self.call_depth += 1;
         self.eval_depth += 1;
-        if self.watch.deffunctions {
+        if traced {
             self.trace_call(&format!("DFN >> {bare} "), &arguments);
         }
         self.unbound_context
             .push(format!(" in deffunction '{bare}'"));
         let result = self.eval_actions(&def.body, &mut frame);
         self.unbound_context.pop();
-        if self.watch.deffunctions {
+        if traced {
             self.trace_call(&format!("DFN << {bare} "), &arguments);
         }
         self.eval_depth -= 1;
@@ -458,6 +458,7 @@ impl Environment {
             return Some(false);
         }
         self.deffunctions.remove(&key);
+        self.traced_deffunctions.remove(&key);
         Some(true)
     }
 

@@ -17,6 +17,9 @@ pub struct Traces {
 pub struct BadWatchArgument {
     pub position: usize,
     pub expected: &'static str,
+    /// CLIPS names the function called (`unwatch` too) for the methods item; for construct
+    /// names it always says `watch`.
+    pub names_caller: bool,
 }
 
 impl Environment {
@@ -73,6 +76,7 @@ impl Environment {
                 let key = key_of(self, v).ok_or(BadWatchArgument {
                     position: i + 2,
                     expected: "defgeneric",
+                    names_caller: false,
                 })?;
                 keys.push(key);
             }
@@ -86,7 +90,8 @@ impl Environment {
         let Some(key) = args.first().and_then(|v| key_of(self, v)) else {
             return Err(BadWatchArgument {
                 position: 2,
-                expected: "defgeneric",
+                expected: "'generic function name'",
+                names_caller: true,
             });
         };
         let Some(m) = self.methods.get_mut(&key) else {
@@ -102,6 +107,7 @@ impl Environment {
                     return Err(BadWatchArgument {
                         position: i + 2,
                         expected: "'method index'",
+                        names_caller: true,
                     })
                 }
             }
@@ -117,5 +123,52 @@ impl Environment {
             }
         }
         Ok(())
+    }
+}
+
+impl Environment {
+    /// `(watch deffunctions)` / `(unwatch deffunctions)`: every deffunction, and the default
+    /// for those defined later.
+    pub fn watch_all_deffunctions(&mut self, on: bool) {
+        self.watch.deffunctions = on;
+        self.traced_deffunctions = if on {
+            self.deffunctions.iter().map(|d| d.name.clone()).collect()
+        } else {
+            HashSet::new()
+        };
+    }
+
+    /// `(watch deffunctions <name>...)`: positions of `args` count from the item's, 1.
+    pub fn watch_deffunctions_named(
+        &mut self,
+        on: bool,
+        args: &[Value],
+    ) -> Result<(), BadWatchArgument> {
+        let mut keys = Vec::new();
+        for (i, v) in args.iter().enumerate() {
+            let key = v
+                .lexeme()
+                .and_then(|n| self.visible_deffunction(n))
+                .map(|k| k.into_owned())
+                .ok_or(BadWatchArgument {
+                    position: i + 2,
+                    expected: "deffunction",
+                    names_caller: false,
+                })?;
+            keys.push(key);
+        }
+        for key in keys {
+            if on {
+                self.traced_deffunctions.insert(key);
+            } else {
+                self.traced_deffunctions.remove(&key);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether calls of the deffunction `key` are traced.
+    pub fn deffunction_traced(&self, key: &str) -> bool {
+        self.traced_deffunctions.contains(key)
     }
 }

@@ -299,14 +299,30 @@ fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
 /// `(watch <item>+)` / `(unwatch <item>+)`.
 fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
     let first = args.values.first().and_then(Value::lexeme).unwrap_or("");
-    if matches!(first, "generic-functions" | "methods") {
+    if matches!(first, "generic-functions" | "methods" | "deffunctions") {
         let methods = first == "methods";
-        if args.values.len() == 1 {
-            env.watch_all_generics(methods, on);
-        } else if let Err(bad) = env.watch_generics_named(methods, on, &args.values[1..]) {
+        let named = &args.values[1..];
+        let result = match (first, named.is_empty()) {
+            ("deffunctions", true) => {
+                env.watch_all_deffunctions(on);
+                Ok(())
+            }
+            ("deffunctions", false) => env.watch_deffunctions_named(on, named),
+            (_, true) => {
+                env.watch_all_generics(methods, on);
+                Ok(())
+            }
+            (_, false) => env.watch_generics_named(methods, on, named),
+        };
+        if let Err(bad) = result {
+            let function = if bad.names_caller {
+                args.function
+            } else {
+                "watch"
+            };
             let message = format!(
-                "Function '{}' expected argument #{} to be of type {}.",
-                args.function, bad.position, bad.expected
+                "Function '{function}' expected argument #{} to be of type {}.",
+                bad.position, bad.expected
             );
             return Err(env.error(ErrorId::new("ARGACCES", 2), message));
         }
@@ -320,7 +336,7 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
             "rules" => w.rules = on,
             "activations" => w.activations = on,
             "globals" => w.globals = on,
-            "deffunctions" => w.deffunctions = on,
+            "deffunctions" => env.watch_all_deffunctions(on),
             "compilations" => w.compilations = on,
             "statistics" => w.statistics = on,
             "focus" => w.focus = on,
@@ -341,6 +357,7 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
                 };
                 env.watch_all_generics(false, on);
                 env.watch_all_generics(true, on);
+                env.watch_all_deffunctions(on);
             }
             _ => {
                 let function = args.function;

@@ -1,7 +1,7 @@
 //! `(list-watch-items [<item> [<name>...]])`: every watch item and its state, or one item's
 //! state and, for the items that watch constructs, each construct's flag by module.
-//! clipsx keeps per-construct flags for generic functions and methods only; the others'
-//! constructs show their item's flag, which is what CLIPS shows unless a construct was
+//! clipsx keeps per-construct flags for deffunctions, generic functions and methods only;
+//! the others' constructs show their item's flag, which is what CLIPS shows unless a construct was
 //! watched by name. (As CLIPS does, rules show their activations flag for both items.)
 
 use crate::constructs::keys_in;
@@ -142,6 +142,9 @@ fn list_watch_items(env: &mut Environment, args: &Args) -> Eval {
     let lines_of = |env: &Environment, key: &str| -> Vec<String> {
         if kind == "defgeneric" {
             generic_lines(env, &item, key)
+        } else if kind == "deffunction" {
+            let on = env.deffunction_traced(key);
+            vec![format!("{} = {}", bare_name(key), on_off(on))]
         } else {
             vec![format!("{} = {}", bare_name(key), on_off(flag))]
         }
@@ -161,14 +164,14 @@ fn list_watch_items(env: &mut Environment, args: &Args) -> Eval {
             };
             let Some(key) = key else {
                 let expected = match kind {
-                    "defgeneric" => "generic function name".to_string(),
-                    _ => format!("{kind} name"),
+                    "defgeneric" => "'generic function name'".to_string(),
+                    _ => kind.to_string(),
                 };
                 env.write("stdout", &text);
                 return Err(env.error(
                     ErrorId::new("ARGACCES", 2),
                     format!(
-                        "Function 'list-watch-items' expected argument #{} to be of type '{expected}'.",
+                        "Function 'list-watch-items' expected argument #{} to be of type {expected}.",
                         i + 1
                     ),
                 ));
