@@ -191,6 +191,8 @@ pub struct Environment {
     pub(crate) unbound_context: Vec<String>,
     /// The deffunctions `watch deffunctions` traces (their keys).
     pub(crate) traced_deffunctions: std::collections::HashSet<String>,
+    /// The expression being evaluated is a whole command (`eval_command`).
+    pub(crate) command_atom: bool,
     /// A `(reset)` is under way.
     pub(crate) resetting: bool,
     /// The defmodules, the current module and the focus stack.
@@ -238,6 +240,7 @@ impl Environment {
             eval_depth: 0,
             unbound_context: Vec::new(),
             resetting: false,
+            command_atom: false,
             traced_deffunctions: Default::default(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),

@@ -87,11 +87,14 @@ impl Environment {
                 Some(v) => Ok(v.clone()),
                 None if name.contains(':') => self.member_slot(name, frame),
                 None => {
-                    let sigil = if matches!(expr.kind, ExprKind::MultiVariable(_)) {
-                        "$?"
-                    } else {
-                        "?"
-                    };
+                    // CLIPS names a multifield variable `$?x` only when it is the whole
+                    // command (see `eval_command`); anywhere else it is `?x`.
+                    let sigil =
+                        if self.command_atom && matches!(expr.kind, ExprKind::MultiVariable(_)) {
+                            "$?"
+                        } else {
+                            "?"
+                        };
                     if let Some(context) = self.unbound_context.last() {
                         let message = format!("Variable {sigil}{name} unbound{context}.");
                         return Err(self.error(ErrorId::new("PRCCODE", 5), message));
@@ -337,6 +340,20 @@ impl Environment {
         Ok(())
     }
 
+    /// Evaluates `expr` as a whole command (typed at the prompt, or given to `eval`).
+    pub fn eval_command(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
+        self.command_atom = true;
+        let result = match &expr.kind {
+            ExprKind::MultiVariable(_) => self.eval(expr, frame),
+            _ => {
+                self.command_atom = false;
+                self.eval(expr, frame)
+            }
+        };
+        self.command_atom = false;
+        result
+    }
+
     /// `eval_args` one evaluation level deeper, as CLIPS evaluates the arguments of a
     /// dispatch such as `override-next-method`.
     pub fn eval_args_deeper(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
@@ -381,7 +398,13 @@ impl Environment {
                 }
             }
             let value = match self.eval(arg, frame) {
-                Err(Unwind::Error) if past_unbound && matches!(arg.kind, ExprKind::Variable(_)) => {
+                Err(Unwind::Error)
+                    if past_unbound
+                        && matches!(
+                            arg.kind,
+                            ExprKind::Variable(_) | ExprKind::MultiVariable(_)
+                        ) =>
+                {
                     unbound = true;
                     Value::boolean(false)
                 }

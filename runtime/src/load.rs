@@ -151,7 +151,7 @@ impl Environment {
             Some(Err(diag)) => self.report(&diag),
             Some(Ok(Item::Construct(construct))) => self.define_command(construct, &mut parser),
             Some(Ok(Item::Expr(expr))) => {
-                let result = self.eval(&expr, &mut Frame::new());
+                let result = self.eval_command(&expr, &mut Frame::new());
                 if !print_result {
                     return;
                 }
@@ -235,7 +235,7 @@ impl Environment {
                 None
             }
             Ok(Item::Construct(c)) => self.define(c).ok().map(|_| Value::Void),
-            Ok(Item::Expr(expr)) => match self.eval(&expr, &mut Frame::new()) {
+            Ok(Item::Expr(expr)) => match self.eval_command(&expr, &mut Frame::new()) {
                 Ok(v) | Err(Unwind::Return(v)) => Some(v),
                 Err(_) => None,
             },

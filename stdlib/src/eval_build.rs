@@ -121,7 +121,7 @@ fn eval(env: &mut Environment, args: &Args) -> Eval {
     if !parser.at_end() {
         return Err(extraneous(env, "eval"));
     }
-    match env.eval(&expr, &mut Frame::new()) {
+    match env.eval_command(&expr, &mut Frame::new()) {
         Ok(v) | Err(Unwind::Return(v)) => Ok(v),
         Err(e) => Err(e),
     }

@@ -13,8 +13,9 @@ const INT: Types = Types::INTEGER;
 pub fn install(r: &mut Registry) {
     r.strict("create$", Arity::ANY, create)
         .doc("a multifield of its arguments' fields, multifields spliced in");
-    r.strict_typed("expand$", Arity::exactly(1), ArgTypes::all(MF), |e, _| {
-        // In an argument list the evaluator splices the fields instead of calling this.
+    r.lazy("expand$", Arity::exactly(1), |e, _, _| {
+        // In an argument list the evaluator splices the fields instead of calling this;
+        // anywhere else CLIPS reports it without evaluating the argument.
         let _ = e.error(
             ErrorId::new("MISCFUN", 1),
             "The function 'expand$' must be used in the argument list of a function call.",
