@@ -142,6 +142,17 @@ fn the_console_prints_false_for_a_failing_procedure_call() {
 }
 
 #[test]
+fn the_console_prints_strings_quoted_but_not_escaped() {
+    // CLIPS's PrintAtom writes a string result between quotes, its contents as they are.
+    let program = "(str-cat \"a\" \"\\\"\" \"b\")\n(create$ \"x\" y)\n(exit)\n";
+    let dir = workspace("string-results", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("\n\"a\"b\"\n"), "{stdout}");
+    assert!(stdout.contains("\n(\"x\" y)\n"), "{stdout}");
+}
+
+#[test]
 fn the_console_reads_commands_from_standard_input() {
     let dir = workspace("console", &[]);
     let out = clipsx(

@@ -157,7 +157,8 @@ impl Environment {
                 }
                 match result {
                     Ok(value) if value != Value::Void => {
-                        let text = format!("{}\n", value.print_form());
+                        // Strings in quotes but not escaped: CLIPS's PrintAtom at the console.
+                        let text = format!("{}\n", value.listing_form());
                         self.write("stdout", &text);
                     }
                     // A deffunction or generic function that fails still answers FALSE,
