@@ -2,7 +2,6 @@
 //! `ppdefglobal`, `ppdefmodule`, `ppdefgeneric`: each prints the construct's text as it was
 //! read (CLIPS's canonical layout).
 
-use crate::args::lexeme;
 use crate::modules::{scope, Scope};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
@@ -151,7 +150,11 @@ fn pretty_text(env: &Environment, kind: &str, name: &str) -> Option<String> {
 }
 
 fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
-    let name = lexeme(env, args, 0, "symbol, string, or instance name")?.to_string();
+    // CLIPS takes a symbol only (a string or instance name is a type error).
+    let Value::Symbol(name) = args.get(0) else {
+        return Err(env.type_error(args, 0, "symbol"));
+    };
+    let name = name.to_string();
     match pretty_text(env, kind, &name) {
         Some(text) => {
             let text = if text.ends_with('\n') {

@@ -1,0 +1,13 @@
+; the ppdef* commands take a symbol only.
+(ppdeffunction 1)
+(ppdefgeneric 1)
+(ppdefmethod 1 1)
+(undefgeneric 1)
+(list-defmethods 1)
+(preview-generic 1)
+(ppdefrule 1)
+(defrule r =>)
+(ppdefrule "r")
+(ppdefrule [r])
+(deffunction f () 1)
+(ppdeffunction "f")
