@@ -296,13 +296,14 @@ fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
     Ok(Value::Multifield(Multifield::new(names)))
 }
 
-/// `(watch <item>+)` / `(unwatch <item>+)`.
+/// `(watch <item> [<name>...])` / `(unwatch ...)`: one item, and for the items that watch
+/// constructs, optionally which ones.
 fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
-    let first = args.values.first().and_then(Value::lexeme).unwrap_or("");
-    if matches!(first, "generic-functions" | "methods" | "deffunctions") {
-        let methods = first == "methods";
-        let named = &args.values[1..];
-        let result = match (first, named.is_empty()) {
+    let item = args.values.first().and_then(Value::lexeme).unwrap_or("");
+    let named = &args.values[1..];
+    if matches!(item, "generic-functions" | "methods" | "deffunctions") {
+        let methods = item == "methods";
+        let result = match (item, named.is_empty()) {
             ("deffunctions", true) => {
                 env.watch_all_deffunctions(on);
                 Ok(())
@@ -328,45 +329,70 @@ fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
         }
         return Ok(Value::Void);
     }
-    for (i, value) in args.values.iter().enumerate() {
-        let item = value.lexeme().unwrap_or("");
-        let w = env.watch_mut();
-        match item {
-            "facts" => w.facts = on,
-            "rules" => w.rules = on,
-            "activations" => w.activations = on,
-            "globals" => w.globals = on,
-            "deffunctions" => env.watch_all_deffunctions(on),
-            "compilations" => w.compilations = on,
-            "statistics" => w.statistics = on,
-            "focus" => w.focus = on,
-            "generic-functions" => env.watch_all_generics(false, on),
-            "methods" => env.watch_all_generics(true, on),
-            "all" => {
-                *w = clipsx_runtime::env::Watch {
-                    facts: on,
-                    rules: on,
-                    activations: on,
-                    globals: on,
-                    deffunctions: on,
-                    compilations: on,
-                    statistics: on,
-                    focus: on,
-                    generic_functions: on,
-                    methods: on,
-                };
-                env.watch_all_generics(false, on);
-                env.watch_all_generics(true, on);
-                env.watch_all_deffunctions(on);
-            }
-            _ => {
-                let function = args.function;
+    // The items that watch constructs clipsx traces only as a whole.
+    let construct = match item {
+        "facts" => Some("deftemplate"),
+        "rules" | "activations" => Some("defrule"),
+        "globals" => Some("defglobal"),
+        _ => None,
+    };
+    let known =
+        construct.is_some() || matches!(item, "compilations" | "statistics" | "focus" | "all");
+    if !known {
+        let message = format!(
+            "Function '{}' expected argument #1 to be of type watchable symbol.",
+            args.function
+        );
+        return Err(env.error(ErrorId::new("ARGACCES", 2), message));
+    }
+    if !named.is_empty() {
+        let Some(kind) = construct else {
+            let message = format!("Function '{}' expected exactly 1 argument.", args.function);
+            return Err(env.error(ErrorId::new("ARGACCES", 1), message));
+        };
+        for (i, v) in named.iter().enumerate() {
+            let name = v.lexeme().unwrap_or("");
+            let exists = match kind {
+                "deftemplate" => env.find_template(name).is_some(),
+                "defrule" => env.rule_key(name).is_some(),
+                _ => env.global_key(name).is_some(),
+            };
+            if !exists {
                 let message = format!(
-                    "Function '{function}' expected argument #{} to be a watchable item.",
-                    i + 1
+                    "Function 'watch' expected argument #{} to be of type {kind}.",
+                    i + 2
                 );
                 return Err(env.error(ErrorId::new("ARGACCES", 2), message));
             }
+        }
+        let message = format!("Watching individual {kind}s is not supported yet.");
+        return Err(env.error(ErrorId::CLIPSX_WATCH_NAMED, message));
+    }
+    let w = env.watch_mut();
+    match item {
+        "facts" => w.facts = on,
+        "rules" => w.rules = on,
+        "activations" => w.activations = on,
+        "globals" => w.globals = on,
+        "compilations" => w.compilations = on,
+        "statistics" => w.statistics = on,
+        "focus" => w.focus = on,
+        _ => {
+            *w = clipsx_runtime::env::Watch {
+                facts: on,
+                rules: on,
+                activations: on,
+                globals: on,
+                deffunctions: on,
+                compilations: on,
+                statistics: on,
+                focus: on,
+                generic_functions: on,
+                methods: on,
+            };
+            env.watch_all_generics(false, on);
+            env.watch_all_generics(true, on);
+            env.watch_all_deffunctions(on);
         }
     }
     Ok(Value::Void)

@@ -53,6 +53,9 @@ impl ErrorId {
     pub const CLIPSX_SORT_FUNCTION: ErrorId = ErrorId::new("CLIPSX", 9);
     /// Execution stopped by an interrupt (Ctrl-C, or the host's interrupt handle).
     pub const CLIPSX_INTERRUPTED: ErrorId = ErrorId::new("CLIPSX", 10);
+    /// `(watch facts <template>)` and the like: watching single templates, rules or
+    /// globals (clipsx watches those items as a whole only).
+    pub const CLIPSX_WATCH_NAMED: ErrorId = ErrorId::new("CLIPSX", 11);
 }
 
 impl fmt::Display for ErrorId {
