@@ -406,7 +406,6 @@ impl<'s> Parser<'s> {
             self.pp.save(&form);
             None
         };
-        self.named = Some("defglobal");
         let first = if module.is_some() { None } else { Some(tok) };
         self.defglobal_module = Some(
             module
@@ -442,10 +441,13 @@ impl<'s> Parser<'s> {
         if tok.kind == TokenKind::RParen {
             return done(self, Vec::new());
         }
+        // CLIPS's load progress mark `:` comes with each variable name it reads.
+        self.named = None;
         if tok.kind != TokenKind::GlobalVar {
             self.defglobal_module = None;
             return Err(self.syntax_error("defglobal", tok, "`?*name*`"));
         }
+        self.named = Some("defglobal");
         let name = self.var_name(tok);
         self.pp.save(" ");
         let eq = self.next_token();
