@@ -130,11 +130,11 @@ fn the_console_prints_false_for_a_failing_procedure_call() {
     // As CLIPS's console does (its test suite's gnrcerr and dfnxerr transcripts): a
     // deffunction, generic function or call-next-method that fails, or an unbound variable,
     // still answers FALSE; a builtin's argument error prints nothing more.
-    let program = "(defmethod g ((?x INTEGER)) ?x)\n(g a)\n(deffunction f (?x) (+ ?x 1))\n(f a)\n(call-next-method)\n?unbound\n(if $?a then 1)\n(sqrt a)\n(exit)\n";
+    let program = "(defmethod g ((?x INTEGER)) ?x)\n(g a)\n(deffunction f (?x) (+ ?x 1))\n(f a)\n(call-next-method)\n?unbound\n(sqrt a)\n(exit)\n";
     let dir = workspace("procedure-false", &[("s.clp", program)]);
     let out = clipsx(&["-f", "s.clp"], &dir, "");
     let stdout = text(&out.stdout);
-    assert_eq!(stdout.matches("FALSE\n").count(), 5, "{stdout}");
+    assert_eq!(stdout.matches("FALSE\n").count(), 4, "{stdout}");
     assert!(
         stdout.ends_with("CLIPS> (sqrt a)\nCLIPS> (exit)\n"),
         "{stdout}"

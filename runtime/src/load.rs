@@ -177,17 +177,11 @@ impl Environment {
     fn is_procedure_call(&self, expr: &clipsx_lang::ast::Expr) -> bool {
         use clipsx_lang::ast::ExprKind;
         let call = match &expr.kind {
-            // An unbound variable typed at the prompt answers FALSE too, and so does a
-            // control form that fails (CLIPS's seqop transcript).
-            ExprKind::Variable(_)
-            | ExprKind::MultiVariable(_)
-            | ExprKind::If(_)
-            | ExprKind::While(_)
-            | ExprKind::LoopForCount(_)
-            | ExprKind::Switch(_)
-            | ExprKind::Foreach(_) => return true,
+            // An unbound variable typed at the prompt answers FALSE too. (A failing control
+            // form answers FALSE only when its condition fails, which is not known here.)
+            ExprKind::Variable(_) | ExprKind::MultiVariable(_) => return true,
             // So does a call whose spliced arguments fail its arity check.
-            ExprKind::Call(call) if call.name.text == "progn" || call.expands() => return true,
+            ExprKind::Call(call) if call.expands() => return true,
             ExprKind::Call(call) => call,
             _ => return false,
         };
