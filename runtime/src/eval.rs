@@ -341,16 +341,14 @@ impl Environment {
     }
 
     /// Evaluates `expr` as a whole command (typed at the prompt, or given to `eval`).
+    /// (`eval` from a procedure too: its expression is no part of the procedure, so an unbound
+    /// variable there is `[EVALUATN1]`.)
     pub fn eval_command(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
-        self.command_atom = true;
-        let result = match &expr.kind {
-            ExprKind::MultiVariable(_) => self.eval(expr, frame),
-            _ => {
-                self.command_atom = false;
-                self.eval(expr, frame)
-            }
-        };
+        let procedures = std::mem::take(&mut self.unbound_context);
+        self.command_atom = matches!(expr.kind, ExprKind::MultiVariable(_));
+        let result = self.eval(expr, frame);
         self.command_atom = false;
+        self.unbound_context = procedures;
         result
     }
 
