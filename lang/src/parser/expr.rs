@@ -135,6 +135,9 @@ impl<'s> Parser<'s> {
         self.ctx_return = false;
         self.ctx_break = false;
         if let Some(expr) = special::parse(self, name, start, outer, env)? {
+            if env.sequence_expansion() && sequence_in_special_form(&expr) {
+                return Err(sequence_not_valid(text, expr.span));
+            }
             return Ok(expr);
         }
         let (mut args, close) = self.collect_arguments(env)?;
@@ -168,6 +171,13 @@ impl<'s> Parser<'s> {
         expanded |= args
             .iter()
             .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.is_expansion()));
+        if text == "expand$"
+            && args
+                .iter()
+                .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.name.text == SEQUENCE_EXPANSION))
+        {
+            return Err(sequence_not_valid(text, Span::new(start, close.span.end)));
+        }
         // With expansions the count is known only at run time, where it is checked.
         if !expanded {
             self.check_arity(text, arity, args.len(), Span::new(start, close.span.end))?;
@@ -287,4 +297,34 @@ fn plural_arguments(n: usize) -> String {
     } else {
         format!("{n} arguments")
     }
+}
+
+fn is_sequence(e: &Expr) -> bool {
+    matches!(
+        e.kind,
+        ExprKind::MultiVariable(_) | ExprKind::MultiGlobal(_)
+    )
+}
+
+/// While sequence-operator recognition is on, CLIPS refuses `$?x` as an argument of `if`,
+/// `while`, `progn` and `return` themselves.
+fn sequence_in_special_form(expr: &Expr) -> bool {
+    match &expr.kind {
+        ExprKind::If(i) => is_sequence(&i.condition),
+        ExprKind::While(w) => is_sequence(&w.condition),
+        ExprKind::Call(c) if c.name.text == "progn" || c.name.text == "return" => {
+            c.args.iter().any(is_sequence)
+        }
+        _ => false,
+    }
+}
+
+/// `[EXPRNPSR4]`.
+fn sequence_not_valid(function: &str, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        Some(ErrorId::new("EXPRNPSR", 4)),
+        format!("$ Sequence operator not a valid argument for function '{function}'."),
+        span,
+    )
+    .without_newline()
 }
