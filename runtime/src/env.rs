@@ -131,6 +131,18 @@ impl Globals {
         self.items.clear();
         self.index.clear();
     }
+
+    /// Removes the global called `name`; false if there is none.
+    pub fn remove(&mut self, name: &str) -> bool {
+        let Some(i) = self.index.remove(name) else {
+            return false;
+        };
+        self.items.remove(i);
+        for (j, item) in self.items.iter().enumerate().skip(i) {
+            self.index.insert(item.name.clone(), j);
+        }
+        true
+    }
 }
 
 /// Which traces `(watch ...)` has turned on.

@@ -8,6 +8,7 @@
 
 mod args;
 mod console;
+mod construct_admin;
 mod constructs;
 mod control;
 mod eval_build;
@@ -52,6 +53,7 @@ pub fn install(env: &mut Environment) {
     settings::install(registry);
     console::install(registry);
     constructs::install(registry);
+    construct_admin::install(registry);
     generics::install(registry);
     watch_items::install(registry);
     modules::install(registry);
