@@ -544,10 +544,15 @@ impl ParseEnv for EnvView<'_> {
                 Arity::exactly(n)
             });
         }
-        if let Some(id) = self.env.functions.lookup(name) {
-            return Some(self.env.functions.get(id).arity);
+        // A generic function (one overloading a builtin too) takes any count: dispatch,
+        // not the reader, decides.
+        if self.env.visible_generic(name).is_some() {
+            return Some(Arity::ANY);
         }
-        self.env.visible_generic(name).map(|_| Arity::ANY)
+        self.env
+            .functions
+            .lookup(name)
+            .map(|id| self.env.functions.get(id).arity)
     }
 
     fn ordered_relation_read(&mut self, name: &str) {
