@@ -1,0 +1,13 @@
+; call-specific-method on an implicit system method; call-next-method and override-next-method reaching it.
+(defmethod + ((?a STRING) (?b STRING)) (str-cat ?a ?b))
+(printout t (call-specific-method + 1 1 2) crlf)
+(call-specific-method + 1 "a" "b")
+(printout t (call-specific-method + 2 "a" "b") crlf)
+(defmethod + ((?a SYMBOL) (?b SYMBOL)) (call-next-method))
+(+ a b)
+(defmethod sym-cat ((?a INTEGER)) (call-next-method))
+(printout t (sym-cat 1) crlf)
+(defmethod sym-cat ((?a FLOAT)) (override-next-method (integer ?a)))
+(printout t (sym-cat 2.5) crlf)
+(watch methods)
+(printout t (sym-cat 2.5) crlf)
