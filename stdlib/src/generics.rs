@@ -132,7 +132,15 @@ fn name_arg(args: &Args, i: usize) -> String {
     args.get(i).lexeme().unwrap_or("").to_string()
 }
 
+/// The generic a command names: a `MODULE::name` in that module whether exported or not (as
+/// CLIPS's commands find it), a bare name as the current module sees it.
 fn key_of(env: &Environment, name: &str) -> Option<String> {
+    if name.contains("::") {
+        let modules = env.modules();
+        let (module, bare) = modules.split(name)?;
+        let key = modules.key(module, bare).into_owned();
+        return env.generics().get(&key).is_some().then_some(key);
+    }
     env.visible_generic(name).map(|k| k.into_owned())
 }
 
