@@ -2,11 +2,10 @@
 //! class a restriction names, whether one class is a subclass of another.
 
 /// Each system class with its direct superclasses, in CLIPS's order of definition.
-const HIERARCHY: [(&str, &[&str]); 17] = [
+const HIERARCHY: [(&str, &[&str]); 16] = [
     ("OBJECT", &[]),
     ("PRIMITIVE", &["OBJECT"]),
     ("USER", &["OBJECT"]),
-    ("INITIAL-OBJECT", &["USER"]),
     ("NUMBER", &["PRIMITIVE"]),
     ("INTEGER", &["NUMBER"]),
     ("FLOAT", &["NUMBER"]),

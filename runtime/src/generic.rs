@@ -448,7 +448,7 @@ impl Environment {
 
     /// Whether `method` applies to `args`: arity, classes, then queries (evaluated with the
     /// parameters bound and `?current-argument` the argument being tested).
-    fn applicable(&mut self, method: &Method, args: &[Value]) -> Eval<bool> {
+    fn applicable(&mut self, key: &str, method: &Method, args: &[Value]) -> Eval<bool> {
         let n = method.restrictions.len();
         let arity_ok = if method.wildcard {
             args.len() + 1 >= n
@@ -461,8 +461,24 @@ impl Environment {
         let mut frame: Option<Frame> = None;
         for (i, arg) in args.iter().enumerate() {
             let r = &method.restrictions[i.min(n - 1)];
-            if !r.classes.is_empty() && !r.classes.iter().any(|c| is_a(class_of(arg), c)) {
-                return Ok(false);
+            if !r.classes.is_empty() {
+                if let Value::InstanceName(name) = arg {
+                    // Its class is the class of the instance it names, and clipsx has no
+                    // instances (COOL): CLIPS's error when there is none, which halts the
+                    // dispatch as a failing query does.
+                    self.error(
+                        ErrorId::new("GENRCEXE", 3),
+                        format!(
+                            "Unable to determine class of [{name}] in generic function '{}'.",
+                            bare(key)
+                        ),
+                    );
+                    self.query_failed = true;
+                    return Ok(false);
+                }
+                if !r.classes.iter().any(|c| is_a(class_of(arg), c)) {
+                    return Ok(false);
+                }
             }
             match &r.query {
                 None => {}
@@ -515,7 +531,7 @@ impl Environment {
         let outer = std::mem::replace(&mut self.query_failed, false);
         let mut found = None;
         for method in &list[start..] {
-            match self.applicable(method, args) {
+            match self.applicable(key, method, args) {
                 Ok(false) => {}
                 Ok(true) => {
                     found = Some(Arc::clone(method));
@@ -555,7 +571,7 @@ impl Environment {
         let outer = std::mem::replace(&mut self.query_failed, false);
         let mut found = Vec::new();
         for method in list {
-            match self.applicable(&method, args) {
+            match self.applicable(key, &method, args) {
                 Ok(true) => found.push(method),
                 Ok(false) => {}
                 Err(e) => {
@@ -711,7 +727,7 @@ impl Environment {
             return Ok(Value::boolean(false));
         };
         let outer = std::mem::replace(&mut self.query_failed, false);
-        let applies = self.applicable(&method, &args);
+        let applies = self.applicable(key, &method, &args);
         self.query_failed = outer;
         if !applies? {
             return Err(self.error(

@@ -235,7 +235,7 @@ pub trait ParseEnv {
 }
 
 /// The classes every CLIPS environment has.
-pub const SYSTEM_CLASSES: [&str; 17] = [
+pub const SYSTEM_CLASSES: [&str; 16] = [
     "OBJECT",
     "PRIMITIVE",
     "NUMBER",
@@ -252,7 +252,6 @@ pub const SYSTEM_CLASSES: [&str; 17] = [
     "INSTANCE-ADDRESS",
     "INSTANCE-NAME",
     "USER",
-    "INITIAL-OBJECT",
 ];
 
 /// What the parser knows of a relation name.
