@@ -219,7 +219,7 @@ fn classes_of(types: Types) -> Vec<String> {
         return Vec::new();
     }
     let mut classes = Vec::new();
-    let mut group = |_all: Types, both: &str, parts: [(Types, &str); 2]| {
+    let mut group = |both: &str, parts: [(Types, &str); 2]| {
         // (`contains` tells whether types overlap: both parts must be there.)
         if parts.iter().all(|(t, _)| types.contains(*t)) {
             classes.push(both.to_string());
@@ -232,12 +232,10 @@ fn classes_of(types: Types) -> Vec<String> {
         }
     };
     group(
-        Types::LEXEME,
         "LEXEME",
         [(Types::SYMBOL, "SYMBOL"), (Types::STRING, "STRING")],
     );
     group(
-        Types::NUMBER,
         "NUMBER",
         [(Types::INTEGER, "INTEGER"), (Types::FLOAT, "FLOAT")],
     );
