@@ -102,9 +102,7 @@ impl Environment {
                     .without_newline(),
                 );
             }
-            if self.generics.get(&key).is_none() {
-                return None;
-            }
+            self.generics.get(&key)?;
             (
                 ErrorId::new("DFFNXPSR", 3),
                 "Deffunctions are not allowed to replace generic functions.".to_string(),
