@@ -479,8 +479,10 @@ impl Environment {
                 }
             }
             match &r.query {
-                None | Some(Query::AtMost(_)) if !too_many(&r.query, args.len(), n) => {}
-                None | Some(Query::AtMost(_)) => return Ok(false),
+                None => {}
+                // An implicit method's wildcard takes at most `k` arguments.
+                Some(Query::AtMost(k)) if args.len() + 1 - n > *k => return Ok(false),
+                Some(Query::AtMost(_)) => {}
                 Some(Query::Expr { expr, .. }) => {
                     let frame = frame.get_or_insert_with(|| bind_parameters(method, args));
                     frame.set("current-argument", arg.clone());
@@ -769,12 +771,6 @@ impl Environment {
     pub fn generic_busy(&self, key: &str) -> bool {
         self.generic_calls.iter().any(|c| c.key == key)
     }
-}
-
-/// Whether an implicit method's wildcard limit (`AtMost`) refuses `count` arguments for a
-/// method of `n` restrictions.
-fn too_many(query: &Option<Query>, count: usize, n: usize) -> bool {
-    matches!(query, Some(Query::AtMost(k)) if count + 1 - n > *k)
 }
 
 /// A frame with a method's parameters bound to `args` (the wildcard to the rest).
