@@ -153,6 +153,21 @@ fn the_console_prints_strings_quoted_but_not_escaped() {
 }
 
 #[test]
+fn read_in_a_batch_file_takes_the_next_line_of_the_file() {
+    // CLIPS's batch makes the file standard input: (read) takes the line after the command
+    // (echoed), and the commands go on after it (the suite's drtest04 does this).
+    let program = "(assert-string (str-cat \"(\" (read) \")\"))\nanything\n(printout t (readline) crlf)\na whole line\n(facts)\n(exit)\n";
+    let dir = workspace("batch-read", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    assert_eq!(
+        text(&out.stdout),
+        "CLIPS> (assert-string (str-cat \"(\" (read) \")\"))\nanything\n<Fact-1>\n\
+         CLIPS> (printout t (readline) crlf)\na whole line\na whole line\n\
+         CLIPS> (facts)\nf-1     (anything)\nFor a total of 1 fact.\nCLIPS> (exit)\n"
+    );
+}
+
+#[test]
 fn the_console_reads_commands_from_standard_input() {
     let dir = workspace("console", &[]);
     let out = clipsx(

@@ -124,6 +124,20 @@ impl CommandSplitter {
     }
 }
 
+/// The byte range of the next command of `text` from `start`, as a `batch` file is cut (see
+/// [`batch_commands`]); `None` when no complete command is left.
+pub fn next_batch_command(text: &str, start: usize) -> Option<std::ops::Range<usize>> {
+    let rest = text.get(start..)?;
+    let mut splitter = CommandSplitter::new();
+    for (i, c) in rest.char_indices() {
+        if splitter.push(c).is_some() {
+            return Some(start..start + i + c.len_utf8());
+        }
+    }
+    // CLIPS appends a newline at the end of the file.
+    (!rest.is_empty() && splitter.push('\n').is_some()).then(|| start..text.len())
+}
+
 /// Byte ranges of the commands in `text`, as a `batch` file is cut. Text after the last
 /// complete command (an unfinished form) is not included: CLIPS discards it.
 pub fn batch_commands(text: &str) -> Vec<std::ops::Range<usize>> {

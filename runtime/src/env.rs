@@ -205,6 +205,8 @@ pub struct Environment {
     pub(crate) traced_deffunctions: std::collections::HashSet<String>,
     /// The expression being evaluated is a whole command (`eval_command`).
     pub(crate) command_atom: bool,
+    /// The files `batch` is running, innermost last (standard input reads from them).
+    pub(crate) batch_input: Vec<crate::files::BatchInput>,
     /// A `(reset)` is under way.
     pub(crate) resetting: bool,
     /// The defmodules, the current module and the focus stack.
@@ -252,6 +254,7 @@ impl Environment {
             eval_depth: 0,
             unbound_context: Vec::new(),
             resetting: false,
+            batch_input: Vec::new(),
             command_atom: false,
             traced_deffunctions: Default::default(),
             modules: crate::modules::Modules::default(),

@@ -190,7 +190,62 @@ pub fn is_stdin(name: &str) -> bool {
     matches!(name, "stdin" | "t")
 }
 
+/// A batch file being run by `batch`: CLIPS reads standard input from it, so `read` and
+/// friends take the lines after the command running (and they are echoed, as the console
+/// echoes its input).
+pub(crate) struct BatchInput {
+    pub file: std::sync::Arc<clipsx_lang::SourceFile>,
+    pub pos: usize,
+    pub echo: Vec<u8>,
+}
+
 impl Environment {
+    /// The next byte read from `name`: for standard input while `batch` runs a file, the
+    /// file's next byte (echoed a line at a time); `None` when `name` is no input.
+    pub fn getc(&mut self, name: &str) -> Option<Option<u8>> {
+        if is_stdin(name) {
+            if let Some(b) = self.batch_input.last_mut() {
+                if let Some(&c) = b.file.text().as_bytes().get(b.pos) {
+                    b.pos += 1;
+                    b.echo.push(c);
+                    if c == b'\n' {
+                        self.flush_batch_echo();
+                    }
+                    return Some(Some(c));
+                }
+            }
+        }
+        self.router.files.getc(name)
+    }
+
+    /// Pushes a byte read from `name` back.
+    pub fn ungetc(&mut self, name: &str, c: u8) {
+        if is_stdin(name) {
+            if let Some(b) = self.batch_input.last_mut() {
+                if b.pos > 0 && b.file.text().as_bytes().get(b.pos - 1) == Some(&c) {
+                    b.pos -= 1;
+                    if b.echo.last() == Some(&c) {
+                        b.echo.pop();
+                    }
+                    return;
+                }
+            }
+        }
+        self.router.files.ungetc(name, c);
+    }
+
+    /// Writes what was read from the running batch file and not echoed yet.
+    pub(crate) fn flush_batch_echo(&mut self) {
+        let Some(b) = self.batch_input.last_mut() else {
+            return;
+        };
+        let bytes = std::mem::take(&mut b.echo);
+        if !bytes.is_empty() {
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            self.write("stdout", &text);
+        }
+    }
+
     /// The files opened with `open`, and the dribble.
     pub fn files(&mut self) -> &mut Files {
         &mut self.router.files

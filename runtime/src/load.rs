@@ -111,12 +111,46 @@ impl Environment {
     }
 
     fn batch_commands_of(&mut self, file: &Arc<SourceFile>, mode: BatchMode) {
+        if mode == BatchMode::Echo {
+            self.batch_input.push(crate::files::BatchInput {
+                file: Arc::clone(file),
+                pos: 0,
+                echo: Vec::new(),
+            });
+            self.batch_echo_commands(file);
+            self.flush_batch_echo();
+            self.batch_input.pop();
+            return;
+        }
         for range in batch_commands(file.text()) {
-            if mode == BatchMode::Echo {
-                self.write("stdout", PROMPT);
-                self.write("stdout", &file.text()[range.clone()]);
+            self.run_command(file, range, false);
+            while let Some(next) = self.pending_batches.pop() {
+                if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+                    break;
+                }
+                self.batch_commands_of(&next, BatchMode::Echo);
             }
-            self.run_command(file, range, mode == BatchMode::Echo);
+            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+                return;
+            }
+        }
+    }
+
+    /// `batch`'s loop: each command is echoed and run; what it reads from standard input
+    /// comes from the file after it (see [`crate::files::BatchInput`]).
+    fn batch_echo_commands(&mut self, file: &Arc<SourceFile>) {
+        loop {
+            let pos = self.batch_input.last().map_or(0, |b| b.pos);
+            let Some(range) = clipsx_lang::command::next_batch_command(file.text(), pos) else {
+                return;
+            };
+            if let Some(b) = self.batch_input.last_mut() {
+                b.pos = range.end;
+            }
+            self.write("stdout", PROMPT);
+            self.write("stdout", &file.text()[range.clone()]);
+            self.run_command(file, range, true);
+            self.flush_batch_echo();
             while let Some(next) = self.pending_batches.pop() {
                 if self.exit_code.is_some() || self.interrupt.is_interrupted() {
                     break;

@@ -156,7 +156,7 @@ fn input_name(env: &mut Environment, args: &Args) -> Eval<String> {
 fn read_with(env: &mut Environment, args: &Args, reader: Reader) -> Eval {
     let name = input_name(env, args)?;
     Ok(match reader {
-        Reader::Char => match env.files().getc(&name).flatten() {
+        Reader::Char => match env.getc(&name).flatten() {
             Some(c) => Value::Integer(i64::from(c)),
             None => Value::Integer(-1),
         },
@@ -179,15 +179,14 @@ fn read_with(env: &mut Environment, args: &Args, reader: Reader) -> Eval {
 
 /// The rest of the current line (without its end), or `None` at end of file.
 fn read_line(env: &mut Environment, name: &str) -> Option<String> {
-    let files = env.files();
     let mut bytes = Vec::new();
-    let mut c = files.getc(name).flatten()?;
+    let mut c = env.getc(name).flatten()?;
     loop {
         if c == b'\n' || c == b'\r' {
             break;
         }
         bytes.push(c);
-        match files.getc(name).flatten() {
+        match env.getc(name).flatten() {
             Some(next) => c = next,
             None => break,
         }
@@ -221,13 +220,12 @@ fn delimiter(c: u8) -> bool {
 /// skipped; parentheses and other punctuation read as symbols), or the symbol EOF; and
 /// whether the end of the input ended the field.
 fn read_field(env: &mut Environment, name: &str) -> (Value, bool) {
-    let files = env.files();
     // White space and comments before the field.
     let first = loop {
-        match files.getc(name).flatten() {
+        match env.getc(name).flatten() {
             None => return (Value::symbol("EOF"), false),
             Some(b';') => loop {
-                match files.getc(name).flatten() {
+                match env.getc(name).flatten() {
                     None => return (Value::symbol("EOF"), false),
                     Some(b'\n' | b'\r') => break,
                     Some(_) => {}
@@ -242,7 +240,7 @@ fn read_field(env: &mut Environment, name: &str) -> (Value, bool) {
     if first == b'"' {
         let mut escaped = false;
         loop {
-            match files.getc(name).flatten() {
+            match env.getc(name).flatten() {
                 None => {
                     at_end = true;
                     break;
@@ -261,13 +259,13 @@ fn read_field(env: &mut Environment, name: &str) -> (Value, bool) {
         }
     } else if !matches!(first, b'(' | b')' | b'&' | b'|' | b'~') {
         loop {
-            match files.getc(name).flatten() {
+            match env.getc(name).flatten() {
                 None => {
                     at_end = true;
                     break;
                 }
                 Some(c) if delimiter(c) || c == b'<' => {
-                    files.ungetc(name, c);
+                    env.ungetc(name, c);
                     break;
                 }
                 Some(c) => text.push(c),
