@@ -126,6 +126,48 @@ fn batch_with_echo_shows_prompts_commands_and_results() {
 }
 
 #[test]
+fn the_console_prints_false_for_a_failing_procedure_call() {
+    // As CLIPS's console does (its test suite's gnrcerr and dfnxerr transcripts): a
+    // deffunction, generic function or call-next-method that fails, or an unbound variable,
+    // still answers FALSE; a builtin's argument error prints nothing more.
+    let program = "(defmethod g ((?x INTEGER)) ?x)\n(g a)\n(deffunction f (?x) (+ ?x 1))\n(f a)\n(call-next-method)\n?unbound\n(sqrt a)\n(exit)\n";
+    let dir = workspace("procedure-false", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let stdout = text(&out.stdout);
+    assert_eq!(stdout.matches("FALSE\n").count(), 4, "{stdout}");
+    assert!(
+        stdout.ends_with("CLIPS> (sqrt a)\nCLIPS> (exit)\n"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn the_console_prints_strings_quoted_but_not_escaped() {
+    // CLIPS's PrintAtom writes a string result between quotes, its contents as they are.
+    let program = "(str-cat \"a\" \"\\\"\" \"b\")\n(create$ \"x\" y)\n(exit)\n";
+    let dir = workspace("string-results", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("\n\"a\"b\"\n"), "{stdout}");
+    assert!(stdout.contains("\n(\"x\" y)\n"), "{stdout}");
+}
+
+#[test]
+fn read_in_a_batch_file_takes_the_next_line_of_the_file() {
+    // CLIPS's batch makes the file standard input: (read) takes the line after the command
+    // (echoed), and the commands go on after it (the suite's drtest04 does this).
+    let program = "(assert-string (str-cat \"(\" (read) \")\"))\nanything\n(printout t (readline) crlf)\na whole line\n(facts)\n(exit)\n";
+    let dir = workspace("batch-read", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    assert_eq!(
+        text(&out.stdout),
+        "CLIPS> (assert-string (str-cat \"(\" (read) \")\"))\nanything\n<Fact-1>\n\
+         CLIPS> (printout t (readline) crlf)\na whole line\na whole line\n\
+         CLIPS> (facts)\nf-1     (anything)\nFor a total of 1 fact.\nCLIPS> (exit)\n"
+    );
+}
+
+#[test]
 fn the_console_reads_commands_from_standard_input() {
     let dir = workspace("console", &[]);
     let out = clipsx(

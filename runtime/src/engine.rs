@@ -168,7 +168,11 @@ impl Environment {
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             let outer = std::mem::replace(&mut self.in_actions, true);
+            self.eval_depth += 1;
+            self.unbound_context.push(String::new());
             let outcome = self.eval_actions(&actions, &mut frame);
+            self.unbound_context.pop();
+            self.eval_depth -= 1;
             self.in_actions = outer;
             match outcome {
                 Ok(_) | Err(Unwind::Break) => {}

@@ -131,6 +131,18 @@ impl Globals {
         self.items.clear();
         self.index.clear();
     }
+
+    /// Removes the global called `name`; false if there is none.
+    pub fn remove(&mut self, name: &str) -> bool {
+        let Some(i) = self.index.remove(name) else {
+            return false;
+        };
+        self.items.remove(i);
+        for (j, item) in self.items.iter().enumerate().skip(i) {
+            self.index.insert(item.name.clone(), j);
+        }
+        true
+    }
 }
 
 /// Which traces `(watch ...)` has turned on.
@@ -144,6 +156,8 @@ pub struct Watch {
     pub compilations: bool,
     pub statistics: bool,
     pub focus: bool,
+    pub generic_functions: bool,
+    pub methods: bool,
 }
 
 /// What is being loaded, so that messages can name the file (as CLIPS does during `load`).
@@ -173,12 +187,35 @@ pub struct Environment {
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
     pub(crate) globals: Globals,
-    /// Generic functions and their methods: defined, but method dispatch is not there yet.
+    /// Generic functions (their `defgeneric` text) and, by the same key, their methods.
     pub(crate) generics: Table<clipsx_lang::ast::Defgeneric>,
-    pub(crate) methods: Vec<Arc<clipsx_lang::ast::Defmethod>>,
+    pub(crate) methods: HashMap<String, crate::generic::Methods>,
+    /// The generic function methods being executed, innermost last.
+    pub(crate) generic_calls: Vec<crate::generic::GenericCall>,
+    /// A method query failed during the method search under way (see `generic.rs`).
+    pub(crate) query_failed: bool,
+    /// CLIPS's evaluation depth, as watch traces show it (`ED:n`): one per deffunction call,
+    /// generic function dispatch and rule firing under way.
+    pub(crate) eval_depth: usize,
+    /// What CLIPS's `[PRCCODE5]` names for an unbound variable in the procedure running
+    /// (` in deffunction 'f'`, empty in a rule's actions); at the top level it is
+    /// `[EVALUATN1]` instead.
+    pub(crate) unbound_context: Vec<String>,
+    /// The deffunctions `watch deffunctions` traces (their keys).
+    pub(crate) traced_deffunctions: std::collections::HashSet<String>,
+    /// The expression being evaluated is a whole command (`eval_command`).
+    pub(crate) command_atom: bool,
+    /// The files `batch` is running, innermost last (standard input reads from them).
+    pub(crate) batch_input: Vec<crate::files::BatchInput>,
+    /// A `(reset)` is under way.
+    pub(crate) resetting: bool,
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
+    /// How many `batch` files are being read, and the files a `(batch ...)` command asked
+    /// for while one was: as in CLIPS, they are read after the command that asked.
+    pub(crate) batch_depth: usize,
+    pub(crate) pending_batches: Vec<Arc<SourceFile>>,
     pub(crate) call_depth: usize,
     pub(crate) exit_code: Option<i32>,
     /// Evaluation steps taken so far, and the most a host allows (`None`: no limit).
@@ -220,9 +257,19 @@ impl Environment {
             deffacts: Table::default(),
             globals: Globals::default(),
             generics: Table::default(),
-            methods: Vec::new(),
+            methods: HashMap::new(),
+            generic_calls: Vec::new(),
+            query_failed: false,
+            eval_depth: 0,
+            unbound_context: Vec::new(),
+            resetting: false,
+            batch_input: Vec::new(),
+            command_atom: false,
+            traced_deffunctions: Default::default(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
+            batch_depth: 0,
+            pending_batches: Vec::new(),
             call_depth: 0,
             exit_code: None,
             steps: 0,
@@ -390,6 +437,25 @@ impl Environment {
             .resolve_anywhere(Portable::Deffunction, written, &exists)
     }
 
+    /// The key of the generic function a name written in the current module means: its own
+    /// or an imported one (what the reader and the generic commands accept).
+    pub fn visible_generic<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
+        let exists = |k: &str| self.generics.get(k).is_some();
+        self.modules.resolve(Portable::Defgeneric, written, &exists)
+    }
+
+    /// The generic function a call of `written` runs: a visible one; failing that, when no
+    /// builtin has the name, any module's (a method body runs in its caller's module).
+    pub fn generic_to_call(&self, written: &str) -> Option<String> {
+        if let Some(key) = self.visible_generic(written) {
+            return Some(key.into_owned());
+        }
+        if self.functions.lookup(written).is_some() {
+            return None;
+        }
+        self.generic_key(written).map(Cow::into_owned)
+    }
+
     /// The key of the generic function a name written in the current module calls.
     pub fn generic_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
         let exists = |k: &str| self.generics.get(k).is_some();
@@ -494,10 +560,15 @@ impl ParseEnv for EnvView<'_> {
                 Arity::exactly(n)
             });
         }
-        if let Some(id) = self.env.functions.lookup(name) {
-            return Some(self.env.functions.get(id).arity);
+        // A generic function (one overloading a builtin too) takes any count: dispatch,
+        // not the reader, decides.
+        if self.env.visible_generic(name).is_some() {
+            return Some(Arity::ANY);
         }
-        self.env.generic_key(name).map(|_| Arity::ANY)
+        self.env
+            .functions
+            .lookup(name)
+            .map(|id| self.env.functions.get(id).arity)
     }
 
     fn ordered_relation_read(&mut self, name: &str) {
@@ -515,7 +586,8 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn check_constant_arguments(&self, name: &str, args: &[Expr]) -> Option<Diagnostic> {
-        if self.env.visible_deffunction(name).is_some() {
+        if self.env.visible_deffunction(name).is_some() || self.env.visible_generic(name).is_some()
+        {
             return None;
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
@@ -538,6 +610,34 @@ impl ParseEnv for EnvView<'_> {
                 .without_newline()
             })
         })
+    }
+
+    fn binds_to_builtin(&self, name: &str) -> bool {
+        self.env.functions.lookup(name).is_some()
+            && self.env.visible_deffunction(name).is_none()
+            && self.env.visible_generic(name).is_none()
+    }
+
+    fn sequence_expansion(&self) -> bool {
+        self.env.settings.sequence_operator_recognition
+    }
+
+    fn check_import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        self.env.import_conflict(keyword, name)
+    }
+
+    fn check_procedure_name(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        self.env.procedure_name_error(keyword, name)
+    }
+
+    fn check_method(
+        &self,
+        name: &str,
+        index: Option<i64>,
+        params: &[clipsx_lang::ast::MethodParam],
+        rest: Option<&clipsx_lang::ast::MethodParam>,
+    ) -> Option<Diagnostic> {
+        self.env.method_error(name, index, params, rest)
     }
 
     fn module_exports_constructs(&self, name: &str) -> bool {

@@ -1,8 +1,7 @@
-//! Construct commands: `ppdeftemplate`, `ppdefrule`, `ppdeffacts`, `ppdeffunction`,
+//! Construct commands (and `undeffunction`): `ppdeftemplate`, `ppdefrule`, `ppdeffacts`, `ppdeffunction`,
 //! `ppdefglobal`, `ppdefmodule`, `ppdefgeneric`: each prints the construct's text as it was
 //! read (CLIPS's canonical layout).
 
-use crate::args::lexeme;
 use crate::modules::{scope, Scope};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
@@ -18,6 +17,12 @@ pub fn install(r: &mut Registry) {
         Arity::exactly(1),
         ArgTypes::all(Types::SYMBOL),
         undefrule,
+    );
+    r.strict_typed(
+        "undeffunction",
+        Arity::exactly(1),
+        ArgTypes::all(Types::SYMBOL),
+        undeffunction,
     );
     r.strict_typed(
         "refresh",
@@ -46,6 +51,12 @@ pub fn install(r: &mut Registry) {
     });
     r.strict("list-defglobals", Arity::between(0, 1), |e, a| {
         list(e, a, "defglobal")
+    });
+    r.strict("list-defgenerics", Arity::between(0, 1), |e, a| {
+        list(e, a, "defgeneric")
+    });
+    r.strict("get-defgeneric-list", Arity::between(0, 1), |e, a| {
+        names_value(e, a, "defgeneric")
     });
     r.strict("show-defglobals", Arity::between(0, 1), show_defglobals)
         .doc("prints the values of a module's globals (the current module's, or all for *)");
@@ -139,7 +150,11 @@ fn pretty_text(env: &Environment, kind: &str, name: &str) -> Option<String> {
 }
 
 fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
-    let name = lexeme(env, args, 0, "symbol, string, or instance name")?.to_string();
+    // CLIPS takes a symbol only (a string or instance name is a type error).
+    let Value::Symbol(name) = args.get(0) else {
+        return Err(env.type_error(args, 0, "symbol"));
+    };
+    let name = name.to_string();
     match pretty_text(env, kind, &name) {
         Some(text) => {
             let text = if text.ends_with('\n') {
@@ -147,10 +162,27 @@ fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
             } else {
                 format!("{text}\n")
             };
-            env.write("stdout", &text);
-            Ok(Value::Void)
+            pretty_output(env, args, 1, text)
         }
         None => Err(not_found(env, kind, &name)),
+    }
+}
+
+/// Where a `ppdef*` command's text goes: its optional logical name argument `i` (the console
+/// without one); for `nil`, the text is the command's value instead, as in CLIPS.
+pub(crate) fn pretty_output(env: &mut Environment, args: &Args, i: usize, text: String) -> Eval {
+    if args.values.len() <= i {
+        env.write("stdout", &text);
+        return Ok(Value::Void);
+    }
+    match crate::io::output_name(env, args, i)? {
+        Some(None) => Ok(Value::string(&text)),
+        Some(Some(router)) => {
+            env.write(&router, &text);
+            Ok(Value::Void)
+        }
+        // An unknown logical name is reported (ROUTER1) and the command has no value.
+        None => Ok(Value::Void),
     }
 }
 
@@ -163,12 +195,13 @@ fn keys(env: &Environment, kind: &str) -> Vec<String> {
         "deffacts" => env.deffacts().iter().map(|c| c.name.clone()).collect(),
         "deffunction" => env.deffunctions().iter().map(|c| c.name.clone()).collect(),
         "defglobal" => env.globals().iter().map(|g| g.name.clone()).collect(),
+        "defgeneric" => env.generics().iter().map(|g| g.name.clone()).collect(),
         _ => Vec::new(),
     }
 }
 
 /// The keys of the constructs of one kind in `module`, in definition order.
-fn keys_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
+pub(crate) fn keys_in(env: &Environment, kind: &str, module: ModuleId) -> Vec<String> {
     let modules = env.modules();
     keys(env, kind)
         .into_iter()
@@ -287,6 +320,30 @@ fn undefrule(env: &mut Environment, args: &Args) -> Eval {
     }
     if !env.undefine_rule(&name) {
         return Err(not_found(env, "defrule", &name));
+    }
+    Ok(Value::Void)
+}
+
+/// `(undeffunction <name> | *)`: a running deffunction is reported and kept, and
+/// evaluation goes on, as in CLIPS.
+fn undeffunction(env: &mut Environment, args: &Args) -> Eval {
+    let name = args.get(0).lexeme().unwrap_or("").to_string();
+    let names = if name == "*" {
+        names_in(env, "deffunction", env.modules().current)
+    } else {
+        vec![name]
+    };
+    for name in names {
+        match env.undefine_deffunction(&name) {
+            Some(true) => {}
+            Some(false) => {
+                let _ = env.error(
+                    ErrorId::new("PRNTUTIL", 4),
+                    format!("Unable to delete deffunction '{name}'."),
+                );
+            }
+            None => return Err(not_found(env, "deffunction", &name)),
+        }
     }
     Ok(Value::Void)
 }

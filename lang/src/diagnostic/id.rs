@@ -38,8 +38,7 @@ impl ErrorId {
     pub const CLIPSX_CALL_DEPTH: ErrorId = ErrorId::new("CLIPSX", 1);
     /// A COOL construct (`defclass`, ...), which clipsx reads but does not run.
     pub const CLIPSX_COOL: ErrorId = ErrorId::new("CLIPSX", 2);
-    /// A generic function called where only a builtin can be.
-    pub const CLIPSX_GENERIC_CALL: ErrorId = ErrorId::new("CLIPSX", 3);
+    // 3 was "a generic function called before method dispatch existed"; retired, not reused.
     /// The host's evaluation step limit was reached.
     pub const CLIPSX_STEP_LIMIT: ErrorId = ErrorId::new("CLIPSX", 4);
     /// A fact form that is not a call (assert's argument).
@@ -54,7 +53,10 @@ impl ErrorId {
     pub const CLIPSX_SORT_FUNCTION: ErrorId = ErrorId::new("CLIPSX", 9);
     /// Execution stopped by an interrupt (Ctrl-C, or the host's interrupt handle).
     pub const CLIPSX_INTERRUPTED: ErrorId = ErrorId::new("CLIPSX", 10);
-    // 11-14: generic functions; 20-29: RL selection.
+    /// `(watch facts <template>)` and the like: watching single templates, rules or
+    /// globals (clipsx watches those items as a whole only).
+    pub const CLIPSX_WATCH_NAMED: ErrorId = ErrorId::new("CLIPSX", 11);
+    // 12-14: generic functions; 20-29: RL selection.
     /// An assert beyond the host's `max_facts`.
     pub const CLIPSX_FACT_LIMIT: ErrorId = ErrorId::new("CLIPSX", 30);
     /// A run stopped at the host's `max_firings_per_run`.

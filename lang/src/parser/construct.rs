@@ -1,6 +1,6 @@
-//! The constructs: `defrule`, `deffacts`, `defglobal`, `deffunction`, `defmodule`,
-//! `defgeneric`, `defmethod` (and `deftemplate`, in `template.rs`), each pretty-printed as
-//! CLIPS prints it.
+//! The constructs: `defrule`, `deffacts`, `defglobal`, `deffunction`, `defmodule` (and
+//! `deftemplate`, in `template.rs`; `defgeneric` and `defmethod`, in `method.rs`), each
+//! pretty-printed as CLIPS prints it.
 
 use super::{Arity, PResult, ParseEnv, Parser, TemplateShape};
 use crate::ast::*;
@@ -41,7 +41,7 @@ impl<'s> Parser<'s> {
     /// CLIPS's `GetConstructNameAndComment`: the name (qualified with the current module in the
     /// pretty form), an optional comment string, and the token after them (already laid out
     /// on a new line when it is not the closing `)`).
-    fn name_and_comment(
+    pub(super) fn name_and_comment(
         &mut self,
         keyword: &'static str,
         qualify: bool,
@@ -91,6 +91,9 @@ impl<'s> Parser<'s> {
                 }
             }
         };
+        if let Some(diag) = env.check_import_conflict(keyword, &name.name) {
+            return Err(diag);
+        }
         self.named = Some(keyword);
         let mut next = self.next_token();
         let mut comment = None;
@@ -250,6 +253,10 @@ impl<'s> Parser<'s> {
                     match tok.kind {
                         TokenKind::RParen => break,
                         TokenKind::LParen => fields.push(self.call_after_lparen(tok, env)?),
+                        _ if self.is_value_call(self.pos - 1) => {
+                            let open = self.next_token();
+                            fields.push(self.call_after_lparen(open, env)?);
+                        }
                         kind if kind.is_constant() || kind.is_variable() => {
                             fields.push(self.atom(tok)?)
                         }
@@ -266,9 +273,22 @@ impl<'s> Parser<'s> {
             kind: ExprKind::Call(Call {
                 name: relation,
                 args,
+                builtin: false,
             }),
             span,
         })
+    }
+
+    /// `=(...)` in a fact: the call's value is the field (`=` written right before `(`).
+    /// `i` is the position of the `=` token.
+    fn is_value_call(&self, i: usize) -> bool {
+        let (Some(eq), Some(open)) = (self.tokens.get(i), self.tokens.get(i + 1)) else {
+            return false;
+        };
+        eq.kind == TokenKind::Symbol
+            && self.text(*eq) == "="
+            && open.kind == TokenKind::LParen
+            && open.span.start == eq.span.end
     }
 
     /// The slots of a fact of a known template; each slot is kept as a call-shaped
@@ -331,6 +351,16 @@ impl<'s> Parser<'s> {
                     }
                     return Err(self.syntax_error("deftemplate pattern", next, "`)`"));
                 }
+                if self.is_value_call(self.pos) {
+                    self.next_token();
+                    let open = self.next_token();
+                    let value = self.call_after_lparen(open, env)?;
+                    if !shape.multi && !values.is_empty() {
+                        return Err(single_error(value.span));
+                    }
+                    values.push(value);
+                    continue;
+                }
                 match self.argument(env)? {
                     Some(value) => {
                         if !shape.multi && !values.is_empty() {
@@ -349,7 +379,11 @@ impl<'s> Parser<'s> {
             }
             let span = Span::new(tok.span.start, close.span.end);
             let slot = Expr {
-                kind: ExprKind::Call(Call { name, args: values }),
+                kind: ExprKind::Call(Call {
+                    name,
+                    args: values,
+                    builtin: false,
+                }),
                 span,
             };
             if let Some(diag) = env.check_fact_slot(&relation.text, &slot) {
@@ -383,7 +417,6 @@ impl<'s> Parser<'s> {
             self.pp.save(&form);
             None
         };
-        self.named = Some("defglobal");
         let first = if module.is_some() { None } else { Some(tok) };
         self.defglobal_module = Some(
             module
@@ -419,10 +452,13 @@ impl<'s> Parser<'s> {
         if tok.kind == TokenKind::RParen {
             return done(self, Vec::new());
         }
+        // CLIPS's load progress mark `:` comes with each variable name it reads.
+        self.named = None;
         if tok.kind != TokenKind::GlobalVar {
             self.defglobal_module = None;
             return Err(self.syntax_error("defglobal", tok, "`?*name*`"));
         }
+        self.named = Some("defglobal");
         let name = self.var_name(tok);
         self.pp.save(" ");
         let eq = self.next_token();
@@ -489,16 +525,13 @@ impl<'s> Parser<'s> {
     fn deffunction(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
         self.pp.set_indent(3);
         let (name, comment, open) = self.name_and_comment("deffunction", true, env)?;
+        if let Some(diag) = env.check_procedure_name("deffunction", &name.name) {
+            return Err(diag);
+        }
         let (params, rest) = self.parameter_list(open)?;
-        let arity = Arity {
-            min: params.len(),
-            max: if rest.is_some() {
-                None
-            } else {
-                Some(params.len())
-            },
-        };
-        self.defining = Some((name.name.clone(), arity));
+        // A call of the generic itself in the body is a generic call: dispatch, not the
+        // reader, decides whether some method takes its arguments.
+        self.defining = Some((name.name.clone(), Arity::ANY));
         self.pp.newline();
         (self.ctx_return, self.ctx_break) = (true, false);
         let actions = self.group_actions(None, None, env)?;
@@ -721,221 +754,6 @@ impl<'s> Parser<'s> {
         self.pp.backup();
         self.pp.save(")");
         Ok(ConstructKind::Require(libraries))
-    }
-
-    fn defgeneric(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
-        self.pp.set_indent(3);
-        let (name, comment, close) = self.name_and_comment("defgeneric", true, env)?;
-        if close.kind != TokenKind::RParen {
-            return Err(Diagnostic::error(
-                Some(ErrorId::new("GENRCPSR", 1)),
-                "Expected ')' to complete defgeneric.",
-                close.span,
-            )
-            .without_newline());
-        }
-        self.pp.save("\n");
-        Ok(ConstructKind::Defgeneric(Defgeneric { name, comment }))
-    }
-
-    fn defmethod(&mut self, env: &mut dyn ParseEnv) -> PResult<ConstructKind> {
-        self.pp.set_indent(3);
-        let tok = self.next_token();
-        if tok.kind != TokenKind::Symbol {
-            return Err(Diagnostic::error(
-                Some(ErrorId::CSTRCPSR2),
-                "Missing name for defgeneric construct.",
-                tok.span,
-            ));
-        }
-        let text = self.text(tok);
-        let name = match text.split_once("::") {
-            Some((m, n)) => QualifiedName {
-                module: Some(m.to_string()),
-                name: n.to_string(),
-                span: tok.span,
-            },
-            None => {
-                self.qualify_last_name(text, env);
-                QualifiedName {
-                    module: None,
-                    name: text.to_string(),
-                    span: tok.span,
-                }
-            }
-        };
-        self.named = Some("defmethod");
-        let mut next = self.next_token();
-        let mut index = None;
-        if next.kind == TokenKind::Integer {
-            self.respace(next);
-            if let Literal::Integer(i) = self.literal(next) {
-                index = Some(i);
-            }
-            next = self.next_token();
-        }
-        let mut comment = None;
-        if matches!(next.kind, TokenKind::String | TokenKind::UnterminatedString) {
-            self.respace(next);
-            comment = Some(crate::lexer::unescape_string(self.text(next)));
-            next = self.next_token();
-        }
-        self.pp.backup();
-        self.pp.newline();
-        let form = self.print_form(next);
-        self.pp.save(&form);
-        if next.kind != TokenKind::LParen {
-            return Err(Diagnostic::error(
-                Some(ErrorId::new("GENRCPSR", 7)),
-                "Expected a '(' to begin method parameter restrictions.",
-                next.span,
-            )
-            .without_newline());
-        }
-        let (params, rest) = self.method_params(env)?;
-        let arity = Arity {
-            min: params.len(),
-            max: if rest.is_some() {
-                None
-            } else {
-                Some(params.len())
-            },
-        };
-        self.defining = Some((name.name.clone(), arity));
-        self.pp.newline();
-        (self.ctx_return, self.ctx_break) = (true, false);
-        let actions = self.group_actions(None, None, env)?;
-        if actions.end.kind != TokenKind::RParen {
-            return Err(self.syntax_error("defmethod", actions.end, "an action or `)`"));
-        }
-        self.pp.rewrite_tail(")");
-        self.pp.save("\n");
-        Ok(ConstructKind::Defmethod(Defmethod {
-            name,
-            index,
-            comment,
-            params,
-            rest,
-            body: actions.exprs,
-        }))
-    }
-
-    /// Method parameters after the list's `(`: `?x`, `(?x TYPE* [query])`, `$?r`, `($?r ...)`.
-    fn method_params(
-        &mut self,
-        env: &mut dyn ParseEnv,
-    ) -> PResult<(Vec<MethodParam>, Option<MethodParam>)> {
-        let mut params: Vec<MethodParam> = Vec::new();
-        let mut rest: Option<MethodParam> = None;
-        let mut first = true;
-        loop {
-            let tok = self.next_token();
-            if tok.kind == TokenKind::RParen {
-                return Ok((params, rest));
-            }
-            if !first {
-                self.pp.backup();
-                self.pp.indent_by(1);
-                self.pp.newline();
-                self.pp.outdent_by(1);
-                let form = self.print_form(tok);
-                self.pp.save(&form);
-            }
-            first = false;
-            if rest.is_some() {
-                return Err(super::errors::parameter_after_wildcard(tok.span));
-            }
-            let (var, param) = match tok.kind {
-                TokenKind::SfVar | TokenKind::MfVar => (
-                    tok,
-                    MethodParam {
-                        name: self.var_name(tok),
-                        types: Vec::new(),
-                        query: None,
-                        span: tok.span,
-                    },
-                ),
-                TokenKind::LParen => {
-                    let var = self.next_token();
-                    if !matches!(var.kind, TokenKind::SfVar | TokenKind::MfVar) {
-                        return Err(self.syntax_error(
-                            "method parameter",
-                            var,
-                            "a parameter variable",
-                        ));
-                    }
-                    let mut types = Vec::new();
-                    let mut query = None;
-                    let mut t = self.next_token();
-                    while t.kind != TokenKind::RParen {
-                        self.respace(t);
-                        if query.is_some() {
-                            return Err(Diagnostic::error(
-                                Some(ErrorId::new("GENRCPSR", 10)),
-                                "Query must be last in parameter restriction.",
-                                t.span,
-                            )
-                            .without_newline());
-                        }
-                        match t.kind {
-                            TokenKind::Symbol => {
-                                if !env.class_exists(self.text(t)) {
-                                    return Err(Diagnostic::error(
-                                        Some(ErrorId::new("GENRCPSR", 14)),
-                                        "Unknown class in method.",
-                                        t.span,
-                                    )
-                                    .without_newline());
-                                }
-                                types.push(self.name(t));
-                            }
-                            TokenKind::LParen => query = Some(self.call_after_lparen(t, env)?),
-                            TokenKind::GlobalVar => query = Some(self.atom(t)?),
-                            _ => {
-                                return Err(Diagnostic::error(
-                                    Some(ErrorId::new("GENRCPSR", 13)),
-                                    "Expected a valid class name or query.",
-                                    t.span,
-                                )
-                                .without_newline())
-                            }
-                        }
-                        t = self.next_token();
-                    }
-                    if types.is_empty() && query.is_none() {
-                        return Err(Diagnostic::error(
-                            Some(ErrorId::new("GENRCPSR", 13)),
-                            "Expected a valid class name or query.",
-                            t.span,
-                        )
-                        .without_newline());
-                    }
-                    let span = Span::new(tok.span.start, self.last_end());
-                    (
-                        var,
-                        MethodParam {
-                            name: self.var_name(var),
-                            types,
-                            query,
-                            span,
-                        },
-                    )
-                }
-                _ => return Err(self.syntax_error("parameter list", tok, "a parameter")),
-            };
-            if params
-                .iter()
-                .chain(rest.iter())
-                .any(|p| p.name.text == param.name.text)
-            {
-                return Err(super::errors::duplicate_parameter(var.span));
-            }
-            if var.kind == TokenKind::MfVar {
-                rest = Some(param);
-            } else {
-                params.push(param);
-            }
-        }
     }
 
     /// `defclass`, `definstances`, `defmessage-handler`: read as balanced forms.

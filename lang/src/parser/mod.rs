@@ -19,6 +19,7 @@ mod construct;
 mod errors;
 mod expr;
 mod lhs;
+mod method;
 mod scope;
 mod slot_check;
 mod special;
@@ -179,6 +180,46 @@ pub trait ParseEnv {
         SYSTEM_CLASSES.contains(&name)
     }
 
+    /// Whether a call of `name` read now means the builtin of that name for good: no
+    /// deffunction or generic function of that name is visible.
+    fn binds_to_builtin(&self, name: &str) -> bool {
+        let _ = name;
+        false
+    }
+
+    /// Whether `$?x` arguments of calls are spliced (`set-sequence-operator-recognition`).
+    fn sequence_expansion(&self) -> bool {
+        false
+    }
+
+    /// A `keyword` construct called `name` (bare) is being defined in the current module:
+    /// CLIPS's `[CSTRCPSR3]` when a construct of that kind is already imported by that name.
+    fn check_import_conflict(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        let _ = (keyword, name);
+        None
+    }
+
+    /// A deffunction, defgeneric or defmethod (`keyword`) called `name` is being read: the
+    /// error CLIPS gives when a construct of that kind cannot have that name (a generic
+    /// cannot replace a deffunction, some system functions cannot be overloaded, ...).
+    fn check_procedure_name(&self, keyword: &str, name: &str) -> Option<Diagnostic> {
+        let _ = (keyword, name);
+        None
+    }
+
+    /// A defmethod's parameters have been read: the error CLIPS gives when the method
+    /// cannot be added with that index and these restrictions.
+    fn check_method(
+        &self,
+        name: &str,
+        index: Option<i64>,
+        params: &[crate::ast::MethodParam],
+        rest: Option<&crate::ast::MethodParam>,
+    ) -> Option<Diagnostic> {
+        let _ = (name, index, params, rest);
+        None
+    }
+
     /// Checks a rule's salience expression when it has been read (CLIPS evaluates it then).
     fn check_salience(&mut self, salience: &Expr) -> Result<(), Diagnostic> {
         let _ = salience;
@@ -194,7 +235,7 @@ pub trait ParseEnv {
 }
 
 /// The classes every CLIPS environment has.
-pub const SYSTEM_CLASSES: [&str; 17] = [
+pub const SYSTEM_CLASSES: [&str; 16] = [
     "OBJECT",
     "PRIMITIVE",
     "NUMBER",
@@ -211,7 +252,6 @@ pub const SYSTEM_CLASSES: [&str; 17] = [
     "INSTANCE-ADDRESS",
     "INSTANCE-NAME",
     "USER",
-    "INITIAL-OBJECT",
 ];
 
 /// What the parser knows of a relation name.
@@ -542,6 +582,7 @@ impl<'s> Parser<'s> {
             kind: crate::ast::ExprKind::Call(crate::ast::Call {
                 name: self.name(name),
                 args,
+                builtin: false,
             }),
             span,
         })
