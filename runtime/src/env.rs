@@ -11,7 +11,7 @@ use clipsx_lang::diagnostic::{render_clips, ClipsLocation, Diagnostic, ErrorId};
 use clipsx_lang::parser::{SlotShape, TemplateShape};
 use clipsx_lang::{Arity, ParseEnv, SourceFile, Span};
 use std::borrow::Cow;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use std::sync::Arc;
 
 /// A defined global variable.
@@ -40,7 +40,7 @@ impl<T> Default for Table<T> {
     fn default() -> Self {
         Table {
             items: Vec::new(),
-            index: HashMap::new(),
+            index: HashMap::default(),
         }
     }
 }
@@ -257,7 +257,7 @@ impl Environment {
             deffacts: Table::default(),
             globals: Globals::default(),
             generics: Table::default(),
-            methods: HashMap::new(),
+            methods: HashMap::default(),
             generic_calls: Vec::new(),
             query_failed: false,
             eval_depth: 0,

@@ -6,7 +6,7 @@ use crate::eval::{Eval, Frame};
 use crate::value::Value;
 use clipsx_lang::ast::Expr;
 use clipsx_lang::Arity;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// Index of a builtin in its [`Registry`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

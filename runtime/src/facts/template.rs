@@ -4,7 +4,7 @@
 use crate::modules::ModuleId;
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::{AllowedKind, Deftemplate, Expr, Literal, SlotAttributeKind};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use std::sync::Arc;
 
 /// Index of a template in its environment's [`Templates`].
