@@ -17,35 +17,28 @@ pub enum Modified {
     Changed { old: Arc<Fact>, slots: Vec<usize> },
 }
 
-/// A fact's identity for the duplicate check: its template and its values, compared exactly
-/// (floats by their bits).
-#[derive(Clone, Debug)]
-struct Key(TemplateId, Vec<Value>);
-
-impl PartialEq for Key {
-    fn eq(&self, other: &Key) -> bool {
-        self.0 == other.0
-            && self.1.len() == other.1.len()
-            && self.1.iter().zip(&other.1).all(|(a, b)| a.same(b))
+/// The hash of a fact's identity for the duplicate check: its template and its values
+/// (floats by their bits). Facts are found by this hash and then compared exactly, so no
+/// lookup has to build a key.
+fn identity(template: TemplateId, fields: &[Value]) -> u64 {
+    let mut state = rustc_hash::FxHasher::default();
+    template.hash(&mut state);
+    for v in fields {
+        v.hash_into(&mut state);
     }
+    state.finish()
 }
 
-impl Eq for Key {}
-
-impl Hash for Key {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        self.0.hash(state);
-        for v in &self.1 {
-            v.hash_into(state);
-        }
-    }
+fn same_fields(a: &[Value], b: &[Value]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.same(y))
 }
 
 #[derive(Default)]
 pub struct FactStore {
     facts: BTreeMap<u64, Arc<Fact>>,
-    /// The facts with each identity, oldest first (several only with fact duplication on).
-    by_key: FxHashMap<Key, Vec<u64>>,
+    /// The facts by the hash of their identity, oldest first (several when hashes collide
+    /// or with fact duplication on).
+    by_key: FxHashMap<u64, Vec<u64>>,
     next_index: u64,
     next_timetag: u64,
 }
@@ -78,9 +71,14 @@ impl FactStore {
 
     /// The existing fact with these values, if any (the newest, as CLIPS finds it).
     pub fn find(&self, template: TemplateId, fields: &[Value]) -> Option<FactId> {
-        self.by_key
-            .get(&Key(template, fields.to_vec()))
-            .and_then(|ids| ids.last())
+        let ids = self.by_key.get(&identity(template, fields))?;
+        ids.iter()
+            .rev()
+            .find(|&&i| {
+                self.facts
+                    .get(&i)
+                    .is_some_and(|f| f.template == template && same_fields(&f.fields, fields))
+            })
             .map(|&i| FactId(i))
     }
 
@@ -95,7 +93,7 @@ impl FactStore {
             timetag: self.tick(),
         });
         self.by_key
-            .entry(Key(template, fact.fields.clone()))
+            .entry(identity(template, &fact.fields))
             .or_default()
             .push(id.0);
         self.facts.insert(id.0, Arc::clone(&fact));
@@ -110,7 +108,7 @@ impl FactStore {
 
     pub fn remove(&mut self, id: FactId) -> Option<Arc<Fact>> {
         let fact = self.facts.remove(&id.0)?;
-        let key = Key(fact.template, fact.fields.clone());
+        let key = identity(fact.template, &fact.fields);
         if let Some(ids) = self.by_key.get_mut(&key) {
             ids.retain(|&i| i != id.0);
             if ids.is_empty() {
@@ -138,7 +136,7 @@ impl FactStore {
             timetag: self.tick(),
         });
         self.by_key
-            .entry(Key(fact.template, fact.fields.clone()))
+            .entry(identity(fact.template, &fact.fields))
             .or_default()
             .push(id.0);
         self.facts.insert(id.0, fact);
