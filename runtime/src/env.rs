@@ -10,8 +10,8 @@ use clipsx_lang::ast::{Deffacts, Deffunction, Defrule, Expr};
 use clipsx_lang::diagnostic::{render_clips, ClipsLocation, Diagnostic, ErrorId};
 use clipsx_lang::parser::{SlotShape, TemplateShape};
 use clipsx_lang::{Arity, ParseEnv, SourceFile, Span};
-use std::borrow::Cow;
 use rustc_hash::FxHashMap as HashMap;
+use std::borrow::Cow;
 use std::sync::Arc;
 
 /// A defined global variable.

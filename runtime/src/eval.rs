@@ -30,7 +30,7 @@ pub type Eval<T = Value> = Result<T, Unwind>;
 /// The local variables of one deffunction call, rule firing or command.
 #[derive(Default, Debug)]
 pub struct Frame {
-    locals: Vec<(String, Value)>,
+    locals: Vec<(std::sync::Arc<str>, Value)>,
 }
 
 impl Frame {
@@ -42,20 +42,28 @@ impl Frame {
         self.locals
             .iter()
             .rev()
-            .find(|(n, _)| n == name)
+            .find(|(n, _)| &**n == name)
             .map(|(_, v)| v)
     }
 
     pub fn set(&mut self, name: &str, value: Value) {
+        match self.locals.iter_mut().rev().find(|(n, _)| &**n == name) {
+            Some(slot) => slot.1 = value,
+            None => self.locals.push((name.into(), value)),
+        }
+    }
+
+    /// As [`Frame::set`], with a name the caller shares (no copy of the text).
+    pub fn set_shared(&mut self, name: &std::sync::Arc<str>, value: Value) {
         match self.locals.iter_mut().rev().find(|(n, _)| n == name) {
             Some(slot) => slot.1 = value,
-            None => self.locals.push((name.to_string(), value)),
+            None => self.locals.push((std::sync::Arc::clone(name), value)),
         }
     }
 
     /// Removes a binding (a loop variable going out of scope).
     fn unset(&mut self, name: &str) {
-        if let Some(i) = self.locals.iter().rposition(|(n, _)| n == name) {
+        if let Some(i) = self.locals.iter().rposition(|(n, _)| &**n == name) {
             self.locals.remove(i);
         }
     }

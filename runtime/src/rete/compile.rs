@@ -79,7 +79,7 @@ pub struct AlphaPattern {
     pub captures: usize,
     /// Names of this pattern's own variables and where they are captured, for alpha-level
     /// predicates.
-    pub locals: Vec<(String, usize)>,
+    pub locals: Vec<(VarName, usize)>,
 }
 
 /// A test made when a match joins the partial match before it.
@@ -106,9 +106,9 @@ pub struct PatternStep {
     pub alpha: AlphaPattern,
     pub joins: Vec<JoinTest>,
     /// `?f <-`.
-    pub address: Option<String>,
+    pub address: Option<VarName>,
     /// The variables this pattern binds for later steps and the actions.
-    pub binds: Vec<(String, usize)>,
+    pub binds: Vec<(VarName, usize)>,
     /// Inside a `logical` CE.
     pub logical: bool,
 }
@@ -514,11 +514,22 @@ fn plan_pattern(
             relation: p.relation.text.clone(),
             slots: matches,
             captures,
-            locals: local.clone(),
+            locals: shared_names(&local),
         },
         joins,
-        address: p.binding.as_ref().map(|b| b.text.clone()),
-        binds: local,
+        address: p.binding.as_ref().map(|b| VarName::from(b.text.as_str())),
+        binds: shared_names(&local),
         logical,
     }
+}
+
+/// A variable's name as the matcher keeps it: shared, so that building a frame of the
+/// variables a token binds copies no text.
+pub type VarName = std::sync::Arc<str>;
+
+fn shared_names(names: &[(String, usize)]) -> Vec<(VarName, usize)> {
+    names
+        .iter()
+        .map(|(n, c)| (VarName::from(n.as_str()), *c))
+        .collect()
 }

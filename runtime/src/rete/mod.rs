@@ -385,7 +385,7 @@ impl Matcher {
                         capture: None,
                     });
                 }
-                if let Some((_, c)) = p.binds.iter().find(|(n, _)| n == var) {
+                if let Some((_, c)) = p.binds.iter().find(|(n, _)| &**n == var) {
                     return Some(VarSource {
                         join: j,
                         capture: Some(*c),
@@ -923,7 +923,7 @@ impl Environment {
                     if frame.is_none() {
                         let mut f = self.token_frame(token);
                         for (name, c) in &p.alpha.locals {
-                            f.set(name, captures[*c].clone());
+                            f.set_shared(name, captures[*c].clone());
                         }
                         frame = Some(f);
                     }
@@ -943,7 +943,7 @@ impl Environment {
                     let mut f = self.token_frame(token);
                     for (name, c) in p.alpha.locals.iter().chain(&p.binds) {
                         if f.get(name).is_none() {
-                            f.set(name, captures[*c].clone());
+                            f.set_shared(name, captures[*c].clone());
                         }
                     }
                     if let Some(a) = &p.address {
@@ -999,10 +999,10 @@ impl Environment {
                     // Walking up, an earlier pattern's binding replaces a later one's: the
                     // first binding of a variable is the one that counts.
                     for (name, c) in &p.binds {
-                        frame.set(name, record.captures[*c].clone());
+                        frame.set_shared(name, record.captures[*c].clone());
                     }
                     if let Some(a) = &p.address {
-                        frame.set(a, Value::Fact(record.fact));
+                        frame.set_shared(a, Value::Fact(record.fact));
                     }
                 }
             }

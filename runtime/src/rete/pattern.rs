@@ -153,7 +153,7 @@ fn local_frame(pattern: &AlphaPattern, captures: &[Value]) -> Frame {
     let mut frame = Frame::new();
     for (name, c) in &pattern.locals {
         if captures[*c] != Value::Void {
-            frame.set(name, captures[*c].clone());
+            frame.set_shared(name, captures[*c].clone());
         }
     }
     frame

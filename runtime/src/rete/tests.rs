@@ -24,7 +24,7 @@ fn pattern(relation: &str, fields: &[F]) -> PatternStep {
         let alternatives = match f {
             F::Const(c) => vec![vec![FieldTest::Constant(Literal::Integer(*c), false)]],
             F::Bind(name) => {
-                binds.push((name.to_string(), i));
+                binds.push((std::sync::Arc::<str>::from(*name), i));
                 Vec::new()
             }
             F::Same(name) => {
