@@ -17,7 +17,7 @@ pub(crate) trait ReleaseSpare {
 impl<K: Eq + Hash, V, S: BuildHasher> ReleaseSpare for HashMap<K, V, S> {
     fn release_spare(&mut self) {
         if self.capacity() > SMALL && self.len() < self.capacity() / 4 {
-            self.shrink_to(self.len() * 2);
+            self.shrink_to((self.len() * 2).max(SMALL));
         }
     }
 }
