@@ -126,6 +126,48 @@ fn batch_with_echo_shows_prompts_commands_and_results() {
 }
 
 #[test]
+fn the_console_prints_false_for_a_failing_procedure_call() {
+    // As CLIPS's console does (its test suite's gnrcerr and dfnxerr transcripts): a
+    // deffunction, generic function or call-next-method that fails, or an unbound variable,
+    // still answers FALSE; a builtin's argument error prints nothing more.
+    let program = "(defmethod g ((?x INTEGER)) ?x)\n(g a)\n(deffunction f (?x) (+ ?x 1))\n(f a)\n(call-next-method)\n?unbound\n(sqrt a)\n(exit)\n";
+    let dir = workspace("procedure-false", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let stdout = text(&out.stdout);
+    assert_eq!(stdout.matches("FALSE\n").count(), 4, "{stdout}");
+    assert!(
+        stdout.ends_with("CLIPS> (sqrt a)\nCLIPS> (exit)\n"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn the_console_prints_strings_quoted_but_not_escaped() {
+    // CLIPS's PrintAtom writes a string result between quotes, its contents as they are.
+    let program = "(str-cat \"a\" \"\\\"\" \"b\")\n(create$ \"x\" y)\n(exit)\n";
+    let dir = workspace("string-results", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("\n\"a\"b\"\n"), "{stdout}");
+    assert!(stdout.contains("\n(\"x\" y)\n"), "{stdout}");
+}
+
+#[test]
+fn read_in_a_batch_file_takes_the_next_line_of_the_file() {
+    // CLIPS's batch makes the file standard input: (read) takes the line after the command
+    // (echoed), and the commands go on after it (the suite's drtest04 does this).
+    let program = "(assert-string (str-cat \"(\" (read) \")\"))\nanything\n(printout t (readline) crlf)\na whole line\n(facts)\n(exit)\n";
+    let dir = workspace("batch-read", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    assert_eq!(
+        text(&out.stdout),
+        "CLIPS> (assert-string (str-cat \"(\" (read) \")\"))\nanything\n<Fact-1>\n\
+         CLIPS> (printout t (readline) crlf)\na whole line\na whole line\n\
+         CLIPS> (facts)\nf-1     (anything)\nFor a total of 1 fact.\nCLIPS> (exit)\n"
+    );
+}
+
+#[test]
 fn the_console_reads_commands_from_standard_input() {
     let dir = workspace("console", &[]);
     let out = clipsx(
@@ -457,4 +499,91 @@ fn the_shipped_blocksworld_policy_fits_the_domain_and_plays() {
         "{stdout}"
     );
     assert!(stdout.ends_with("score 8\n"), "{stdout}");
+}
+
+/// The final line of an RCLL game: `[rcll] game over: points N deliveries D late L`.
+fn rcll_final_line(stdout: &str) -> (i64, i64, i64) {
+    let last = stdout.lines().last().unwrap_or("");
+    let words: Vec<&str> = last.split(' ').collect();
+    assert_eq!(
+        words.len(),
+        9,
+        "final line has the wrong shape: {last:?}\n{stdout}"
+    );
+    assert_eq!(
+        (words[0], words[1], words[2], words[3], words[5], words[7]),
+        ("[rcll]", "game", "over:", "points", "deliveries", "late"),
+        "final line has the wrong shape: {last:?}"
+    );
+    let n = |w: &str| w.parse::<i64>().expect("a number in the final line");
+    (n(words[4]), n(words[6]), n(words[8]))
+}
+
+#[test]
+fn run_plays_an_rcll_game_deterministically_for_a_seed() {
+    // Run from the repository root, as documented: rcll.clp finds domains/rcll/ from there.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let play = |selector: &str, seed: &str| {
+        let out = clipsx(
+            &[
+                "run",
+                "domains/rcll.clp",
+                "--selector",
+                selector,
+                "--seed",
+                seed,
+            ],
+            root,
+            "",
+        );
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_eq!(text(&out.stderr), "");
+        text(&out.stdout)
+    };
+    let first = play("central", "1");
+    assert!(first.contains("[rcll] ---- game report ----"), "{first}");
+    assert!(first.contains("[rcll] points by reason:"), "{first}");
+    let (points, deliveries, late) = rcll_final_line(&first);
+    assert!(
+        points > 0 && deliveries > 0 && late <= deliveries,
+        "{first}"
+    );
+    assert_eq!(first, play("central", "1"));
+    assert_ne!(first, play("central", "2"));
+    let random = play("random", "1");
+    rcll_final_line(&random);
+    assert_eq!(random, play("random", "1"));
+}
+
+#[test]
+fn watch_statistics_reports_each_run() {
+    let program = "(deftemplate a (slot x))\n\
+        (defrule r1 (a (x ?x)) => (assert (b ?x)))\n\
+        (defrule r2 (b ?x) => )\n\
+        (watch statistics)\n\
+        (assert (a (x 1)) (a (x 2)))\n\
+        (run)\n\
+        (unwatch statistics)\n\
+        (run)\n\
+        (exit)\n";
+    let dir = workspace("statistics", &[("stats.clp", program)]);
+    let out = clipsx(&["-f2", "stats.clp"], &dir, "");
+    let stdout = text(&out.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    // The run time varies; everything else is what CLIPS 6.4 prints for this program.
+    assert!(lines[0].starts_with("4 rules fired"), "{stdout}");
+    let rest: Vec<&str> = lines
+        .iter()
+        .copied()
+        .skip_while(|l| !l.contains("mean number of facts"))
+        .collect();
+    assert_eq!(
+        rest,
+        [
+            "3 mean number of facts (4 maximum).",
+            "0 mean number of instances (0 maximum).",
+            "1 mean number of activations (2 maximum).",
+        ],
+        "{stdout}"
+    );
 }

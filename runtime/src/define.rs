@@ -24,6 +24,11 @@ impl Environment {
             }
             ConstructKind::Deffunction(f) => {
                 let key = self.defining_key(&f.name);
+                if self.watch.deffunctions {
+                    self.traced_deffunctions.insert(key.clone());
+                } else {
+                    self.traced_deffunctions.remove(&key);
+                }
                 self.deffunctions.define(&key, f, pretty);
             }
             ConstructKind::Defglobal(g) => {
@@ -54,21 +59,8 @@ impl Environment {
             ConstructKind::Defmodule(m) => {
                 self.modules.define(m, pretty);
             }
-            ConstructKind::Defgeneric(g) => {
-                let key = self.defining_key(&g.name);
-                self.generics.define(&key, g, pretty);
-            }
-            ConstructKind::Defmethod(m) => {
-                let name = self.defining_key(&m.name);
-                if self.generics.get(&name).is_none() {
-                    let generic = clipsx_lang::ast::Defgeneric {
-                        name: m.name.clone(),
-                        comment: None,
-                    };
-                    self.generics.define(&name, generic, String::new());
-                }
-                self.methods.push(std::sync::Arc::new(m));
-            }
+            ConstructKind::Defgeneric(g) => self.define_generic(g, pretty),
+            ConstructKind::Defmethod(m) => self.define_method(m, pretty),
             ConstructKind::Require(libraries) => {
                 for library in libraries {
                     let loaded = self.call_by_name("require", vec![Value::symbol(&library.text)]);

@@ -132,6 +132,10 @@ impl Environment {
         if self.modules.focus().is_none() {
             self.focus(ModuleId::MAIN);
         }
+        let mut statistics = self
+            .watch
+            .statistics
+            .then(|| crate::statistics::RunStatistics::start(self));
         loop {
             if self.salience_evaluation == SalienceEvaluation::EveryCycle {
                 self.refresh_agenda();
@@ -139,7 +143,10 @@ impl Environment {
             let Some(module) = self.next_focus_with_activations() else {
                 break;
             };
-            if limit.is_some_and(|l| l >= 0 && fired >= l) || self.interrupted() {
+            if limit.is_some_and(|l| l >= 0 && fired >= l)
+                || self.interrupted()
+                || self.firing_limit_reached(fired)
+            {
                 break;
             }
             let Some(activation) = self.matcher.agenda.pop(module) else {
@@ -160,7 +167,14 @@ impl Environment {
             self.tms.current = self.logical_support(activation.net, activation.token);
             let net = &self.matcher.nets[net_index(&activation)];
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
-            match self.eval_actions(&actions, &mut frame) {
+            let outer = std::mem::replace(&mut self.in_actions, true);
+            self.eval_depth += 1;
+            self.unbound_context.push(String::new());
+            let outcome = self.eval_actions(&actions, &mut frame);
+            self.unbound_context.pop();
+            self.eval_depth -= 1;
+            self.in_actions = outer;
+            match outcome {
                 Ok(_) | Err(Unwind::Break) => {}
                 // `(return)` in a rule's actions also ends its module's focus.
                 Err(Unwind::Return(_)) => {
@@ -176,9 +190,16 @@ impl Environment {
                 }
             }
             self.tms.current = None;
+            if let Some(statistics) = statistics.as_mut() {
+                statistics.sample(self);
+            }
             if self.halted || self.exit_code.is_some() {
                 break;
             }
+        }
+        if let Some(statistics) = statistics {
+            let report = statistics.finish(fired);
+            self.write("stdout", &report);
         }
         fired
     }

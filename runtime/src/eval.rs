@@ -8,6 +8,7 @@ use crate::function::{Args, Implementation};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
 use clipsx_lang::diagnostic::ErrorId;
+use clipsx_lang::Arity;
 use std::sync::Arc;
 
 /// The deepest nesting of deffunction calls; deeper recursion is an error, not a crash.
@@ -29,7 +30,7 @@ pub type Eval<T = Value> = Result<T, Unwind>;
 /// The local variables of one deffunction call, rule firing or command.
 #[derive(Default, Debug)]
 pub struct Frame {
-    locals: Vec<(String, Value)>,
+    locals: Vec<(std::sync::Arc<str>, Value)>,
 }
 
 impl Frame {
@@ -41,20 +42,28 @@ impl Frame {
         self.locals
             .iter()
             .rev()
-            .find(|(n, _)| n == name)
+            .find(|(n, _)| &**n == name)
             .map(|(_, v)| v)
     }
 
     pub fn set(&mut self, name: &str, value: Value) {
+        match self.locals.iter_mut().rev().find(|(n, _)| &**n == name) {
+            Some(slot) => slot.1 = value,
+            None => self.locals.push((name.into(), value)),
+        }
+    }
+
+    /// As [`Frame::set`], with a name the caller shares (no copy of the text).
+    pub fn set_shared(&mut self, name: &std::sync::Arc<str>, value: Value) {
         match self.locals.iter_mut().rev().find(|(n, _)| n == name) {
             Some(slot) => slot.1 = value,
-            None => self.locals.push((name.to_string(), value)),
+            None => self.locals.push((std::sync::Arc::clone(name), value)),
         }
     }
 
     /// Removes a binding (a loop variable going out of scope).
     fn unset(&mut self, name: &str) {
-        if let Some(i) = self.locals.iter().rposition(|(n, _)| n == name) {
+        if let Some(i) = self.locals.iter().rposition(|(n, _)| &**n == name) {
             self.locals.remove(i);
         }
     }
@@ -63,7 +72,7 @@ impl Frame {
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
         self.steps += 1;
-        if self.interrupted() {
+        if self.interrupted_in_eval() {
             return Err(Unwind::Error);
         }
         if let Some(limit) = self.step_limit {
@@ -86,11 +95,18 @@ impl Environment {
                 Some(v) => Ok(v.clone()),
                 None if name.contains(':') => self.member_slot(name, frame),
                 None => {
-                    let sigil = if matches!(expr.kind, ExprKind::MultiVariable(_)) {
-                        "$?"
-                    } else {
-                        "?"
-                    };
+                    // CLIPS names a multifield variable `$?x` only when it is the whole
+                    // command (see `eval_command`); anywhere else it is `?x`.
+                    let sigil =
+                        if self.command_atom && matches!(expr.kind, ExprKind::MultiVariable(_)) {
+                            "$?"
+                        } else {
+                            "?"
+                        };
+                    if let Some(context) = self.unbound_context.last() {
+                        let message = format!("Variable {sigil}{name} unbound{context}.");
+                        return Err(self.error(ErrorId::new("PRCCODE", 5), message));
+                    }
                     Err(self.error(
                         ErrorId::new("EVALUATN", 1),
                         format!("Variable {sigil}{name} is unbound."),
@@ -142,21 +158,45 @@ impl Environment {
 
     fn call(&mut self, call: &Call, frame: &mut Frame) -> Eval {
         let name = call.name.text.as_str();
-        let deffunction = self
-            .deffunction_key(name)
-            .and_then(|k| self.deffunctions.get(&k))
-            .map(|d| Arc::clone(&d.def));
+        if name == SEQUENCE_EXPANSION {
+            // Outside an argument list the expansion is its value.
+            return match call.args.first() {
+                Some(e) => self.eval(e, frame),
+                None => Ok(Value::Void),
+            };
+        }
+        let deffunction = match call.builtin {
+            true => None,
+            false => self
+                .deffunction_key(name)
+                .and_then(|k| self.deffunctions.get(&k))
+                .map(|d| Arc::clone(&d.def)),
+        };
+        // As in CLIPS, a procedure's arguments are evaluated one level deeper (watch traces
+        // show the depth).
         if let Some(def) = deffunction {
-            let values = self.eval_args(&call.args, frame)?;
+            self.eval_depth += 1;
+            let values = self.procedure_args(&call.args, frame, "deffunction", name);
+            self.eval_depth -= 1;
+            let values = values?;
+            if call.expands() {
+                let n = def.params.len();
+                let arity = if def.rest.is_some() {
+                    Arity::at_least(n)
+                } else {
+                    Arity::exactly(n)
+                };
+                self.check_spliced_arity(name, arity, values.len())?;
+            }
             return self.call_deffunction(name, &def, values);
         }
+        if let Some(key) = self.generic_to_call(name).filter(|_| !call.builtin) {
+            self.eval_depth += 1;
+            let values = self.procedure_args(&call.args, frame, "generic function", name);
+            self.eval_depth -= 1;
+            return self.call_generic(&key, values?);
+        }
         let Some(id) = self.functions.lookup(name) else {
-            if self.generic_key(name).is_some() {
-                return Err(self.error(
-                    ErrorId::CLIPSX_GENERIC_CALL,
-                    format!("Generic function '{name}' is defined, but method dispatch is not implemented yet."),
-                ));
-            }
             return Err(self.error(
                 ErrorId::new("EVALUATN", 2),
                 format!("No function, generic function or deffunction of name {name} exists for external call."),
@@ -168,6 +208,10 @@ impl Environment {
                 // with FALSE in its place (so its own type check may report too); the call
                 // then fails all the same.
                 let (values, unbound) = self.eval_args_inner(&call.args, frame, true)?;
+                if call.expands() {
+                    let arity = self.functions.get(id).arity;
+                    self.check_spliced_arity(name, arity, values.len())?;
+                }
                 let result = f(
                     self,
                     &Args {
@@ -180,13 +224,45 @@ impl Environment {
                 }
                 result
             }
-            Implementation::Host(f) => {
+            Implementation::Host(_) => {
                 let values = self.eval_args(&call.args, frame)?;
-                let args = Args {
-                    function: name,
-                    values,
-                };
-                let types = self.functions.get(id).arg_types;
+                if call.expands() {
+                    let arity = self.functions.get(id).arity;
+                    self.check_spliced_arity(name, arity, values.len())?;
+                }
+                self.call_builtin(name, values)
+            }
+            Implementation::Lazy(f) if call.expands() => {
+                // As CLIPS does, a call with sequence expansions gets its arguments evaluated
+                // first and passed as values (here through frame variables no source can
+                // name).
+                let values = self.eval_args(&call.args, frame)?;
+                let args = values_as_args(values, frame, call.name.span);
+                f(self, frame, &args)
+            }
+            Implementation::Lazy(f) => f(self, frame, &call.args),
+            Implementation::SpecialForm => self.special_call(name, &call.args, frame),
+        }
+    }
+
+    /// Calls the builtin `name` with arguments already evaluated (a generic's implicit
+    /// method). Host functions get their argument types checked first.
+    pub(crate) fn call_builtin(&mut self, name: &str, values: Vec<Value>) -> Eval {
+        let Some(id) = self.functions.lookup(name) else {
+            return Err(self.error(
+                ErrorId::new("EVALUATN", 2),
+                format!("No function, generic function or deffunction of name {name} exists for external call."),
+            ));
+        };
+        let builtin = self.functions.get(id);
+        let types = builtin.arg_types;
+        let args = Args {
+            function: name,
+            values,
+        };
+        match builtin.implementation.clone() {
+            Implementation::Strict(f) => f(self, &args),
+            Implementation::Host(f) => {
                 for (i, v) in args.values.iter().enumerate() {
                     let expected = types.of(i);
                     if !expected.contains(crate::function::Types::of(v)) {
@@ -195,8 +271,14 @@ impl Environment {
                 }
                 f(self, &args)
             }
-            Implementation::Lazy(f) => f(self, frame, &call.args),
-            Implementation::SpecialForm => self.special_call(name, &call.args, frame),
+            Implementation::Lazy(f) => {
+                // Its arguments, already values, reach it through frame variables no source
+                // can name.
+                let mut frame = Frame::new();
+                let exprs = values_as_args(args.values, &mut frame, clipsx_lang::Span::default());
+                f(self, &mut frame, &exprs)
+            }
+            Implementation::SpecialForm => Ok(Value::boolean(false)),
         }
     }
 
@@ -213,6 +295,78 @@ impl Environment {
             "break" => Err(Unwind::Break),
             _ => self.eval_actions(args, frame),
         }
+    }
+
+    /// The arguments of a deffunction or generic function call; an error while evaluating
+    /// them is followed by CLIPS's `[PRCCODE6]` naming the procedure.
+    fn procedure_args(
+        &mut self,
+        args: &[Expr],
+        frame: &mut Frame,
+        kind: &str,
+        name: &str,
+    ) -> Eval<Vec<Value>> {
+        let mut values = Vec::with_capacity(args.len());
+        for i in 0..args.len() {
+            let failed = match self.eval_args(&args[i..=i], frame) {
+                Ok(v) if v.contains(&Value::Void) => {
+                    let message = format!(
+                        "Functions without a return value are illegal as {kind} arguments."
+                    );
+                    let _ = self.error(ErrorId::new("PRCCODE", 2), message);
+                    true
+                }
+                Ok(v) => {
+                    values.extend(v);
+                    false
+                }
+                Err(Unwind::Error) => true,
+                Err(other) => return Err(other),
+            };
+            if failed {
+                let bare = name.rsplit("::").next().unwrap_or(name);
+                return Err(self.error(
+                    ErrorId::new("PRCCODE", 6),
+                    format!(
+                        "This error occurred while evaluating arguments for the {kind} '{bare}'."
+                    ),
+                ));
+            }
+        }
+        Ok(values)
+    }
+
+    /// The arity check of a call whose arguments were spliced (the reader could not count
+    /// them): CLIPS's `[ARGACCES1]`.
+    fn check_spliced_arity(&mut self, name: &str, arity: Arity, count: usize) -> Eval<()> {
+        if count < arity.min || arity.max.is_some_and(|max| count > max) {
+            return Err(self.error(
+                ErrorId::new("ARGACCES", 1),
+                format!("Function '{name}' {}.", arity_phrase(arity, count)),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Evaluates `expr` as a whole command (typed at the prompt, or given to `eval`).
+    /// (`eval` from a procedure too: its expression is no part of the procedure, so an unbound
+    /// variable there is `[EVALUATN1]`.)
+    pub fn eval_command(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
+        let procedures = std::mem::take(&mut self.unbound_context);
+        self.command_atom = matches!(expr.kind, ExprKind::MultiVariable(_));
+        let result = self.eval(expr, frame);
+        self.command_atom = false;
+        self.unbound_context = procedures;
+        result
+    }
+
+    /// `eval_args` one evaluation level deeper, as CLIPS evaluates the arguments of a
+    /// dispatch such as `override-next-method`.
+    pub fn eval_args_deeper(&mut self, args: &[Expr], frame: &mut Frame) -> Eval<Vec<Value>> {
+        self.eval_depth += 1;
+        let values = self.eval_args(args, frame);
+        self.eval_depth -= 1;
+        values
     }
 
     /// Evaluates arguments. A `$?x` argument is passed as one multifield value: CLIPS 6.4
@@ -239,8 +393,24 @@ impl Environment {
                 values.push(Value::boolean(false));
                 continue;
             }
+            if let ExprKind::Call(c) = &arg.kind {
+                if c.is_expansion() {
+                    match c.args.first().map(|e| self.eval(e, frame)).transpose()? {
+                        Some(Value::Multifield(m)) => values.extend(m.as_slice().iter().cloned()),
+                        Some(v) => values.push(v),
+                        None => {}
+                    }
+                    continue;
+                }
+            }
             let value = match self.eval(arg, frame) {
-                Err(Unwind::Error) if past_unbound && matches!(arg.kind, ExprKind::Variable(_)) => {
+                Err(Unwind::Error)
+                    if past_unbound
+                        && matches!(
+                            arg.kind,
+                            ExprKind::Variable(_) | ExprKind::MultiVariable(_)
+                        ) =>
+                {
                     unbound = true;
                     Value::boolean(false)
                 }
@@ -252,12 +422,18 @@ impl Environment {
     }
 
     pub fn call_deffunction(&mut self, name: &str, def: &Deffunction, values: Vec<Value>) -> Eval {
-        if self.call_depth >= MAX_CALL_DEPTH {
+        let max_depth = self.limits.max_call_depth;
+        if self.call_depth >= max_depth {
             return Err(self.error(
                 ErrorId::CLIPSX_CALL_DEPTH,
-                format!("Deffunction calls nested more than {MAX_CALL_DEPTH} deep (in '{name}')."),
+                format!("Deffunction calls nested more than {max_depth} deep (in '{name}')."),
             ));
         }
+        let traced = !self.traced_deffunctions.is_empty()
+            && self
+                .deffunction_key(name)
+                .is_some_and(|k| self.traced_deffunctions.contains(k.as_ref()));
+        let arguments = if traced { values.clone() } else { Vec::new() };
         let mut frame = Frame::new();
         let mut values = values.into_iter();
         for param in &def.params {
@@ -274,8 +450,20 @@ impl Environment {
             }
             frame.set(&rest.text, Value::Multifield(Multifield::new(fields)));
         }
+        let bare = name.rsplit("::").next().unwrap_or(name).to_string();
         self.call_depth += 1;
+        self.eval_depth += 1;
+        if traced {
+            self.trace_call(&format!("DFN >> {bare} "), &arguments);
+        }
+        self.unbound_context
+            .push(format!(" in deffunction '{bare}'"));
         let result = self.eval_actions(&def.body, &mut frame);
+        self.unbound_context.pop();
+        if traced {
+            self.trace_call(&format!("DFN << {bare} "), &arguments);
+        }
+        self.eval_depth -= 1;
         self.call_depth -= 1;
         match result {
             Ok(v) | Err(Unwind::Return(v)) => Ok(v),
@@ -290,6 +478,33 @@ impl Environment {
         }
     }
 
+    /// `(undeffunction name)`: whether the deffunction `name` (as written in the current
+    /// module) exists, and if so whether it could be removed (not while it runs, nor while
+    /// another construct calls it).
+    pub fn undefine_deffunction(&mut self, name: &str) -> Option<bool> {
+        let key = self.visible_deffunction(name)?.into_owned();
+        let running = format!(" in deffunction '{}'", bare_name_of(&key));
+        if self.unbound_context.contains(&running) || self.procedure_referenced(&key) {
+            return Some(false);
+        }
+        self.deffunctions.remove(&key);
+        self.traced_deffunctions.remove(&key);
+        Some(true)
+    }
+
+    /// A watch trace line: `head`, the evaluation depth and the arguments (`ED:1 (a "b")`).
+    pub(crate) fn trace_call(&mut self, head: &str, args: &[Value]) {
+        let mut line = format!("{head}ED:{} (", self.eval_depth);
+        for (i, v) in args.iter().enumerate() {
+            if i > 0 {
+                line.push(' ');
+            }
+            line.push_str(&v.listing_form().to_string());
+        }
+        line.push_str(")\n");
+        self.write("stdout", &line);
+    }
+
     /// Calls the function called `name` (a deffunction or a builtin that takes evaluated
     /// arguments) with already evaluated arguments, as builtins such as `sort` or `funcall`
     /// need. `None` when no such function can be called this way (none of that name, or a
@@ -301,6 +516,9 @@ impl Environment {
             .map(|d| Arc::clone(&d.def));
         if let Some(def) = deffunction {
             return Some(self.call_deffunction(name, &def, values));
+        }
+        if let Some(key) = self.generic_to_call(name) {
+            return Some(self.call_generic(&key, values));
         }
         let id = self.functions.lookup(name)?;
         let builtin = self.functions.get(id);
@@ -624,6 +842,27 @@ impl Environment {
 
 /// CLIPS's `[ARGACCES1]` wording for `count` arguments: "expected exactly 2 arguments",
 /// "expected at least 1 argument", "expected no more than 3 arguments".
+fn bare_name_of(key: &str) -> &str {
+    key.rsplit("::").next().unwrap_or(key)
+}
+
+/// Argument expressions standing for `values`: variables of `frame` that no source can
+/// name (`(arg0)`, ...), for a lazily evaluated builtin called with values.
+fn values_as_args(values: Vec<Value>, frame: &mut Frame, span: clipsx_lang::Span) -> Vec<Expr> {
+    values
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let name = format!("(arg{i})");
+            frame.set(&name, v);
+            Expr {
+                kind: ExprKind::Variable(name),
+                span,
+            }
+        })
+        .collect()
+}
+
 fn arity_phrase(arity: clipsx_lang::Arity, count: usize) -> String {
     let n = |n: usize| {
         if n == 1 {
@@ -658,11 +897,11 @@ fn query_result(kind: QueryKind, found: &[Vec<FactId>], last: Value) -> Value {
 
 pub fn literal_value(lit: &Literal) -> Value {
     match lit {
-        Literal::Symbol(s) => Value::symbol(s),
-        Literal::String(s) => Value::string(s),
+        Literal::Symbol(s) => Value::Symbol(std::sync::Arc::clone(s)),
+        Literal::String(s) => Value::String(std::sync::Arc::clone(s)),
         Literal::Integer(i) => Value::Integer(*i),
         Literal::Float(f) => Value::Float(*f),
-        Literal::InstanceName(s) => Value::InstanceName(s.as_str().into()),
+        Literal::InstanceName(s) => Value::InstanceName(std::sync::Arc::clone(s)),
     }
 }
 

@@ -5,6 +5,7 @@
 //! them. The fact base, the Rete matcher and the agenda come with the engine issue.
 
 pub mod agenda;
+pub mod atomic_write;
 pub mod define;
 pub mod engine;
 pub mod env;
@@ -13,14 +14,20 @@ pub mod facts;
 pub mod files;
 mod focus;
 pub mod function;
+pub mod generic;
+mod generic_checks;
+pub mod generic_watch;
 pub mod interrupt;
+pub mod limits;
 pub mod load;
 pub mod modules;
 pub mod random;
+pub mod references;
 pub mod rete;
 pub mod router;
 pub mod settings;
 mod spare;
+mod statistics;
 pub mod tms;
 pub mod value;
 

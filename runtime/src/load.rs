@@ -78,33 +78,94 @@ impl Environment {
     }
 
     /// `(batch FILE)` / `(batch* FILE)`: runs the file's commands. `Err` when it cannot be
-    /// read.
+    /// read. A `batch` asked for while a batch file is being read becomes CLIPS's next input:
+    /// the command that asked finishes (and prints its TRUE) first.
     pub fn batch_file(&mut self, path: &str, mode: BatchMode) -> std::io::Result<()> {
         let bytes = std::fs::read(path)?;
-        self.batch_source(Arc::new(SourceFile::from_bytes(path, &bytes)), mode);
+        let file = Arc::new(SourceFile::from_bytes(path, &bytes));
+        if mode == BatchMode::Echo && self.batch_depth > 0 {
+            self.pending_batches.push(file);
+        } else {
+            self.batch_source(file, mode);
+        }
         Ok(())
     }
 
     /// Runs every command of `file` as CLIPS's batch reader cuts them: a command ends with
     /// the line that balances it, and only its first form runs.
     pub fn batch_source(&mut self, file: Arc<SourceFile>, mode: BatchMode) {
-        for range in batch_commands(file.text()) {
-            if mode == BatchMode::Echo {
-                self.write("stdout", PROMPT);
-                self.write("stdout", &file.text()[range.clone()]);
-            }
-            self.run_command(&file, range, mode == BatchMode::Echo);
-            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
-                return;
-            }
+        let outermost = self.batch_depth == 0;
+        self.batch_depth += 1;
+        self.batch_commands_of(&file, mode);
+        self.batch_depth -= 1;
+        if outermost {
+            self.pending_batches.clear();
         }
-        if mode == BatchMode::Echo {
+        if mode == BatchMode::Echo
+            && outermost
+            && self.exit_code.is_none()
+            && !self.interrupt.is_interrupted()
+        {
             self.write("stdout", PROMPT);
         }
     }
 
+    fn batch_commands_of(&mut self, file: &Arc<SourceFile>, mode: BatchMode) {
+        if mode == BatchMode::Echo {
+            self.batch_input.push(crate::files::BatchInput {
+                file: Arc::clone(file),
+                pos: 0,
+                echo: Vec::new(),
+            });
+            self.batch_echo_commands(file);
+            self.flush_batch_echo();
+            self.batch_input.pop();
+            return;
+        }
+        for range in batch_commands(file.text()) {
+            self.run_command(file, range, false);
+            while let Some(next) = self.pending_batches.pop() {
+                if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+                    break;
+                }
+                self.batch_commands_of(&next, BatchMode::Echo);
+            }
+            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+                return;
+            }
+        }
+    }
+
+    /// `batch`'s loop: each command is echoed and run; what it reads from standard input
+    /// comes from the file after it (see [`crate::files::BatchInput`]).
+    fn batch_echo_commands(&mut self, file: &Arc<SourceFile>) {
+        loop {
+            let pos = self.batch_input.last().map_or(0, |b| b.pos);
+            let Some(range) = clipsx_lang::command::next_batch_command(file.text(), pos) else {
+                return;
+            };
+            if let Some(b) = self.batch_input.last_mut() {
+                b.pos = range.end;
+            }
+            self.write("stdout", PROMPT);
+            self.write("stdout", &file.text()[range.clone()]);
+            self.run_command(file, range, true);
+            self.flush_batch_echo();
+            while let Some(next) = self.pending_batches.pop() {
+                if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+                    break;
+                }
+                self.batch_commands_of(&next, BatchMode::Echo);
+            }
+            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+                return;
+            }
+        }
+    }
+
     /// Runs the first form of `file[range]` as a console command; `print_result` prints
-    /// its value as the interactive console does.
+    /// its value as the interactive console does, and keeps the variables it binds for the
+    /// next such command (CLIPS's prompt and `-f` do; `batch*` and `-f2` do not).
     pub fn run_command(
         &mut self,
         file: &SourceFile,
@@ -125,15 +186,58 @@ impl Environment {
             Some(Err(diag)) => self.report(&diag),
             Some(Ok(Item::Construct(construct))) => self.define_command(construct, &mut parser),
             Some(Ok(Item::Expr(expr))) => {
-                let result = self.eval(&expr, &mut Frame::new());
-                if let (Ok(value), true) = (result, print_result) {
-                    if value != Value::Void {
-                        let text = format!("{}\n", value.print_form());
+                // The console's commands share their variables; batch* commands do not.
+                let mut frame = if print_result {
+                    std::mem::take(&mut self.console_frame)
+                } else {
+                    Frame::new()
+                };
+                let result = self.eval_command(&expr, &mut frame);
+                if print_result {
+                    self.console_frame = frame;
+                }
+                if !print_result {
+                    return;
+                }
+                match result {
+                    Ok(value) if value != Value::Void => {
+                        // Strings in quotes but not escaped: CLIPS's PrintAtom at the console.
+                        let text = format!("{}\n", value.listing_form());
                         self.write("stdout", &text);
                     }
+                    // A deffunction or generic function that fails still answers FALSE,
+                    // and the console prints it.
+                    Err(crate::eval::Unwind::Error) if self.is_procedure_call(&expr) => {
+                        self.write("stdout", "FALSE\n");
+                    }
+                    _ => {}
                 }
             }
         }
+    }
+
+    /// Whether `expr`, failing, still has FALSE for its value at the console: a call of a
+    /// deffunction, a generic function or a method, or a variable.
+    fn is_procedure_call(&self, expr: &clipsx_lang::ast::Expr) -> bool {
+        use clipsx_lang::ast::ExprKind;
+        let call = match &expr.kind {
+            // An unbound variable typed at the prompt answers FALSE too. (A failing control
+            // form answers FALSE only when its condition fails, which is not known here.)
+            ExprKind::Variable(_) | ExprKind::MultiVariable(_) => return true,
+            // So does a call whose spliced arguments fail its arity check.
+            ExprKind::Call(call) if call.expands() => return true,
+            ExprKind::Call(call) => call,
+            _ => return false,
+        };
+        let name = call.name.text.as_str();
+        let dispatches = [
+            "call-next-method",
+            "override-next-method",
+            "call-specific-method",
+        ];
+        dispatches.contains(&name)
+            || (!call.builtin
+                && (self.deffunction_key(name).is_some() || self.generic_to_call(name).is_some()))
     }
 
     /// Defines a construct given as a command, with the rest of a multi-part construct.
@@ -179,7 +283,7 @@ impl Environment {
                 None
             }
             Ok(Item::Construct(c)) => self.define(c).ok().map(|_| Value::Void),
-            Ok(Item::Expr(expr)) => match self.eval(&expr, &mut Frame::new()) {
+            Ok(Item::Expr(expr)) => match self.eval_command(&expr, &mut Frame::new()) {
                 Ok(v) | Err(Unwind::Return(v)) => Some(v),
                 Err(_) => None,
             },

@@ -88,7 +88,7 @@ fn save_facts(env: &mut Environment, args: &Args) -> Eval {
             count += 1;
         }
     }
-    if std::fs::write(&path, text).is_err() {
+    if clipsx_runtime::atomic_write::write_atomically(&path, text.as_bytes()).is_err() {
         return cannot_open(env, "save-facts", &path);
     }
     Ok(Value::Integer(count))
@@ -127,12 +127,21 @@ fn load_facts(env: &mut Environment, args: &Args) -> Eval {
     };
     let file = SourceFile::from_bytes(&path, &bytes);
     let mut parser = Parser::new(&file);
+    // A string cut off by the end of the file is reported, as CLIPS's file scanner does.
+    parser.set_completion_errors(true);
     let mut count = 0;
     loop {
         let next = {
             let mut view = env.parse_env();
             parser.next_fact(&mut view)
         };
+        for warning in parser.take_warnings() {
+            let text = clipsx_lang::diagnostic::render_clips(
+                &warning,
+                clipsx_lang::diagnostic::ClipsLocation::Command,
+            );
+            env.write("stderr", &text);
+        }
         let fact = match next {
             None => break,
             Some(Ok(fact)) if constant_fact(env, &fact) => fact,
@@ -142,13 +151,19 @@ fn load_facts(env: &mut Environment, args: &Args) -> Eval {
             }
             // load-facts reads constants only: whatever else the reader objects to (a call
             // inside an ordered fact, say) is CLIPS's plain syntax error.
-            Some(Err(diag)) if diag.id.is_some_and(|id| id.module == "TMPLTDEF") => {
+            // A template fact's own errors (unknown slot, one value too many, a broken slot
+            // list) are reported as they are.
+            Some(Err(diag))
+                if diag.id.is_some_and(|id| id.module == "TMPLTDEF")
+                    || diag.message.ends_with("syntax for deftemplate pattern.") =>
+            {
                 return Err(load_error(env, &diag));
             }
             Some(Err(diag)) => return Err(load_error(env, &syntax_error(diag.span))),
         };
         match env.eval_fact_form(&fact, &mut Frame::new()) {
             Ok((template, fields)) => {
+                env.check_fact_room(template, &fields)?;
                 env.assert_fact(template, fields);
                 count += 1;
             }
@@ -218,6 +233,9 @@ fn assert_string(env: &mut Environment, args: &Args) -> Eval {
     }
     match env.eval_fact_form(&fact, &mut Frame::new()) {
         Ok((template, fields)) => {
+            if env.check_fact_room(template, &fields).is_err() {
+                return Ok(Value::boolean(false));
+            }
             let count = env.facts().len();
             let id = env.assert_fact(template, fields);
             if env.facts().len() > count {

@@ -6,11 +6,12 @@ use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::agenda::SalienceEvaluation;
-use clipsx_runtime::facts::FactId;
+use clipsx_runtime::facts::{FactId, SlotDefault};
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value,
 };
 
+/// A fact address or index first (fact-slot-value, ppfact).
 const FACT_THEN_SLOT: [Types; 1] = [Types::INTEGER.or(Types::FACT_ADDRESS)];
 
 pub fn install(r: &mut Registry) {
@@ -50,6 +51,16 @@ pub fn install(r: &mut Registry) {
     );
     r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp);
     r.strict_typed(
+        "ppfact",
+        Arity::between(1, 3),
+        ArgTypes {
+            default: Types::ANY,
+            each: &FACT_THEN_SLOT,
+        },
+        ppfact,
+    )
+    .doc("prints a fact one slot per line (to a logical name; nil: returns the text)");
+    r.strict_typed(
         "fact-relation",
         Arity::exactly(1),
         fact_or_index,
@@ -73,13 +84,21 @@ pub fn install(r: &mut Registry) {
     r.strict_typed(
         "watch",
         Arity::at_least(1),
-        ArgTypes::all(Types::SYMBOL),
+        // The item, then construct names (and, for methods, method indices).
+        ArgTypes {
+            default: Types::SYMBOL.or(Types::INTEGER),
+            each: &[Types::SYMBOL],
+        },
         |e, a| watch(e, a, true),
     );
     r.strict_typed(
         "unwatch",
         Arity::at_least(1),
-        ArgTypes::all(Types::SYMBOL),
+        // The item, then construct names (and, for methods, method indices).
+        ArgTypes {
+            default: Types::SYMBOL.or(Types::INTEGER),
+            each: &[Types::SYMBOL],
+        },
         |e, a| watch(e, a, false),
     );
 }
@@ -90,6 +109,7 @@ fn assert(env: &mut Environment, frame: &mut Frame, facts: &[Expr]) -> Eval {
     let mut last = Value::boolean(false);
     for fact in facts {
         let (template, fields) = env.eval_fact_form(fact, frame)?;
+        env.check_fact_room(template, &fields)?;
         let count = env.facts().len();
         let id = env.assert_fact(template, fields);
         if env.facts().len() > count {
@@ -198,6 +218,13 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
     let result = if function == "modify" {
         env.modify_fact(id, &updates)
     } else {
+        if let Some(fact) = env.facts().get(id).cloned() {
+            let mut fields = fact.fields.clone();
+            for (slot, value) in &updates {
+                fields[*slot] = value.clone();
+            }
+            env.check_fact_room(fact.template, &fields)?;
+        }
         env.duplicate_fact(id, &updates)
     };
     if let Some(id) = result {
@@ -288,40 +315,103 @@ fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
     Ok(Value::Multifield(Multifield::new(names)))
 }
 
-/// `(watch <item>+)` / `(unwatch <item>+)`.
+/// `(watch <item> [<name>...])` / `(unwatch ...)`: one item, and for the items that watch
+/// constructs, optionally which ones.
 fn watch(env: &mut Environment, args: &Args, on: bool) -> Eval {
-    for (i, value) in args.values.iter().enumerate() {
-        let item = value.lexeme().unwrap_or("");
-        let w = env.watch_mut();
-        match item {
-            "facts" => w.facts = on,
-            "rules" => w.rules = on,
-            "activations" => w.activations = on,
-            "globals" => w.globals = on,
-            "deffunctions" => w.deffunctions = on,
-            "compilations" => w.compilations = on,
-            "statistics" => w.statistics = on,
-            "focus" => w.focus = on,
-            "all" => {
-                *w = clipsx_runtime::env::Watch {
-                    facts: on,
-                    rules: on,
-                    activations: on,
-                    globals: on,
-                    deffunctions: on,
-                    compilations: on,
-                    statistics: on,
-                    focus: on,
-                }
+    let item = args.values.first().and_then(Value::lexeme).unwrap_or("");
+    let named = &args.values[1..];
+    if matches!(item, "generic-functions" | "methods" | "deffunctions") {
+        let methods = item == "methods";
+        let result = match (item, named.is_empty()) {
+            ("deffunctions", true) => {
+                env.watch_all_deffunctions(on);
+                Ok(())
             }
-            _ => {
-                let function = args.function;
+            ("deffunctions", false) => env.watch_deffunctions_named(on, named),
+            (_, true) => {
+                env.watch_all_generics(methods, on);
+                Ok(())
+            }
+            (_, false) => env.watch_generics_named(methods, on, named),
+        };
+        if let Err(bad) = result {
+            let function = if bad.names_caller {
+                args.function
+            } else {
+                "watch"
+            };
+            let message = format!(
+                "Function '{function}' expected argument #{} to be of type {}.",
+                bad.position, bad.expected
+            );
+            return Err(env.error(ErrorId::new("ARGACCES", 2), message));
+        }
+        return Ok(Value::Void);
+    }
+    // The items that watch constructs clipsx traces only as a whole.
+    let construct = match item {
+        "facts" => Some("deftemplate"),
+        "rules" | "activations" => Some("defrule"),
+        "globals" => Some("defglobal"),
+        _ => None,
+    };
+    let known =
+        construct.is_some() || matches!(item, "compilations" | "statistics" | "focus" | "all");
+    if !known {
+        let message = format!(
+            "Function '{}' expected argument #1 to be of type watchable symbol.",
+            args.function
+        );
+        return Err(env.error(ErrorId::new("ARGACCES", 2), message));
+    }
+    if !named.is_empty() {
+        let Some(kind) = construct else {
+            let message = format!("Function '{}' expected exactly 1 argument.", args.function);
+            return Err(env.error(ErrorId::new("ARGACCES", 1), message));
+        };
+        for (i, v) in named.iter().enumerate() {
+            let name = v.lexeme().unwrap_or("");
+            let exists = match kind {
+                "deftemplate" => env.find_template(name).is_some(),
+                "defrule" => env.rule_key(name).is_some(),
+                _ => env.global_key(name).is_some(),
+            };
+            if !exists {
                 let message = format!(
-                    "Function '{function}' expected argument #{} to be a watchable item.",
-                    i + 1
+                    "Function 'watch' expected argument #{} to be of type {kind}.",
+                    i + 2
                 );
                 return Err(env.error(ErrorId::new("ARGACCES", 2), message));
             }
+        }
+        let message = format!("Watching individual {kind}s is not supported yet.");
+        return Err(env.error(ErrorId::CLIPSX_WATCH_NAMED, message));
+    }
+    let w = env.watch_mut();
+    match item {
+        "facts" => w.facts = on,
+        "rules" => w.rules = on,
+        "activations" => w.activations = on,
+        "globals" => w.globals = on,
+        "compilations" => w.compilations = on,
+        "statistics" => w.statistics = on,
+        "focus" => w.focus = on,
+        _ => {
+            *w = clipsx_runtime::env::Watch {
+                facts: on,
+                rules: on,
+                activations: on,
+                globals: on,
+                deffunctions: on,
+                compilations: on,
+                statistics: on,
+                focus: on,
+                generic_functions: on,
+                methods: on,
+            };
+            env.watch_all_generics(false, on);
+            env.watch_all_generics(true, on);
+            env.watch_all_deffunctions(on);
         }
     }
     Ok(Value::Void)
@@ -403,4 +493,55 @@ pub fn install_agenda(r: &mut Registry) {
         e.refresh_agenda();
         Ok(Value::Void)
     });
+}
+
+/// `(ppfact <fact> [<logical-name> [<ignore-defaults>]])`: the fact with one slot per line;
+/// with ignore-defaults TRUE, slots holding their static default are left out.
+fn ppfact(env: &mut Environment, args: &Args) -> Eval {
+    let fact = fact_id(args.get(0)).and_then(|id| env.facts().get(id).cloned());
+    let Some(fact) = fact else {
+        unable_to_find(env, args.get(0));
+        return Ok(Value::Void);
+    };
+    let router = match args.values.get(1) {
+        None => Some("stdout".to_string()),
+        Some(_) => match crate::io::output_name(env, args, 1)? {
+            Some(router) => router,
+            None => return Ok(Value::Void),
+        },
+    };
+    let ignore_defaults = args
+        .values
+        .get(2)
+        .is_some_and(|v| !matches!(v, Value::Symbol(s) if &**s == "FALSE"));
+    let template = env.templates().get(fact.template);
+    let text = if template.implied {
+        fact.print(template, None)
+    } else {
+        let mut text = format!("({}", template.name);
+        for (slot, value) in template.slots.iter().zip(&fact.fields) {
+            let is_default = matches!(&slot.default, SlotDefault::Value(d) if d.same(value));
+            if ignore_defaults && is_default {
+                continue;
+            }
+            let shown = match value {
+                Value::Multifield(m) => m
+                    .as_slice()
+                    .iter()
+                    .map(|v| format!(" {}", v.listing_form()))
+                    .collect(),
+                v => format!(" {}", v.listing_form()),
+            };
+            text.push_str(&format!(" \n   ({}{shown})", slot.name));
+        }
+        text.push(')');
+        text
+    };
+    match router {
+        Some(router) => {
+            env.write(&router, &format!("{text}\n"));
+            Ok(Value::Void)
+        }
+        None => Ok(Value::string(&text)),
+    }
 }

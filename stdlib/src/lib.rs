@@ -8,6 +8,7 @@
 
 mod args;
 mod console;
+mod construct_admin;
 mod constructs;
 mod control;
 mod eval_build;
@@ -15,6 +16,7 @@ mod fact_files;
 mod facts;
 mod files;
 mod format;
+mod generics;
 mod io;
 mod library;
 mod math;
@@ -26,6 +28,7 @@ mod settings;
 mod string;
 mod templates;
 mod trig;
+mod watch_items;
 
 use clipsx_runtime::Environment;
 
@@ -50,6 +53,9 @@ pub fn install(env: &mut Environment) {
     settings::install(registry);
     console::install(registry);
     constructs::install(registry);
+    construct_admin::install(registry);
+    generics::install(registry);
+    watch_items::install(registry);
     modules::install(registry);
     library::install(registry);
     clipsx_rl::install(registry);

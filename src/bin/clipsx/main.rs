@@ -3,6 +3,7 @@
 
 mod check;
 mod console;
+mod repl;
 mod rl;
 
 use clap::{Parser as ClapParser, Subcommand};
