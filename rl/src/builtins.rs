@@ -26,8 +26,13 @@ pub fn install(r: &mut Registry) {
         rl_reward,
     )
     .doc("adds a reward to the current RL step and the episode's score; returns the score");
-    r.strict("rl-episode-end", Arity::exactly(0), rl_episode_end)
-        .doc("ends the RL episode and halts the run; TRUE");
+    r.strict_typed(
+        "rl-episode-end",
+        Arity::between(0, 1),
+        ArgTypes::all(Types::SYMBOL),
+        rl_episode_end,
+    )
+    .doc("ends the RL episode and halts the run; (rl-episode-end truncated): cut short by a limit, not finished; TRUE");
     r.strict("rl-score", Arity::exactly(0), |env, _| {
         Ok(Value::Float(crate::select::episode(env).score))
     })
@@ -119,8 +124,21 @@ fn rl_reward(env: &mut Environment, args: &Args) -> Eval {
     Ok(Value::Float(score))
 }
 
-fn rl_episode_end(env: &mut Environment, _: &Args) -> Eval {
-    with_state(env, |s, e| s.end_episode(e));
+fn rl_episode_end(env: &mut Environment, args: &Args) -> Eval {
+    let truncated =
+        match args.values.first().and_then(|v| v.lexeme()) {
+            None => false,
+            Some("truncated") => true,
+            Some(other) => return Err(fail(
+                env,
+                ErrorId::CLIPSX_RL_ARGUMENT,
+                "rl-episode-end",
+                &format!(
+                    "the argument is truncated (a time limit cut the episode short), not {other}"
+                ),
+            )),
+        };
+    with_state(env, |s, e| s.end_episode(e, truncated));
     env.halt();
     Ok(Value::boolean(true))
 }

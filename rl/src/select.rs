@@ -30,8 +30,10 @@ pub trait Selector: Send {
     fn select(&mut self, d: &Decision) -> Result<Choice, String>;
     /// A reward reported by `(rl-reward)` since the last decision.
     fn reward(&mut self, _r: f64) {}
-    /// The episode is over (`(rl-episode-end)`, or the run stopped).
-    fn episode_end(&mut self) {}
+    /// The episode is over (`(rl-episode-end)`, or the run stopped). `truncated` holds the
+    /// observation at the end when the domain says the episode was cut short (a time
+    /// limit) rather than finished: the trainer bootstraps from it, as SB3 does.
+    fn episode_end(&mut self, _truncated: Option<&[f32]>) {}
     /// The policy this selector follows, if any.
     fn policy(&self) -> Option<Arc<Policy>> {
         None
@@ -161,14 +163,21 @@ impl RlState {
         }
     }
 
-    /// Ends the episode once (later calls do nothing until the next reset).
-    pub fn end_episode(&mut self, env: &Environment) {
+    /// Ends the episode once (later calls do nothing until the next reset); `truncated`:
+    /// cut short, not finished (see [`Selector::episode_end`]).
+    pub fn end_episode(&mut self, env: &Environment, truncated: bool) {
         self.sync(env);
-        if !self.episode.ended {
-            self.episode.ended = true;
-            if let Some(s) = &mut self.selector {
-                s.episode_end();
-            }
+        if self.episode.ended {
+            return;
+        }
+        self.episode.ended = true;
+        let obs = if truncated && self.selector.is_some() && self.observe(env, None).is_ok() {
+            Some(std::mem::take(&mut self.decision.obs))
+        } else {
+            None
+        };
+        if let Some(s) = &mut self.selector {
+            s.episode_end(obs.as_deref());
         }
     }
 }
@@ -207,7 +216,7 @@ pub fn episode(env: &mut Environment) -> Episode {
 
 /// Ends the current episode if the domain did not (a run that stopped by itself).
 pub fn finish_episode(env: &mut Environment) {
-    with_state(env, |s, e| s.end_episode(e));
+    with_state(env, |s, e| s.end_episode(e, false));
 }
 
 impl RlState {

@@ -91,6 +91,7 @@ struct Collector {
     scores: Vec<f64>,
     scratch: [Vec<f32>; 2],
     k: usize,
+    gamma: f32,
 }
 
 impl Selector for Collector {
@@ -150,10 +151,14 @@ impl Selector for Collector {
             }
         }
     }
-    fn episode_end(&mut self) {
+    fn episode_end(&mut self, truncated: Option<&[f32]>) {
         if self.in_episode {
             if let Some(last) = self.buf.dones.last_mut() {
                 *last = true;
+            }
+            // SB3's time-limit bootstrap: reward += gamma * V(terminal observation).
+            if let (Some(obs), Some(r)) = (truncated, self.buf.rewards.last_mut()) {
+                *r += self.gamma * self.policy.value(obs, &mut self.scratch);
             }
         }
         self.in_episode = false;
@@ -204,6 +209,7 @@ fn worker(
         scores: Vec::new(),
         scratch: Default::default(),
         k,
+        gamma: config.hyper.gamma,
     };
     set_selector(&mut env, Box::new(collector));
     let mut seeds = Rng::new(config.seed.wrapping_mul(31).wrapping_add(1000 + k as u64));
@@ -383,4 +389,93 @@ fn training_record(config: &TrainConfig, p: &Progress) -> serde_json::Value {
         "mean_score_last_100": p.mean_score,
         "hyperparameters": config.hyper.to_json(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn collector(n_steps: usize) -> (Collector, Receiver<ToLearner>, Sender<ToWorker>) {
+        let spaces = crate::Spaces::from_names(
+            vec!["a()".into(), "b()".into()],
+            vec!["X".into(), "Y".into()],
+        );
+        let policy = Arc::new(Policy::new(&spaces, &[4], &[4], 1));
+        let (tx, rx) = channel();
+        let (wtx, wrx) = channel();
+        let mut buf = Box::<Rollout>::default();
+        buf.obs_dim = 2;
+        buf.n_actions = 2;
+        let c = Collector {
+            policy,
+            rng: Rng::new(1),
+            n_steps,
+            buf,
+            tx,
+            rx: wrx,
+            stop: Arc::new(AtomicBool::new(false)),
+            in_episode: false,
+            score: 0.0,
+            scores: Vec::new(),
+            scratch: Default::default(),
+            k: 0,
+            gamma: 0.9,
+        };
+        (c, rx, wtx)
+    }
+
+    fn decision(obs: [f32; 2]) -> Decision {
+        Decision {
+            obs: obs.to_vec(),
+            mask: vec![true, false],
+            goal: vec![None, None],
+        }
+    }
+
+    #[test]
+    fn rewards_go_to_the_last_step_and_episode_ends_mark_it_done() {
+        let (mut c, _rx, _wtx) = collector(8);
+        c.reward(5.0); // before the first decision: the score only
+        assert!(matches!(
+            c.select(&decision([1.0, 0.0])),
+            Ok(Choice::Action(0))
+        ));
+        c.reward(2.0);
+        c.reward(1.0);
+        c.episode_end(None);
+        assert_eq!(c.buf.rewards, vec![3.0]);
+        assert_eq!(c.buf.dones, vec![true]);
+        assert_eq!(c.scores, vec![8.0]);
+        // A truncated end adds gamma * V(final observation) to the last reward.
+        c.select(&decision([0.0, 1.0])).unwrap();
+        c.reward(1.0);
+        let v = c.policy.value(&[1.0, 1.0], &mut Default::default());
+        c.episode_end(Some(&[1.0, 1.0]));
+        assert!((c.buf.rewards[1] - (1.0 + 0.9 * v)).abs() < 1e-6);
+        assert_eq!(c.buf.dones, vec![true, true]);
+    }
+
+    #[test]
+    fn a_full_rollout_is_handed_over_with_the_bootstrap_value() {
+        let (mut c, rx, wtx) = collector(2);
+        c.select(&decision([1.0, 0.0])).unwrap();
+        c.select(&decision([0.0, 1.0])).unwrap();
+        let p = c.policy.clone();
+        wtx.send(ToWorker::Policy(p.clone())).unwrap();
+        // The third decision hands over the two steps, then is the new rollout's first.
+        c.select(&decision([1.0, 1.0])).unwrap();
+        let Ok(ToLearner::Rollout { rollout, .. }) = rx.try_recv() else {
+            panic!("no rollout")
+        };
+        assert_eq!(rollout.len(), 2);
+        assert_eq!(
+            rollout.last_value,
+            p.value(&[1.0, 1.0], &mut Default::default())
+        );
+        assert_eq!(c.buf.len(), 1);
+        wtx.send(ToWorker::Stop).unwrap();
+        c.select(&decision([1.0, 1.0])).unwrap();
+        c.select(&decision([1.0, 1.0])).unwrap();
+        assert!(matches!(c.select(&decision([1.0, 1.0])), Ok(Choice::Stop)));
+    }
 }

@@ -18,7 +18,7 @@
 ;;; (rl-select-goal) asks the active selector (a policy, random, the trainer) for one of
 ;;; the executable FORMULATED root goals whose action is in the space; (rl-reward N) adds
 ;;; to the current step's reward and the episode's score; (rl-episode-end) ends the
-;;; episode (and halts the run).
+;;; episode (and halts the run); (rl-episode-end truncated): a limit cut it short.
 ;;; Part of the clipsx goal-reasoning library: load with (require goal-reasoning).
 
 (deftemplate rl-predicate-feature

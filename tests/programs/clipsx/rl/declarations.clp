@@ -55,3 +55,6 @@
 (loop-for-count (?i 1 10) (assert (domain-object (name (sym-cat o ?i)) (type thing))))
 (assert (domain-predicate (name big) (param-types thing thing thing thing thing thing)))
 (rl-spaces)
+(require goal-reasoning)
+(printout t (rl-episode-end truncated) crlf)
+(printout t (rl-episode-end later) crlf)
