@@ -125,19 +125,20 @@ fn rl_reward(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn rl_episode_end(env: &mut Environment, args: &Args) -> Eval {
-    let truncated =
-        match args.values.first().and_then(|v| v.lexeme()) {
-            None => false,
-            Some("truncated") => true,
-            Some(other) => return Err(fail(
+    let truncated = match args.values.first().and_then(|v| v.lexeme()) {
+        None => false,
+        Some("truncated") => true,
+        Some(other) => {
+            return Err(fail(
                 env,
                 ErrorId::CLIPSX_RL_ARGUMENT,
                 "rl-episode-end",
                 &format!(
                     "the argument is truncated (a time limit cut the episode short), not {other}"
                 ),
-            )),
-        };
+            ))
+        }
+    };
     with_state(env, |s, e| s.end_episode(e, truncated));
     env.halt();
     Ok(Value::boolean(true))
