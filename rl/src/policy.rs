@@ -378,11 +378,11 @@ pub fn base_of(path: &Path) -> PathBuf {
     }
 }
 
-/// Writes `data` to `path.tmp`, then renames it to `path`.
+/// Replaces `path` with `data` atomically (the runtime's temporary-file, sync and rename), so
+/// a crash mid-write leaves the previous file.
 pub fn write_atomic(path: &Path, data: &[u8]) -> Result<(), String> {
-    let tmp = with_ext(path, "tmp");
-    std::fs::write(&tmp, data).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    clipsx_runtime::atomic_write::write_atomically(path, data)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 #[cfg(test)]
