@@ -153,7 +153,9 @@ fn method_index(env: &Environment, key: &str, args: &Args, i: usize) -> Option<u
     env.generic_methods(key)?.by_index(n).map(|m| m.index)
 }
 
-fn call_specific_method(env: &mut Environment, args: &Args) -> Eval {
+/// The generic named by argument 0 and the method index of argument 1, or CLIPS's error for
+/// a missing generic or method.
+fn generic_and_method(env: &mut Environment, args: &Args) -> Eval<(String, u32)> {
     let name = name_arg(args, 0);
     let Some(key) = key_of(env, &name) else {
         return Err(no_generic(env, &name, args.function, true));
@@ -165,6 +167,11 @@ fn call_specific_method(env: &mut Environment, args: &Args) -> Eval {
         };
         return Err(no_method(env, &name, n, args.function));
     };
+    Ok((key, index))
+}
+
+fn call_specific_method(env: &mut Environment, args: &Args) -> Eval {
+    let (key, index) = generic_and_method(env, args)?;
     env.call_specific_method(&key, index, args.values[2..].to_vec())
 }
 
@@ -306,17 +313,7 @@ fn list_defmethods(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn ppdefmethod(env: &mut Environment, args: &Args) -> Eval {
-    let name = name_arg(args, 0);
-    let Some(key) = key_of(env, &name) else {
-        return Err(no_generic(env, &name, args.function, true));
-    };
-    let Some(index) = method_index(env, &key, args, 1) else {
-        let n = match args.get(1) {
-            Value::Integer(n) => *n,
-            _ => 0,
-        };
-        return Err(no_method(env, &name, n, args.function));
-    };
+    let (key, index) = generic_and_method(env, args)?;
     let pretty = env
         .generic_methods(&key)
         .and_then(|m| m.by_index(index))
@@ -330,17 +327,7 @@ fn ppdefmethod(env: &mut Environment, args: &Args) -> Eval {
 /// of each restriction's description, then each description: TRUE if it has a query, the
 /// number of classes, the classes.
 fn get_method_restrictions(env: &mut Environment, args: &Args) -> Eval {
-    let name = name_arg(args, 0);
-    let Some(key) = key_of(env, &name) else {
-        return Err(no_generic(env, &name, args.function, true));
-    };
-    let Some(index) = method_index(env, &key, args, 1) else {
-        let n = match args.get(1) {
-            Value::Integer(n) => *n,
-            _ => 0,
-        };
-        return Err(no_method(env, &name, n, args.function));
-    };
+    let (key, index) = generic_and_method(env, args)?;
     let Some(method) = env
         .generic_methods(&key)
         .and_then(|m| m.by_index(index))
