@@ -104,8 +104,9 @@ pub struct Activation {
     pub salience: i64,
     /// Order of creation, the strategies' tie-breaker.
     pub timetag: u64,
-    /// The facts of the match as CLIPS lists them: `f-1,f-2`, `*` for not/exists.
-    pub basis: String,
+    /// The facts of the match, CE by CE: the fact index, 0 for a `*` (not, exists, a
+    /// leading test). [`Activation::basis_text`] prints it as CLIPS does.
+    pub basis: Vec<u64>,
     /// The time tags of the basis facts, CE by CE (0 for a `*` slot): LEX and MEA.
     pub fact_timetags: Vec<u64>,
     /// The rule's complexity: the complexity and simplicity strategies.
@@ -121,7 +122,7 @@ pub struct NewActivation {
     pub rule: std::sync::Arc<str>,
     pub module: ModuleId,
     pub salience: i64,
-    pub basis: String,
+    pub basis: Vec<u64>,
     pub fact_timetags: Vec<u64>,
     pub complexity: u32,
     pub random_id: i32,
@@ -130,7 +131,17 @@ pub struct NewActivation {
 impl Activation {
     /// `0      rule: f-1,f-2`, as `(agenda)` and the activation trace print it.
     pub fn line(&self) -> String {
-        format!("{:<7}{}: {}", self.salience, self.rule_name(), self.basis)
+        format!(
+            "{:<7}{}: {}",
+            self.salience,
+            self.rule_name(),
+            self.basis_text()
+        )
+    }
+
+    /// `f-1,f-2,*`, as CLIPS lists the facts of an activation.
+    pub fn basis_text(&self) -> String {
+        basis_text(&self.basis)
     }
 
     /// The rule's name as CLIPS prints it in traces and listings: without its module.
@@ -282,4 +293,22 @@ impl Agenda {
         self.ordered.clear();
         self.keys.clear();
     }
+}
+
+/// `f-1,f-2,*` for fact indices (0 standing for `*`).
+pub fn basis_text(facts: &[u64]) -> String {
+    let mut text = String::new();
+    for (i, f) in facts.iter().enumerate() {
+        if i > 0 {
+            text.push(',');
+        }
+        match f {
+            0 => text.push('*'),
+            f => {
+                use std::fmt::Write;
+                let _ = write!(text, "f-{f}");
+            }
+        }
+    }
+    text
 }

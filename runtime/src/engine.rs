@@ -159,7 +159,7 @@ impl Environment {
                 let line = format!(
                     "FIRE {fired:>4} {}: {}\n",
                     activation.rule_name(),
-                    activation.basis
+                    activation.basis_text()
                 );
                 self.write("wtrace", &line);
             }

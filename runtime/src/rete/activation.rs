@@ -59,9 +59,9 @@ impl Environment {
         }
     }
 
-    /// `f-1,f-2,*`: the facts of a match in CE order, `*` for not, exists, negated
-    /// conjunctions and a leading test; with the facts' time tags (0 for `*`).
-    pub(super) fn basis(&self, token: TokenId) -> (String, Vec<u64>) {
+    /// The facts of a match in CE order (their indices; 0 for the `*` of not, exists, negated
+    /// conjunctions and a leading test), with the facts' time tags (0 for `*`).
+    pub(super) fn basis(&self, token: TokenId) -> (Vec<u64>, Vec<u64>) {
         let mut parts = Vec::new();
         let mut tags = Vec::new();
         let mut current = Some(token);
@@ -72,15 +72,15 @@ impl Environment {
                 match (&*join.kind, t.matched) {
                     (JoinKind::Positive(_), Some(m)) => {
                         let fact = self.matcher.alpha_match(m).fact;
-                        parts.push(format!("f-{}", fact.0));
+                        parts.push(fact.0);
                         tags.push(self.facts.get(fact).map_or(0, |f| f.timetag));
                     }
                     (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll, _) => {
-                        parts.push("*".to_string());
+                        parts.push(0);
                         tags.push(0);
                     }
                     (JoinKind::Test(_), _) if join.parent.is_none() => {
-                        parts.push("*".to_string());
+                        parts.push(0);
                         tags.push(0);
                     }
                     _ => {}
@@ -89,10 +89,10 @@ impl Environment {
             current = t.parent;
         }
         if parts.is_empty() {
-            return ("*".to_string(), vec![0]);
+            return (vec![0], vec![0]);
         }
         parts.reverse();
         tags.reverse();
-        (parts.join(","), tags)
+        (parts, tags)
     }
 }

@@ -95,7 +95,7 @@ fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts
 fn agenda(env: &Environment) -> Vec<String> {
     env.agenda()
         .iter()
-        .map(|a| format!("{}: {}", a.rule, a.basis))
+        .map(|a| format!("{}: {}", a.rule, a.basis_text()))
         .collect()
 }
 
