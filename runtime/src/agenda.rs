@@ -152,7 +152,18 @@ impl Activation {
 
 /// The module, then salience (negated), then the strategy's key: ascending order is firing
 /// order within each module's agenda.
-type Key = (ModuleId, i64, Vec<i64>, u64);
+type Key = (ModuleId, i64, Rank, u64);
+
+/// A strategy's ordering key. Every activation of the agenda has the same shape at a time
+/// (depth and breadth one number, complexity, simplicity and random two, lex and mea a list),
+/// so only lex and mea allocate; `Min` sorts before every key (the start of a range).
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Rank {
+    Min,
+    One(i64),
+    Two(i64, i64),
+    Many(Vec<i64>),
+}
 
 #[derive(Default)]
 pub struct Agenda {
@@ -175,20 +186,24 @@ impl Agenda {
             k.push(-(a.complexity as i64));
             k.push(t);
         };
-        let mut k = Vec::new();
-        match self.strategy {
-            Strategy::Depth => k.push(-t),
-            Strategy::Breadth => k.push(t),
-            Strategy::Lex => lex(&mut k),
-            Strategy::Mea => {
-                k.push(-(a.fact_timetags.first().copied().unwrap_or(0) as i64));
+        let rank = match self.strategy {
+            Strategy::Depth => Rank::One(-t),
+            Strategy::Breadth => Rank::One(t),
+            Strategy::Lex => {
+                let mut k = Vec::new();
                 lex(&mut k);
+                Rank::Many(k)
             }
-            Strategy::Complexity => k.extend([-(a.complexity as i64), t]),
-            Strategy::Simplicity => k.extend([a.complexity as i64, t]),
-            Strategy::Random => k.extend([a.random_id as i64, t]),
-        }
-        (a.module, -a.salience, k, a.id.0)
+            Strategy::Mea => {
+                let mut k = vec![-(a.fact_timetags.first().copied().unwrap_or(0) as i64)];
+                lex(&mut k);
+                Rank::Many(k)
+            }
+            Strategy::Complexity => Rank::Two(-(a.complexity as i64), t),
+            Strategy::Simplicity => Rank::Two(a.complexity as i64, t),
+            Strategy::Random => Rank::Two(a.random_id as i64, t),
+        };
+        (a.module, -a.salience, rank, a.id.0)
     }
 
     /// Adds an activation; returns it (with its id and time tag).
@@ -238,11 +253,11 @@ impl Agenda {
         &self,
         module: ModuleId,
     ) -> std::collections::btree_map::Range<'_, Key, Activation> {
-        let start: Key = (module, i64::MIN, Vec::new(), 0);
+        let start: Key = (module, i64::MIN, Rank::Min, 0);
         match module.0.checked_add(1) {
             Some(next) => self
                 .ordered
-                .range(start..(ModuleId(next), i64::MIN, Vec::new(), 0)),
+                .range(start..(ModuleId(next), i64::MIN, Rank::Min, 0)),
             None => self.ordered.range(start..),
         }
     }

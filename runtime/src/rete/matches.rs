@@ -157,7 +157,12 @@ impl Environment {
             }
             // Newest first, as CLIPS lists a beta memory (it hashes memories of equality
             // joins, and lists those bucket by bucket: an order not reproduced here).
-            let matches = join.memory.iter().rev().map(|t| crate::agenda::basis_text(&self.basis(t).0)).collect();
+            let matches = join
+                .memory
+                .iter()
+                .rev()
+                .map(|t| crate::agenda::basis_text(&self.basis(t).0))
+                .collect();
             partial.push(Section::Join {
                 label: label(&spans, patterns.len(), inside),
                 matches,
