@@ -252,6 +252,54 @@ impl Environment {
             }
             self.matcher.nets[i].removed = true;
         }
+        self.prune_unused_joins();
+    }
+
+    /// Takes the joins no live rule needs (after its rules were removed) out of the network,
+    /// as CLIPS removes a rule's nodes: they leave their parent's children and their alpha
+    /// memory's entries and drop their tokens, so they stop matching. A join is unused when
+    /// nothing hangs from it and no live rule's terminal does; removing one may leave its
+    /// parent unused, so the pass repeats.
+    fn prune_unused_joins(&mut self) {
+        loop {
+            let used: Vec<JoinId> = self
+                .matcher
+                .nets
+                .iter()
+                .filter(|n| !n.removed)
+                .filter_map(|n| n.last)
+                .collect();
+            let unused = (0..self.matcher.joins.len())
+                .map(|i| JoinId(i as u32))
+                .find(|j| {
+                    let join = &self.matcher.joins[j.index()];
+                    !join.pruned && join.children.is_empty() && !used.contains(j)
+                });
+            let Some(j) = unused else {
+                return;
+            };
+            self.matcher.dropping = true;
+            let tokens: Vec<TokenId> = self.matcher.joins[j.index()].memory.iter().collect();
+            for t in tokens {
+                self.remove_token(t);
+            }
+            self.matcher.dropping = false;
+            let parent = self.matcher.joins[j.index()].parent;
+            self.matcher
+                .children_of(parent)
+                .retain(|c| *c != Child::Join(j));
+            for join in &mut self.matcher.joins {
+                join.children.retain(|c| *c != Child::Closes(j));
+            }
+            if let Some(a) = self.matcher.joins[j.index()].alpha {
+                self.matcher.alphas[a.index()].entries.retain(|e| *e != j);
+            }
+            let join = &mut self.matcher.joins[j.index()];
+            join.index = None;
+            join.left_index = None;
+            join.counts.clear();
+            join.pruned = true;
+        }
     }
 
     /// The first step of `(reset)`: the root-level matches of the rules CLIPS primes (no

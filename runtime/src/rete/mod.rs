@@ -113,6 +113,9 @@ struct Join {
     sources: Vec<Option<VarSource>>,
     /// Where the equality index's earlier variable is bound.
     index_source: Option<VarSource>,
+    /// No live rule needs it any more: it is out of every successor list and holds nothing
+    /// (its id stays, so the arena's other ids keep their meaning).
+    pruned: bool,
 }
 
 /// Where an earlier variable's value is found: the ancestor join that binds it, and which of
@@ -359,6 +362,7 @@ impl Matcher {
             key,
             sources,
             index_source,
+            pruned: false,
         });
         let children = self.children_of(parent);
         let at = at.unwrap_or(0).min(children.len());

@@ -62,6 +62,12 @@ impl<T> Slots<T> {
         self.items.len()
     }
 
+    /// How many slots hold a value.
+    #[cfg(test)]
+    pub(super) fn len(&self) -> usize {
+        self.items.iter().filter(|v| v.is_some()).count()
+    }
+
     pub(super) fn contains(&self, i: u32) -> bool {
         self.get(i).is_some()
     }

@@ -239,3 +239,40 @@ fn retracting_every_fact_empties_the_memories_and_arenas() {
         assert!(join.counts.is_empty());
     }
 }
+
+#[test]
+fn removing_a_rule_prunes_the_joins_only_it_used_and_keeps_the_shared_prefix() {
+    let (mut env, _) = env();
+    let p = || Step::Pattern(pattern("p", &[F::Bind("x")]));
+    let q = || Step::Pattern(pattern("q", &[F::Same("x")]));
+    let not_r = || Step::Not(pattern("r", &[F::Same("x")]));
+    rule(&mut env, "keep", vec![p(), q()]);
+    rule(&mut env, "drop", vec![p(), q(), not_r()]);
+    for i in 0..3 {
+        assert(&mut env, "p", &[i]);
+        assert(&mut env, "q", &[i]);
+    }
+    // Root, three (p) tokens, three (p q) tokens, three (p q not r) tokens.
+    assert_eq!(env.matcher.tokens.len(), 10);
+    env.remove_rule_nets("drop");
+    assert_eq!(env.matcher.tokens.len(), 7);
+    assert_eq!(
+        agenda(&env),
+        ["keep: f-5,f-6", "keep: f-3,f-4", "keep: f-1,f-2"]
+    );
+    // The pruned not-join no longer reacts; the shared prefix still does.
+    assert(&mut env, "r", &[1]);
+    assert(&mut env, "p", &[9]);
+    assert(&mut env, "q", &[9]);
+    assert_eq!(env.matcher.tokens.len(), 9);
+    assert_eq!(agenda(&env).len(), 4);
+    // A rule defined again afterwards builds what it needs anew.
+    rule(&mut env, "drop", vec![p(), q(), not_r()]);
+    assert_eq!(
+        agenda(&env)
+            .iter()
+            .filter(|a| a.starts_with("drop"))
+            .count(),
+        3
+    );
+}
