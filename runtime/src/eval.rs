@@ -728,12 +728,7 @@ impl Environment {
                     _ => continue,
                 };
                 if let Some(template) = self.find_template(&name) {
-                    ids.extend(
-                        self.facts
-                            .iter()
-                            .filter(|f| f.template == template)
-                            .map(|f| f.id),
-                    );
+                    ids.extend(self.facts.of_template(template).map(|f| f.id));
                 }
             }
             ids.sort();
