@@ -1,8 +1,8 @@
 //! The REPL's own commands, beyond CLIPS: lines that start with `:` (at the prompt CLIPS would
 //! only echo such a symbol back, so they take nothing away from CLIPS's syntax).
 //!
-//! Each command is one entry of [`COMMANDS`]; a new inspection (the RL issue's `:goals`, a
-//! view of executable goals and the policy's choice) is one more entry and its function.
+//! Each command is one entry of [`COMMANDS`]; a new inspection is one more entry and its
+//! function.
 
 use super::helper::Names;
 use clipsx_runtime::{Environment, Value};
@@ -33,6 +33,15 @@ pub const COMMANDS: &[ReplCommand] = &[
         run: facts_table,
     },
     ReplCommand {
+        name: ":goals",
+        usage: ":goals",
+        help: "the goals a selector may choose now (executable, FORMULATED, no\n\
+               parent): id, class, params, priority; with an RL policy in use\n\
+               (--policy, rl-use-policy), each goal's action and the probability\n\
+               the policy gives it",
+        run: goals_table,
+    },
+    ReplCommand {
         name: ":help",
         usage: ":help [NAME]",
         help: "these commands, or what the function or REPL command NAME does",
@@ -45,6 +54,83 @@ pub const COMMANDS: &[ReplCommand] = &[
         run: |_, _| Next::Quit,
     },
 ];
+
+/// `:goals`: the selection candidates, and the loaded policy's view of them.
+fn goals_table(env: &mut Environment, _: &[&str]) -> Next {
+    let Some(template) = env.find_template("goal") else {
+        say(env, "No goal template: load a goal-reasoning domain.\n");
+        return Next::Continue;
+    };
+    let slot = |env: &Environment, id, name: &str| env.fact_slot(id, name).unwrap_or(Value::Void);
+    let ids: Vec<_> = env.facts().of_template(template).map(|f| f.id).collect();
+    let candidates: Vec<[String; 4]> = ids
+        .into_iter()
+        .filter(|&id| {
+            slot(env, id, "mode").lexeme() == Some("FORMULATED")
+                && slot(env, id, "is-executable").lexeme() == Some("TRUE")
+                && slot(env, id, "parent").lexeme() == Some("nil")
+        })
+        .map(|id| ["id", "class", "params", "priority"].map(|name| cell(&slot(env, id, name))))
+        .collect();
+    if candidates.is_empty() {
+        say(env, "No goal is executable now.\n");
+        return Next::Continue;
+    }
+    let policy = policy_view(env);
+    let mut header: Vec<String> = ["id", "class", "params", "priority"]
+        .map(String::from)
+        .to_vec();
+    if policy.is_some() {
+        header.extend(["action".to_string(), "probability".to_string()]);
+    }
+    let rows: Vec<Vec<String>> = candidates
+        .into_iter()
+        .map(|row| {
+            let mut cells = row.to_vec();
+            if let Some(view) = &policy {
+                match view.iter().find(|(goal, _, _)| *goal == cells[0]) {
+                    Some((_, action, p)) => cells.extend([action.clone(), format!("{p:.3}")]),
+                    None => cells.extend(["(not in the space)".to_string(), "-".to_string()]),
+                }
+            }
+            cells
+        })
+        .collect();
+    say(env, &table(&header, &rows));
+    Next::Continue
+}
+
+/// For each goal the loaded policy may choose now: (goal id, action name, probability).
+/// `None` without a policy in use, or when the domain has no RL spaces.
+fn policy_view(env: &mut Environment) -> Option<Vec<(String, String, f32)>> {
+    clipsx_rl::select::with_state(env, |state, env| {
+        state.observe(env, None).ok()?;
+        let policy = state.policy()?;
+        let mut scratch = Default::default();
+        let logits = policy.logits(&state.decision.obs, &mut scratch);
+        let legal: Vec<usize> = (0..logits.len())
+            .filter(|&a| state.decision.mask.get(a).copied().unwrap_or(false))
+            .collect();
+        let top = legal
+            .iter()
+            .map(|&a| logits[a])
+            .fold(f32::NEG_INFINITY, f32::max);
+        let total: f32 = legal.iter().map(|&a| (logits[a] - top).exp()).sum();
+        Some(
+            legal
+                .into_iter()
+                .filter_map(|a| {
+                    let goal = state.decision.goal.get(a)?.as_ref()?;
+                    Some((
+                        goal.print_form().to_string(),
+                        policy.actions[a].clone(),
+                        (logits[a] - top).exp() / total,
+                    ))
+                })
+                .collect(),
+        )
+    })
+}
 
 /// Runs the REPL command `line` (which starts with `:`).
 pub fn run(env: &mut Environment, line: &str) -> Next {
@@ -395,5 +481,50 @@ mod tests {
         );
         assert!(facts_text(&env, &["person", "age<old"]).is_err());
         assert!(facts_text(&env, &["person", "=3"]).is_err());
+    }
+
+    #[test]
+    fn goals_lists_the_candidates_and_the_policys_probabilities() {
+        let mut env = clipsx_stdlib::environment();
+        let out = clipsx_runtime::router::SharedCapture::default();
+        env.set_output(Box::new(out.clone()));
+        assert!(env.load_str(include_str!("../../../../tests/rl/bandit.clp")));
+        env.reset();
+        goals_table(&mut env, &[]);
+        assert_eq!(out.take(), "No goal is executable now.\n");
+        env.run(Some(1)); // bandit-start formulates the two goals
+        goals_table(&mut env, &[]);
+        assert_eq!(
+            out.take(),
+            "id          class  params     priority\n\
+             ----------  -----  ---------  --------\n\
+             PULL-left   PULL   arm left   0.0\n\
+             PULL-right  PULL   arm right  0.0\n"
+        );
+        // An untrained policy for these spaces: two actions, probabilities that sum to 1.
+        let spaces = clipsx_rl::select::with_state(&mut env, |s, e| s.spaces(e)).unwrap();
+        let policy = clipsx_rl::Policy::new(&spaces, &[4], &[4], 7);
+        clipsx_rl::select::set_selector(
+            &mut env,
+            Box::new(clipsx_rl::select::PolicySelector::new(std::sync::Arc::new(
+                policy,
+            ))),
+        );
+        goals_table(&mut env, &[]);
+        let text = out.take();
+        assert!(
+            text.starts_with(
+                "id          class  params     priority  action          probability\n"
+            ),
+            "{text}"
+        );
+        let probability = |line: &str| -> f32 { line.rsplit(' ').next().unwrap().parse().unwrap() };
+        let rows: Vec<&str> = text.lines().skip(2).collect();
+        assert!(
+            rows[0].contains("PULL#arm#left") && rows[1].contains("PULL#arm#right"),
+            "{text}"
+        );
+        let sum = probability(rows[0]) + probability(rows[1]);
+        assert!((sum - 1.0).abs() < 0.002, "{text}");
     }
 }

@@ -288,6 +288,8 @@ mod tests {
         ": facts",
         ":facts",
         ":facts é a=",
+        ":goals",
+        ":goals extra words",
         ":help é",
         "(defrule r (a ?x&:(> ?x) =>",
         "(run -1)",
