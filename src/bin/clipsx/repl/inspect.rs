@@ -108,23 +108,17 @@ fn policy_view(env: &mut Environment) -> Option<Vec<(String, String, f32)>> {
         let policy = state.policy()?;
         let mut scratch = Default::default();
         let logits = policy.logits(&state.decision.obs, &mut scratch);
-        let legal: Vec<usize> = (0..logits.len())
-            .filter(|&a| state.decision.mask.get(a).copied().unwrap_or(false))
-            .collect();
-        let top = legal
-            .iter()
-            .map(|&a| logits[a])
-            .fold(f32::NEG_INFINITY, f32::max);
-        let total: f32 = legal.iter().map(|&a| (logits[a] - top).exp()).sum();
+        let mask = &state.decision.mask;
+        let distribution = clipsx_rl::nn::masked(&logits, mask);
         Some(
-            legal
-                .into_iter()
+            (0..logits.len())
+                .filter(|&a| mask.get(a).copied().unwrap_or(false))
                 .filter_map(|a| {
                     let goal = state.decision.goal.get(a)?.as_ref()?;
                     Some((
                         goal.print_form().to_string(),
                         policy.actions[a].clone(),
-                        (logits[a] - top).exp() / total,
+                        distribution.logp[a].exp(),
                     ))
                 })
                 .collect(),
