@@ -128,6 +128,7 @@ impl Environment {
     /// have fired, or on `(halt)`. Returns how many fired.
     pub fn run(&mut self, limit: Option<i64>) -> i64 {
         self.halted = false;
+        self.interrupt_noticed_at = None;
         let mut fired = 0i64;
         if self.modules.focus().is_none() {
             self.focus(ModuleId::MAIN);

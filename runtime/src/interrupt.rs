@@ -80,9 +80,9 @@ impl Environment {
     /// The evaluator's check: as [`Environment::interrupted`], except that inside a rule's
     /// actions the request waits up to [`FIRING_GRACE_STEPS`] steps for the firing to end.
     pub(crate) fn interrupted_in_eval(&mut self) -> bool {
+        // The evaluator's hot path: one atomic load when no request stands. (When the
+        // request was noticed is forgotten by `clear_interrupt` and at the start of `run`.)
         if !self.interrupt.is_interrupted() {
-            // A request withdrawn through a handle: forget when it was noticed.
-            self.interrupt_noticed_at = None;
             return false;
         }
         if self.in_actions {
