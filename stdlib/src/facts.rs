@@ -6,7 +6,7 @@ use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::agenda::SalienceEvaluation;
-use clipsx_runtime::facts::{FactId, SlotDefault};
+use clipsx_runtime::facts::FactId;
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value,
 };
@@ -510,33 +510,8 @@ fn ppfact(env: &mut Environment, args: &Args) -> Eval {
             None => return Ok(Value::Void),
         },
     };
-    let ignore_defaults = args
-        .values
-        .get(2)
-        .is_some_and(|v| !matches!(v, Value::Symbol(s) if &**s == "FALSE"));
-    let template = env.templates().get(fact.template);
-    let text = if template.implied {
-        fact.print(template, None)
-    } else {
-        let mut text = format!("({}", template.name);
-        for (slot, value) in template.slots.iter().zip(&fact.fields) {
-            let is_default = matches!(&slot.default, SlotDefault::Value(d) if d.same(value));
-            if ignore_defaults && is_default {
-                continue;
-            }
-            let shown = match value {
-                Value::Multifield(m) => m
-                    .as_slice()
-                    .iter()
-                    .map(|v| format!(" {}", v.listing_form()))
-                    .collect(),
-                v => format!(" {}", v.listing_form()),
-            };
-            text.push_str(&format!(" \n   ({}{shown})", slot.name));
-        }
-        text.push(')');
-        text
-    };
+    let ignore_defaults = args.values.get(2).is_some_and(|v| v.is_true());
+    let text = fact.pretty(env.templates().get(fact.template), ignore_defaults);
     match router {
         Some(router) => {
             env.write(&router, &format!("{text}\n"));

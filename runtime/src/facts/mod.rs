@@ -71,20 +71,30 @@ impl Fact {
                     continue;
                 }
                 in_elision = false;
-                out.push_str(" (");
-                out.push_str(&slot.name);
-                match value {
-                    Value::Multifield(m) => {
-                        for v in m.as_slice() {
-                            let _ = write!(out, " {}", field(v));
-                        }
-                    }
-                    v => {
-                        let _ = write!(out, " {}", field(v));
-                    }
-                }
-                out.push(')');
+                out.push(' ');
+                slot_text(&mut out, &slot.name, value, &field);
             }
+        }
+        out.push(')');
+        out
+    }
+
+    /// The fact as `ppfact` prints it: one slot per line; with `ignore_defaults`, the slots
+    /// holding their static default are left out. An ordered fact prints as in `(facts)`.
+    pub fn pretty(&self, template: &Template, ignore_defaults: bool) -> String {
+        if template.implied {
+            return self.print(template, None);
+        }
+        let mut out = format!("({}", template.name);
+        for (slot, value) in template.slots.iter().zip(&self.fields) {
+            let is_default = matches!(&slot.default, SlotDefault::Value(d) if d.same(value));
+            if ignore_defaults && is_default {
+                continue;
+            }
+            out.push_str(" \n   ");
+            slot_text(&mut out, &slot.name, value, &|v: &Value| {
+                v.listing_form().to_string()
+            });
         }
         out.push(')');
         out
@@ -94,4 +104,21 @@ impl Fact {
     pub fn listing(&self, template: &Template, only: Option<&[usize]>) -> String {
         format!("f-{:<5} {}", self.id.0, self.print(template, only))
     }
+}
+
+/// `(name v1 v2)`: one slot of a template fact, its values written by `field`.
+fn slot_text(out: &mut String, name: &str, value: &Value, field: &impl Fn(&Value) -> String) {
+    out.push('(');
+    out.push_str(name);
+    match value {
+        Value::Multifield(m) => {
+            for v in m.as_slice() {
+                let _ = write!(out, " {}", field(v));
+            }
+        }
+        v => {
+            let _ = write!(out, " {}", field(v));
+        }
+    }
+    out.push(')');
 }
