@@ -30,43 +30,42 @@ pub struct Named<T> {
     pub pretty: String,
 }
 
-/// Constructs of one kind, by name, in definition order.
-pub struct Table<T> {
-    items: Vec<Named<T>>,
+/// Items by name, in definition order: the shape of every construct table.
+pub struct ByName<T> {
+    items: Vec<T>,
     index: HashMap<String, usize>,
 }
 
-impl<T> Default for Table<T> {
+impl<T> Default for ByName<T> {
     fn default() -> Self {
-        Table {
+        ByName {
             items: Vec::new(),
             index: HashMap::default(),
         }
     }
 }
 
-impl<T> Table<T> {
-    /// Adds `def`, replacing a construct of the same name in place.
-    pub fn define(&mut self, name: &str, def: T, pretty: String) {
-        let named = Named {
-            name: name.to_string(),
-            def: Arc::new(def),
-            pretty,
-        };
+impl<T> ByName<T> {
+    /// Adds `item` as `name`, replacing an item of the same name in place.
+    fn put(&mut self, name: &str, item: T) {
         match self.index.get(name) {
-            Some(&i) => self.items[i] = named,
+            Some(&i) => self.items[i] = item,
             None => {
                 self.index.insert(name.to_string(), self.items.len());
-                self.items.push(named);
+                self.items.push(item);
             }
         }
     }
 
-    pub fn get(&self, name: &str) -> Option<&Named<T>> {
+    pub fn get(&self, name: &str) -> Option<&T> {
         self.index.get(name).map(|&i| &self.items[i])
     }
 
-    pub fn iter(&self) -> impl Iterator<Item = &Named<T>> {
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut T> {
+        self.index.get(name).map(|&i| &mut self.items[i])
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &T> {
         self.items.iter()
     }
 
@@ -74,74 +73,53 @@ impl<T> Table<T> {
         self.items.len()
     }
 
-    /// Removes the construct called `name`; false if there is none.
-    pub fn remove(&mut self, name: &str) -> bool {
-        let Some(i) = self.index.remove(name) else {
-            return false;
-        };
-        self.items.remove(i);
-        for (j, item) in self.items.iter().enumerate().skip(i) {
-            self.index.insert(item.name.clone(), j);
-        }
-        true
-    }
-
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
     }
 
-    pub fn clear(&mut self) {
-        self.items.clear();
-        self.index.clear();
-    }
-}
-
-/// The defined globals, by name, in definition order.
-#[derive(Default)]
-pub struct Globals {
-    items: Vec<Global>,
-    index: HashMap<String, usize>,
-}
-
-impl Globals {
-    /// Defines (or redefines in place) a global.
-    pub fn define(&mut self, global: Global) {
-        match self.index.get(&global.name) {
-            Some(&i) => self.items[i] = global,
-            None => {
-                self.index.insert(global.name.clone(), self.items.len());
-                self.items.push(global);
-            }
-        }
-    }
-
-    pub fn get(&self, name: &str) -> Option<&Global> {
-        self.index.get(name).map(|&i| &self.items[i])
-    }
-
-    pub fn get_mut(&mut self, name: &str) -> Option<&mut Global> {
-        self.index.get(name).map(|&i| &mut self.items[i])
-    }
-
-    pub fn iter(&self) -> impl Iterator<Item = &Global> {
-        self.items.iter()
-    }
-
-    pub fn clear(&mut self) {
-        self.items.clear();
-        self.index.clear();
-    }
-
-    /// Removes the global called `name`; false if there is none.
+    /// Removes the item called `name`, keeping the others in order; false if there is none.
     pub fn remove(&mut self, name: &str) -> bool {
         let Some(i) = self.index.remove(name) else {
             return false;
         };
         self.items.remove(i);
-        for (j, item) in self.items.iter().enumerate().skip(i) {
-            self.index.insert(item.name.clone(), j);
+        for j in self.index.values_mut() {
+            if *j > i {
+                *j -= 1;
+            }
         }
         true
+    }
+
+    pub fn clear(&mut self) {
+        self.items.clear();
+        self.index.clear();
+    }
+}
+
+/// Constructs of one kind, by name, in definition order.
+pub type Table<T> = ByName<Named<T>>;
+
+impl<T> ByName<Named<T>> {
+    /// Adds `def`, replacing a construct of the same name in place.
+    pub fn define(&mut self, name: &str, def: T, pretty: String) {
+        let named = Named {
+            name: name.to_string(),
+            def: Arc::new(def),
+            pretty,
+        };
+        self.put(name, named);
+    }
+}
+
+/// The defined globals, by name, in definition order.
+pub type Globals = ByName<Global>;
+
+impl ByName<Global> {
+    /// Defines (or redefines in place) a global.
+    pub fn define(&mut self, global: Global) {
+        let name = global.name.clone();
+        self.put(&name, global);
     }
 }
 
