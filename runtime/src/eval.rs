@@ -904,7 +904,7 @@ pub fn literal_value(lit: &Literal) -> Value {
 mod tests {
     use crate::router::SharedCapture;
     use crate::Environment;
-    use clipsx_lang::ast::{Expr, ExprKind, Literal, While};
+    use clipsx_lang::ast::{Expr, ExprKind, Literal};
 
     #[test]
     fn the_step_limit_stops_a_runaway_loop_and_the_environment_stays_usable() {
@@ -912,16 +912,7 @@ mod tests {
         let out = SharedCapture::default();
         env.set_output(Box::new(out.clone()));
         env.set_step_limit(Some(1000));
-        let forever = Expr {
-            kind: ExprKind::While(Box::new(While {
-                condition: Expr {
-                    kind: ExprKind::Literal(Literal::Symbol("TRUE".into())),
-                    span: Default::default(),
-                },
-                body: Vec::new(),
-            })),
-            span: Default::default(),
-        };
+        let forever = crate::interrupt::tests::forever();
         assert!(env.eval(&forever, &mut super::Frame::new()).is_err());
         assert!(out.take().contains("[CLIPSX4]"));
         env.set_step_limit(None);

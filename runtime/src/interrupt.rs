@@ -110,13 +110,14 @@ impl Environment {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use crate::router::SharedCapture;
     use crate::Environment;
     use clipsx_lang::ast::{Expr, ExprKind, Literal, While};
     use std::time::Duration;
 
-    fn forever() -> Expr {
+    /// `(while TRUE)`, built without the reader (the evaluator's tests use it too).
+    pub(crate) fn forever() -> Expr {
         Expr {
             kind: ExprKind::While(Box::new(While {
                 condition: Expr {
