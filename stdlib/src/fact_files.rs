@@ -155,7 +155,7 @@ fn load_facts(env: &mut Environment, args: &Args) -> Eval {
             // list) are reported as they are.
             Some(Err(diag))
                 if diag.id.is_some_and(|id| id.module == "TMPLTDEF")
-                    || diag.message.ends_with("syntax for deftemplate pattern.") =>
+                    || diag.is_syntax_error_for("deftemplate pattern") =>
             {
                 return Err(load_error(env, &diag));
             }

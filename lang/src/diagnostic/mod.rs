@@ -77,11 +77,12 @@ impl Diagnostic {
 
     /// `[PRNTUTIL2] Syntax Error:  Check appropriate syntax for <what>.`
     pub fn syntax(what: &str, span: Span) -> Diagnostic {
-        Diagnostic::error(
-            Some(ErrorId::PRNTUTIL2),
-            format!("Syntax Error:  Check appropriate syntax for {what}."),
-            span,
-        )
+        Diagnostic::error(Some(ErrorId::PRNTUTIL2), syntax_message(what), span)
+    }
+
+    /// Whether this is [`Diagnostic::syntax`]'s error for `what`.
+    pub fn is_syntax_error_for(&self, what: &str) -> bool {
+        self.id == Some(ErrorId::PRNTUTIL2) && self.message == syntax_message(what)
     }
 
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
@@ -102,4 +103,8 @@ impl Diagnostic {
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
+}
+
+fn syntax_message(what: &str) -> String {
+    format!("Syntax Error:  Check appropriate syntax for {what}.")
 }
