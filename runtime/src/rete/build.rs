@@ -229,6 +229,7 @@ impl Environment {
 
     /// Takes a rule out of the matcher (before it is redefined or undefined).
     pub(crate) fn remove_rule_nets(&mut self, rule: &str) {
+        let mut freed = Vec::new();
         for i in 0..self.matcher.nets.len() {
             let n = &self.matcher.nets[i];
             if n.removed || &*n.rule != rule {
@@ -251,35 +252,33 @@ impl Environment {
                 self.matcher.agenda.remove(a);
             }
             self.matcher.nets[i].removed = true;
+            freed.extend(last);
         }
-        self.prune_unused_joins();
+        if !freed.is_empty() {
+            self.prune_unused_joins(freed);
+        }
     }
 
-    /// Takes the joins no live rule needs (after its rules were removed) out of the network,
-    /// as CLIPS removes a rule's nodes: they leave their parent's children and their alpha
-    /// memory's entries and drop their tokens, so they stop matching. A join is unused when
-    /// nothing hangs from it and no live rule's terminal does; removing one may leave its
-    /// parent unused, so the pass repeats.
-    fn prune_unused_joins(&mut self) {
-        loop {
-            let used: Vec<JoinId> = self
-                .matcher
-                .nets
-                .iter()
-                .filter(|n| !n.removed)
-                .filter_map(|n| n.last)
-                .collect();
-            let unused = (0..self.matcher.joins.len())
-                .map(|i| JoinId(i as u32))
-                .find(|j| {
-                    let join = &self.matcher.joins[j.index()];
-                    !join.pruned && join.children.is_empty() && !used.contains(j)
-                });
-            let Some(j) = unused else {
-                return;
-            };
+    /// Takes the joins no live rule needs out of the network, starting from `candidates` (the
+    /// joins removed rules hung from), as CLIPS removes a rule's nodes: they leave their
+    /// parent's children and their alpha memory's entries and drop their tokens, so they stop
+    /// matching. A join is unused when nothing hangs from it and no live rule's terminal does;
+    /// pruning one makes its parent (or the sub-chain that closed into it) a candidate.
+    fn prune_unused_joins(&mut self, mut candidates: Vec<JoinId>) {
+        let used: rustc_hash::FxHashSet<JoinId> = self
+            .matcher
+            .nets
+            .iter()
+            .filter(|n| !n.removed)
+            .filter_map(|n| n.last)
+            .collect();
+        while let Some(j) = candidates.pop() {
+            let join = &self.matcher.joins[j.index()];
+            if join.pruned || !join.children.is_empty() || used.contains(&j) {
+                continue;
+            }
             self.matcher.dropping = true;
-            let tokens: Vec<TokenId> = self.matcher.joins[j.index()].memory.iter().collect();
+            let tokens: Vec<TokenId> = join.memory.iter().collect();
             for t in tokens {
                 self.remove_token(t);
             }
@@ -288,8 +287,16 @@ impl Environment {
             self.matcher
                 .children_of(parent)
                 .retain(|c| *c != Child::Join(j));
-            for join in &mut self.matcher.joins {
-                join.children.retain(|c| *c != Child::Closes(j));
+            candidates.extend(parent);
+            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll) {
+                // The sub-chain of a negated conjunction ends in `Closes(j)`.
+                for (k, other) in self.matcher.joins.iter_mut().enumerate() {
+                    let before = other.children.len();
+                    other.children.retain(|c| *c != Child::Closes(j));
+                    if other.children.len() != before {
+                        candidates.push(JoinId(k as u32));
+                    }
+                }
             }
             if let Some(a) = self.matcher.joins[j.index()].alpha {
                 self.matcher.alphas[a.index()].entries.retain(|e| *e != j);
