@@ -91,10 +91,10 @@ pub fn run_files(files: &[String], options: &RunOptions) -> ExitCode {
             eprintln!("clipsx: --selector needs a goal-reasoning domain (one that does (require goal-reasoning))");
             return ExitCode::FAILURE;
         }
-        let known = matches!(selector, "priority" | "central" | "random")
-            || env
-                .visible_deffunction(&format!("goal-select-{selector}"))
-                .is_some();
+        // Every selector, the library's own included, is a deffunction goal-select-NAME.
+        let known = env
+            .visible_deffunction(&format!("goal-select-{selector}"))
+            .is_some();
         if !known {
             env.flush();
             eprintln!(
