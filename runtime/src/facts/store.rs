@@ -123,15 +123,20 @@ impl FactStore {
         if let Some(ids) = self.by_template.get_mut(&fact.template) {
             ids.remove(&id.0);
         }
+        self.forget_identity(&fact);
+        Some(fact)
+    }
+
+    /// Takes `fact` out of the duplicate check's index.
+    fn forget_identity(&mut self, fact: &Fact) {
         let key = identity(fact.template, &fact.fields);
         if let Some(ids) = self.by_key.get_mut(&key) {
-            ids.retain(|&i| i != id.0);
+            ids.retain(|&i| i != fact.id.0);
             if ids.is_empty() {
                 self.by_key.remove(&key);
                 self.by_key.release_spare();
             }
         }
-        Some(fact)
     }
 
     /// Replaces a fact's values in place, keeping its index.
@@ -143,7 +148,8 @@ impl FactStore {
         if slots.is_empty() {
             return Some(Modified::Unchanged);
         }
-        self.remove(id);
+        // Same index and template: only the identity index and the fact itself change.
+        self.forget_identity(&old);
         let fact = Arc::new(Fact {
             id,
             template: old.template,
@@ -154,10 +160,6 @@ impl FactStore {
             .entry(identity(fact.template, &fact.fields))
             .or_default()
             .push(id.0);
-        self.by_template
-            .entry(fact.template)
-            .or_default()
-            .insert(id.0);
         self.facts.insert(id.0, fact);
         Some(Modified::Changed { old, slots })
     }
