@@ -15,6 +15,7 @@
 mod activation;
 mod build;
 pub mod compile;
+mod index;
 pub mod matches;
 mod order;
 pub mod pattern;
@@ -28,9 +29,10 @@ use crate::eval::Frame;
 use crate::facts::{Fact, FactId};
 use crate::modules::ModuleId;
 use crate::spare::ReleaseSpare;
-use crate::value::{Value, ValueKey};
+use crate::value::Value;
 use clipsx_lang::ast::{Expr, Term, TermKind};
 use compile::{AlphaPattern, JoinTest, PatternStep};
+use index::{IndexKey, LeftIndex, StepIndex};
 use order::InsertionOrder;
 use rustc_hash::FxHashMap;
 use slots::Slots;
@@ -99,9 +101,9 @@ struct Join {
     children: Vec<Child>,
     /// Tokens that passed this join, oldest first.
     memory: InsertionOrder<TokenId>,
-    /// Alpha matches by the value of an equality join's capture.
+    /// Alpha matches by the values of the join's equality tests' captures.
     index: Option<StepIndex>,
-    /// The parent's tokens by the value of the equality join's earlier variable, so a new
+    /// The parent's tokens by the values of the equality tests' earlier variables, so a new
     /// alpha match finds its partners directly (none for first joins, fed by the root).
     left_index: Option<LeftIndex>,
     /// For not, exists and negated conjunctions: per left token, how many matches satisfy it.
@@ -111,8 +113,8 @@ struct Join {
     /// Where each equality test's earlier variable is bound (by the test's position in the
     /// pattern's join tests), resolved when the join is made.
     sources: Vec<Option<VarSource>>,
-    /// Where the equality index's earlier variable is bound.
-    index_source: Option<VarSource>,
+    /// Where each of the equality index's earlier variables is bound, in the index's order.
+    index_sources: Vec<Option<VarSource>>,
     /// No live rule needs it any more: it is out of every successor list and holds nothing
     /// (its id stays, so the arena's other ids keep their meaning).
     pruned: bool,
@@ -139,7 +141,7 @@ struct Token {
     /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join).
     counts_for: Option<(TokenId, JoinId)>,
     /// The left indexes this token is filed in, with its key there.
-    indexed: Vec<(JoinId, ValueKey)>,
+    indexed: Vec<(JoinId, IndexKey)>,
 }
 
 /// One rule disjunct.
@@ -170,20 +172,6 @@ pub(crate) struct RuleHead {
     pub salience_expr: Option<Arc<Expr>>,
     pub auto_focus: bool,
     pub actions: Arc<Vec<Expr>>,
-}
-
-/// A join's left memory by the value of one variable.
-struct LeftIndex {
-    /// The capture of the join's own pattern that the earlier variable is compared with.
-    capture: usize,
-    by_value: FxHashMap<ValueKey, InsertionOrder<TokenId>>,
-}
-
-/// Alpha matches by the value they captured for an equality join.
-struct StepIndex {
-    capture: usize,
-    var: String,
-    by_value: FxHashMap<ValueKey, InsertionOrder<MatchId>>,
 }
 
 pub struct Matcher {
@@ -330,13 +318,10 @@ impl Matcher {
             _ => None,
         };
         let left_index = match (&index, parent) {
-            (Some(ix), Some(_)) => Some(LeftIndex {
-                capture: ix.capture,
-                by_value: FxHashMap::default(),
-            }),
+            (Some(_), Some(_)) => Some(LeftIndex::default()),
             _ => None,
         };
-        let (sources, index_source) = match &kind {
+        let (sources, index_sources) = match &kind {
             JoinKind::Positive(p) | JoinKind::Not(p) | JoinKind::Exists(p) => (
                 p.joins
                     .iter()
@@ -345,9 +330,11 @@ impl Matcher {
                         _ => None,
                     })
                     .collect(),
-                index.as_ref().and_then(|ix| self.resolve(parent, &ix.var)),
+                index.as_ref().map_or_else(Vec::new, |ix| {
+                    ix.vars.iter().map(|v| self.resolve(parent, v)).collect()
+                }),
             ),
-            _ => (Vec::new(), None),
+            _ => (Vec::new(), Vec::new()),
         };
         let id = JoinId(self.joins.len() as u32);
         self.joins.push(Join {
@@ -361,7 +348,7 @@ impl Matcher {
             counts: FxHashMap::default(),
             key,
             sources,
-            index_source,
+            index_sources,
             pruned: false,
         });
         let children = self.children_of(parent);
@@ -401,29 +388,6 @@ impl Matcher {
         None
     }
 
-    fn index_insert(&mut self, join: JoinId, m: MatchId) {
-        let value = match (&self.joins[join.index()].index, self.matches.get(m.0)) {
-            (Some(ix), Some(record)) => record.captures[ix.capture].clone(),
-            _ => return,
-        };
-        if let Some(ix) = self.joins[join.index()].index.as_mut() {
-            ix.by_value.entry(ValueKey(value)).or_default().push(m);
-        }
-    }
-
-    fn index_remove(&mut self, join: JoinId, m: MatchId, captures: &[Value]) {
-        if let Some(ix) = self.joins[join.index()].index.as_mut() {
-            let key = ValueKey(captures[ix.capture].clone());
-            if let Some(set) = ix.by_value.get_mut(&key) {
-                set.remove(m);
-                if set.is_empty() {
-                    ix.by_value.remove(&key);
-                    ix.by_value.release_spare();
-                }
-            }
-        }
-    }
-
     /// The names of the rules the matcher holds, in definition order.
     pub fn rule_names(&self) -> Vec<Arc<str>> {
         let mut seen: Vec<Arc<str>> = Vec::new();
@@ -433,23 +397,6 @@ impl Matcher {
             }
         }
         seen
-    }
-}
-
-impl StepIndex {
-    fn for_pattern(p: &PatternStep) -> Option<StepIndex> {
-        p.joins.iter().find_map(|j| match j {
-            JoinTest::Equal {
-                capture,
-                var,
-                negated: false,
-            } => Some(StepIndex {
-                capture: *capture,
-                var: var.clone(),
-                by_value: FxHashMap::default(),
-            }),
-            _ => None,
-        })
     }
 }
 
@@ -555,10 +502,14 @@ impl Environment {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         let parent = self.matcher.joins[j.index()].parent;
         let lefts: Vec<TokenId> = match &self.matcher.joins[j.index()].left_index {
-            Some(ix) => {
-                let key = ValueKey(self.matcher.alpha_match(m).captures[ix.capture].clone());
-                ix.by_value
-                    .get(&key)
+            Some(left_index) => {
+                let step = self.matcher.joins[j.index()]
+                    .index
+                    .as_ref()
+                    .expect("a left index goes with an equality index");
+                let key = step.key_of(&self.matcher.alpha_match(m).captures);
+                left_index
+                    .bucket(key)
                     .map(|set| set.iter().rev().collect())
                     .unwrap_or_default()
             }
@@ -663,10 +614,9 @@ impl Environment {
     fn candidates(&self, j: JoinId, left: TokenId) -> Vec<MatchId> {
         let join = &self.matcher.joins[j.index()];
         if let Some(ix) = &join.index {
-            return match self.with_binding(left, join.index_source, Value::clone) {
-                Some(v) => ix
-                    .by_value
-                    .get(&ValueKey(v))
+            return match self.token_key(left, &join.index_sources) {
+                Some(key) => ix
+                    .bucket(key)
                     .map(|s| s.iter().collect())
                     .unwrap_or_default(),
                 None => Vec::new(),
@@ -721,36 +671,6 @@ impl Environment {
         for k in 0..self.matcher.joins[j.index()].children.len() {
             if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
                 self.file_in_left_index(c, token);
-            }
-        }
-    }
-
-    /// Files `token` (of `c`'s parent) in join `c`'s left index, if it has one.
-    fn file_in_left_index(&mut self, c: JoinId, token: TokenId) {
-        let join = &self.matcher.joins[c.index()];
-        if join.left_index.is_none() {
-            return;
-        }
-        if let Some(value) = self.with_binding(token, join.index_source, Value::clone) {
-            let key = ValueKey(value);
-            if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
-                ix.by_value.entry(key.clone()).or_default().push(token);
-            }
-            self.matcher.token_mut(token).indexed.push((c, key));
-        }
-    }
-
-    /// Takes a removed token out of the left indexes it was filed in.
-    fn left_index_remove(&mut self, id: TokenId, token: &Token) {
-        for (c, key) in &token.indexed {
-            if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
-                if let Some(set) = ix.by_value.get_mut(key) {
-                    set.remove(id);
-                    if set.is_empty() {
-                        ix.by_value.remove(key);
-                        ix.by_value.release_spare();
-                    }
-                }
             }
         }
     }

@@ -1,0 +1,177 @@
+//! Equality indexes of a join: its alpha matches and its parent's tokens filed by the values
+//! of *every* equality test between the pattern and earlier variables, so a token finds the
+//! matches that agree with it on all of them (and a match the tokens) without scanning.
+//!
+//! A key is the hash of those values, not the values: two different value tuples may share a
+//! bucket, which is harmless because every candidate still goes through the join's tests. A
+//! bucket keeps insertion order, so walking it visits the same items, in the same order, as
+//! walking the whole memory and skipping the ones that fail.
+
+use super::compile::{JoinTest, PatternStep};
+use super::order::InsertionOrder;
+use super::{JoinId, MatchId, Matcher, Token, TokenId, VarSource};
+use crate::env::Environment;
+use crate::spare::ReleaseSpare;
+use crate::value::Value;
+use rustc_hash::{FxHashMap, FxHasher};
+use std::hash::Hasher;
+
+/// The hash of the values an equality index files an item under.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct IndexKey(u64);
+
+/// Builds an [`IndexKey`] from the values, in the index's order.
+struct KeyHasher(FxHasher);
+
+impl KeyHasher {
+    fn new() -> KeyHasher {
+        KeyHasher(FxHasher::default())
+    }
+
+    fn add(&mut self, value: &Value) {
+        value.hash_into(&mut self.0);
+    }
+
+    fn key(self) -> IndexKey {
+        IndexKey(self.0.finish())
+    }
+}
+
+/// A join's alpha matches by the values they captured for its equality tests.
+pub(super) struct StepIndex {
+    /// The captures of the join's pattern that the tests compare, in test order.
+    pub(super) captures: Vec<usize>,
+    /// The earlier variable each of those captures is compared with.
+    pub(super) vars: Vec<String>,
+    by_key: FxHashMap<IndexKey, InsertionOrder<MatchId>>,
+}
+
+/// A join's left memory (its parent's tokens) by the values of the earlier variables its
+/// equality tests read.
+#[derive(Default)]
+pub(super) struct LeftIndex {
+    by_key: FxHashMap<IndexKey, InsertionOrder<TokenId>>,
+}
+
+impl StepIndex {
+    /// The index of a pattern with at least one (non-negated) equality test.
+    pub(super) fn for_pattern(p: &PatternStep) -> Option<StepIndex> {
+        let (captures, vars): (Vec<usize>, Vec<String>) = p
+            .joins
+            .iter()
+            .filter_map(|j| match j {
+                JoinTest::Equal {
+                    capture,
+                    var,
+                    negated: false,
+                } => Some((*capture, var.clone())),
+                _ => None,
+            })
+            .unzip();
+        if captures.is_empty() {
+            return None;
+        }
+        Some(StepIndex {
+            captures,
+            vars,
+            by_key: FxHashMap::default(),
+        })
+    }
+
+    /// The key of a match with these captures.
+    pub(super) fn key_of(&self, captures: &[Value]) -> IndexKey {
+        let mut h = KeyHasher::new();
+        for &c in &self.captures {
+            h.add(&captures[c]);
+        }
+        h.key()
+    }
+
+    /// The matches filed under `key`, oldest first.
+    pub(super) fn bucket(&self, key: IndexKey) -> Option<&InsertionOrder<MatchId>> {
+        self.by_key.get(&key)
+    }
+}
+
+impl LeftIndex {
+    /// The tokens filed under `key`, oldest first.
+    pub(super) fn bucket(&self, key: IndexKey) -> Option<&InsertionOrder<TokenId>> {
+        self.by_key.get(&key)
+    }
+}
+
+/// Takes `item` out of its bucket, dropping the bucket when it empties.
+fn unfile<T: Copy + Eq + std::hash::Hash>(
+    by_key: &mut FxHashMap<IndexKey, InsertionOrder<T>>,
+    key: IndexKey,
+    item: T,
+) {
+    if let Some(set) = by_key.get_mut(&key) {
+        set.remove(item);
+        if set.is_empty() {
+            by_key.remove(&key);
+            by_key.release_spare();
+        }
+    }
+}
+
+impl Matcher {
+    /// Files alpha match `m` in join `join`'s equality index, if it has one.
+    pub(super) fn index_insert(&mut self, join: JoinId, m: MatchId) {
+        let (Some(ix), Some(record)) = (&self.joins[join.index()].index, self.matches.get(m.0))
+        else {
+            return;
+        };
+        let key = ix.key_of(&record.captures);
+        if let Some(ix) = self.joins[join.index()].index.as_mut() {
+            ix.by_key.entry(key).or_default().push(m);
+        }
+    }
+
+    /// Takes match `m` (with these captures) out of join `join`'s equality index.
+    pub(super) fn index_remove(&mut self, join: JoinId, m: MatchId, captures: &[Value]) {
+        if let Some(ix) = self.joins[join.index()].index.as_mut() {
+            let key = ix.key_of(captures);
+            unfile(&mut ix.by_key, key, m);
+        }
+    }
+}
+
+impl Environment {
+    /// The key under which `token` (of join `j`'s parent) meets `j`'s equality index: the
+    /// values its chain binds for the earlier variables, or `None` when one is unbound.
+    pub(super) fn token_key(
+        &self,
+        token: TokenId,
+        sources: &[Option<VarSource>],
+    ) -> Option<IndexKey> {
+        let mut h = KeyHasher::new();
+        for &source in sources {
+            self.with_binding(token, source, |v| h.add(v))?;
+        }
+        Some(h.key())
+    }
+
+    /// Files `token` (of `c`'s parent) in join `c`'s left index, if it has one.
+    pub(super) fn file_in_left_index(&mut self, c: JoinId, token: TokenId) {
+        let join = &self.matcher.joins[c.index()];
+        if join.left_index.is_none() {
+            return;
+        }
+        if let Some(key) = self.token_key(token, &join.index_sources) {
+            if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
+                ix.by_key.entry(key).or_default().push(token);
+            }
+            self.matcher.token_mut(token).indexed.push((c, key));
+        }
+    }
+
+    /// Takes a removed token out of the left indexes it was filed in.
+    pub(super) fn left_index_remove(&mut self, id: TokenId, token: &Token) {
+        for &(c, key) in &token.indexed {
+            if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
+                unfile(&mut ix.by_key, key, id);
+            }
+        }
+    }
+}
