@@ -1,6 +1,7 @@
 //! The `clipsx` command line: `run`, `check`, `repl`, and the CLIPS console's own flags
 //! (`-f`, `-f2`, `-l`) so that scripts written for the `clips` binary run unchanged.
 
+mod allocator;
 mod check;
 mod console;
 mod repl;
@@ -125,6 +126,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    allocator::configure_late();
     let args: Vec<String> = std::env::args().collect();
     if let Some(actions) = console::compat_flags(&args[1..]) {
         return console::run_compat(actions);
