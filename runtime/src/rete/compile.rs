@@ -396,6 +396,33 @@ impl PatternCx<'_> {
                 self.local.push((var, capture));
             }
         }
+        // A conjunction of earlier variables, each maybe negated (`~?x`, `?x&~?y`), is a set
+        // of equality tests, compared in place rather than through a frame of the token.
+        if let [only] = alternatives.as_slice() {
+            let outer_variable = |t: &Term| match &t.kind {
+                TermKind::Variable(v) | TermKind::MultiVariable(v) => {
+                    self.local(v).is_none() && self.outer.contains(v)
+                }
+                _ => false,
+            };
+            if !only.is_empty() && only.iter().all(outer_variable) {
+                for t in only {
+                    if let TermKind::Variable(v) | TermKind::MultiVariable(v) = &t.kind {
+                        self.joins.push(JoinTest::Equal {
+                            capture,
+                            var: v.clone(),
+                            negated: t.negated,
+                        });
+                    }
+                }
+                return FieldConstraint {
+                    multi,
+                    require,
+                    alternatives: Vec::new(),
+                    capture,
+                };
+            }
+        }
         if alternatives
             .iter()
             .flatten()
