@@ -34,6 +34,14 @@ pub struct Named<T> {
 pub struct ByName<T> {
     items: Vec<T>,
     index: HashMap<String, usize>,
+    /// How many items have each name without its `MOD::` part: lets a caller rule a name out
+    /// in every module with one lookup.
+    bare: HashMap<String, usize>,
+}
+
+/// `name` without its module qualifier.
+fn bare_name(name: &str) -> &str {
+    name.rsplit("::").next().unwrap_or(name)
 }
 
 impl<T> Default for ByName<T> {
@@ -41,6 +49,7 @@ impl<T> Default for ByName<T> {
         ByName {
             items: Vec::new(),
             index: HashMap::default(),
+            bare: HashMap::default(),
         }
     }
 }
@@ -52,6 +61,7 @@ impl<T> ByName<T> {
             Some(&i) => self.items[i] = item,
             None => {
                 self.index.insert(name.to_string(), self.items.len());
+                *self.bare.entry(bare_name(name).to_string()).or_insert(0) += 1;
                 self.items.push(item);
             }
         }
@@ -77,12 +87,24 @@ impl<T> ByName<T> {
         self.items.is_empty()
     }
 
+    /// Whether an item of any module is called `name` (unqualified).
+    pub fn has_bare_name(&self, name: &str) -> bool {
+        self.bare.contains_key(bare_name(name))
+    }
+
     /// Removes the item called `name`, keeping the others in order; false if there is none.
     pub fn remove(&mut self, name: &str) -> bool {
         let Some(i) = self.index.remove(name) else {
             return false;
         };
         self.items.remove(i);
+        let bare = bare_name(name);
+        if let Some(n) = self.bare.get_mut(bare) {
+            *n -= 1;
+            if *n == 0 {
+                self.bare.remove(bare);
+            }
+        }
         for j in self.index.values_mut() {
             if *j > i {
                 *j -= 1;
@@ -94,6 +116,7 @@ impl<T> ByName<T> {
     pub fn clear(&mut self) {
         self.items.clear();
         self.index.clear();
+        self.bare.clear();
     }
 }
 
@@ -771,5 +794,27 @@ impl ParseEnv for EnvView<'_> {
             ),
             _ => TemplateShape::Ordered,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ByName;
+
+    #[test]
+    fn bare_names_count_every_module_and_follow_removal() {
+        let mut table: ByName<u32> = ByName::default();
+        table.put("f", 1);
+        table.put("A::f", 2);
+        table.put("A::g", 3);
+        table.put("f", 4);
+        assert!(table.has_bare_name("f") && table.has_bare_name("B::f"));
+        assert!(table.has_bare_name("g") && !table.has_bare_name("h"));
+        assert!(table.remove("f"));
+        assert!(table.has_bare_name("f"), "A::f is still there");
+        assert!(table.remove("A::f"));
+        assert!(!table.has_bare_name("f"));
+        table.clear();
+        assert!(!table.has_bare_name("g"));
     }
 }

@@ -165,9 +165,13 @@ impl Environment {
                 None => Ok(Value::Void),
             };
         }
-        let deffunction = match call.builtin {
-            true => None,
-            false => self
+        // Most calls are of builtins: one lookup rules out a procedure of that name in any
+        // module before the module-aware resolution runs.
+        let procedure = !call.builtin
+            && (self.deffunctions.has_bare_name(name) || self.generics.has_bare_name(name));
+        let deffunction = match procedure {
+            false => None,
+            true => self
                 .deffunction_key(name)
                 .and_then(|k| self.deffunctions.get(&k))
                 .map(|d| Arc::clone(&d.def)),
@@ -190,7 +194,11 @@ impl Environment {
             }
             return self.call_deffunction(name, &def, values);
         }
-        if let Some(key) = self.generic_to_call(name).filter(|_| !call.builtin) {
+        let generic = match procedure {
+            true => self.generic_to_call(name),
+            false => None,
+        };
+        if let Some(key) = generic {
             self.eval_depth += 1;
             let values = self.procedure_args(&call.args, frame, "generic function", name);
             self.eval_depth -= 1;
