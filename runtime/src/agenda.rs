@@ -206,8 +206,8 @@ impl Agenda {
         (a.module, -a.salience, rank, a.id.0)
     }
 
-    /// Adds an activation; returns it (with its id and time tag).
-    pub fn add(&mut self, new: NewActivation) -> Activation {
+    /// Adds an activation; returns its id.
+    pub fn add(&mut self, new: NewActivation) -> ActivationId {
         self.next_id += 1;
         self.next_timetag += 1;
         let a = Activation {
@@ -224,9 +224,15 @@ impl Agenda {
             random_id: new.random_id,
         };
         let key = self.key(&a);
-        self.keys.insert(a.id, key.clone());
-        self.ordered.insert(key, a.clone());
-        a
+        let id = a.id;
+        self.keys.insert(id, key.clone());
+        self.ordered.insert(key, a);
+        id
+    }
+
+    /// The activation `id`, while it is on the agenda.
+    pub fn get(&self, id: ActivationId) -> Option<&Activation> {
+        self.ordered.get(self.keys.get(&id)?)
     }
 
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {

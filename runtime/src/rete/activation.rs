@@ -20,17 +20,17 @@ impl Environment {
             complexity: n.complexity,
             random_id: self.rand.next(),
         };
-        let activation = self.matcher.agenda.add(new);
-        self.matcher
-            .token_mut(token)
-            .activations
-            .push(activation.id);
+        let module = new.module;
+        let id = self.matcher.agenda.add(new);
+        self.matcher.token_mut(token).activations.push(id);
         if self.watch.activations {
-            let line = format!("==> Activation {}\n", activation.line());
-            self.write("wtrace", &line);
+            if let Some(activation) = self.matcher.agenda.get(id) {
+                let line = format!("==> Activation {}\n", activation.line());
+                self.write("wtrace", &line);
+            }
         }
         if self.matcher.nets[net.index()].auto_focus {
-            self.focus(activation.module);
+            self.focus(module);
         }
     }
 
@@ -62,8 +62,8 @@ impl Environment {
     /// The facts of a match in CE order (their indices; 0 for the `*` of not, exists, negated
     /// conjunctions and a leading test), with the facts' time tags (0 for `*`).
     pub(super) fn basis(&self, token: TokenId) -> (Vec<u64>, Vec<u64>) {
-        let mut parts = Vec::new();
-        let mut tags = Vec::new();
+        let mut parts = Vec::with_capacity(8);
+        let mut tags = Vec::with_capacity(8);
         let mut current = Some(token);
         while let Some(id) = current {
             let t = self.matcher.token(id);
@@ -71,9 +71,9 @@ impl Environment {
                 let join = &self.matcher.joins[j.index()];
                 match (&*join.kind, t.matched) {
                     (JoinKind::Positive(_), Some(m)) => {
-                        let fact = self.matcher.alpha_match(m).fact;
-                        parts.push(fact.0);
-                        tags.push(self.facts.get(fact).map_or(0, |f| f.timetag));
+                        let record = self.matcher.alpha_match(m);
+                        parts.push(record.fact.0);
+                        tags.push(record.timetag);
                     }
                     (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll, _) => {
                         parts.push(0);

@@ -55,6 +55,8 @@ id_type!(AlphaId, JoinId, NetId, TokenId, MatchId);
 /// One match of a fact against an alpha pattern.
 struct AlphaMatch {
     fact: FactId,
+    /// The fact's time tag when it matched (a modified fact matches anew).
+    timetag: u64,
     captures: Arc<[Value]>,
     alpha: AlphaId,
     /// Tokens built on this match.
@@ -451,6 +453,7 @@ impl Environment {
             let m = &mut self.matcher;
             let record = AlphaMatch {
                 fact: fact.id,
+                timetag: fact.timetag,
                 captures: captures.into(),
                 alpha,
                 tokens: Vec::new(),
