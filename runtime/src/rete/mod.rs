@@ -59,10 +59,11 @@ struct AlphaMatch {
     timetag: u64,
     captures: Arc<[Value]>,
     alpha: AlphaId,
-    /// Tokens built on this match.
+    /// Tokens built on this match, oldest first.
     tokens: Vec<TokenId>,
-    /// (token, join) pairs whose not/exists join this match satisfies.
-    blocking: Vec<(TokenId, JoinId)>,
+    /// (token, join) pairs whose not/exists join this match satisfies, oldest first. A set,
+    /// not a list: a fact can block thousands of tokens, and each leaves on its own.
+    blocking: InsertionOrder<(TokenId, JoinId)>,
 }
 
 struct Alpha {
@@ -457,7 +458,7 @@ impl Environment {
                 captures: captures.into(),
                 alpha,
                 tokens: Vec::new(),
-                blocking: Vec::new(),
+                blocking: InsertionOrder::default(),
             };
             let id = MatchId(m.matches.insert(record));
             m.alphas[alpha.index()].matches.push(id);
@@ -494,7 +495,7 @@ impl Environment {
                 self.remove_token(token);
             }
             // The most recently blocked first, as CLIPS takes them.
-            for (token, join) in record.blocking.into_iter().rev() {
+            for (token, join) in record.blocking.iter().rev() {
                 self.unblock(token, join, id);
             }
         }
@@ -785,7 +786,7 @@ impl Environment {
         }
         for (m, j) in &token.blocked_by {
             if let Some(record) = self.matcher.matches.get_mut(m.0) {
-                record.blocking.retain(|b| *b != (id, *j));
+                record.blocking.remove((id, *j));
             }
         }
         if let (Some((owner, c)), false) = (token.counts_for, self.matcher.dropping) {
