@@ -52,6 +52,9 @@ macro_rules! id_type {
 
 id_type!(AlphaId, JoinId, NetId, TokenId, MatchId);
 
+/// The largest candidate list (in ids) kept for reuse.
+const SPARE_LIST_ROOM: usize = 4096;
+
 /// One match of a fact against an alpha pattern.
 struct AlphaMatch {
     fact: FactId,
@@ -195,6 +198,10 @@ pub struct Matcher {
     /// While subtrees are dropped wholesale (reset, rule removal), negated conjunctions that
     /// lose their matches do not pass again.
     dropping: bool,
+    /// Emptied candidate lists, reused so that a join activation allocates none (activations
+    /// nest, so there is one list per level in use).
+    spare_matches: Vec<Vec<MatchId>>,
+    spare_tokens: Vec<Vec<TokenId>>,
 }
 
 impl Default for Matcher {
@@ -225,6 +232,8 @@ impl Default for Matcher {
             nets: Vec::new(),
             agenda: Agenda::default(),
             dropping: false,
+            spare_matches: Vec::new(),
+            spare_tokens: Vec::new(),
         }
     }
 }
@@ -505,21 +514,24 @@ impl Environment {
     fn right_activate(&mut self, j: JoinId, m: MatchId) {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         let parent = self.matcher.joins[j.index()].parent;
-        let lefts: Vec<TokenId> = match &self.matcher.joins[j.index()].left_index {
+        let mut lefts = self.matcher.spare_tokens.pop().unwrap_or_default();
+        match &self.matcher.joins[j.index()].left_index {
             Some(left_index) => {
                 let step = self.matcher.joins[j.index()]
                     .index
                     .as_ref()
                     .expect("a left index goes with an equality index");
                 let key = step.key_of(&self.matcher.alpha_match(m).captures);
-                left_index
-                    .bucket(key)
-                    .map(|set| set.iter().rev().collect())
-                    .unwrap_or_default()
+                if let Some(set) = left_index.bucket(key) {
+                    lefts.extend(set.iter().rev());
+                }
             }
-            None => self.parent_tokens(parent),
-        };
-        for left in lefts {
+            None => match parent {
+                Some(p) => lefts.extend(self.matcher.joins[p.index()].memory.iter().rev()),
+                None => lefts.push(self.matcher.root),
+            },
+        }
+        for &left in &lefts {
             if !self.matcher.live(left) || !self.matcher.matches.contains(m.0) {
                 continue;
             }
@@ -550,6 +562,10 @@ impl Environment {
                 _ => {}
             }
         }
+        if lefts.capacity() <= SPARE_LIST_ROOM {
+            lefts.clear();
+            self.matcher.spare_tokens.push(lefts);
+        }
     }
 
     /// Match `m` satisfies not/exists join `j` for token `left`: each remembers the other, so
@@ -566,20 +582,24 @@ impl Environment {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         match &*kind {
             JoinKind::Positive(p) => {
-                for m in self.candidates(j, left) {
+                let candidates = self.candidates(j, left);
+                for &m in &candidates {
                     if self.matcher.matches.contains(m.0) && self.joins(j, left, p, m) {
                         self.pass(j, left, Some(m));
                     }
                 }
+                self.give_back(candidates);
             }
             JoinKind::Not(p) | JoinKind::Exists(p) => {
                 let mut count = 0;
-                for m in self.candidates(j, left) {
+                let candidates = self.candidates(j, left);
+                for &m in &candidates {
                     if self.joins(j, left, p, m) {
                         self.record_block(left, j, m);
                         count += 1;
                     }
                 }
+                self.give_back(candidates);
                 self.matcher.joins[j.index()].counts.insert(left, count);
                 let passes = match &*kind {
                     JoinKind::Not(_) => count == 0,
@@ -615,21 +635,33 @@ impl Environment {
 
     /// The alpha matches worth testing for `left` at join `j`: by the equality index when
     /// there is one, else the whole memory, oldest first.
-    fn candidates(&self, j: JoinId, left: TokenId) -> Vec<MatchId> {
+    fn candidates(&mut self, j: JoinId, left: TokenId) -> Vec<MatchId> {
+        let mut out = self.matcher.spare_matches.pop().unwrap_or_default();
         let join = &self.matcher.joins[j.index()];
         if let Some(ix) = &join.index {
-            return match self.token_key(left, &join.index_sources) {
-                Some(key) => ix
-                    .bucket(key)
-                    .map(|s| s.iter().collect())
-                    .unwrap_or_default(),
-                None => Vec::new(),
-            };
+            if let Some(set) = self
+                .token_key(left, &join.index_sources)
+                .and_then(|key| ix.bucket(key))
+            {
+                out.extend(set.iter());
+            }
+        } else {
+            out.extend(
+                self.matcher.alphas[join.alpha.expect("pattern join").index()]
+                    .matches
+                    .iter(),
+            );
         }
-        self.matcher.alphas[join.alpha.expect("pattern join").index()]
-            .matches
-            .iter()
-            .collect()
+        out
+    }
+
+    /// Returns a candidate list to the pool (unless it grew large: the pool is not to keep
+    /// the room of a wave of matches once it is gone).
+    fn give_back(&mut self, mut candidates: Vec<MatchId>) {
+        if candidates.capacity() <= SPARE_LIST_ROOM {
+            candidates.clear();
+            self.matcher.spare_matches.push(candidates);
+        }
     }
 
     /// `left` passed join `j` (with `matched` for a positive join): the new token goes into
@@ -656,8 +688,9 @@ impl Environment {
                 .tokens
                 .push(token);
         }
-        let children = self.matcher.joins[j.index()].children.clone();
-        for child in children {
+        // Matching never changes a join's children, so they are read by position.
+        for k in 0..self.matcher.joins[j.index()].children.len() {
+            let child = self.matcher.joins[j.index()].children[k];
             if !self.matcher.live(token) {
                 break;
             }
