@@ -165,11 +165,13 @@ enum Rank {
     Many(Vec<i64>),
 }
 
+/// The activations in firing order hold only their ids, so that the ordered tree moves small
+/// keys around; the activations themselves live by id.
 #[derive(Default)]
 pub struct Agenda {
     strategy: Strategy,
-    ordered: BTreeMap<Key, Activation>,
-    keys: FxHashMap<ActivationId, Key>,
+    ordered: BTreeMap<Key, ActivationId>,
+    by_id: FxHashMap<ActivationId, (Key, Activation)>,
     next_id: u64,
     next_timetag: u64,
 }
@@ -223,22 +225,27 @@ impl Agenda {
             complexity: new.complexity,
             random_id: new.random_id,
         };
-        let key = self.key(&a);
         let id = a.id;
-        self.keys.insert(id, key.clone());
-        self.ordered.insert(key, a);
+        self.insert(a);
         id
+    }
+
+    fn insert(&mut self, a: Activation) {
+        let key = self.key(&a);
+        self.ordered.insert(key.clone(), a.id);
+        self.by_id.insert(a.id, (key, a));
     }
 
     /// The activation `id`, while it is on the agenda.
     pub fn get(&self, id: ActivationId) -> Option<&Activation> {
-        self.ordered.get(self.keys.get(&id)?)
+        self.by_id.get(&id).map(|(_, a)| a)
     }
 
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {
-        let key = self.keys.remove(&id)?;
-        self.keys.release_spare();
-        self.ordered.remove(&key)
+        let (key, a) = self.by_id.remove(&id)?;
+        self.by_id.release_spare();
+        self.ordered.remove(&key);
+        Some(a)
     }
 
     /// CLIPS's activation time tag counter restarts at `(clear)`.
@@ -248,17 +255,14 @@ impl Agenda {
 
     /// The activation of `module`'s agenda that fires next, removed from the agenda.
     pub fn pop(&mut self, module: ModuleId) -> Option<Activation> {
-        let key = self.module_range(module).next()?.0.clone();
-        let a = self.ordered.remove(&key)?;
-        self.keys.remove(&a.id);
-        self.keys.release_spare();
-        Some(a)
+        let id = *self.module_range(module).next()?.1;
+        self.remove(id)
     }
 
     fn module_range(
         &self,
         module: ModuleId,
-    ) -> std::collections::btree_map::Range<'_, Key, Activation> {
+    ) -> std::collections::btree_map::Range<'_, Key, ActivationId> {
         let start: Key = (module, i64::MIN, Rank::Min, 0);
         match module.0.checked_add(1) {
             Some(next) => self
@@ -270,12 +274,12 @@ impl Agenda {
 
     /// `module`'s agenda, in firing order.
     pub fn of_module(&self, module: ModuleId) -> impl Iterator<Item = &Activation> {
-        self.module_range(module).map(|(_, a)| a)
+        self.module_range(module).map(|(_, id)| &self.by_id[id].1)
     }
 
     /// Every module's agenda, module by module.
     pub fn iter(&self) -> impl Iterator<Item = &Activation> {
-        self.ordered.values()
+        self.ordered.values().map(|id| &self.by_id[id].1)
     }
 
     pub fn len(&self) -> usize {
@@ -298,21 +302,22 @@ impl Agenda {
 
     /// Gives activations a new salience (`Some`) and puts every activation back in order.
     pub fn reorder(&mut self, mut salience: impl FnMut(&Activation) -> Option<i64>) {
-        let all: Vec<Activation> = std::mem::take(&mut self.ordered).into_values().collect();
-        self.keys.clear();
-        for mut a in all {
+        let order: Vec<ActivationId> = std::mem::take(&mut self.ordered).into_values().collect();
+        let mut by_id = std::mem::take(&mut self.by_id);
+        for id in order {
+            let (_, mut a) = by_id
+                .remove(&id)
+                .expect("every ordered id has its activation");
             if let Some(s) = salience(&a) {
                 a.salience = s;
             }
-            let key = self.key(&a);
-            self.keys.insert(a.id, key.clone());
-            self.ordered.insert(key, a);
+            self.insert(a);
         }
     }
 
     pub fn clear(&mut self) {
         self.ordered.clear();
-        self.keys.clear();
+        self.by_id.clear();
     }
 }
 
