@@ -797,7 +797,7 @@ impl Environment {
             for k in 0..self.matcher.joins[j.index()].children.len() {
                 if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
                     let counts = &mut self.matcher.joins[c.index()].counts;
-                    if counts.remove(&id).is_some() {
+                    if !counts.is_empty() && counts.remove(&id).is_some() {
                         counts.release_spare();
                     }
                 }
