@@ -32,6 +32,11 @@ impl Environment {
                     |s| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical),
                 )
                 .count();
+            self.matcher
+                .nets_by_rule
+                .entry(Arc::clone(&head.rule))
+                .or_default()
+                .push(net);
             self.matcher.nets.push(Net {
                 logical,
                 rule: Arc::clone(&head.rule),
@@ -230,12 +235,13 @@ impl Environment {
     /// Takes a rule out of the matcher (before it is redefined or undefined).
     pub(crate) fn remove_rule_nets(&mut self, rule: &str) {
         let mut freed = Vec::new();
-        for i in 0..self.matcher.nets.len() {
+        let nets = self.matcher.nets_by_rule.remove(rule).unwrap_or_default();
+        for net in nets {
+            let i = net.index();
             let n = &self.matcher.nets[i];
-            if n.removed || &*n.rule != rule {
+            if n.removed {
                 continue;
             }
-            let net = NetId(i as u32);
             let last = n.last;
             self.matcher
                 .children_of(last)

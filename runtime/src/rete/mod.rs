@@ -78,7 +78,9 @@ struct Alpha {
     entries: Vec<JoinId>,
 }
 
-/// What a join does.
+/// What a join does. Two joins under one parent with equal kinds (and alpha memories) are
+/// the same join, so rules share it.
+#[derive(PartialEq)]
 enum JoinKind {
     Positive(PatternStep),
     Not(PatternStep),
@@ -114,8 +116,6 @@ struct Join {
     left_index: Option<LeftIndex>,
     /// For not, exists and negated conjunctions: per left token, how many matches satisfy it.
     counts: FxHashMap<TokenId, u32>,
-    /// What makes two joins the same (for sharing).
-    key: String,
     /// Where each equality test's earlier variable is bound (by the test's position in the
     /// pattern's join tests), resolved when the join is made.
     sources: Vec<Option<VarSource>>,
@@ -194,6 +194,8 @@ pub struct Matcher {
     tokens: Slots<Token>,
     root: TokenId,
     pub(crate) nets: Vec<Net>,
+    /// The disjuncts of each rule, by rule key.
+    nets_by_rule: FxHashMap<Arc<str>, Vec<NetId>>,
     pub(crate) agenda: Agenda,
     /// While subtrees are dropped wholesale (reset, rule removal), negated conjunctions that
     /// lose their matches do not pass again.
@@ -230,6 +232,7 @@ impl Default for Matcher {
             tokens,
             root,
             nets: Vec::new(),
+            nets_by_rule: FxHashMap::default(),
             agenda: Agenda::default(),
             dropping: false,
             spare_matches: Vec::new(),
@@ -296,30 +299,20 @@ impl Matcher {
         share: bool,
         at: Option<usize>,
     ) -> (JoinId, bool) {
-        let key = match &kind {
-            JoinKind::Positive(p) => format!("P{p:?}"),
-            JoinKind::Not(p) => format!("N{p:?}"),
-            JoinKind::Exists(p) => format!("E{p:?}"),
-            JoinKind::Test(e) => format!("T{e:?}"),
-            JoinKind::NotAll => String::from("NAND"),
-        };
         if share && !matches!(kind, JoinKind::NotAll) {
             // The newest matching child is reused.
-            let candidates: Vec<JoinId> = self
-                .children_of(parent)
-                .iter()
-                .filter_map(|c| {
-                    if let Child::Join(j) = c {
-                        Some(*j)
-                    } else {
-                        None
-                    }
-                })
-                .collect();
-            if let Some(j) = candidates
-                .into_iter()
-                .find(|j| self.joins[j.index()].key == key)
-            {
+            let children = match parent {
+                Some(p) => &self.joins[p.index()].children,
+                None => &self.root_children,
+            };
+            let same = children.iter().find_map(|c| match c {
+                Child::Join(j) => {
+                    let join = &self.joins[j.index()];
+                    (join.alpha == alpha && *join.kind == kind).then_some(*j)
+                }
+                _ => None,
+            });
+            if let Some(j) = same {
                 return (j, false);
             }
         }
@@ -358,7 +351,6 @@ impl Matcher {
             index,
             left_index,
             counts: FxHashMap::default(),
-            key,
             sources,
             index_sources,
             pruned: false,
