@@ -142,6 +142,21 @@ fn the_console_prints_false_for_a_failing_procedure_call() {
 }
 
 #[test]
+fn the_console_prints_a_failing_builtins_value() {
+    // After its error, a failing builtin still has a value, which CLIPS's console prints:
+    // the one its return type gives (FALSE, "", nil, 0, 0.0, ()), a failing argument
+    // included, or the one it chose (1.0 after a division by zero in `/`). Expected output
+    // from CLIPS 6.4 (clipspy's Eval prints the same value the console does; clips-ref runs
+    // batch*, which prints no values).
+    let program = "(/ 4 0)\n(div 7 0)\n(mod 7 0)\n(+ 1 (/ 4 0))\n(bind ?x abc)\n(/ 2 ?x)\n(str-cat (/ 4 0) x)\n(sym-cat (/ 4 0))\n(delete$ (create$ a b) 5 5)\n(format nil \"%d\" (/ 4 0))\n(< 1 ?x)\n(exit)\n";
+    let dir = workspace("builtin-error-values", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    // The error messages go to stderr.
+    let expected = "CLIPS> (/ 4 0)\n1.0\nCLIPS> (div 7 0)\n1\nCLIPS> (mod 7 0)\n0\nCLIPS> (+ 1 (/ 4 0))\n0\nCLIPS> (bind ?x abc)\nabc\nCLIPS> (/ 2 ?x)\n0.0\nCLIPS> (str-cat (/ 4 0) x)\n\"\"\nCLIPS> (sym-cat (/ 4 0))\nnil\nCLIPS> (delete$ (create$ a b) 5 5)\n()\nCLIPS> (format nil \"%d\" (/ 4 0))\n\"\"\nCLIPS> (< 1 ?x)\nFALSE\nCLIPS> (exit)\n";
+    assert_eq!(text(&out.stdout), expected);
+}
+
+#[test]
 fn the_console_prints_strings_quoted_but_not_escaped() {
     // CLIPS's PrintAtom writes a string result between quotes, its contents as they are.
     let program = "(str-cat \"a\" \"\\\"\" \"b\")\n(create$ \"x\" y)\n(exit)\n";

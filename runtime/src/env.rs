@@ -216,6 +216,12 @@ pub struct Environment {
     /// Variables bound by `bind` at the console's prompt (and under `-f`): they last from
     /// one command to the next, as in CLIPS's console.
     pub(crate) console_frame: crate::Frame,
+    /// The value a builtin chose for its own failure ([`Environment::fail_with`]), until its
+    /// call returns.
+    pub(crate) raised_value: Option<Value>,
+    /// The value of the builtin call that failed last: what the console prints after the
+    /// error.
+    pub(crate) error_value: Option<Value>,
 }
 
 /// A map from a type to one value of it: per-environment state of crates built on the
@@ -269,6 +275,8 @@ impl Environment {
             interrupt_noticed_at: None,
             in_actions: false,
             console_frame: Default::default(),
+            raised_value: None,
+            error_value: None,
         }
     }
 
@@ -313,6 +321,7 @@ impl Environment {
             arg_types,
             implementation: crate::function::Implementation::Host(std::sync::Arc::new(f)),
             doc: "",
+            on_error: Default::default(),
         });
     }
 

@@ -4,7 +4,7 @@
 
 use crate::env::Environment;
 use crate::facts::FactId;
-use crate::function::{Args, Implementation};
+use crate::function::{Args, FunctionId, Implementation};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
 use clipsx_lang::diagnostic::ErrorId;
@@ -202,6 +202,31 @@ impl Environment {
                 format!("No function, generic function or deffunction of name {name} exists for external call."),
             ));
         };
+        self.raised_value = None;
+        let result = self.call_builtin_expr(id, call, frame);
+        if let Err(Unwind::Error) = result {
+            // What the console prints after the error: the value the function chose for its
+            // own failure, else its usual error value (a failing argument included).
+            let chosen = self.raised_value.take();
+            self.error_value = chosen.or_else(|| self.functions.get(id).on_error.value());
+        }
+        result
+    }
+
+    /// Makes the builtin that is running fail with `value` for its value (CLIPS's `/` answers
+    /// 1.0 after a division by zero): returns the error to propagate.
+    pub fn fail_with(&mut self, error: Unwind, value: Value) -> Unwind {
+        self.raised_value = Some(value);
+        error
+    }
+
+    /// The value of the builtin call that failed last (see [`Environment::fail_with`]).
+    pub fn take_error_value(&mut self) -> Option<Value> {
+        self.error_value.take()
+    }
+
+    fn call_builtin_expr(&mut self, id: FunctionId, call: &Call, frame: &mut Frame) -> Eval {
+        let name = call.name.text.as_str();
         match self.functions.get(id).implementation.clone() {
             Implementation::Strict(f) => {
                 // As in CLIPS, an unbound variable is reported and the function still runs

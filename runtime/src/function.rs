@@ -128,6 +128,39 @@ pub struct Builtin {
     pub implementation: Implementation,
     /// One line for `help`-style listings and completion: what the function returns.
     pub doc: &'static str,
+    /// What the function answers when it fails (the console prints it after the error).
+    pub on_error: OnError,
+}
+
+/// The value a builtin answers when it fails, which CLIPS's console prints after the error
+/// message (`(/ 2 ?x)` with `?x` a symbol prints its error, then `0.0`). CLIPS picks it from
+/// the function's return type; a function may answer another value for one of its own errors
+/// ([`Environment::fail_with`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OnError {
+    /// No value (a command such as `facts`): the console prints nothing.
+    #[default]
+    Nothing,
+    False,
+    EmptyString,
+    Nil,
+    Zero,
+    ZeroFloat,
+    EmptyMultifield,
+}
+
+impl OnError {
+    pub fn value(self) -> Option<Value> {
+        Some(match self {
+            OnError::Nothing => return None,
+            OnError::False => Value::boolean(false),
+            OnError::EmptyString => Value::string(""),
+            OnError::Nil => Value::symbol("nil"),
+            OnError::Zero => Value::Integer(0),
+            OnError::ZeroFloat => Value::Float(0.0),
+            OnError::EmptyMultifield => Value::Multifield(Default::default()),
+        })
+    }
 }
 
 /// The builtin just registered, to attach its documentation:
@@ -135,8 +168,15 @@ pub struct Builtin {
 pub struct Registered<'a>(&'a mut Builtin);
 
 impl Registered<'_> {
-    pub fn doc(self, text: &'static str) {
+    pub fn doc(self, text: &'static str) -> Self {
         self.0.doc = text;
+        self
+    }
+
+    /// The value the function answers when it fails (see [`OnError`]).
+    pub fn on_error(self, value: OnError) -> Self {
+        self.0.on_error = value;
+        self
     }
 }
 
@@ -183,6 +223,7 @@ impl Registry {
             arg_types,
             implementation: Implementation::Strict(f),
             doc: "",
+            on_error: OnError::Nothing,
         })
     }
 
@@ -193,6 +234,7 @@ impl Registry {
             arg_types: ArgTypes::ANY,
             implementation: Implementation::Lazy(f),
             doc: "",
+            on_error: OnError::Nothing,
         })
     }
 
@@ -203,6 +245,7 @@ impl Registry {
             arg_types: ArgTypes::ANY,
             implementation: Implementation::SpecialForm,
             doc: "",
+            on_error: OnError::Nothing,
         })
     }
 

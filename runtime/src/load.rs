@@ -192,6 +192,7 @@ impl Environment {
                 } else {
                     Frame::new()
                 };
+                self.error_value = None;
                 let result = self.eval_command(&expr, &mut frame);
                 if print_result {
                     self.console_frame = frame;
@@ -209,6 +210,16 @@ impl Environment {
                     // and the console prints it.
                     Err(crate::eval::Unwind::Error) if self.is_procedure_call(&expr) => {
                         self.write("stdout", "FALSE\n");
+                    }
+                    // A failing builtin's value is printed too: its usual error value (FALSE,
+                    // 0, "", () ... after its type) or the one it chose for its failure.
+                    Err(crate::eval::Unwind::Error) if is_builtin_call(&expr) => {
+                        if let Some(value) = self.error_value.take() {
+                            if value != Value::Void {
+                                let text = format!("{}\n", value.listing_form());
+                                self.write("stdout", &text);
+                            }
+                        }
                     }
                     _ => {}
                 }
@@ -307,4 +318,9 @@ fn progress_mark(keyword: &str) -> &'static str {
         "defmessage-handler" => "~",
         _ => "",
     }
+}
+
+/// Whether `expr` is a call of a function of the library (whose failure has a value).
+fn is_builtin_call(expr: &clipsx_lang::ast::Expr) -> bool {
+    matches!(&expr.kind, clipsx_lang::ast::ExprKind::Call(_))
 }

@@ -4,6 +4,7 @@
 
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::modules::{bare_name, Portable};
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
@@ -27,7 +28,8 @@ pub fn install(r: &mut Registry) {
                 _ => |e, a| module_of(e, a, "deffunction"),
             },
         )
-        .doc("the module the construct is defined in");
+        .doc("the module the construct is defined in")
+        .on_error(OnError::False);
     }
     r.strict_typed(
         "undeffacts",

@@ -5,6 +5,7 @@
 use crate::modules::{scope, Scope};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::modules::{bare_name, ModuleId, Portable};
 use clipsx_runtime::rete::matches::Verbosity;
 use clipsx_runtime::{
@@ -36,7 +37,8 @@ pub fn install(r: &mut Registry) {
         Arity::between(1, 2),
         ArgTypes::all(Types::SYMBOL),
         matches,
-    );
+    )
+    .on_error(OnError::False);
     r.strict("list-defrules", Arity::between(0, 1), |e, a| {
         list(e, a, "defrule")
     });
@@ -57,24 +59,30 @@ pub fn install(r: &mut Registry) {
     });
     r.strict("get-defgeneric-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "defgeneric")
-    });
+    })
+    .on_error(OnError::EmptyMultifield);
     r.strict("show-defglobals", Arity::between(0, 1), show_defglobals)
         .doc("prints the values of a module's globals (the current module's, or all for *)");
     r.strict("get-defrule-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "defrule")
-    });
+    })
+    .on_error(OnError::EmptyMultifield);
     r.strict("get-deftemplate-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "deftemplate")
-    });
+    })
+    .on_error(OnError::EmptyMultifield);
     r.strict("get-deffacts-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "deffacts")
-    });
+    })
+    .on_error(OnError::EmptyMultifield);
     r.strict("get-deffunction-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "deffunction")
-    });
+    })
+    .on_error(OnError::EmptyMultifield);
     r.strict("get-defglobal-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "defglobal")
-    });
+    })
+    .on_error(OnError::EmptyMultifield);
     r.strict("ppdeftemplate", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "deftemplate")
     });

@@ -3,6 +3,7 @@
 //! `funcall` calls a function chosen at run time.
 
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
@@ -15,7 +16,8 @@ pub fn install(r: &mut Registry) {
         },
         funcall,
     )
-    .doc("calls the function named by the first argument with the other arguments");
+    .doc("calls the function named by the first argument with the other arguments")
+    .on_error(OnError::False);
     for name in [
         "if",
         "while",

@@ -7,14 +7,17 @@ use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::lexer::TokenKind;
 use clipsx_lang::parser::is_construct_keyword;
 use clipsx_lang::{Arity, Parser, SourceFile, Span};
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Frame, Registry, Types, Unwind, Value};
 
 pub fn install(r: &mut Registry) {
     let text = ArgTypes::all(Types::LEXEME);
     r.strict_typed("eval", Arity::exactly(1), text, eval)
-        .doc("the value of the expression a string holds");
+        .doc("the value of the expression a string holds")
+        .on_error(OnError::False);
     r.strict_typed("build", Arity::exactly(1), text, build)
-        .doc("TRUE if the construct a string holds was defined");
+        .doc("TRUE if the construct a string holds was defined")
+        .on_error(OnError::False);
 }
 
 /// How the text given to `eval` begins.

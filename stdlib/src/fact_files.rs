@@ -9,6 +9,7 @@ use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::{Arity, Parser, SourceFile};
 use clipsx_runtime::facts::TemplateId;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Frame, Registry, Types, Unwind, Value};
 
 pub fn install(r: &mut Registry) {
@@ -35,7 +36,8 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::STRING),
         assert_string,
     )
-    .doc("the fact asserted from the string's first fact, or FALSE");
+    .doc("the fact asserted from the string's first fact, or FALSE")
+    .on_error(OnError::False);
 }
 
 fn file_name<'a>(env: &mut Environment, args: &'a Args) -> Eval<&'a str> {

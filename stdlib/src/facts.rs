@@ -7,6 +7,7 @@ use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::agenda::SalienceEvaluation;
 use clipsx_runtime::facts::FactId;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value,
 };
@@ -25,10 +26,12 @@ pub fn install(r: &mut Registry) {
     );
     r.lazy("modify", Arity::at_least(1), |e, f, a| {
         change(e, f, a, "modify")
-    });
+    })
+    .on_error(OnError::False);
     r.lazy("duplicate", Arity::at_least(1), |e, f, a| {
         change(e, f, a, "duplicate")
-    });
+    })
+    .on_error(OnError::False);
     r.strict_typed(
         "facts",
         Arity::between(0, 4),
@@ -48,8 +51,10 @@ pub fn install(r: &mut Registry) {
         Arity::exactly(1),
         ArgTypes::all(Types::FACT_ADDRESS),
         fact_index,
-    );
-    r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp);
+    )
+    .on_error(OnError::Zero);
+    r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp)
+        .on_error(OnError::False);
     r.strict_typed(
         "ppfact",
         Arity::between(1, 3),
@@ -59,13 +64,15 @@ pub fn install(r: &mut Registry) {
         },
         ppfact,
     )
-    .doc("prints a fact one slot per line (to a logical name; nil: returns the text)");
+    .doc("prints a fact one slot per line (to a logical name; nil: returns the text)")
+    .on_error(OnError::EmptyString);
     r.strict_typed(
         "fact-relation",
         Arity::exactly(1),
         fact_or_index,
         fact_relation,
-    );
+    )
+    .on_error(OnError::False);
     r.strict_typed(
         "fact-slot-value",
         Arity::exactly(2),
@@ -74,13 +81,15 @@ pub fn install(r: &mut Registry) {
             each: &FACT_THEN_SLOT,
         },
         fact_slot_value,
-    );
+    )
+    .on_error(OnError::False);
     r.strict_typed(
         "fact-slot-names",
         Arity::exactly(1),
         fact_or_index,
         fact_slot_names,
-    );
+    )
+    .on_error(OnError::False);
     r.strict_typed(
         "watch",
         Arity::at_least(1),
@@ -463,7 +472,8 @@ pub fn install_agenda(r: &mut Registry) {
                 None => Err(e.type_error(a, 0, "symbol")),
             }
         },
-    );
+    )
+    .on_error(OnError::Nil);
     r.strict("get-strategy", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.agenda().strategy().name()))
     });
@@ -485,7 +495,8 @@ pub fn install_agenda(r: &mut Registry) {
                 )),
             }
         },
-    );
+    )
+    .on_error(OnError::Nil);
     r.strict("get-salience-evaluation", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.salience_evaluation.name()))
     });

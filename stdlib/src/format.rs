@@ -10,6 +10,7 @@
 use crate::io::output_name;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
@@ -22,7 +23,8 @@ pub fn install(r: &mut Registry) {
         },
         format,
     )
-    .doc("the formatted string (also written to the logical name unless it is nil)");
+    .doc("the formatted string (also written to the logical name unless it is nil)")
+    .on_error(OnError::EmptyString);
 }
 
 /// One piece of a control string.

@@ -4,6 +4,7 @@
 
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::generic::describe_method;
 use clipsx_runtime::modules::bare_name;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
@@ -20,7 +21,8 @@ pub fn install(r: &mut Registry) {
         let values = e.eval_args_deeper(args, frame)?;
         e.override_next_method(values)
     })
-    .doc("the value of the next applicable method for new arguments");
+    .doc("the value of the next applicable method for new arguments")
+    .on_error(OnError::False);
     r.strict("next-methodp", Arity::exactly(0), |e, _| {
         e.next_methodp().map(Value::boolean)
     })
@@ -33,7 +35,8 @@ pub fn install(r: &mut Registry) {
             each: &[NAME, Types::INTEGER],
         },
         call_specific_method,
-    );
+    )
+    .on_error(OnError::False);
     r.strict_typed(
         "undefmethod",
         Arity::exactly(2),
@@ -73,20 +76,23 @@ pub fn install(r: &mut Registry) {
         },
         get_method_restrictions,
     )
-    .doc("a method's restrictions: counts, offsets, then each parameter's query flag and classes");
+    .doc("a method's restrictions: counts, offsets, then each parameter's query flag and classes")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "defgeneric-module",
         Arity::exactly(1),
         ArgTypes::all(NAME),
         defgeneric_module,
     )
-    .doc("the module a generic function is defined in");
+    .doc("the module a generic function is defined in")
+    .on_error(OnError::False);
     r.strict_typed(
         "get-defmethod-list",
         Arity::between(0, 1),
         ArgTypes::all(NAME),
         get_defmethod_list,
-    );
+    )
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "preview-generic",
         Arity::at_least(1),

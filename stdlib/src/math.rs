@@ -4,6 +4,7 @@ use crate::args::{number, Number};
 use crate::trig::{math_error, unary, MathError};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 const NUMBERS: ArgTypes = ArgTypes::all(Types::NUMBER);
@@ -24,69 +25,88 @@ pub fn install(r: &mut Registry) {
     )
     .doc("nothing; seeds the random number generator");
     r.strict_typed("+", Arity::at_least(2), NUMBERS, add)
-        .doc("the sum of the arguments (integer while all are integers)");
+        .doc("the sum of the arguments (integer while all are integers)")
+        .on_error(OnError::Zero);
     r.strict_typed("-", Arity::at_least(2), NUMBERS, subtract)
-        .doc("the first argument minus the others");
+        .doc("the first argument minus the others")
+        .on_error(OnError::Zero);
     r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply)
-        .doc("the product of the arguments");
+        .doc("the product of the arguments")
+        .on_error(OnError::Zero);
     r.strict_typed("/", Arity::at_least(2), NUMBERS, divide)
-        .doc("the first argument divided by the others, as a float");
+        .doc("the first argument divided by the others, as a float")
+        .on_error(OnError::ZeroFloat);
     r.strict_typed("div", Arity::at_least(2), NUMBERS, integer_divide)
-        .doc("the integer quotient of the arguments' integer parts");
+        .doc("the integer quotient of the arguments' integer parts")
+        .on_error(OnError::Zero);
     r.strict_typed("=", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Equal)
     })
-    .doc("TRUE if all the numbers are equal");
+    .doc("TRUE if all the numbers are equal")
+    .on_error(OnError::False);
     r.strict_typed("<>", Arity::at_least(2), NUMBERS, not_equal)
-        .doc("TRUE if the first number differs from every other");
+        .doc("TRUE if the first number differs from every other")
+        .on_error(OnError::False);
     r.strict_typed("!=", Arity::at_least(2), NUMBERS, not_equal)
-        .doc("the same as <>");
+        .doc("the same as <>")
+        .on_error(OnError::False);
     r.strict_typed("<", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Less)
     })
-    .doc("TRUE if the numbers are strictly increasing");
+    .doc("TRUE if the numbers are strictly increasing")
+    .on_error(OnError::False);
     r.strict_typed("<=", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o != std::cmp::Ordering::Greater)
     })
-    .doc("TRUE if the numbers are non-decreasing");
+    .doc("TRUE if the numbers are non-decreasing")
+    .on_error(OnError::False);
     r.strict_typed(">", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Greater)
     })
-    .doc("TRUE if the numbers are strictly decreasing");
+    .doc("TRUE if the numbers are strictly decreasing")
+    .on_error(OnError::False);
     r.strict_typed(">=", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o != std::cmp::Ordering::Less)
     })
-    .doc("TRUE if the numbers are non-increasing");
+    .doc("TRUE if the numbers are non-increasing")
+    .on_error(OnError::False);
     r.strict_typed("abs", Arity::exactly(1), NUMBERS, abs)
-        .doc("the absolute value of a number, of the same type");
+        .doc("the absolute value of a number, of the same type")
+        .on_error(OnError::Zero);
     r.strict_typed("min", Arity::at_least(1), NUMBERS, |e, a| {
         extremum(e, a, std::cmp::Ordering::Less)
     })
-    .doc("the smallest argument (the first of equals)");
+    .doc("the smallest argument (the first of equals)")
+    .on_error(OnError::Zero);
     r.strict_typed("max", Arity::at_least(1), NUMBERS, |e, a| {
         extremum(e, a, std::cmp::Ordering::Greater)
     })
-    .doc("the largest argument (the first of equals)");
+    .doc("the largest argument (the first of equals)")
+    .on_error(OnError::Zero);
     r.strict_typed("integer", Arity::exactly(1), NUMBERS, |e, a| {
         Ok(Value::Integer(match number(e, a, 0)? {
             Number::Integer(i) => i,
             Number::Float(f) => c_truncate(f),
         }))
     })
-    .doc("a number truncated to an integer");
+    .doc("a number truncated to an integer")
+    .on_error(OnError::Zero);
     r.strict_typed("float", Arity::exactly(1), NUMBERS, |e, a| {
         Ok(Value::Float(number(e, a, 0)?.as_f64()))
     })
-    .doc("a number converted to a float");
+    .doc("a number converted to a float")
+    .on_error(OnError::ZeroFloat);
     r.strict_typed("round", Arity::exactly(1), NUMBERS, |e, a| {
         Ok(Value::Integer(match number(e, a, 0)? {
             Number::Integer(i) => i,
             Number::Float(f) => c_truncate(f.round()),
         }))
     })
-    .doc("a number rounded to the nearest integer, halves away from zero");
+    .doc("a number rounded to the nearest integer, halves away from zero")
+    .on_error(OnError::Zero);
     r.strict_typed("mod", Arity::exactly(2), NUMBERS, modulus)
-        .doc("the remainder of truncated division, float if either argument is");
+        .doc("the remainder of truncated division, float if either argument is")
+        .on_error(OnError::Zero);
     r.strict_typed("sqrt", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| {
             if x < 0.0 {
@@ -96,21 +116,26 @@ pub fn install(r: &mut Registry) {
             }
         })
     })
-    .doc("the square root of a non-negative number");
+    .doc("the square root of a non-negative number")
+    .on_error(OnError::ZeroFloat);
     r.strict_typed("exp", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| Ok(x.exp()))
     })
-    .doc("e raised to a power");
+    .doc("e raised to a power")
+    .on_error(OnError::ZeroFloat);
     r.strict_typed("log", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| logarithm(x, f64::ln))
     })
-    .doc("the natural logarithm of a positive number");
+    .doc("the natural logarithm of a positive number")
+    .on_error(OnError::ZeroFloat);
     r.strict_typed("log10", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| logarithm(x, f64::log10))
     })
-    .doc("the base-10 logarithm of a positive number");
+    .doc("the base-10 logarithm of a positive number")
+    .on_error(OnError::ZeroFloat);
     r.strict_typed("**", Arity::exactly(2), NUMBERS, power)
-        .doc("the first argument raised to the power of the second, as a float");
+        .doc("the first argument raised to the power of the second, as a float")
+        .on_error(OnError::ZeroFloat);
 }
 
 fn logarithm(x: f64, f: fn(f64) -> f64) -> Result<f64, MathError> {
@@ -232,7 +257,8 @@ fn divide(env: &mut Environment, args: &Args) -> Eval {
     for i in 1..args.len() {
         let d = number(env, args, i)?.as_f64();
         if d == 0.0 {
-            return Err(divide_by_zero(env, "/"));
+            let e = divide_by_zero(env, "/");
+            return Err(env.fail_with(e, Value::Float(1.0)));
         }
         acc /= d;
     }
@@ -249,11 +275,15 @@ fn integer_divide(env: &mut Environment, args: &Args) -> Eval {
     for i in 1..args.len() {
         let d = whole(number(env, args, i)?);
         if d == 0 {
-            return Err(divide_by_zero(env, "div"));
+            let e = divide_by_zero(env, "div");
+            return Err(env.fail_with(e, Value::Integer(1)));
         }
         acc = match acc.checked_div(d) {
             Some(q) => q,
-            None => return Err(overflow(env, "div")),
+            None => {
+                let e = overflow(env, "div");
+                return Err(env.fail_with(e, Value::Integer(1)));
+            }
         };
     }
     Ok(Value::Integer(acc))

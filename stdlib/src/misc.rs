@@ -2,6 +2,7 @@
 
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
@@ -17,7 +18,8 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::INTEGER),
         setgen,
     )
-    .doc("the number the next gensym symbol gets, after setting it");
+    .doc("the number the next gensym symbol gets, after setting it")
+    .on_error(OnError::Zero);
     r.strict("time", Arity::exactly(0), |_, _| {
         Ok(Value::Float(seconds_now()))
     })

@@ -4,6 +4,7 @@
 
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::modules::ModuleId;
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Unwind, Value,
@@ -12,7 +13,8 @@ use clipsx_runtime::{
 pub fn install(r: &mut Registry) {
     let symbols = ArgTypes::all(Types::SYMBOL);
     r.strict_typed("focus", Arity::at_least(1), symbols, focus)
-        .doc("pushes the modules on the focus stack, the first on top; FALSE if one is unknown");
+        .doc("pushes the modules on the focus stack, the first on top; FALSE if one is unknown")
+        .on_error(OnError::False);
     r.strict("pop-focus", Arity::exactly(0), |e, _| {
         Ok(match e.pop_focus() {
             Some(m) => Value::symbol(e.modules().name(m)),
@@ -61,7 +63,8 @@ pub fn install(r: &mut Registry) {
         symbols,
         set_current_module,
     )
-    .doc("makes a module current; returns the previous one's name");
+    .doc("makes a module current; returns the previous one's name")
+    .on_error(OnError::Nil);
     r.strict("list-defmodules", Arity::exactly(0), |e, _| {
         let names: Vec<String> = e.modules().iter().map(|(_, m)| m.name.clone()).collect();
         let mut text: String = names.iter().map(|n| format!("{n}\n")).collect();

@@ -5,6 +5,7 @@ use crate::args::integer;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::lexer::{tokenize, unescape_string, TokenKind};
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
 
 const MF: Types = Types::MULTIFIELD;
@@ -12,7 +13,8 @@ const INT: Types = Types::INTEGER;
 
 pub fn install(r: &mut Registry) {
     r.strict("create$", Arity::ANY, create)
-        .doc("a multifield of its arguments' fields, multifields spliced in");
+        .doc("a multifield of its arguments' fields, multifields spliced in")
+        .on_error(OnError::EmptyMultifield);
     r.lazy("expand$", Arity::exactly(1), |e, _, _| {
         // In an argument list the evaluator splices the fields instead of calling this;
         // anywhere else CLIPS reports it without evaluating the argument.
@@ -22,9 +24,11 @@ pub fn install(r: &mut Registry) {
         );
         Ok(Value::boolean(false))
     })
-    .doc("in an argument list, its multifield's fields as separate arguments");
+    .doc("in an argument list, its multifield's fields as separate arguments")
+    .on_error(OnError::False);
     r.strict_typed("length$", Arity::exactly(1), ArgTypes::all(MF), length)
-        .doc("the number of fields of a multifield");
+        .doc("the number of fields of a multifield")
+        .on_error(OnError::Zero);
     r.strict_typed(
         "nth$",
         Arity::exactly(2),
@@ -34,7 +38,8 @@ pub fn install(r: &mut Registry) {
         },
         nth,
     )
-    .doc("the field at a 1-based index, or nil when out of range");
+    .doc("the field at a 1-based index, or nil when out of range")
+    .on_error(OnError::EmptyString);
     r.strict_typed(
         "member$",
         Arity::exactly(2),
@@ -44,7 +49,8 @@ pub fn install(r: &mut Registry) {
         },
         member,
     )
-    .doc("the index of a value (or the index range of a sequence) in a multifield, or FALSE");
+    .doc("the index of a value (or the index range of a sequence) in a multifield, or FALSE")
+    .on_error(OnError::False);
     r.strict_typed(
         "subseq$",
         Arity::exactly(3),
@@ -54,7 +60,8 @@ pub fn install(r: &mut Registry) {
         },
         subseq,
     )
-    .doc("the fields between two 1-based indices, clamped to the multifield");
+    .doc("the fields between two 1-based indices, clamped to the multifield")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "insert$",
         Arity::at_least(3),
@@ -64,7 +71,8 @@ pub fn install(r: &mut Registry) {
         },
         insert,
     )
-    .doc("a multifield with values inserted before a 1-based index");
+    .doc("a multifield with values inserted before a 1-based index")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "delete$",
         Arity::exactly(3),
@@ -74,7 +82,8 @@ pub fn install(r: &mut Registry) {
         },
         delete,
     )
-    .doc("a multifield without the fields of an index range");
+    .doc("a multifield without the fields of an index range")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "replace$",
         Arity::at_least(4),
@@ -86,20 +95,25 @@ pub fn install(r: &mut Registry) {
     )
     .doc("a multifield with an index range replaced by values");
     r.strict_typed("first$", Arity::exactly(1), ArgTypes::all(MF), first)
-        .doc("a multifield of the first field (empty for an empty multifield)");
+        .doc("a multifield of the first field (empty for an empty multifield)")
+        .on_error(OnError::EmptyMultifield);
     r.strict_typed("rest$", Arity::exactly(1), ArgTypes::all(MF), rest)
-        .doc("a multifield of all fields but the first");
+        .doc("a multifield of all fields but the first")
+        .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "explode$",
         Arity::exactly(1),
         ArgTypes::all(Types::STRING),
         explode,
     )
-    .doc("the fields a string reads as");
+    .doc("the fields a string reads as")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed("implode$", Arity::exactly(1), ArgTypes::all(MF), implode)
-        .doc("a string of a multifield's fields separated by spaces");
+        .doc("a string of a multifield's fields separated by spaces")
+        .on_error(OnError::EmptyString);
     r.strict_typed("subsetp", Arity::exactly(2), ArgTypes::all(MF), subsetp)
-        .doc("TRUE when every field of the first multifield is in the second");
+        .doc("TRUE when every field of the first multifield is in the second")
+        .on_error(OnError::False);
     r.strict_typed(
         "delete-member$",
         Arity::at_least(2),
@@ -109,7 +123,8 @@ pub fn install(r: &mut Registry) {
         },
         delete_member,
     )
-    .doc("a multifield without any occurrence of the values (or sequences) given");
+    .doc("a multifield without any occurrence of the values (or sequences) given")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "replace-member$",
         Arity::at_least(3),
@@ -119,23 +134,27 @@ pub fn install(r: &mut Registry) {
         },
         replace_member,
     )
-    .doc("a multifield with every occurrence of the values (or sequences) replaced");
+    .doc("a multifield with every occurrence of the values (or sequences) replaced")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed("union$", Arity::ANY, ArgTypes::all(MF), union)
-        .doc("the fields of every multifield, each once, in order of first appearance");
+        .doc("the fields of every multifield, each once, in order of first appearance")
+        .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "intersection$",
         Arity::at_least(1),
         ArgTypes::all(MF),
         intersection,
     )
-    .doc("the fields of the first multifield found in all the others, each once");
+    .doc("the fields of the first multifield found in all the others, each once")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "difference$",
         Arity::at_least(1),
         ArgTypes::all(MF),
         difference,
     )
-    .doc("the fields of the first multifield found in none of the others, each once");
+    .doc("the fields of the first multifield found in none of the others, each once")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "sort",
         Arity::at_least(1),
@@ -145,7 +164,8 @@ pub fn install(r: &mut Registry) {
         },
         sort,
     )
-    .doc("the values sorted (stably) by a comparison function that says when two must swap");
+    .doc("the values sorted (stably) by a comparison function that says when two must swap")
+    .on_error(OnError::False);
 }
 
 /// The fields of a list of values, multifields spliced in.

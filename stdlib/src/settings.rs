@@ -8,6 +8,7 @@ use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::facts::template::violation;
 use clipsx_runtime::facts::FactId;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::settings::Settings;
 use clipsx_runtime::{Args, Environment, Eval, Registry, Unwind, Value};
 
@@ -17,7 +18,8 @@ pub fn install(r: &mut Registry) {
         Arity::exactly(1),
         |e, a| set(e, a, |s| &mut s.sequence_operator_recognition),
     )
-    .doc("the previous setting; TRUE makes calls read from then on splice $?x arguments");
+    .doc("the previous setting; TRUE makes calls read from then on splice $?x arguments")
+    .on_error(OnError::False);
     r.strict(
         "get-sequence-operator-recognition",
         Arity::exactly(0),
@@ -27,7 +29,8 @@ pub fn install(r: &mut Registry) {
     r.strict("set-fact-duplication", Arity::exactly(1), |e, a| {
         set(e, a, |s| &mut s.fact_duplication)
     })
-    .doc("the previous fact-duplication setting; TRUE lets equal facts be asserted");
+    .doc("the previous fact-duplication setting; TRUE lets equal facts be asserted")
+    .on_error(OnError::False);
     r.strict("get-fact-duplication", Arity::exactly(0), |e, _| {
         Ok(Value::boolean(e.settings.fact_duplication))
     })
@@ -35,7 +38,8 @@ pub fn install(r: &mut Registry) {
     r.strict("set-reset-globals", Arity::exactly(1), |e, a| {
         set(e, a, |s| &mut s.reset_globals)
     })
-    .doc("the previous reset-globals setting; FALSE makes (reset) leave defglobals alone");
+    .doc("the previous reset-globals setting; FALSE makes (reset) leave defglobals alone")
+    .on_error(OnError::False);
     r.strict("get-reset-globals", Arity::exactly(0), |e, _| {
         Ok(Value::boolean(e.settings.reset_globals))
     })
@@ -45,7 +49,8 @@ pub fn install(r: &mut Registry) {
         Arity::exactly(1),
         |e, a| set(e, a, |s| &mut s.dynamic_constraint_checking),
     )
-    .doc("the previous setting; TRUE checks run-time slot values against their constraints");
+    .doc("the previous setting; TRUE checks run-time slot values against their constraints")
+    .on_error(OnError::False);
     r.strict(
         "get-dynamic-constraint-checking",
         Arity::exactly(0),

@@ -5,6 +5,7 @@ use crate::args::{integer, lexeme};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::lexer::{self, TokenKind};
 use clipsx_lang::{Arity, Span};
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 const TEXT: Types = Types::LEXEME.or(Types::INSTANCE_NAME);
@@ -16,23 +17,29 @@ pub fn install(r: &mut Registry) {
     r.strict_typed("str-cat", Arity::at_least(1), field, |e, a| {
         concatenate(e, a).map(|s| Value::string(&s))
     })
-    .doc("a string of the arguments' texts joined");
+    .doc("a string of the arguments' texts joined")
+    .on_error(OnError::EmptyString);
     r.strict_typed("sym-cat", Arity::at_least(1), field, |e, a| {
         concatenate(e, a).map(|s| Value::symbol(&s))
     })
-    .doc("a symbol of the arguments' texts joined");
+    .doc("a symbol of the arguments' texts joined")
+    .on_error(OnError::Nil);
     r.strict_typed("str-length", Arity::exactly(1), lexeme, str_length)
-        .doc("the number of characters of a string or symbol");
+        .doc("the number of characters of a string or symbol")
+        .on_error(OnError::Zero);
     r.strict_typed("upcase", Arity::exactly(1), lexeme, |e, a| {
         case(e, a, str::to_ascii_uppercase)
     })
-    .doc("the argument with its letters in upper case, of the same type");
+    .doc("the argument with its letters in upper case, of the same type")
+    .on_error(OnError::EmptyString);
     r.strict_typed("lowcase", Arity::exactly(1), lexeme, |e, a| {
         case(e, a, str::to_ascii_lowercase)
     })
-    .doc("the argument with its letters in lower case, of the same type");
+    .doc("the argument with its letters in lower case, of the same type")
+    .on_error(OnError::EmptyString);
     r.strict_typed("str-index", Arity::exactly(2), lexeme, str_index)
-        .doc("the position of the first string in the second, or FALSE");
+        .doc("the position of the first string in the second, or FALSE")
+        .on_error(OnError::False);
     r.strict_typed(
         "sub-string",
         Arity::exactly(3),
@@ -42,7 +49,8 @@ pub fn install(r: &mut Registry) {
         },
         sub_string,
     )
-    .doc("the characters from a start to an end position of a string, as a string");
+    .doc("the characters from a start to an end position of a string, as a string")
+    .on_error(OnError::EmptyString);
     r.strict_typed(
         "str-compare",
         Arity::between(2, 3),
@@ -52,16 +60,19 @@ pub fn install(r: &mut Registry) {
         },
         str_compare,
     )
-    .doc("-1, 0 or 1 as the first string sorts before, with or after the second");
+    .doc("-1, 0 or 1 as the first string sorts before, with or after the second")
+    .on_error(OnError::Zero);
     r.strict_typed("str-replace", Arity::exactly(3), lexeme, str_replace)
-        .doc("the first argument with each occurrence of the second replaced by the third");
+        .doc("the first argument with each occurrence of the second replaced by the third")
+        .on_error(OnError::EmptyString);
     r.strict_typed(
         "string-to-field",
         Arity::exactly(1),
         lexeme,
         string_to_field,
     )
-    .doc("the first field read from a string (EOF if there is none)");
+    .doc("the first field read from a string (EOF if there is none)")
+    .on_error(OnError::False);
 }
 
 /// Run-time wording of str-cat and sym-cat (the reader words its check by type order).

@@ -7,6 +7,7 @@ use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::facts::template::type_bits;
 use clipsx_runtime::facts::{Slot, SlotDefault, TemplateId};
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Value,
 };
@@ -20,14 +21,16 @@ pub fn install(r: &mut Registry) {
         SYMBOLS,
         slot_names,
     )
-    .doc("a multifield of a deftemplate's slot names");
+    .doc("a multifield of a deftemplate's slot names")
+    .on_error(OnError::False);
     r.strict_typed(
         "deftemplate-slot-default-value",
         Arity::exactly(2),
         SYMBOLS,
         default_value,
     )
-    .doc("the default value of a slot (evaluated now if dynamic)");
+    .doc("the default value of a slot (evaluated now if dynamic)")
+    .on_error(OnError::False);
     r.strict_typed(
         "deftemplate-slot-defaultp",
         Arity::exactly(2),
@@ -42,70 +45,80 @@ pub fn install(r: &mut Registry) {
             })
         },
     )
-    .doc("static, dynamic, or FALSE for a slot with (default ?NONE)");
+    .doc("static, dynamic, or FALSE for a slot with (default ?NONE)")
+    .on_error(OnError::False);
     r.strict_typed(
         "deftemplate-slot-existp",
         Arity::exactly(2),
         SYMBOLS,
         slot_existp,
     )
-    .doc("TRUE if the deftemplate has the slot");
+    .doc("TRUE if the deftemplate has the slot")
+    .on_error(OnError::False);
     r.strict_typed(
         "deftemplate-slot-multip",
         Arity::exactly(2),
         SYMBOLS,
         |e, a| with_slot(e, a, |_, s| Value::boolean(s.multi)),
     )
-    .doc("TRUE if the slot is a multislot");
+    .doc("TRUE if the slot is a multislot")
+    .on_error(OnError::False);
     r.strict_typed(
         "deftemplate-slot-singlep",
         Arity::exactly(2),
         SYMBOLS,
         |e, a| with_slot(e, a, |_, s| Value::boolean(!s.multi)),
     )
-    .doc("TRUE if the slot is a single-field slot");
+    .doc("TRUE if the slot is a single-field slot")
+    .on_error(OnError::False);
     r.strict_typed(
         "deftemplate-slot-cardinality",
         Arity::exactly(2),
         SYMBOLS,
         |e, a| with_slot_or_empty(e, a, |_, s| cardinality(s)),
     )
-    .doc("a multislot's (min max) number of fields; () for a single-field slot");
+    .doc("a multislot's (min max) number of fields; () for a single-field slot")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "deftemplate-slot-allowed-values",
         Arity::exactly(2),
         SYMBOLS,
         |e, a| with_slot_or_empty(e, a, |_, s| allowed_values(s)),
     )
-    .doc("the values a slot allows, or FALSE when it does not restrict them");
+    .doc("the values a slot allows, or FALSE when it does not restrict them")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "deftemplate-slot-range",
         Arity::exactly(2),
         SYMBOLS,
         |e, a| with_slot_or_empty(e, a, |_, s| range(s)),
     )
-    .doc("a numeric slot's (low high) range, or FALSE when it holds no numbers");
+    .doc("a numeric slot's (low high) range, or FALSE when it holds no numbers")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "deftemplate-slot-types",
         Arity::exactly(2),
         SYMBOLS,
         |e, a| with_slot_or_empty(e, a, |_, s| types(s)),
     )
-    .doc("a multifield of the types a slot allows");
+    .doc("a multifield of the types a slot allows")
+    .on_error(OnError::EmptyMultifield);
     r.strict_typed(
         "deftemplate-slot-facet-existp",
         Arity::exactly(3),
         SYMBOLS,
         no_facet,
     )
-    .doc("TRUE if the slot has the user-defined facet (none are kept: FALSE)");
+    .doc("TRUE if the slot has the user-defined facet (none are kept: FALSE)")
+    .on_error(OnError::False);
     r.strict_typed(
         "deftemplate-slot-facet-value",
         Arity::exactly(3),
         SYMBOLS,
         no_facet,
     )
-    .doc("the value of a user-defined facet of the slot (none are kept: FALSE)");
+    .doc("the value of a user-defined facet of the slot (none are kept: FALSE)")
+    .on_error(OnError::False);
 }
 
 fn symbols<'a>(names: impl IntoIterator<Item = &'a str>) -> Value {

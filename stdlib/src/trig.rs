@@ -5,6 +5,7 @@
 use crate::args::number;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Unwind, Value};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -79,7 +80,8 @@ macro_rules! unary_fns {
     ($r:ident; $($name:literal => $f:expr, $doc:literal;)*) => {
         $(
             $r.strict_typed($name, Arity::exactly(1), NUMBER, |e, a| unary(e, a, $f))
-                .doc($doc);
+                .doc($doc)
+                .on_error(OnError::ZeroFloat);
         )*
     };
 }
@@ -116,7 +118,8 @@ pub fn install(r: &mut Registry) {
         "grad-deg" => |x| Ok(x * 0.9), "gradians converted to degrees";
     }
     r.strict_typed("atan2", Arity::exactly(2), NUMBER, atan2)
-        .doc("the angle of the point (x, y) given as (atan2 y x), in radians");
+        .doc("the angle of the point (x, y) given as (atan2 y x), in radians")
+        .on_error(OnError::ZeroFloat);
     r.strict_typed("pi", Arity::exactly(0), NUMBER, |_, _| Ok(Value::Float(PI)))
         .doc("the constant pi");
 }
