@@ -322,6 +322,7 @@ impl Environment {
             implementation: crate::function::Implementation::Host(std::sync::Arc::new(f)),
             doc: "",
             on_error: Default::default(),
+            returns: crate::function::Types::ANY,
         });
     }
 
@@ -616,11 +617,18 @@ impl ParseEnv for EnvView<'_> {
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
         args.iter().enumerate().find_map(|(i, arg)| {
-            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else {
-                return None;
-            };
             let expected = builtin.arg_types.of(i);
-            let actual = crate::function::Types::of(&crate::eval::literal_value(lit));
+            let actual = match &arg.kind {
+                clipsx_lang::ast::ExprKind::Literal(lit) => {
+                    crate::function::Types::of(&crate::eval::literal_value(lit))
+                }
+                // A call of a builtin: the types it can return.
+                clipsx_lang::ast::ExprKind::Call(call) if call.builtin && !call.expands() => {
+                    let id = self.env.functions.lookup(&call.name.text)?;
+                    self.env.functions.get(id).returns
+                }
+                _ => return None,
+            };
             (!expected.contains(actual)).then(|| {
                 Diagnostic::error(
                     Some(ErrorId::new("ARGACCES", 2)),

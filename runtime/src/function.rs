@@ -43,6 +43,8 @@ impl Types {
     pub const INSTANCE_NAME: Types = Types(16);
     pub const MULTIFIELD: Types = Types(32);
     pub const FACT_ADDRESS: Types = Types(64);
+    /// No value: what a command such as `(run)` returns (only in return types).
+    pub const VOID: Types = Types(128);
     pub const NUMBER: Types = Types(1 | 2);
     pub const LEXEME: Types = Types(4 | 8);
     pub const ANY: Types = Types(u16::MAX);
@@ -130,6 +132,9 @@ pub struct Builtin {
     pub doc: &'static str,
     /// What the function answers when it fails (the console prints it after the error).
     pub on_error: OnError,
+    /// The types of the values it can return: the reader refuses a call of it as an
+    /// argument that takes none of them (`(str-cat (create$))`), as CLIPS does.
+    pub returns: Types,
 }
 
 /// The value a builtin answers when it fails, which CLIPS's console prints after the error
@@ -170,6 +175,12 @@ pub struct Registered<'a>(&'a mut Builtin);
 impl Registered<'_> {
     pub fn doc(self, text: &'static str) -> Self {
         self.0.doc = text;
+        self
+    }
+
+    /// The types of value the function returns (see [`Builtin::returns`]).
+    pub fn returns(self, types: Types) -> Self {
+        self.0.returns = types;
         self
     }
 
@@ -224,6 +235,7 @@ impl Registry {
             implementation: Implementation::Strict(f),
             doc: "",
             on_error: OnError::Nothing,
+            returns: Types::ANY,
         })
     }
 
@@ -235,6 +247,7 @@ impl Registry {
             implementation: Implementation::Lazy(f),
             doc: "",
             on_error: OnError::Nothing,
+            returns: Types::ANY,
         })
     }
 
@@ -246,6 +259,7 @@ impl Registry {
             implementation: Implementation::SpecialForm,
             doc: "",
             on_error: OnError::Nothing,
+            returns: Types::ANY,
         })
     }
 

@@ -37,14 +37,16 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::SYMBOL),
         |e, a| undefine(e, a, "deffacts"),
     )
-    .doc("removes a deffacts (or every one of the current module for *)");
+    .doc("removes a deffacts (or every one of the current module for *)")
+    .returns(Types::VOID);
     r.strict_typed(
         "undefglobal",
         Arity::exactly(1),
         ArgTypes::all(Types::SYMBOL),
         |e, a| undefine(e, a, "defglobal"),
     )
-    .doc("removes a defglobal (or every one of the current module for *)");
+    .doc("removes a defglobal (or every one of the current module for *)")
+    .returns(Types::VOID);
 }
 
 /// The key of the `kind` construct `name` written in the current module means.

@@ -18,20 +18,24 @@ pub fn install(r: &mut Registry) {
         Arity::exactly(1),
         ArgTypes::all(Types::SYMBOL),
         undefrule,
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "undeffunction",
         Arity::exactly(1),
         ArgTypes::all(Types::SYMBOL),
         undeffunction,
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "refresh",
         Arity::exactly(1),
         ArgTypes::all(Types::SYMBOL),
         refresh,
-    );
-    r.strict("rules", Arity::between(0, 1), |e, a| list(e, a, "defrule"));
+    )
+    .returns(Types::VOID);
+    r.strict("rules", Arity::between(0, 1), |e, a| list(e, a, "defrule"))
+        .returns(Types::VOID);
     r.strict_typed(
         "matches",
         Arity::between(1, 2),
@@ -41,69 +45,89 @@ pub fn install(r: &mut Registry) {
     .on_error(OnError::False);
     r.strict("list-defrules", Arity::between(0, 1), |e, a| {
         list(e, a, "defrule")
-    });
+    })
+    .returns(Types::VOID);
     r.strict("list-deftemplates", Arity::between(0, 1), |e, a| {
         list(e, a, "deftemplate")
-    });
+    })
+    .returns(Types::VOID);
     r.strict("list-deffacts", Arity::between(0, 1), |e, a| {
         list(e, a, "deffacts")
-    });
+    })
+    .returns(Types::VOID);
     r.strict("list-deffunctions", Arity::between(0, 1), |e, a| {
         list(e, a, "deffunction")
-    });
+    })
+    .returns(Types::VOID);
     r.strict("list-defglobals", Arity::between(0, 1), |e, a| {
         list(e, a, "defglobal")
-    });
+    })
+    .returns(Types::VOID);
     r.strict("list-defgenerics", Arity::between(0, 1), |e, a| {
         list(e, a, "defgeneric")
-    });
+    })
+    .returns(Types::VOID);
     r.strict("get-defgeneric-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "defgeneric")
     })
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict("show-defglobals", Arity::between(0, 1), show_defglobals)
-        .doc("prints the values of a module's globals (the current module's, or all for *)");
+        .doc("prints the values of a module's globals (the current module's, or all for *)")
+        .returns(Types::VOID);
     r.strict("get-defrule-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "defrule")
     })
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict("get-deftemplate-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "deftemplate")
     })
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict("get-deffacts-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "deffacts")
     })
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict("get-deffunction-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "deffunction")
     })
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict("get-defglobal-list", Arity::between(0, 1), |e, a| {
         names_value(e, a, "defglobal")
     })
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict("ppdeftemplate", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "deftemplate")
-    });
+    })
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("ppdefrule", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "defrule")
-    });
+    })
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("ppdeffacts", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "deffacts")
-    });
+    })
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("ppdeffunction", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "deffunction")
-    });
+    })
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("ppdefglobal", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "defglobal")
-    });
+    })
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("ppdefmodule", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "defmodule")
-    });
+    })
+    .returns(Types::VOID);
     r.strict("ppdefgeneric", Arity::between(1, 2), |e, a| {
         pretty_print(e, a, "defgeneric")
-    });
+    })
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
 }
 
 /// The key of the construct `kind` a name written in the current module means: rules and

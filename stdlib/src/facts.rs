@@ -23,7 +23,8 @@ pub fn install(r: &mut Registry) {
         Arity::at_least(1),
         ArgTypes::all(Types::INTEGER.or(Types::FACT_ADDRESS).or(Types::SYMBOL)),
         retract,
-    );
+    )
+    .returns(Types::VOID);
     r.lazy("modify", Arity::at_least(1), |e, f, a| {
         change(e, f, a, "modify")
     })
@@ -37,22 +38,26 @@ pub fn install(r: &mut Registry) {
         Arity::between(0, 4),
         ArgTypes::all(Types::INTEGER.or(Types::SYMBOL)),
         facts,
-    );
+    )
+    .returns(Types::VOID);
     r.strict("reset", Arity::exactly(0), |e, _| {
         e.reset();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
     r.strict("clear", Arity::exactly(0), |e, _| {
         e.clear();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
     r.strict_typed(
         "fact-index",
         Arity::exactly(1),
         ArgTypes::all(Types::FACT_ADDRESS),
         fact_index,
     )
-    .on_error(OnError::Zero);
+    .on_error(OnError::Zero)
+    .returns(Types::INTEGER);
     r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp)
         .on_error(OnError::False);
     r.strict_typed(
@@ -65,7 +70,8 @@ pub fn install(r: &mut Registry) {
         ppfact,
     )
     .doc("prints a fact one slot per line (to a logical name; nil: returns the text)")
-    .on_error(OnError::EmptyString);
+    .on_error(OnError::EmptyString)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict_typed(
         "fact-relation",
         Arity::exactly(1),
@@ -99,7 +105,8 @@ pub fn install(r: &mut Registry) {
             each: &[Types::SYMBOL],
         },
         |e, a| watch(e, a, true),
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "unwatch",
         Arity::at_least(1),
@@ -109,7 +116,8 @@ pub fn install(r: &mut Registry) {
             each: &[Types::SYMBOL],
         },
         |e, a| watch(e, a, false),
-    );
+    )
+    .returns(Types::VOID);
 }
 
 /// `(assert <fact>+)`: the address of the last fact (an identical fact already present is
@@ -440,11 +448,13 @@ pub fn install_agenda(r: &mut Registry) {
             e.run(limit);
             Ok(Value::Void)
         },
-    );
+    )
+    .returns(Types::VOID);
     r.strict("halt", Arity::exactly(0), |e, _| {
         e.halt();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
     r.strict("agenda", Arity::between(0, 1), |e, a| {
         let module = match crate::modules::scope(e, a)? {
             crate::modules::Scope::One(m) => Some(m),
@@ -453,7 +463,8 @@ pub fn install_agenda(r: &mut Registry) {
         e.print_agenda(module);
         Ok(Value::Void)
     })
-    .doc("prints a module's agenda (the current module's, or every module's for *)");
+    .doc("prints a module's agenda (the current module's, or every module's for *)")
+    .returns(Types::VOID);
     r.strict_typed(
         "set-strategy",
         Arity::exactly(1),
@@ -473,7 +484,8 @@ pub fn install_agenda(r: &mut Registry) {
             }
         },
     )
-    .on_error(OnError::Nil);
+    .on_error(OnError::Nil)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("get-strategy", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.agenda().strategy().name()))
     });
@@ -496,14 +508,16 @@ pub fn install_agenda(r: &mut Registry) {
             }
         },
     )
-    .on_error(OnError::Nil);
+    .on_error(OnError::Nil)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("get-salience-evaluation", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.salience_evaluation.name()))
     });
     r.strict("refresh-agenda", Arity::between(0, 1), |e, _| {
         e.refresh_agenda();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
 }
 
 /// `(ppfact <fact> [<logical-name> [<ignore-defaults>]])`: the fact with one slot per line;

@@ -52,7 +52,8 @@ pub fn install(r: &mut Registry) {
     )
     .doc("the next character code read from a logical name, or -1 at end of file");
     r.strict_typed("put-char", Arity::between(1, 2), ArgTypes::ANY, put_char)
-        .doc("nothing; writes the character of a code to a logical name (stdout by default)");
+        .doc("nothing; writes the character of a code to a logical name (stdout by default)")
+        .returns(Types::VOID);
     r.strict_typed(
         "remove",
         Arity::exactly(1),

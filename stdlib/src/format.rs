@@ -24,7 +24,8 @@ pub fn install(r: &mut Registry) {
         format,
     )
     .doc("the formatted string (also written to the logical name unless it is nil)")
-    .on_error(OnError::EmptyString);
+    .on_error(OnError::EmptyString)
+    .returns(Types::STRING);
 }
 
 /// One piece of a control string.

@@ -45,19 +45,22 @@ pub fn install(r: &mut Registry) {
             each: &[NAME, INDEX],
         },
         undefmethod,
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "undefgeneric",
         Arity::exactly(1),
         ArgTypes::all(NAME),
         undefgeneric,
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "list-defmethods",
         Arity::between(0, 1),
         ArgTypes::all(NAME),
         list_defmethods,
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "ppdefmethod",
         Arity::between(2, 3),
@@ -66,7 +69,8 @@ pub fn install(r: &mut Registry) {
             each: &[NAME, Types::INTEGER],
         },
         ppdefmethod,
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "get-method-restrictions",
         Arity::exactly(2),
@@ -77,7 +81,8 @@ pub fn install(r: &mut Registry) {
         get_method_restrictions,
     )
     .doc("a method's restrictions: counts, offsets, then each parameter's query flag and classes")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "defgeneric-module",
         Arity::exactly(1),
@@ -92,7 +97,8 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(NAME),
         get_defmethod_list,
     )
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "preview-generic",
         Arity::at_least(1),
@@ -101,7 +107,8 @@ pub fn install(r: &mut Registry) {
             each: &[NAME],
         },
         preview_generic,
-    );
+    )
+    .returns(Types::VOID);
 }
 
 /// `[GENRCFUN3]`: no generic of that name (`quoted`: the function's name in quotes).

@@ -3,15 +3,18 @@
 use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
-use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Unwind, Value};
+use clipsx_runtime::{Args, Environment, Eval, Frame, Registry, Types, Unwind, Value};
 
 pub fn install(r: &mut Registry) {
     r.lazy("printout", Arity::at_least(1), printout)
-        .doc("nothing; writes its arguments to a logical name (crlf, tab, vtab, ff as controls)");
+        .doc("nothing; writes its arguments to a logical name (crlf, tab, vtab, ff as controls)")
+        .returns(Types::VOID);
     r.lazy("print", Arity::ANY, |e, f, a| print(e, f, a, false))
-        .doc("nothing; writes its arguments to stdout");
+        .doc("nothing; writes its arguments to stdout")
+        .returns(Types::VOID);
     r.lazy("println", Arity::ANY, |e, f, a| print(e, f, a, true))
-        .doc("nothing; writes its arguments and a newline to stdout");
+        .doc("nothing; writes its arguments and a newline to stdout")
+        .returns(Types::VOID);
 }
 
 /// The text `printout` writes for one argument: `crlf`, `tab`, `vtab` and `ff` are control

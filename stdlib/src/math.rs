@@ -16,29 +16,36 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::INTEGER),
         random,
     )
-    .doc("a pseudo-random integer, optionally within [start, end]");
+    .doc("a pseudo-random integer, optionally within [start, end]")
+    .returns(Types::INTEGER);
     r.strict_typed(
         "seed",
         Arity::exactly(1),
         ArgTypes::all(Types::INTEGER),
         seed,
     )
-    .doc("nothing; seeds the random number generator");
+    .doc("nothing; seeds the random number generator")
+    .returns(Types::VOID);
     r.strict_typed("+", Arity::at_least(2), NUMBERS, add)
         .doc("the sum of the arguments (integer while all are integers)")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::NUMBER);
     r.strict_typed("-", Arity::at_least(2), NUMBERS, subtract)
         .doc("the first argument minus the others")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::NUMBER);
     r.strict_typed("*", Arity::at_least(2), NUMBERS, multiply)
         .doc("the product of the arguments")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::NUMBER);
     r.strict_typed("/", Arity::at_least(2), NUMBERS, divide)
         .doc("the first argument divided by the others, as a float")
-        .on_error(OnError::ZeroFloat);
+        .on_error(OnError::ZeroFloat)
+        .returns(Types::FLOAT);
     r.strict_typed("div", Arity::at_least(2), NUMBERS, integer_divide)
         .doc("the integer quotient of the arguments' integer parts")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::INTEGER);
     r.strict_typed("=", Arity::at_least(2), NUMBERS, |e, a| {
         compare(e, a, |o| o == std::cmp::Ordering::Equal)
     })
@@ -72,17 +79,20 @@ pub fn install(r: &mut Registry) {
     .on_error(OnError::False);
     r.strict_typed("abs", Arity::exactly(1), NUMBERS, abs)
         .doc("the absolute value of a number, of the same type")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::NUMBER);
     r.strict_typed("min", Arity::at_least(1), NUMBERS, |e, a| {
         extremum(e, a, std::cmp::Ordering::Less)
     })
     .doc("the smallest argument (the first of equals)")
-    .on_error(OnError::Zero);
+    .on_error(OnError::Zero)
+    .returns(Types::NUMBER);
     r.strict_typed("max", Arity::at_least(1), NUMBERS, |e, a| {
         extremum(e, a, std::cmp::Ordering::Greater)
     })
     .doc("the largest argument (the first of equals)")
-    .on_error(OnError::Zero);
+    .on_error(OnError::Zero)
+    .returns(Types::NUMBER);
     r.strict_typed("integer", Arity::exactly(1), NUMBERS, |e, a| {
         Ok(Value::Integer(match number(e, a, 0)? {
             Number::Integer(i) => i,
@@ -90,12 +100,14 @@ pub fn install(r: &mut Registry) {
         }))
     })
     .doc("a number truncated to an integer")
-    .on_error(OnError::Zero);
+    .on_error(OnError::Zero)
+    .returns(Types::INTEGER);
     r.strict_typed("float", Arity::exactly(1), NUMBERS, |e, a| {
         Ok(Value::Float(number(e, a, 0)?.as_f64()))
     })
     .doc("a number converted to a float")
-    .on_error(OnError::ZeroFloat);
+    .on_error(OnError::ZeroFloat)
+    .returns(Types::FLOAT);
     r.strict_typed("round", Arity::exactly(1), NUMBERS, |e, a| {
         Ok(Value::Integer(match number(e, a, 0)? {
             Number::Integer(i) => i,
@@ -103,10 +115,12 @@ pub fn install(r: &mut Registry) {
         }))
     })
     .doc("a number rounded to the nearest integer, halves away from zero")
-    .on_error(OnError::Zero);
+    .on_error(OnError::Zero)
+    .returns(Types::INTEGER);
     r.strict_typed("mod", Arity::exactly(2), NUMBERS, modulus)
         .doc("the remainder of truncated division, float if either argument is")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::NUMBER);
     r.strict_typed("sqrt", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| {
             if x < 0.0 {
@@ -117,25 +131,30 @@ pub fn install(r: &mut Registry) {
         })
     })
     .doc("the square root of a non-negative number")
-    .on_error(OnError::ZeroFloat);
+    .on_error(OnError::ZeroFloat)
+    .returns(Types::FLOAT);
     r.strict_typed("exp", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| Ok(x.exp()))
     })
     .doc("e raised to a power")
-    .on_error(OnError::ZeroFloat);
+    .on_error(OnError::ZeroFloat)
+    .returns(Types::FLOAT);
     r.strict_typed("log", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| logarithm(x, f64::ln))
     })
     .doc("the natural logarithm of a positive number")
-    .on_error(OnError::ZeroFloat);
+    .on_error(OnError::ZeroFloat)
+    .returns(Types::FLOAT);
     r.strict_typed("log10", Arity::exactly(1), NUMBERS, |e, a| {
         unary(e, a, |x| logarithm(x, f64::log10))
     })
     .doc("the base-10 logarithm of a positive number")
-    .on_error(OnError::ZeroFloat);
+    .on_error(OnError::ZeroFloat)
+    .returns(Types::FLOAT);
     r.strict_typed("**", Arity::exactly(2), NUMBERS, power)
         .doc("the first argument raised to the power of the second, as a float")
-        .on_error(OnError::ZeroFloat);
+        .on_error(OnError::ZeroFloat)
+        .returns(Types::FLOAT);
 }
 
 fn logarithm(x: f64, f: fn(f64) -> f64) -> Result<f64, MathError> {

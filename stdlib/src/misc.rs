@@ -9,9 +9,11 @@ pub fn install(r: &mut Registry) {
     r.strict("gensym", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(&next_gensym(e)))
     })
-    .doc("a new symbol genN, N counting up from 1 (or from setgen's value)");
+    .doc("a new symbol genN, N counting up from 1 (or from setgen's value)")
+    .returns(Types::SYMBOL);
     r.strict("gensym*", Arity::exactly(0), gensym_star)
-        .doc("like gensym, skipping names already in use");
+        .doc("like gensym, skipping names already in use")
+        .returns(Types::SYMBOL);
     r.strict_typed(
         "setgen",
         Arity::exactly(1),

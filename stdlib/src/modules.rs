@@ -64,7 +64,8 @@ pub fn install(r: &mut Registry) {
         set_current_module,
     )
     .doc("makes a module current; returns the previous one's name")
-    .on_error(OnError::Nil);
+    .on_error(OnError::Nil)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("list-defmodules", Arity::exactly(0), |e, _| {
         let names: Vec<String> = e.modules().iter().map(|(_, m)| m.name.clone()).collect();
         let mut text: String = names.iter().map(|n| format!("{n}\n")).collect();

@@ -14,7 +14,8 @@ const INT: Types = Types::INTEGER;
 pub fn install(r: &mut Registry) {
     r.strict("create$", Arity::ANY, create)
         .doc("a multifield of its arguments' fields, multifields spliced in")
-        .on_error(OnError::EmptyMultifield);
+        .on_error(OnError::EmptyMultifield)
+        .returns(Types::MULTIFIELD);
     r.lazy("expand$", Arity::exactly(1), |e, _, _| {
         // In an argument list the evaluator splices the fields instead of calling this;
         // anywhere else CLIPS reports it without evaluating the argument.
@@ -28,7 +29,8 @@ pub fn install(r: &mut Registry) {
     .on_error(OnError::False);
     r.strict_typed("length$", Arity::exactly(1), ArgTypes::all(MF), length)
         .doc("the number of fields of a multifield")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::INTEGER);
     r.strict_typed(
         "nth$",
         Arity::exactly(2),
@@ -61,7 +63,8 @@ pub fn install(r: &mut Registry) {
         subseq,
     )
     .doc("the fields between two 1-based indices, clamped to the multifield")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "insert$",
         Arity::at_least(3),
@@ -72,7 +75,8 @@ pub fn install(r: &mut Registry) {
         insert,
     )
     .doc("a multifield with values inserted before a 1-based index")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "delete$",
         Arity::exactly(3),
@@ -83,7 +87,8 @@ pub fn install(r: &mut Registry) {
         delete,
     )
     .doc("a multifield without the fields of an index range")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "replace$",
         Arity::at_least(4),
@@ -96,10 +101,12 @@ pub fn install(r: &mut Registry) {
     .doc("a multifield with an index range replaced by values");
     r.strict_typed("first$", Arity::exactly(1), ArgTypes::all(MF), first)
         .doc("a multifield of the first field (empty for an empty multifield)")
-        .on_error(OnError::EmptyMultifield);
+        .on_error(OnError::EmptyMultifield)
+        .returns(Types::MULTIFIELD);
     r.strict_typed("rest$", Arity::exactly(1), ArgTypes::all(MF), rest)
         .doc("a multifield of all fields but the first")
-        .on_error(OnError::EmptyMultifield);
+        .on_error(OnError::EmptyMultifield)
+        .returns(Types::MULTIFIELD);
     r.strict_typed(
         "explode$",
         Arity::exactly(1),
@@ -107,10 +114,12 @@ pub fn install(r: &mut Registry) {
         explode,
     )
     .doc("the fields a string reads as")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed("implode$", Arity::exactly(1), ArgTypes::all(MF), implode)
         .doc("a string of a multifield's fields separated by spaces")
-        .on_error(OnError::EmptyString);
+        .on_error(OnError::EmptyString)
+        .returns(Types::STRING);
     r.strict_typed("subsetp", Arity::exactly(2), ArgTypes::all(MF), subsetp)
         .doc("TRUE when every field of the first multifield is in the second")
         .on_error(OnError::False);
@@ -124,7 +133,8 @@ pub fn install(r: &mut Registry) {
         delete_member,
     )
     .doc("a multifield without any occurrence of the values (or sequences) given")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "replace-member$",
         Arity::at_least(3),
@@ -135,10 +145,12 @@ pub fn install(r: &mut Registry) {
         replace_member,
     )
     .doc("a multifield with every occurrence of the values (or sequences) replaced")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed("union$", Arity::ANY, ArgTypes::all(MF), union)
         .doc("the fields of every multifield, each once, in order of first appearance")
-        .on_error(OnError::EmptyMultifield);
+        .on_error(OnError::EmptyMultifield)
+        .returns(Types::MULTIFIELD);
     r.strict_typed(
         "intersection$",
         Arity::at_least(1),
@@ -146,7 +158,8 @@ pub fn install(r: &mut Registry) {
         intersection,
     )
     .doc("the fields of the first multifield found in all the others, each once")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "difference$",
         Arity::at_least(1),
@@ -154,7 +167,8 @@ pub fn install(r: &mut Registry) {
         difference,
     )
     .doc("the fields of the first multifield found in none of the others, each once")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "sort",
         Arity::at_least(1),

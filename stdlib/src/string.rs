@@ -18,25 +18,30 @@ pub fn install(r: &mut Registry) {
         concatenate(e, a).map(|s| Value::string(&s))
     })
     .doc("a string of the arguments' texts joined")
-    .on_error(OnError::EmptyString);
+    .on_error(OnError::EmptyString)
+    .returns(Types::STRING);
     r.strict_typed("sym-cat", Arity::at_least(1), field, |e, a| {
         concatenate(e, a).map(|s| Value::symbol(&s))
     })
     .doc("a symbol of the arguments' texts joined")
-    .on_error(OnError::Nil);
+    .on_error(OnError::Nil)
+    .returns(Types::SYMBOL);
     r.strict_typed("str-length", Arity::exactly(1), lexeme, str_length)
         .doc("the number of characters of a string or symbol")
-        .on_error(OnError::Zero);
+        .on_error(OnError::Zero)
+        .returns(Types::INTEGER);
     r.strict_typed("upcase", Arity::exactly(1), lexeme, |e, a| {
         case(e, a, str::to_ascii_uppercase)
     })
     .doc("the argument with its letters in upper case, of the same type")
-    .on_error(OnError::EmptyString);
+    .on_error(OnError::EmptyString)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict_typed("lowcase", Arity::exactly(1), lexeme, |e, a| {
         case(e, a, str::to_ascii_lowercase)
     })
     .doc("the argument with its letters in lower case, of the same type")
-    .on_error(OnError::EmptyString);
+    .on_error(OnError::EmptyString)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict_typed("str-index", Arity::exactly(2), lexeme, str_index)
         .doc("the position of the first string in the second, or FALSE")
         .on_error(OnError::False);
@@ -50,7 +55,8 @@ pub fn install(r: &mut Registry) {
         sub_string,
     )
     .doc("the characters from a start to an end position of a string, as a string")
-    .on_error(OnError::EmptyString);
+    .on_error(OnError::EmptyString)
+    .returns(Types::STRING);
     r.strict_typed(
         "str-compare",
         Arity::between(2, 3),
@@ -61,10 +67,12 @@ pub fn install(r: &mut Registry) {
         str_compare,
     )
     .doc("-1, 0 or 1 as the first string sorts before, with or after the second")
-    .on_error(OnError::Zero);
+    .on_error(OnError::Zero)
+    .returns(Types::INTEGER);
     r.strict_typed("str-replace", Arity::exactly(3), lexeme, str_replace)
         .doc("the first argument with each occurrence of the second replaced by the third")
-        .on_error(OnError::EmptyString);
+        .on_error(OnError::EmptyString)
+        .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict_typed(
         "string-to-field",
         Arity::exactly(1),

@@ -78,7 +78,8 @@ pub fn install(r: &mut Registry) {
         |e, a| with_slot_or_empty(e, a, |_, s| cardinality(s)),
     )
     .doc("a multislot's (min max) number of fields; () for a single-field slot")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "deftemplate-slot-allowed-values",
         Arity::exactly(2),
@@ -86,7 +87,8 @@ pub fn install(r: &mut Registry) {
         |e, a| with_slot_or_empty(e, a, |_, s| allowed_values(s)),
     )
     .doc("the values a slot allows, or FALSE when it does not restrict them")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "deftemplate-slot-range",
         Arity::exactly(2),
@@ -94,7 +96,8 @@ pub fn install(r: &mut Registry) {
         |e, a| with_slot_or_empty(e, a, |_, s| range(s)),
     )
     .doc("a numeric slot's (low high) range, or FALSE when it holds no numbers")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "deftemplate-slot-types",
         Arity::exactly(2),
@@ -102,7 +105,8 @@ pub fn install(r: &mut Registry) {
         |e, a| with_slot_or_empty(e, a, |_, s| types(s)),
     )
     .doc("a multifield of the types a slot allows")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed(
         "deftemplate-slot-facet-existp",
         Arity::exactly(3),

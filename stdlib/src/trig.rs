@@ -81,7 +81,8 @@ macro_rules! unary_fns {
         $(
             $r.strict_typed($name, Arity::exactly(1), NUMBER, |e, a| unary(e, a, $f))
                 .doc($doc)
-                .on_error(OnError::ZeroFloat);
+                .on_error(OnError::ZeroFloat)
+                .returns(Types::FLOAT);
         )*
     };
 }
@@ -119,7 +120,8 @@ pub fn install(r: &mut Registry) {
     }
     r.strict_typed("atan2", Arity::exactly(2), NUMBER, atan2)
         .doc("the angle of the point (x, y) given as (atan2 y x), in radians")
-        .on_error(OnError::ZeroFloat);
+        .on_error(OnError::ZeroFloat)
+        .returns(Types::FLOAT);
     r.strict_typed("pi", Arity::exactly(0), NUMBER, |_, _| Ok(Value::Float(PI)))
         .doc("the constant pi");
 }

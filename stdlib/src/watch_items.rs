@@ -38,7 +38,8 @@ pub fn install(r: &mut Registry) {
         },
         list_watch_items,
     )
-    .doc("prints the watch items' states, or one item's and its constructs'");
+    .doc("prints the watch items' states, or one item's and its constructs'")
+    .returns(Types::VOID);
 }
 
 fn on_off(on: bool) -> &'static str {

@@ -1,0 +1,21 @@
+; The reader compares the types a nested builtin call can return with the types the
+; enclosing function takes, and refuses a call that can give none of them.
+(deffunction bad1 () (+ 10 (upcase "q")))
+(deffunction bad2 () (sub-string 2 3 (* 4 5)))
+(deffunction bad3 () (nth$ (/ 8 2) (create$ p q)))
+(deffunction bad4 () (str-length (rest$ (create$ r s))))
+(deffunction bad5 () (str-cat "x" (reset)))
+(deffunction bad6 () (abs (explode$ "1 2")))
+(deffunction bad7 () (sym-cat (subseq$ (create$ u v) 1 1)))
+(deffunction bad8 () (upcase (sqrt 16)))
+(deffunction bad9 () (str-index "a" (length$ (create$ a))))
+; These can give a value the function takes, so they are read.
+(deffunction ok1 () (nth$ (+ 1 1) (create$ p q)))
+(deffunction ok2 () (str-cat (+ 1 2) (sym-cat a b)))
+(deffunction ok3 () (create$ (reset) (facts)))
+(deffunction ok4 () (printout t (nth$ 1 (create$ 7)) crlf))
+(deffunction ok5 () (+ 1 (nth$ 1 (create$ 7))))
+(deffunction ok6 () (sqrt (abs -16)))
+(list-deffunctions)
+(ok4)
+(printout t (ok5) " " (ok6) " " (ok2) crlf)
