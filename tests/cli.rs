@@ -157,6 +157,18 @@ fn the_console_prints_a_failing_builtins_value() {
 }
 
 #[test]
+fn control_forms_have_a_value_and_answer_false_when_they_fail() {
+    // progn$ and foreach answer their last action's value (none after a break); a failing
+    // if, while, switch, loop-for-count, progn$ or progn answers FALSE. Expected output
+    // from CLIPS 6.4 (through clipspy's Eval, as for the test above).
+    let program = "(progn$ (?x (create$ 1 2 3)) (* ?x 10))\n(progn$ (?x (create$ 1 2 3)) (if (= ?x 2) then (break)) (* ?x 10))\n(progn$ (?x (create$)) 1)\n(progn$ (?x (create$ 1 2)) (printout t ?x))\n(foreach ?x (create$ a b) (sym-cat ?x ?x))\n(loop-for-count 3 (+ 1 2))\n(bind ?i 0)\n(while (< ?i 3) (bind ?i (+ ?i 1)))\n(progn (bind ?x 0) (progn$ (create$ 1 2 3) (bind ?x (+ ?x ?field))))\n(progn (/ 4 0))\n(progn 1 (/ 4 0))\n(if (/ 4 0) then 1)\n(if TRUE then (/ 4 0))\n(while TRUE (/ 4 0))\n(switch 1 (case 1 then (/ 4 0)))\n(exit)\n";
+    let dir = workspace("control-form-values", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let expected = "CLIPS> (progn$ (?x (create$ 1 2 3)) (* ?x 10))\n30\nCLIPS> (progn$ (?x (create$ 1 2 3)) (if (= ?x 2) then (break)) (* ?x 10))\nCLIPS> (progn$ (?x (create$)) 1)\nFALSE\nCLIPS> (progn$ (?x (create$ 1 2)) (printout t ?x))\n12CLIPS> (foreach ?x (create$ a b) (sym-cat ?x ?x))\nbb\nCLIPS> (loop-for-count 3 (+ 1 2))\nFALSE\nCLIPS> (bind ?i 0)\n0\nCLIPS> (while (< ?i 3) (bind ?i (+ ?i 1)))\nFALSE\nCLIPS> (progn (bind ?x 0) (progn$ (create$ 1 2 3) (bind ?x (+ ?x ?field))))\nFALSE\nCLIPS> (progn (/ 4 0))\nFALSE\nCLIPS> (progn 1 (/ 4 0))\nFALSE\nCLIPS> (if (/ 4 0) then 1)\nFALSE\nCLIPS> (if TRUE then (/ 4 0))\nFALSE\nCLIPS> (while TRUE (/ 4 0))\nFALSE\nCLIPS> (switch 1 (case 1 then (/ 4 0)))\nFALSE\nCLIPS> (exit)\n";
+    assert_eq!(text(&out.stdout), expected);
+}
+
+#[test]
 fn the_console_prints_strings_quoted_but_not_escaped() {
     // CLIPS's PrintAtom writes a string result between quotes, its contents as they are.
     let program = "(str-cat \"a\" \"\\\"\" \"b\")\n(create$ \"x\" y)\n(exit)\n";

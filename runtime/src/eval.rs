@@ -188,13 +188,15 @@ impl Environment {
                 };
                 self.check_spliced_arity(name, arity, values.len())?;
             }
-            return self.call_deffunction(name, &def, values);
+            let result = self.call_deffunction(name, &def, values);
+            return self.procedure_failed(result);
         }
         if let Some(key) = self.generic_to_call(name).filter(|_| !call.builtin) {
             self.eval_depth += 1;
             let values = self.procedure_args(&call.args, frame, "generic function", name);
             self.eval_depth -= 1;
-            return self.call_generic(&key, values?);
+            let result = self.call_generic(&key, values?);
+            return self.procedure_failed(result);
         }
         let Some(id) = self.functions.lookup(name) else {
             return Err(self.error(
@@ -209,6 +211,14 @@ impl Environment {
             // own failure, else its usual error value (a failing argument included).
             let chosen = self.raised_value.take();
             self.error_value = chosen.or_else(|| self.functions.get(id).on_error.value());
+        }
+        result
+    }
+
+    /// A deffunction or generic function that fails has FALSE for its value.
+    fn procedure_failed(&mut self, result: Eval) -> Eval {
+        if let Err(Unwind::Error) = result {
+            self.error_value = Some(Value::boolean(false));
         }
         result
     }
@@ -666,6 +676,8 @@ impl Environment {
         };
         let var = form.variable.as_ref().map(|v| v.text.clone());
         let index_name = var.as_ref().map(|v| format!("{v}-index"));
+        // The value is the last action's in the last iteration (FALSE when there is none, no
+        // value after a break), as in CLIPS.
         let mut result = Ok(Value::boolean(false));
         for (i, value) in list.as_slice().iter().enumerate() {
             if let (Some(v), Some(ix)) = (&var, &index_name) {
@@ -673,12 +685,15 @@ impl Environment {
                 frame.set(ix, Value::Integer(i as i64 + 1));
             }
             match self.eval_actions(&form.body, frame) {
-                Err(Unwind::Break) => break,
+                Err(Unwind::Break) => {
+                    result = Ok(Value::Void);
+                    break;
+                }
                 Err(e) => {
                     result = Err(e);
                     break;
                 }
-                Ok(_) => {}
+                Ok(v) => result = Ok(v),
             }
         }
         if let (Some(v), Some(ix)) = (&var, &index_name) {

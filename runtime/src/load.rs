@@ -213,8 +213,8 @@ impl Environment {
                     }
                     // A failing builtin's value is printed too: its usual error value (FALSE,
                     // 0, "", () ... after its type) or the one it chose for its failure.
-                    Err(crate::eval::Unwind::Error) if is_builtin_call(&expr) => {
-                        if let Some(value) = self.error_value.take() {
+                    Err(crate::eval::Unwind::Error) => {
+                        if let Some(value) = self.failed_command_value(&expr) {
                             if value != Value::Void {
                                 let text = format!("{}\n", value.listing_form());
                                 self.write("stdout", &text);
@@ -224,6 +224,21 @@ impl Environment {
                     _ => {}
                 }
             }
+        }
+    }
+
+    /// The value a failing command still has, which the console prints after the error: a
+    /// builtin's error value, the value `bind` was given, FALSE for a control form.
+    fn failed_command_value(&mut self, expr: &clipsx_lang::ast::Expr) -> Option<Value> {
+        use clipsx_lang::ast::ExprKind;
+        match &expr.kind {
+            ExprKind::Call(_) | ExprKind::Bind(_) => self.error_value.take(),
+            ExprKind::If(_)
+            | ExprKind::While(_)
+            | ExprKind::LoopForCount(_)
+            | ExprKind::Switch(_)
+            | ExprKind::Foreach(_) => Some(Value::boolean(false)),
+            _ => None,
         }
     }
 
@@ -318,9 +333,4 @@ fn progress_mark(keyword: &str) -> &'static str {
         "defmessage-handler" => "~",
         _ => "",
     }
-}
-
-/// Whether `expr` is a call of a function of the library (whose failure has a value).
-fn is_builtin_call(expr: &clipsx_lang::ast::Expr) -> bool {
-    matches!(&expr.kind, clipsx_lang::ast::ExprKind::Call(_))
 }

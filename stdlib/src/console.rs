@@ -3,17 +3,22 @@
 use crate::args::lexeme;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{Args, BatchMode, Environment, Eval, Registry, Value};
 
 pub fn install(r: &mut Registry) {
-    r.strict("load", Arity::exactly(1), |e, a| load(e, a, true));
-    r.strict("load*", Arity::exactly(1), |e, a| load(e, a, false));
+    r.strict("load", Arity::exactly(1), |e, a| load(e, a, true))
+        .on_error(OnError::False);
+    r.strict("load*", Arity::exactly(1), |e, a| load(e, a, false))
+        .on_error(OnError::False);
     r.strict("batch", Arity::exactly(1), |e, a| {
         batch(e, a, BatchMode::Echo)
-    });
+    })
+    .on_error(OnError::False);
     r.strict("batch*", Arity::exactly(1), |e, a| {
         batch(e, a, BatchMode::Silent)
-    });
+    })
+    .on_error(OnError::False);
     r.strict("exit", Arity::between(0, 1), exit);
 }
 

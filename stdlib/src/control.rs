@@ -36,7 +36,12 @@ pub fn install(r: &mut Registry) {
         "do-for-all-facts",
         "delayed-do-for-all-facts",
     ] {
-        r.special_form(name);
+        // A failing progn answers FALSE (the others are read as forms of their own).
+        let on_error = match name {
+            "progn" => OnError::False,
+            _ => OnError::Nothing,
+        };
+        r.special_form(name).on_error(on_error);
     }
 }
 

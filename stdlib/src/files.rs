@@ -9,6 +9,7 @@ use crate::multifield::{read_fields, report_open_string};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::files::valid_mode;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
 const NAME: Types = Types::NUMBER.or(Types::LEXEME).or(Types::INSTANCE_NAME);
@@ -23,27 +24,32 @@ pub fn install(r: &mut Registry) {
         },
         open,
     )
-    .doc("TRUE when the file was opened under the logical name (mode \"r\" unless given)");
+    .doc("TRUE when the file was opened under the logical name (mode \"r\" unless given)")
+    .on_error(OnError::False);
     r.strict_typed("close", Arity::between(0, 1), ArgTypes::all(NAME), close)
-        .doc("TRUE when the file of the logical name (or, without one, any file) was closed");
+        .doc("TRUE when the file of the logical name (or, without one, any file) was closed")
+        .on_error(OnError::False);
     r.strict_typed("read", Arity::between(0, 1), ArgTypes::all(NAME), |e, a| {
         read_with(e, a, Reader::Field)
     })
-    .doc("the next field read from a logical name (stdin by default), or EOF");
+    .doc("the next field read from a logical name (stdin by default), or EOF")
+    .on_error(OnError::False);
     r.strict_typed(
         "readline",
         Arity::between(0, 1),
         ArgTypes::all(NAME),
         |e, a| read_with(e, a, Reader::Line),
     )
-    .doc("the next line read from a logical name as a string, or EOF");
+    .doc("the next line read from a logical name as a string, or EOF")
+    .on_error(OnError::False);
     r.strict_typed(
         "read-number",
         Arity::between(0, 1),
         ArgTypes::all(NAME),
         |e, a| read_with(e, a, Reader::Number),
     )
-    .doc("the next number read from a logical name, FALSE for another field, or EOF");
+    .doc("the next number read from a logical name, FALSE for another field, or EOF")
+    .on_error(OnError::False);
     r.strict_typed(
         "get-char",
         Arity::between(0, 1),
@@ -60,21 +66,24 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::LEXEME),
         remove,
     )
-    .doc("TRUE when the file was deleted");
+    .doc("TRUE when the file was deleted")
+    .on_error(OnError::False);
     r.strict_typed(
         "rename",
         Arity::exactly(2),
         ArgTypes::all(Types::LEXEME),
         rename,
     )
-    .doc("TRUE when the file was renamed");
+    .doc("TRUE when the file was renamed")
+    .on_error(OnError::False);
     r.strict_typed(
         "dribble-on",
         Arity::exactly(1),
         ArgTypes::all(Types::LEXEME),
         dribble_on,
     )
-    .doc("TRUE when console output is now also copied to the file");
+    .doc("TRUE when console output is now also copied to the file")
+    .on_error(OnError::False);
     r.strict("dribble-off", Arity::exactly(0), |e, _| {
         e.files().dribble_off();
         Ok(Value::boolean(true))
