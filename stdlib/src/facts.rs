@@ -285,7 +285,16 @@ fn fact_index(_: &mut Environment, args: &Args) -> Eval {
     }
 }
 
+/// A negative fact index is a type error in CLIPS (0 names no fact, without an error).
+fn refuse_negative(env: &mut Environment, args: &Args) -> Result<(), Unwind> {
+    match args.get(0) {
+        Value::Integer(i) if *i < 0 => Err(env.type_error(args, 0, "fact-address or fact-index")),
+        _ => Ok(()),
+    }
+}
+
 fn fact_existp(env: &mut Environment, args: &Args) -> Eval {
+    refuse_negative(env, args)?;
     Ok(Value::boolean(
         fact_id(args.get(0)).is_some_and(|id| env.facts().get(id).is_some()),
     ))
@@ -301,6 +310,7 @@ fn existing(env: &mut Environment, args: &Args) -> Option<FactId> {
 }
 
 fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
+    refuse_negative(env, args)?;
     let Some(id) = existing(env, args) else {
         return Ok(Value::boolean(false));
     };
@@ -309,6 +319,7 @@ fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
+    refuse_negative(env, args)?;
     let Some(id) = existing(env, args) else {
         return Ok(Value::boolean(false));
     };
@@ -318,6 +329,7 @@ fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
+    refuse_negative(env, args)?;
     let Some(id) = existing(env, args) else {
         return Ok(Value::boolean(false));
     };
@@ -523,6 +535,9 @@ pub fn install_agenda(r: &mut Registry) {
 /// `(ppfact <fact> [<logical-name> [<ignore-defaults>]])`: the fact with one slot per line;
 /// with ignore-defaults TRUE, slots holding their static default are left out.
 fn ppfact(env: &mut Environment, args: &Args) -> Eval {
+    if let Err(e) = refuse_negative(env, args) {
+        return Err(env.fail_with(e, Value::Void));
+    }
     let fact = fact_id(args.get(0)).and_then(|id| env.facts().get(id).cloned());
     let Some(fact) = fact else {
         unable_to_find(env, args.get(0));

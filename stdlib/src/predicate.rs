@@ -70,6 +70,19 @@ pub fn install(r: &mut Registry) {
     })
     .doc("TRUE for a multifield")
     .on_error(OnError::False);
+    r.strict("fact-addressp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(
+            a.get(0),
+            Value::Fact(_) | Value::DummyFact
+        )))
+    })
+    .doc("TRUE for a fact address (of a retracted fact too)")
+    .on_error(OnError::False);
+    r.strict("external-addressp", Arity::exactly(1), |_, _| {
+        Ok(Value::boolean(false))
+    })
+    .doc("TRUE for an external address (a host's pointer); clipsx has none, so FALSE")
+    .on_error(OnError::False);
     r.strict("type", Arity::exactly(1), type_of)
         .doc("the type of the argument, as a symbol");
     r.strict_typed("evenp", Arity::exactly(1), INTEGER, |_, a| {
