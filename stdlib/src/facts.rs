@@ -146,16 +146,25 @@ fn fact_id(value: &Value) -> Option<FactId> {
     }
 }
 
-fn unable_to_find(env: &mut Environment, value: &Value) {
-    let index = match value {
-        Value::Fact(id) => id.0 as i64,
-        Value::Integer(i) => *i,
-        _ => 0,
-    };
-    env.error(
-        ErrorId::new("PRNTUTIL", 1),
-        format!("Unable to find fact f-{index}."),
-    );
+/// Reports a fact that is not there: `[PRNTUTIL11]` for the address of a retracted fact,
+/// `[PRNTUTIL1]` for an index. Returns the error.
+fn unable_to_find(env: &mut Environment, value: &Value) -> Unwind {
+    match value {
+        Value::Fact(id) => env.error(
+            ErrorId::new("PRNTUTIL", 11),
+            format!("The fact f-{} has been retracted.", id.0),
+        ),
+        other => {
+            let index = match other {
+                Value::Integer(i) => *i,
+                _ => 0,
+            };
+            env.error(
+                ErrorId::new("PRNTUTIL", 1),
+                format!("Unable to find fact f-{index}."),
+            )
+        }
+    }
 }
 
 /// `(retract <fact-or-index>+)` or `(retract *)`.
@@ -278,9 +287,16 @@ fn facts(env: &mut Environment, args: &Args) -> Eval {
     Ok(Value::Void)
 }
 
-fn fact_index(_: &mut Environment, args: &Args) -> Eval {
+fn fact_index(env: &mut Environment, args: &Args) -> Eval {
     match args.get(0) {
-        Value::Fact(id) => Ok(Value::Integer(id.0 as i64)),
+        Value::Fact(id) => {
+            // A retracted fact has no index any more (-1), and CLIPS says so.
+            if env.facts().get(*id).is_none() {
+                unable_to_find(env, args.get(0));
+                return Ok(Value::Integer(-1));
+            }
+            Ok(Value::Integer(id.0 as i64))
+        }
         _ => Ok(Value::Integer(-1)),
     }
 }
@@ -300,18 +316,22 @@ fn fact_existp(env: &mut Environment, args: &Args) -> Eval {
     ))
 }
 
-/// The fact named by argument 0, reporting `[PRNTUTIL1]` when there is none.
-fn existing(env: &mut Environment, args: &Args) -> Option<FactId> {
+/// The fact named by argument 0, reporting `[PRNTUTIL1]` when there is none (the caller
+/// answers FALSE). A retracted fact's address is an error ([PRNTUTIL11]), as in CLIPS.
+fn existing(env: &mut Environment, args: &Args) -> Result<Option<FactId>, Unwind> {
     let found = fact_id(args.get(0)).filter(|id| env.facts().get(*id).is_some());
     if found.is_none() {
-        unable_to_find(env, args.get(0));
+        let error = unable_to_find(env, args.get(0));
+        if matches!(args.get(0), Value::Fact(_)) {
+            return Err(error);
+        }
     }
-    found
+    Ok(found)
 }
 
 fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
     refuse_negative(env, args)?;
-    let Some(id) = existing(env, args) else {
+    let Some(id) = existing(env, args)? else {
         return Ok(Value::boolean(false));
     };
     let template = env.facts().get(id).expect("exists").template;
@@ -320,7 +340,7 @@ fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
 
 fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
     refuse_negative(env, args)?;
-    let Some(id) = existing(env, args) else {
+    let Some(id) = existing(env, args)? else {
         return Ok(Value::boolean(false));
     };
     let fact = env.facts().get(id).expect("exists").clone();
@@ -330,7 +350,7 @@ fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
 
 fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
     refuse_negative(env, args)?;
-    let Some(id) = existing(env, args) else {
+    let Some(id) = existing(env, args)? else {
         return Ok(Value::boolean(false));
     };
     let template = env.facts().get(id).expect("exists").template;
@@ -540,7 +560,10 @@ fn ppfact(env: &mut Environment, args: &Args) -> Eval {
     }
     let fact = fact_id(args.get(0)).and_then(|id| env.facts().get(id).cloned());
     let Some(fact) = fact else {
-        unable_to_find(env, args.get(0));
+        let error = unable_to_find(env, args.get(0));
+        if matches!(args.get(0), Value::Fact(_)) {
+            return Err(env.fail_with(error, Value::Void));
+        }
         return Ok(Value::Void);
     };
     let router = match args.values.get(1) {

@@ -1,0 +1,25 @@
+; A fact address kept after its fact is retracted: the fact functions say the fact has
+; been retracted ([PRNTUTIL11]); for fact-relation, fact-slot-names, fact-slot-value and
+; ppfact it is an error that stops the deffunction, while modify, duplicate and
+; fact-index go on, and retract says nothing. An unknown index is [PRNTUTIL1] and goes on.
+(deftemplate item (slot weight))
+(deffunction gone () (bind ?a (assert (item (weight 4)))) (retract ?a) ?a)
+(deffunction use-relation () (fact-relation (gone)) (printout t "relation: on" crlf))
+(deffunction use-names () (fact-slot-names (gone)) (printout t "names: on" crlf))
+(deffunction use-value () (fact-slot-value (gone) weight) (printout t "value: on" crlf))
+(deffunction use-pp () (ppfact (gone)) (printout t "pp: on" crlf))
+(deffunction use-retract () (retract (gone)) (printout t "retract: on" crlf))
+(deffunction use-modify () (modify (gone) (weight 9)) (printout t "modify: on" crlf))
+(deffunction use-duplicate () (duplicate (gone) (weight 9)) (printout t "duplicate: on" crlf))
+(deffunction use-index () (printout t "index: " (fact-index (gone)) crlf))
+(deffunction use-missing () (printout t "missing: " (fact-slot-value 77 weight) crlf))
+(use-relation)
+(use-names)
+(use-value)
+(use-pp)
+(use-retract)
+(use-modify)
+(use-duplicate)
+(use-index)
+(use-missing)
+(facts)
