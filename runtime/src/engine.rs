@@ -171,6 +171,7 @@ impl Environment {
             let outer = std::mem::replace(&mut self.in_actions, true);
             self.eval_depth += 1;
             self.unbound_context.push(String::new());
+            self.halt_warning = None;
             let outcome = self.eval_actions(&actions, &mut frame);
             self.unbound_context.pop();
             self.eval_depth -= 1;
@@ -182,11 +183,7 @@ impl Environment {
                     self.pop_focus();
                 }
                 Err(Unwind::Error) => {
-                    let message = format!(
-                        "Execution halted during the actions of defrule '{}'.",
-                        activation.rule_name()
-                    );
-                    self.error(ErrorId::new("PRCCODE", 4), message);
+                    self.execution_halted(&format!("defrule '{}'", activation.rule_name()));
                     self.halted = true;
                 }
             }

@@ -222,6 +222,10 @@ pub struct Environment {
     /// The value of the builtin call that failed last: what the console prints after the
     /// error.
     pub(crate) error_value: Option<Value>,
+    /// Set by an error that CLIPS follows with the WARNING form of `[PRCCODE4]` (a fact
+    /// asserted despite a failing field, a dynamic constraint violation): whether that
+    /// message has an empty line before it. Cleared by each command and rule firing.
+    pub(crate) halt_warning: Option<bool>,
 }
 
 /// A map from a type to one value of it: per-environment state of crates built on the
@@ -277,6 +281,7 @@ impl Environment {
             console_frame: Default::default(),
             raised_value: None,
             error_value: None,
+            halt_warning: None,
         }
     }
 
@@ -546,6 +551,30 @@ impl Environment {
         let diag = Diagnostic::error(Some(id), message, span).without_newline();
         self.report(&diag);
         crate::eval::Unwind::Error
+    }
+
+    /// Makes the `[PRCCODE4]` that follows the error under way CLIPS's WARNING form (with an
+    /// empty line before it when `newline_before`).
+    pub fn halt_with_warning(&mut self, newline_before: bool) {
+        self.halt_warning = Some(newline_before);
+    }
+
+    /// `[PRCCODE4]`: the actions of `what` were halted by an error.
+    pub(crate) fn execution_halted(&mut self, what: &str) {
+        let id = Some(ErrorId::new("PRCCODE", 4));
+        let message = format!("Execution halted during the actions of {what}.");
+        let span = self.loading.last().map_or(Span::default(), |l| l.at);
+        let diag = match self.halt_warning {
+            Some(newline_before) => {
+                let diag = Diagnostic::warning(id, message, span);
+                match newline_before {
+                    true => diag,
+                    false => diag.without_newline(),
+                }
+            }
+            None => Diagnostic::error(id, message, span).without_newline(),
+        };
+        self.report(&diag);
     }
 
     /// `[ARGACCES2]`: argument `index` (0-based) of the call is not of an accepted type.

@@ -504,10 +504,7 @@ impl Environment {
             Ok(v) | Err(Unwind::Return(v)) => Ok(v),
             Err(Unwind::Break) => Ok(Value::boolean(false)),
             Err(Unwind::Error) => {
-                self.error(
-                    ErrorId::new("PRCCODE", 4),
-                    format!("Execution halted during the actions of deffunction '{name}'."),
-                );
+                self.execution_halted(&format!("deffunction '{name}'"));
                 Err(Unwind::Error)
             }
         }

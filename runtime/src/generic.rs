@@ -545,14 +545,11 @@ impl Environment {
         // A query failed on the way: the method found starts with the error set, so it
         // halts at once, as CLIPS reports it; with none found there is no other message.
         if let Some(method) = found.filter(|m| !m.system) {
-            self.error(
-                ErrorId::new("PRCCODE", 4),
-                format!(
-                    "Execution halted during the actions of generic function '{}' method #{}.",
-                    bare(key),
-                    method.index
-                ),
-            );
+            self.execution_halted(&format!(
+                "generic function '{}' method #{}",
+                bare(key),
+                method.index
+            ));
         }
         Err(Unwind::Error)
     }
@@ -662,13 +659,10 @@ impl Environment {
             Err(Unwind::Break) => Ok(Value::boolean(false)),
             Err(Unwind::Error) => {
                 if !method.system {
-                    self.error(
-                        ErrorId::new("PRCCODE", 4),
-                        format!(
-                            "Execution halted during the actions of generic function '{name}' method #{}.",
-                            method.index
-                        ),
-                    );
+                    self.execution_halted(&format!(
+                        "generic function '{name}' method #{}",
+                        method.index
+                    ));
                 }
                 Err(Unwind::Error)
             }

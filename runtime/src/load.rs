@@ -193,6 +193,7 @@ impl Environment {
                     Frame::new()
                 };
                 self.error_value = None;
+                self.halt_warning = None;
                 let result = self.eval_command(&expr, &mut frame);
                 if print_result {
                     self.console_frame = frame;

@@ -124,15 +124,26 @@ pub fn install(r: &mut Registry) {
 /// returned instead of a new one).
 fn assert(env: &mut Environment, frame: &mut Frame, facts: &[Expr]) -> Eval {
     let mut last = Value::boolean(false);
-    for fact in facts {
-        let (template, fields) = env.eval_fact_form(fact, frame)?;
+    for (i, fact) in facts.iter().enumerate() {
+        let (template, fields, failed) = env.eval_fact_form_for_assert(fact, frame)?;
         env.check_fact_room(template, &fields)?;
         let count = env.facts().len();
         let id = env.assert_fact(template, fields);
-        if env.facts().len() > count {
+        let new = env.facts().len() > count;
+        if new {
             crate::settings::check_fact(env, id)?;
         }
         last = Value::Fact(id);
+        // As in CLIPS, a fact with a failing field is asserted all the same, and assert stops
+        // there: its value is that fact if it was the last one and new, FALSE otherwise.
+        if failed {
+            let value = match i + 1 == facts.len() && new {
+                true => last,
+                false => Value::boolean(false),
+            };
+            env.halt_with_warning(false);
+            return Err(env.fail_with(Unwind::Error, value));
+        }
     }
     Ok(last)
 }

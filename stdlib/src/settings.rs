@@ -101,6 +101,8 @@ pub fn check_fact(env: &mut Environment, id: FactId) -> Eval<()> {
         Default::default(),
     );
     env.report(&diag);
+    // CLIPS halts what runs with the WARNING form of [PRCCODE4], after an empty line.
+    env.halt_with_warning(true);
     Err(Unwind::Error)
 }
 

@@ -504,7 +504,13 @@ impl<'s> Parser<'s> {
         let result = loop {
             let tok = self.next_token();
             match tok.kind {
-                TokenKind::RParen => break Ok(()),
+                TokenKind::RParen => {
+                    if facts.is_empty() {
+                        // `(assert)`: the closer takes the place of the space saved for a fact.
+                        self.pp.rewrite_tail(")");
+                    }
+                    break Ok(());
+                }
                 TokenKind::LParen => match self.rhs_pattern(tok, env) {
                     Ok(fact) => {
                         if let Some(diag) = env.check_fact(&fact, "assert") {
@@ -521,7 +527,7 @@ impl<'s> Parser<'s> {
         self.pp.outdent_by(8);
         result?;
         if facts.is_empty() {
-            return Err(self.syntax_error("RHS patterns", self.tokens[self.pos - 1], "a fact"));
+            return Err(self.syntax_error("assert command", self.tokens[self.pos - 1], "a fact"));
         }
         self.finish_call(name, facts, start)
     }

@@ -306,6 +306,28 @@ impl Environment {
         form: &Expr,
         frame: &mut Frame,
     ) -> Eval<(TemplateId, Vec<Value>)> {
+        self.fact_form(form, frame, None)
+    }
+
+    /// The fact `assert` makes of a form, even when one of its fields fails (the flag says
+    /// so), as CLIPS does: a failing single-field slot holds the failed call's value (FALSE
+    /// for an unbound variable), a failing multifield slot or ordered fact is left empty.
+    pub fn eval_fact_form_for_assert(
+        &mut self,
+        form: &Expr,
+        frame: &mut Frame,
+    ) -> Eval<(TemplateId, Vec<Value>, bool)> {
+        let mut failed = false;
+        let (template, fields) = self.fact_form(form, frame, Some(&mut failed))?;
+        Ok((template, fields, failed))
+    }
+
+    fn fact_form(
+        &mut self,
+        form: &Expr,
+        frame: &mut Frame,
+        mut failed: Option<&mut bool>,
+    ) -> Eval<(TemplateId, Vec<Value>)> {
         let ExprKind::Call(call) = &form.kind else {
             return Err(self.error(
                 ErrorId::CLIPSX_FACT_FORM,
@@ -315,11 +337,17 @@ impl Environment {
         let relation = self.template_key(&call.name.text);
         match self.templates.lookup(&relation) {
             Some(id) if !self.templates.get(id).implied => {
-                let fields = self.template_fields(id, call, frame)?;
+                let fields = self.template_fields(id, call, frame, failed)?;
                 Ok((id, fields))
             }
             _ => {
-                let values = self.eval_args(&call.args, frame)?;
+                let values = match (self.eval_args(&call.args, frame), failed.as_deref_mut()) {
+                    (Err(Unwind::Error), Some(flag)) => {
+                        *flag = true;
+                        Vec::new()
+                    }
+                    (result, _) => result?,
+                };
                 let fields = flatten(values);
                 let id = self.implied_template(&relation);
                 Ok((id, vec![Value::Multifield(Multifield::new(fields))]))
@@ -333,6 +361,7 @@ impl Environment {
         id: TemplateId,
         call: &Call,
         frame: &mut Frame,
+        mut failed: Option<&mut bool>,
     ) -> Eval<Vec<Value>> {
         let slot_count = self.templates.get(id).slots.len();
         let mut fields: Vec<Option<Value>> = vec![None; slot_count];
@@ -352,12 +381,32 @@ impl Environment {
                 return Err(Unwind::Error);
             };
             let multi = template.slots[index].multi;
-            let values = self.eval_args(&slot.args, frame)?;
+            // Once a field has failed, CLIPS leaves every multifield slot empty (and does
+            // not evaluate the later ones).
+            if multi && failed.as_deref().copied().unwrap_or(false) {
+                continue;
+            }
+            let values = match (self.eval_args(&slot.args, frame), failed.as_deref_mut()) {
+                (Err(Unwind::Error), Some(flag)) => {
+                    *flag = true;
+                    fields[index] = Some(if multi {
+                        Value::Multifield(Multifield::new(Vec::new()))
+                    } else {
+                        self.error_value.take().unwrap_or(Value::boolean(false))
+                    });
+                    continue;
+                }
+                (result, _) => result?,
+            };
             fields[index] = Some(self.slot_value_for(id, index, multi, values)?);
         }
         let mut out = Vec::with_capacity(slot_count);
+        let failed = failed.as_deref().copied().unwrap_or(false);
         for (i, given) in fields.into_iter().enumerate() {
             let value = match given {
+                _ if failed && self.templates.get(id).slots[i].multi => {
+                    Value::Multifield(Multifield::new(Vec::new()))
+                }
                 Some(v) => v,
                 None => self.slot_default(id, i, frame)?,
             };
