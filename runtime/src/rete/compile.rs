@@ -212,6 +212,15 @@ fn plan_ces(
                 Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e.clone())),
                 _ => steps.push(Step::Test(e.clone())),
             },
+            // A not or exists of tests alone is one test, as in CLIPS: it adds no partial
+            // match of its own (no `*` in an activation's basis).
+            CondElemKind::Not(_) | CondElemKind::Exists(_) if tests_only(ce).is_some() => {
+                let e = tests_only(ce).expect("checked");
+                match steps.last_mut() {
+                    Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e)),
+                    _ => steps.push(Step::Test(e)),
+                }
+            }
             CondElemKind::Not(inner) => match &inner.kind {
                 CondElemKind::Pattern(p) => {
                     let mut local = bound.clone();
@@ -254,6 +263,37 @@ fn plan_ces(
         }
     }
     Ok(())
+}
+
+/// The one expression a CE made only of tests stands for (`(not (test X))` is
+/// `(test (not X))`, `(exists (test X) (test Y))` is `(test (and X Y))`); `None` when it
+/// holds a pattern.
+fn tests_only(ce: &CondElem) -> Option<Expr> {
+    let call = |name: &str, args: Vec<Expr>| Expr {
+        kind: clipsx_lang::ast::ExprKind::Call(clipsx_lang::ast::Call {
+            name: clipsx_lang::ast::Name {
+                text: name.to_string(),
+                span: ce.span,
+            },
+            args,
+            builtin: true,
+        }),
+        span: ce.span,
+    };
+    let all = |ces: &[CondElem]| -> Option<Expr> {
+        let mut exprs = ces.iter().map(tests_only).collect::<Option<Vec<_>>>()?;
+        match exprs.len() {
+            0 => None,
+            1 => exprs.pop(),
+            _ => Some(call("and", exprs)),
+        }
+    };
+    match &ce.kind {
+        CondElemKind::Test(e) => Some(e.clone()),
+        CondElemKind::And(inner) | CondElemKind::Exists(inner) => all(inner),
+        CondElemKind::Not(inner) => Some(call("not", vec![tests_only(inner)?])),
+        _ => None,
+    }
 }
 
 /// A rule disjunct's complexity, as the complexity, simplicity and lex strategies use it: one
