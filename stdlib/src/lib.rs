@@ -27,6 +27,7 @@ mod predicate;
 mod settings;
 mod string;
 mod templates;
+mod textpro;
 mod trig;
 mod watch_items;
 
@@ -49,6 +50,7 @@ pub fn install(env: &mut Environment) {
     string::install(registry);
     eval_build::install(registry);
     templates::install(registry);
+    textpro::install(registry);
     multifield::install(registry);
     settings::install(registry);
     console::install(registry);

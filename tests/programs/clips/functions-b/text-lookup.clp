@@ -1,0 +1,20 @@
+; The text-processing commands: fetch loads a file of entries, print-region and
+; get-region find one by a path of topic prefixes from where the last lookup ended
+; (^ or no topic goes up a menu), toss unloads the file.
+(printout t "loaded: " (fetch "data/garden.txt") crlf)
+(printout t "again: " (fetch "data/garden.txt") crlf)
+(printout t (print-region t "data/garden.txt" g) crlf)
+(printout t (print-region t "data/garden.txt" h) crlf)
+(printout t (print-region t "data/garden.txt" ^ gar tr oak) crlf)
+(printout t (print-region t "data/garden.txt") crlf)
+(printout t (print-region t "data/garden.txt" FLOW) crlf)
+(printout t (print-region t "data/garden.txt" nothing-here) crlf)
+(printout t "[" (get-region "data/garden.txt" ^ ^ gate hinge) "]" crlf)
+(printout t "[" (get-region "data/garden.txt" ^) "]" crlf)
+(printout t "[" (get-region "data/missing.txt" gate) "]" crlf)
+(printout t (toss "data/garden.txt") " " (toss "data/garden.txt") crlf)
+(printout t (print-region t "data/garden.txt" gate) crlf)
+(printout t (fetch "data/garden-bad.txt") crlf)
+(printout t (fetch "data/no-such-file.txt") crlf)
+(print-region 1 "data/garden.txt")
+(get-region 2)
