@@ -14,6 +14,7 @@
 //!
 //! Nesting is bounded ([`MAX_DEPTH`]) so that no input can overflow the stack.
 
+mod analysis;
 mod constraint;
 mod construct;
 mod errors;

@@ -1,0 +1,186 @@
+//! The check CLIPS makes on a rule's left-hand side once the whole rule is read: a variable
+//! used in a test, a predicate or return-value constraint, or a negated field constraint
+//! must be bound by an earlier pattern, in the same scope (`[ANALYSIS4]`). Bindings inside
+//! `not`, `exists` and `forall` stay inside them; after an `or`, only what every branch
+//! binds is known. Conditional elements are numbered in the order they are written.
+
+use crate::ast::*;
+use crate::diagnostic::{Diagnostic, ErrorId};
+use crate::source::Span;
+use std::collections::HashSet;
+
+/// Where an unbound variable was met.
+struct Found {
+    variable: String,
+    /// The expression holding it, as CLIPS shows it (none for a `~?x` constraint).
+    expression: Option<String>,
+    /// `CE #2`, `CE #1 field #3`, `CE #1 slot 'z'`.
+    place: String,
+}
+
+/// `[ANALYSIS4]` for the first variable of `ces` used before it is bound; `at` is where the
+/// rule ends (CLIPS reports once the rule is read).
+pub(super) fn unbound_in_lhs(ces: &[CondElem], at: Span) -> Option<Diagnostic> {
+    let mut walk = Walk { number: 0 };
+    let found = walk.ces(ces, &mut HashSet::new())?;
+    let message = match found.expression {
+        Some(e) => format!(
+            "Variable ?{} found in the expression {e}\nwas referenced in {} before being defined.",
+            found.variable, found.place
+        ),
+        None => format!(
+            "Variable ?{} was referenced in {} before being defined.",
+            found.variable, found.place
+        ),
+    };
+    Some(Diagnostic::error(
+        Some(ErrorId::new("ANALYSIS", 4)),
+        message,
+        at,
+    ))
+}
+
+struct Walk {
+    /// The number of the last conditional element met.
+    number: usize,
+}
+
+impl Walk {
+    fn ces(&mut self, ces: &[CondElem], bound: &mut HashSet<String>) -> Option<Found> {
+        ces.iter().find_map(|ce| self.ce(ce, bound))
+    }
+
+    fn ce(&mut self, ce: &CondElem, bound: &mut HashSet<String>) -> Option<Found> {
+        match &ce.kind {
+            CondElemKind::Pattern(p) => {
+                self.number += 1;
+                self.pattern(p, bound)
+            }
+            CondElemKind::Test(e) => {
+                self.number += 1;
+                let place = format!("CE #{}", self.number);
+                in_expression(e, bound, place)
+            }
+            CondElemKind::And(list) | CondElemKind::Logical(list) => self.ces(list, bound),
+            CondElemKind::Not(inner) => self.ce(inner, &mut bound.clone()),
+            CondElemKind::Exists(list) | CondElemKind::Forall(list) => {
+                self.ces(list, &mut bound.clone())
+            }
+            CondElemKind::Or(branches) => {
+                let mut common: Option<HashSet<String>> = None;
+                for branch in branches {
+                    let mut local = bound.clone();
+                    if let Some(found) = self.ce(branch, &mut local) {
+                        return Some(found);
+                    }
+                    common = Some(match common {
+                        None => local,
+                        Some(c) => c.intersection(&local).cloned().collect(),
+                    });
+                }
+                if let Some(c) = common {
+                    *bound = c;
+                }
+                None
+            }
+        }
+    }
+
+    fn pattern(&mut self, p: &Pattern, bound: &mut HashSet<String>) -> Option<Found> {
+        for (i, item) in p.items.iter().enumerate() {
+            let (constraints, place) = match item {
+                PatternItem::Field(c) => (
+                    std::slice::from_ref(c),
+                    format!("CE #{} field #{}", self.number, i + 1),
+                ),
+                PatternItem::Slot(s) => (
+                    s.constraints.as_slice(),
+                    format!("CE #{} slot '{}'", self.number, s.name.text),
+                ),
+            };
+            for term in constraints
+                .iter()
+                .flat_map(|c| c.alternatives.iter().flatten())
+            {
+                match (&term.kind, term.negated) {
+                    (TermKind::Variable(v) | TermKind::MultiVariable(v), false) => {
+                        bound.insert(v.clone());
+                    }
+                    (TermKind::Variable(v) | TermKind::MultiVariable(v), true) => {
+                        if !bound.contains(v) {
+                            return Some(Found {
+                                variable: v.clone(),
+                                expression: None,
+                                place,
+                            });
+                        }
+                    }
+                    (TermKind::Predicate(e) | TermKind::ReturnValue(e), _) => {
+                        if let Some(found) = in_expression(e, bound, place.clone()) {
+                            return Some(found);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if let Some(b) = &p.binding {
+            bound.insert(b.text.clone());
+        }
+        None
+    }
+}
+
+/// The first variable of `e` (left to right, depth first) not in `bound`, with the call
+/// that holds it.
+fn in_expression(e: &Expr, bound: &HashSet<String>, place: String) -> Option<Found> {
+    let (variable, holder) = first_unbound(e, None, bound)?;
+    Some(Found {
+        variable,
+        expression: Some(expression_text(holder)),
+        place,
+    })
+}
+
+fn first_unbound<'a>(
+    e: &'a Expr,
+    holder: Option<&'a Expr>,
+    bound: &HashSet<String>,
+) -> Option<(String, &'a Expr)> {
+    match &e.kind {
+        ExprKind::Variable(v) | ExprKind::MultiVariable(v) if !bound.contains(v) => {
+            Some((v.clone(), holder.unwrap_or(e)))
+        }
+        ExprKind::Call(call) => call
+            .args
+            .iter()
+            .find_map(|a| first_unbound(a, Some(e), bound)),
+        _ => None,
+    }
+}
+
+/// An expression as CLIPS prints it in this message: calls with their arguments separated by
+/// single spaces, multifield variables without their `$`.
+fn expression_text(e: &Expr) -> String {
+    match &e.kind {
+        ExprKind::Literal(lit) => match lit {
+            Literal::Symbol(s) => s.to_string(),
+            Literal::String(s) => format!("\"{s}\""),
+            Literal::Integer(i) => i.to_string(),
+            Literal::Float(f) => crate::number::format_float(*f),
+            Literal::InstanceName(s) => format!("[{s}]"),
+        },
+        ExprKind::Variable(v) | ExprKind::MultiVariable(v) => format!("?{v}"),
+        ExprKind::Global(g) | ExprKind::MultiGlobal(g) => format!("?*{g}*"),
+        ExprKind::Call(call) => {
+            let mut text = format!("({}", call.name.text);
+            for arg in &call.args {
+                text.push(' ');
+                text.push_str(&expression_text(arg));
+            }
+            text.push(')');
+            text
+        }
+        _ => String::from("(...)"),
+    }
+}
