@@ -226,6 +226,8 @@ pub struct Environment {
     /// asserted despite a failing field, a dynamic constraint violation): whether that
     /// message has an empty line before it. Cleared by each command and rule firing.
     pub(crate) halt_warning: Option<bool>,
+    /// See [`Environment::argument_unbound`].
+    pub(crate) argument_unbound: bool,
 }
 
 /// A map from a type to one value of it: per-environment state of crates built on the
@@ -282,6 +284,7 @@ impl Environment {
             raised_value: None,
             error_value: None,
             halt_warning: None,
+            argument_unbound: false,
         }
     }
 
@@ -551,6 +554,18 @@ impl Environment {
         let diag = Diagnostic::error(Some(id), message, span).without_newline();
         self.report(&diag);
         crate::eval::Unwind::Error
+    }
+
+    /// True while a rule's actions, a deffunction or a method run: constructs are in use
+    /// then, and `(clear)` refuses.
+    pub fn constructs_in_use(&self) -> bool {
+        self.in_actions || self.call_depth > 0
+    }
+
+    /// Whether the builtin running was given an unbound variable (reported already; FALSE
+    /// stands in its place).
+    pub fn argument_unbound(&self) -> bool {
+        self.argument_unbound
     }
 
     /// Makes the `[PRCCODE4]` that follows the error under way CLIPS's WARNING form (with an

@@ -247,6 +247,7 @@ impl Environment {
                     let arity = self.functions.get(id).arity;
                     self.check_spliced_arity(name, arity, values.len())?;
                 }
+                self.argument_unbound = unbound;
                 let result = f(
                     self,
                     &Args {
@@ -254,6 +255,7 @@ impl Environment {
                         values,
                     },
                 );
+                self.argument_unbound = false;
                 if unbound {
                     return Err(Unwind::Error);
                 }

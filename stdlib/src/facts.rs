@@ -46,6 +46,14 @@ pub fn install(r: &mut Registry) {
     })
     .returns(Types::VOID);
     r.strict("clear", Arity::exactly(0), |e, _| {
+        // While a rule or procedure runs its constructs are in use: CLIPS says so and goes on.
+        if e.constructs_in_use() {
+            e.error(
+                ErrorId::new("CONSTRCT", 1),
+                "Some constructs are still in use. Clear cannot continue.",
+            );
+            return Ok(Value::Void);
+        }
         e.clear();
         Ok(Value::Void)
     })
@@ -188,7 +196,12 @@ fn retract(env: &mut Environment, args: &Args) -> Eval {
                     env.retract_fact(id);
                 }
             }
-            Value::Symbol(_) => return Err(env.type_error(args, i, "integer or fact address")),
+            // An unbound variable (FALSE in its place) was reported already.
+            Value::Symbol(_) if env.argument_unbound() => return Err(Unwind::Error),
+            Value::Symbol(_) => {
+                let expected = "fact-address, fact-index, or the symbol *";
+                return Err(env.type_error(args, i, expected));
+            }
             other => {
                 let found = fact_id(other).is_some_and(|id| env.retract_fact(id));
                 if !found && !matches!(other, Value::Fact(_)) {
