@@ -117,3 +117,68 @@ fn problem(slot: &SlotDef, literals: &[&Literal], type_bits: u16) -> Option<Stri
     }
     None
 }
+
+/// `[CSTRNPSR1]`: the slot's `type` admits none of what another attribute restricts
+/// (`(type SYMBOL) (range 1 3)`), checked once the slot is read; `types` is the bit set of
+/// the `type` attribute (0: any type), `at` where the slot ends.
+pub(super) fn type_conflict(
+    slot: &SlotDef,
+    types: u16,
+    at: crate::source::Span,
+) -> Option<Diagnostic> {
+    if types == 0 {
+        return None;
+    }
+    let mut restricted = 0u16;
+    let mut range_ok = true;
+    let mut values_ok = true;
+    for attribute in &slot.attributes {
+        match &attribute.kind {
+            SlotAttributeKind::Allowed {
+                kind,
+                values: Some(values),
+            } => {
+                use AllowedKind::*;
+                restricted |= match kind {
+                    Symbols => 1,
+                    Strings => 2,
+                    Lexemes => 1 | 2,
+                    Integers => 4,
+                    Floats => 8,
+                    Numbers => 4 | 8,
+                    InstanceNames => 16,
+                    Classes => 0,
+                    Values => {
+                        values_ok &= values.iter().all(|v| type_bit(v) & types != 0);
+                        0
+                    }
+                };
+            }
+            SlotAttributeKind::Range { low, high } => {
+                range_ok &= [low, high]
+                    .into_iter()
+                    .flatten()
+                    .all(|bound| type_bit(bound) & types != 0);
+            }
+            _ => {}
+        }
+    }
+    // In the order CLIPS checks them.
+    let conflict = [
+        (1, "allowed-symbols"),
+        (2, "allowed-strings"),
+        (4, "allowed-integers/numbers"),
+        (8, "allowed-floats/numbers"),
+        (16, "allowed-instance-names"),
+    ]
+    .into_iter()
+    .find(|(bit, _)| restricted & bit != 0 && types & bit == 0)
+    .map(|(_, name)| name)
+    .or((!range_ok).then_some("range"))
+    .or((!values_ok).then_some("allowed-values"))?;
+    Some(Diagnostic::error(
+        Some(ErrorId::new("CSTRNPSR", 1)),
+        format!("The 'type' attribute conflicts with the '{conflict}' attribute."),
+        at,
+    ))
+}

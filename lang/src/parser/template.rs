@@ -79,6 +79,11 @@ impl<'s> Parser<'s> {
                 attributes,
                 span: Span::new(tok.span.start, self.last_end()),
             };
+            let end = Span::new(slot.span.end.saturating_sub(1), slot.span.end);
+            if let Some(diag) = super::slot_check::type_conflict(&slot, declared_types(&slot), end)
+            {
+                return Err(diag);
+            }
             if let Some(diag) = super::slot_check::check_default(&slot, declared_types(&slot)) {
                 return Err(diag);
             }

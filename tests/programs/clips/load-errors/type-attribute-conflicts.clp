@@ -1,0 +1,17 @@
+; [CSTRNPSR1]: a slot's type admits nothing an allowed-* or range attribute restricts,
+; whichever comes first; CLIPS checks once the slot is read, in a fixed order.
+(deftemplate t1 (slot s (type LEXEME) (range 0 9)))
+(deftemplate t2 (slot s (range 0 9.5) (type INTEGER)))
+(deftemplate t3 (slot s (type NUMBER) (range 0 9.5)))
+(deftemplate t4 (slot s (type FLOAT) (range ?VARIABLE 2.5)))
+(deftemplate t5 (slot s (type STRING) (allowed-symbols on off)))
+(deftemplate t6 (slot s (type SYMBOL) (allowed-lexemes on "off")))
+(deftemplate t7 (slot s (type INTEGER) (allowed-numbers 1 2)))
+(deftemplate t8 (slot s (type FLOAT) (allowed-numbers 1.5)))
+(deftemplate t9 (slot s (type STRING) (allowed-instance-names [i1])))
+(deftemplate t10 (slot s (type INTEGER) (allowed-values 1 two)))
+(deftemplate t11 (slot s (type INTEGER SYMBOL) (allowed-values 1 two)))
+(deftemplate t12 (multislot m (type SYMBOL) (allowed-floats 0.5) (allowed-integers 7)))
+(deftemplate t13 (slot ok (type SYMBOL)) (slot s (allowed-strings "x") (type INSTANCE-NAME)))
+(deftemplate t14 (slot s (type ?VARIABLE) (range 1 2)))
+(list-deftemplates)
