@@ -688,6 +688,13 @@ impl ParseEnv for EnvView<'_> {
         })
     }
 
+    fn returns_multifield(&self, name: &str) -> bool {
+        self.binds_to_builtin(name)
+            && self.env.functions.lookup(name).is_some_and(|id| {
+                self.env.functions.get(id).returns == crate::function::Types::MULTIFIELD
+            })
+    }
+
     fn binds_to_builtin(&self, name: &str) -> bool {
         self.env.functions.lookup(name).is_some()
             && self.env.visible_deffunction(name).is_none()

@@ -98,29 +98,9 @@ impl Walk {
                     format!("CE #{} slot '{}'", self.number, s.name.text),
                 ),
             };
-            for term in constraints
-                .iter()
-                .flat_map(|c| c.alternatives.iter().flatten())
-            {
-                match (&term.kind, term.negated) {
-                    (TermKind::Variable(v) | TermKind::MultiVariable(v), false) => {
-                        bound.insert(v.clone());
-                    }
-                    (TermKind::Variable(v) | TermKind::MultiVariable(v), true) => {
-                        if !bound.contains(v) {
-                            return Some(Found {
-                                variable: v.clone(),
-                                expression: None,
-                                place,
-                            });
-                        }
-                    }
-                    (TermKind::Predicate(e) | TermKind::ReturnValue(e), _) => {
-                        if let Some(found) = in_expression(e, bound, place.clone()) {
-                            return Some(found);
-                        }
-                    }
-                    _ => {}
+            for constraint in constraints {
+                if let Some(found) = self.constraint(constraint, bound, &place) {
+                    return Some(found);
                 }
             }
         }
@@ -129,6 +109,113 @@ impl Walk {
         }
         None
     }
+
+    /// One field's constraint: its leading variable binds the field when it stands alone or
+    /// is followed by `&`; every other variable in it refers to an earlier binding.
+    fn constraint(
+        &mut self,
+        c: &Constraint,
+        bound: &mut HashSet<String>,
+        place: &str,
+    ) -> Option<Found> {
+        let binder = match c.alternatives.as_slice() {
+            [only] => only.first(),
+            [first, ..] if first.len() > 1 => first.first(),
+            _ => None,
+        };
+        for term in c.alternatives.iter().flatten() {
+            let binds = !term.negated && binder.is_some_and(|b| std::ptr::eq(b, term));
+            match &term.kind {
+                TermKind::Variable(v) | TermKind::MultiVariable(v) if binds => {
+                    bound.insert(v.clone());
+                }
+                TermKind::Variable(v) | TermKind::MultiVariable(v) => {
+                    if !bound.contains(v) {
+                        return Some(Found {
+                            variable: v.clone(),
+                            expression: None,
+                            place: place.to_string(),
+                        });
+                    }
+                }
+                TermKind::Predicate(e) | TermKind::ReturnValue(e) => {
+                    if let Some(found) = in_expression(e, bound, place.to_string()) {
+                        return Some(found);
+                    }
+                }
+                _ => {}
+            }
+        }
+        None
+    }
+}
+
+/// `[ANALYSIS3]` for the first variable the patterns of `ces` use both as `?x` and as `$?x`
+/// (a fact-address variable is a single-field one).
+pub(super) fn mixed_variable(ces: &[CondElem], at: Span) -> Option<Diagnostic> {
+    let mut single = HashSet::new();
+    let mut multi = HashSet::new();
+    let name = first_mixed(ces, &mut single, &mut multi)?;
+    Some(Diagnostic::error(
+        Some(ErrorId::new("ANALYSIS", 3)),
+        format!("Variable ?{name} is used as both a single and multifield variable in the LHS."),
+        at,
+    ))
+}
+
+fn first_mixed(
+    ces: &[CondElem],
+    single: &mut HashSet<String>,
+    multi: &mut HashSet<String>,
+) -> Option<String> {
+    for ce in ces {
+        let found = match &ce.kind {
+            CondElemKind::Pattern(p) => mixed_in_pattern(p, single, multi),
+            CondElemKind::Test(_) => None,
+            CondElemKind::Not(inner) => first_mixed(std::slice::from_ref(inner), single, multi),
+            CondElemKind::And(list)
+            | CondElemKind::Or(list)
+            | CondElemKind::Logical(list)
+            | CondElemKind::Exists(list)
+            | CondElemKind::Forall(list) => first_mixed(list, single, multi),
+        };
+        if found.is_some() {
+            return found;
+        }
+    }
+    None
+}
+
+fn mixed_in_pattern(
+    p: &Pattern,
+    single: &mut HashSet<String>,
+    multi: &mut HashSet<String>,
+) -> Option<String> {
+    let constraints = p.items.iter().flat_map(|item| match item {
+        PatternItem::Field(c) => std::slice::from_ref(c).iter(),
+        PatternItem::Slot(s) => s.constraints.iter(),
+    });
+    for term in constraints.flat_map(|c| c.alternatives.iter().flatten()) {
+        let (name, is_multi) = match &term.kind {
+            TermKind::Variable(v) => (v, false),
+            TermKind::MultiVariable(v) => (v, true),
+            _ => continue,
+        };
+        let (mine, other) = match is_multi {
+            true => (&mut *multi, &*single),
+            false => (&mut *single, &*multi),
+        };
+        if other.contains(name) {
+            return Some(name.clone());
+        }
+        mine.insert(name.clone());
+    }
+    let b = p.binding.as_ref()?;
+    if multi.contains(&b.text) {
+        return Some(b.text.clone());
+    }
+    single.insert(b.text.clone());
+    None
 }
 
 /// The first variable of `e` (left to right, depth first) not in `bound`, with the call

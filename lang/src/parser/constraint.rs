@@ -83,7 +83,7 @@ impl<'s> Parser<'s> {
             alternatives,
             span: Span::new(start, end),
         };
-        check_variable_mixing(&constraint)?;
+        check_variable_mixing(&constraint, &*env)?;
         Ok((constraint, tok))
     }
 
@@ -120,12 +120,25 @@ impl<'s> Parser<'s> {
     }
 }
 
-/// CLIPS refuses a field constraint that mixes single-field terms (variables, constants) with
-/// multifield variables.
-fn check_variable_mixing(c: &Constraint) -> PResult<()> {
+/// CLIPS refuses a field constraint that mixes single-field terms (variables, constants,
+/// `=(...)` of a function returning one field) with multifield ones (multifield variables,
+/// `=(...)` of a function returning a multifield).
+fn check_variable_mixing(c: &Constraint, env: &dyn ParseEnv) -> PResult<()> {
+    let multifield_call = |e: &crate::ast::Expr| match &e.kind {
+        crate::ast::ExprKind::Call(call) => env.returns_multifield(&call.name.text),
+        _ => false,
+    };
     let terms = || c.alternatives.iter().flatten();
-    let single = terms().any(|t| matches!(t.kind, TermKind::Variable(_) | TermKind::Literal(_)));
-    let multi = terms().any(|t| matches!(t.kind, TermKind::MultiVariable(_)));
+    let single = terms().any(|t| match &t.kind {
+        TermKind::Variable(_) | TermKind::Literal(_) => true,
+        TermKind::ReturnValue(e) => !multifield_call(e),
+        _ => false,
+    });
+    let multi = terms().any(|t| match &t.kind {
+        TermKind::MultiVariable(_) => true,
+        TermKind::ReturnValue(e) => multifield_call(e),
+        _ => false,
+    });
     if single && multi {
         return Err(Diagnostic::error(
             Some(ErrorId::new("PATTERN", 2)),

@@ -139,6 +139,9 @@ impl<'s> Parser<'s> {
         let mut known = std::collections::HashSet::new();
         super::scope::lhs_bindings(&lhs.conditions, &mut known);
         super::scope::check_actions(&actions.exprs, &known, "RHS of defrule", env)?;
+        if let Some(diag) = super::analysis::mixed_variable(&lhs.conditions, actions.end.span) {
+            return Err(diag);
+        }
         if let Some(diag) = super::analysis::unbound_in_lhs(&lhs.conditions, actions.end.span) {
             return Err(diag);
         }

@@ -181,6 +181,13 @@ pub trait ParseEnv {
         SYSTEM_CLASSES.contains(&name)
     }
 
+    /// Whether a call of `name` read now is a builtin that returns a multifield and nothing
+    /// else (`create$`): a `=(...)` field constraint calling it is a multifield constraint.
+    fn returns_multifield(&self, name: &str) -> bool {
+        let _ = name;
+        false
+    }
+
     /// Whether a call of `name` read now means the builtin of that name for good: no
     /// deffunction or generic function of that name is visible.
     fn binds_to_builtin(&self, name: &str) -> bool {
