@@ -271,3 +271,77 @@ fn expression_text(e: &Expr) -> String {
         _ => String::from("(...)"),
     }
 }
+
+/// `[TMPLTDEF1]` for a slot that a `modify` or `duplicate` of the rule's actions names on a
+/// fact-address variable of a deftemplate pattern, when the deftemplate has no such slot
+/// (not when the actions rebind the variable).
+pub(super) fn invalid_modify_slot(
+    ces: &[CondElem],
+    actions: &[Expr],
+    env: &dyn super::ParseEnv,
+    at: Span,
+) -> Option<Diagnostic> {
+    let mut addresses = Vec::new();
+    address_patterns(ces, &mut addresses);
+    let mut rebound = HashSet::new();
+    for e in actions {
+        super::special::visit(e, &mut |e| {
+            if let ExprKind::Bind(b) = &e.kind {
+                if let BindTarget::Local(v) = &b.target {
+                    rebound.insert(v.text.clone());
+                }
+            }
+        });
+    }
+    let mut found = None;
+    for e in actions {
+        super::special::visit(e, &mut |e| {
+            let ExprKind::Call(call) = &e.kind else {
+                return;
+            };
+            if found.is_some() || !matches!(call.name.text.as_str(), "modify" | "duplicate") {
+                return;
+            }
+            let Some(ExprKind::Variable(var)) = call.args.first().map(|a| &a.kind) else {
+                return;
+            };
+            if rebound.contains(var) {
+                return;
+            }
+            let Some((_, relation)) = addresses.iter().find(|(v, _)| v == var) else {
+                return;
+            };
+            let super::TemplateShape::Slots(slots) = env.template_shape(relation) else {
+                return;
+            };
+            for arg in &call.args[1..] {
+                if let ExprKind::Call(slot) = &arg.kind {
+                    if !slots.iter().any(|s| s.name == slot.name.text) {
+                        found = Some((slot.name.text.clone(), relation.clone()));
+                        return;
+                    }
+                }
+            }
+        });
+    }
+    let (slot, template) = found?;
+    Some(super::errors::invalid_slot(&slot, &template, at))
+}
+
+/// The fact-address variables of the patterns outside not, exists and forall, with the
+/// relation each names.
+fn address_patterns(ces: &[CondElem], out: &mut Vec<(String, String)>) {
+    for ce in ces {
+        match &ce.kind {
+            CondElemKind::Pattern(p) => {
+                if let Some(b) = &p.binding {
+                    out.push((b.text.clone(), p.relation.text.clone()));
+                }
+            }
+            CondElemKind::And(list) | CondElemKind::Logical(list) | CondElemKind::Or(list) => {
+                address_patterns(list, out)
+            }
+            _ => {}
+        }
+    }
+}

@@ -145,6 +145,12 @@ impl<'s> Parser<'s> {
         if let Some(diag) = super::analysis::unbound_in_lhs(&lhs.conditions, actions.end.span) {
             return Err(diag);
         }
+        let at = actions.end.span;
+        if let Some(diag) =
+            super::analysis::invalid_modify_slot(&lhs.conditions, &actions.exprs, &*env, at)
+        {
+            return Err(diag);
+        }
         self.pp.save("\n");
         Ok(ConstructKind::Defrule(Defrule {
             name,
