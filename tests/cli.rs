@@ -169,6 +169,16 @@ fn control_forms_have_a_value_and_answer_false_when_they_fail() {
 }
 
 #[test]
+fn a_failing_fact_set_query_answers_false_or_nothing_found() {
+    // Expected output from CLIPS 6.4 (through clipspy's Eval, as above).
+    let program = "(deftemplate MAN (slot n))\n(assert (MAN (n 1)))\n(do-for-all-facts ((?i MAN)) TRUE (+ (eval \"(gensym)\") 2))\n(any-factp ((?i MAN)) (> (/ 4 0) 1))\n(find-all-facts ((?i MAN)) (> (/ 4 0) 1))\n(do-for-fact ((?i MAN)) TRUE (/ 4 0))\n(find-fact ((?i MAN)) (> (/ 4 0) 1))\n(exit)\n";
+    let dir = workspace("query-error-values", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let expected = "CLIPS> (deftemplate MAN (slot n))\nCLIPS> (assert (MAN (n 1)))\n<Fact-1>\nCLIPS> (do-for-all-facts ((?i MAN)) TRUE (+ (eval \"(gensym)\") 2))\nFALSE\nCLIPS> (any-factp ((?i MAN)) (> (/ 4 0) 1))\nFALSE\nCLIPS> (find-all-facts ((?i MAN)) (> (/ 4 0) 1))\n()\nCLIPS> (do-for-fact ((?i MAN)) TRUE (/ 4 0))\nFALSE\nCLIPS> (find-fact ((?i MAN)) (> (/ 4 0) 1))\n()\nCLIPS> (exit)\n";
+    assert_eq!(text(&out.stdout), expected);
+}
+
+#[test]
 fn the_console_prints_strings_quoted_but_not_escaped() {
     // CLIPS's PrintAtom writes a string result between quotes, its contents as they are.
     let program = "(str-cat \"a\" \"\\\"\" \"b\")\n(create$ \"x\" y)\n(exit)\n";

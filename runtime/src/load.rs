@@ -231,7 +231,7 @@ impl Environment {
     /// The value a failing command still has, which the console prints after the error: a
     /// builtin's error value, the value `bind` was given, FALSE for a control form.
     fn failed_command_value(&mut self, expr: &clipsx_lang::ast::Expr) -> Option<Value> {
-        use clipsx_lang::ast::ExprKind;
+        use clipsx_lang::ast::{ExprKind, QueryKind};
         match &expr.kind {
             ExprKind::Call(_) | ExprKind::Bind(_) => self.error_value.take(),
             ExprKind::If(_)
@@ -239,6 +239,14 @@ impl Environment {
             | ExprKind::LoopForCount(_)
             | ExprKind::Switch(_)
             | ExprKind::Foreach(_) => Some(Value::boolean(false)),
+            // A failing fact-set query: FALSE, or () for the find functions.
+            ExprKind::Query(q) => Some(match q.kind {
+                QueryKind::FindFact
+                | QueryKind::FindAllFacts
+                | QueryKind::FindInstance
+                | QueryKind::FindAllInstances => Value::Multifield(Default::default()),
+                _ => Value::boolean(false),
+            }),
             _ => None,
         }
     }
