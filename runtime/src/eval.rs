@@ -846,6 +846,10 @@ impl Environment {
         }
         if query.kind == QueryKind::DelayedDoForAllFacts {
             for combination in &found {
+                // A set one of whose facts an earlier action retracted is passed over.
+                if combination.iter().any(|id| self.facts.get(*id).is_none()) {
+                    continue;
+                }
                 for (name, id) in names.iter().zip(combination) {
                     frame.set(name, Value::Fact(*id));
                 }
