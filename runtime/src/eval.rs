@@ -604,16 +604,29 @@ impl Environment {
     /// `?f:slot` inside a fact-set query: the slot of the fact bound to `?f`.
     fn member_slot(&mut self, name: &str, frame: &Frame) -> Eval {
         let (var, slot) = name.split_once(':').expect("caller checked");
-        let fact = match frame.get(var) {
-            Some(Value::Fact(id)) => self.facts.get(*id).cloned(),
-            _ => None,
+        let id = match frame.get(var) {
+            Some(Value::Fact(id)) => *id,
+            _ => {
+                return Err(self.error(
+                    ErrorId::new("EVALUATN", 1),
+                    format!("Variable ?{name} is unbound."),
+                ))
+            }
         };
-        let Some(fact) = fact else {
-            return Err(self.error(
-                ErrorId::new("EVALUATN", 1),
-                format!("Variable ?{name} is unbound."),
-            ));
+        let Some(fact) = self.facts.get(id).cloned() else {
+            let message = format!(
+                "The variable/slot reference ?{name} cannot be resolved because the referenced fact f-{} has been retracted.",
+                id.0
+            );
+            return Err(self.error(ErrorId::new("PRNTUTIL", 12), message));
         };
+        if self.templates.get(fact.template).slot_index(slot).is_none() {
+            let message = format!(
+                "The variable/slot reference ?{name} is invalid because the referenced fact f-{} does not contain the specified slot.",
+                id.0
+            );
+            return Err(self.error(ErrorId::new("PRNTUTIL", 13), message));
+        }
         self.slot_value(&fact, slot)
     }
 
@@ -762,15 +775,30 @@ impl Environment {
         for member in &query.templates {
             let mut ids = Vec::new();
             for t in &member.templates {
-                let name = match self.eval(t, frame)? {
-                    Value::Symbol(s) => s,
-                    _ => continue,
+                // A restriction is a template name, or a multifield of them (a call or a
+                // global can give either); the facts come in the order the names are given.
+                let names = match self.eval(t, frame)? {
+                    Value::Multifield(m) => m.as_slice().to_vec(),
+                    other => vec![other],
                 };
-                if let Some(template) = self.find_template(&name) {
+                for name in names {
+                    let template = match &name {
+                        Value::Symbol(s) => match self.find_template(s) {
+                            Some(template) => template,
+                            None => {
+                                let message = format!(
+                                    "Unable to find deftemplate '{s}' in function '{}'.",
+                                    query.kind.clips_name()
+                                );
+                                self.error(ErrorId::new("PRNTUTIL", 1), message);
+                                return Err(self.query_restriction_error());
+                            }
+                        },
+                        _ => return Err(self.query_restriction_error()),
+                    };
                     ids.extend(self.facts.of_template(template).map(|f| f.id));
                 }
             }
-            ids.sort();
             candidates.push(ids);
         }
         let names: Vec<&str> = query
@@ -787,6 +815,16 @@ impl Environment {
             }
         }
         result
+    }
+
+    /// The syntax error for a fact-set query restriction that names no template.
+    fn query_restriction_error(&mut self) -> Unwind {
+        let diag = clipsx_lang::Diagnostic::syntax(
+            "fact-set query class restrictions",
+            clipsx_lang::Span::default(),
+        );
+        self.report(&diag);
+        Unwind::Error
     }
 
     fn query_combinations(

@@ -698,6 +698,18 @@ impl<'s> Parser<'s> {
                 return Err(e);
             }
         };
+        let facts = what.starts_with("fact");
+        if facts && find_any_bind(std::slice::from_ref(&query)) {
+            return Err(Diagnostic::error(
+                Some(ErrorId::new("FACTQPSR", 2)),
+                format!(
+                    "Binds are not allowed in fact-set query in function {}.",
+                    kind.clips_name()
+                ),
+                query.span,
+            )
+            .without_newline());
+        }
         let mut actions = Vec::new();
         if kind.has_actions() {
             self.pp.newline();
@@ -725,6 +737,10 @@ impl<'s> Parser<'s> {
                 return Err(self.syntax_error(what, close, "`)`"));
             }
         }
+        if facts {
+            let end = Span::new(self.last_end().saturating_sub(1), self.last_end());
+            check_member_variables(kind, &templates, &query, &actions, end)?;
+        }
         Ok(Query {
             kind,
             templates,
@@ -732,6 +748,68 @@ impl<'s> Parser<'s> {
             actions,
         })
     }
+}
+
+/// The checks CLIPS makes once a fact-set query is read: its actions must not rebind a
+/// member variable (`[FACTQPSR3]`), and a `?f:slot` reference must name the slot with a
+/// symbol (`[PRNTUTIL14]`).
+fn check_member_variables(
+    kind: QueryKind,
+    templates: &[QueryTemplate],
+    query: &Expr,
+    actions: &[Expr],
+    end: Span,
+) -> PResult<()> {
+    for member in templates {
+        if find_bind(actions, &member.variable.text).is_some() {
+            return Err(Diagnostic::error(
+                Some(ErrorId::new("FACTQPSR", 3)),
+                format!(
+                    "Cannot rebind fact-set member variable {} in function {}.",
+                    member.variable.text,
+                    kind.clips_name()
+                ),
+                end,
+            )
+            .without_newline());
+        }
+    }
+    let mut bad = None;
+    for e in std::iter::once(query).chain(actions) {
+        visit(e, &mut |e| {
+            let ExprKind::Variable(name) = &e.kind else {
+                return;
+            };
+            let Some((var, slot)) = name.split_once(':') else {
+                return;
+            };
+            let member = templates.iter().any(|t| t.variable.text == var);
+            let symbol = slot.chars().next().is_some_and(|c| !c.is_ascii_digit());
+            if member && !symbol && bad.is_none() {
+                bad = Some(name.clone());
+            }
+        });
+    }
+    match bad {
+        Some(name) => Err(Diagnostic::error(
+            Some(ErrorId::new("PRNTUTIL", 14)),
+            format!(
+                "The variable/slot reference ?{name} is invalid because slot names must be symbols."
+            ),
+            end,
+        )
+        .without_newline()),
+        None => Ok(()),
+    }
+}
+
+/// Whether `exprs` hold a `bind` anywhere.
+fn find_any_bind(exprs: &[Expr]) -> bool {
+    let mut found = false;
+    for e in exprs {
+        visit(e, &mut |e| found |= matches!(e.kind, ExprKind::Bind(_)));
+    }
+    found
 }
 
 impl Parser<'_> {

@@ -1,0 +1,25 @@
+; Fact-set query restrictions are evaluated when the query runs: a template name or a
+; multifield of them (from a call or a global), in the order given; anything else is a
+; syntax error of the query's class restrictions. Binds are not allowed in the query, the
+; actions cannot rebind a member variable, and ?f:slot needs a symbol for the slot.
+(deftemplate cat (slot name))
+(deftemplate dog (slot name))
+(defglobal ?*pets* = (create$ dog cat))
+(deffacts animals (cat (name tom)) (dog (name rex)) (cat (name kit)))
+(reset)
+(do-for-all-facts ((?p ?*pets*)) TRUE (printout t ?p:name " "))
+(printout t crlf)
+(do-for-all-facts ((?p (create$ cat) dog)) TRUE (printout t ?p:name " "))
+(printout t crlf)
+(deffunction bad-name () (any-factp ((?p (create$ cat bird))) TRUE))
+(printout t (bad-name) crlf)
+(deffunction bad-type () (find-all-facts ((?p 42)) TRUE))
+(printout t (bad-type) crlf)
+(deffunction b1 () (any-factp ((?p cat)) (progn (bind ?x 1) TRUE)))
+(deffunction b2 () (do-for-fact ((?p cat)) TRUE (bind ?p 1)))
+(deffunction b3 () (do-for-fact ((?p cat)) TRUE (printout t ?p:7 crlf)))
+(deffunction gone () (do-for-all-facts ((?p cat)) TRUE (retract ?p) (printout t ?p:name crlf)))
+(gone)
+(deffunction no-slot () (do-for-all-facts ((?p dog)) TRUE (printout t ?p:colour crlf)))
+(no-slot)
+(list-deffunctions)
