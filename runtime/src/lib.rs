@@ -21,6 +21,7 @@ pub mod interrupt;
 pub mod limits;
 pub mod load;
 pub mod modules;
+mod query;
 pub mod random;
 pub mod references;
 pub mod rete;
