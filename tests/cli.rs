@@ -142,6 +142,43 @@ fn the_console_prints_false_for_a_failing_procedure_call() {
 }
 
 #[test]
+fn the_console_prints_a_failing_builtins_value() {
+    // After its error, a failing builtin still has a value, which CLIPS's console prints:
+    // the one its return type gives (FALSE, "", nil, 0, 0.0, ()), a failing argument
+    // included, or the one it chose (1.0 after a division by zero in `/`). Expected output
+    // from CLIPS 6.4 (clipspy's Eval prints the same value the console does; clips-ref runs
+    // batch*, which prints no values).
+    let program = "(/ 4 0)\n(div 7 0)\n(mod 7 0)\n(+ 1 (/ 4 0))\n(bind ?x abc)\n(/ 2 ?x)\n(str-cat (/ 4 0) x)\n(sym-cat (/ 4 0))\n(delete$ (create$ a b) 5 5)\n(format nil \"%d\" (/ 4 0))\n(< 1 ?x)\n(exit)\n";
+    let dir = workspace("builtin-error-values", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    // The error messages go to stderr.
+    let expected = "CLIPS> (/ 4 0)\n1.0\nCLIPS> (div 7 0)\n1\nCLIPS> (mod 7 0)\n0\nCLIPS> (+ 1 (/ 4 0))\n0\nCLIPS> (bind ?x abc)\nabc\nCLIPS> (/ 2 ?x)\n0.0\nCLIPS> (str-cat (/ 4 0) x)\n\"\"\nCLIPS> (sym-cat (/ 4 0))\nnil\nCLIPS> (delete$ (create$ a b) 5 5)\n()\nCLIPS> (format nil \"%d\" (/ 4 0))\n\"\"\nCLIPS> (< 1 ?x)\nFALSE\nCLIPS> (exit)\n";
+    assert_eq!(text(&out.stdout), expected);
+}
+
+#[test]
+fn control_forms_have_a_value_and_answer_false_when_they_fail() {
+    // progn$ and foreach answer their last action's value (none after a break); a failing
+    // if, while, switch, loop-for-count, progn$ or progn answers FALSE. Expected output
+    // from CLIPS 6.4 (through clipspy's Eval, as for the test above).
+    let program = "(progn$ (?x (create$ 1 2 3)) (* ?x 10))\n(progn$ (?x (create$ 1 2 3)) (if (= ?x 2) then (break)) (* ?x 10))\n(progn$ (?x (create$)) 1)\n(progn$ (?x (create$ 1 2)) (printout t ?x))\n(foreach ?x (create$ a b) (sym-cat ?x ?x))\n(loop-for-count 3 (+ 1 2))\n(bind ?i 0)\n(while (< ?i 3) (bind ?i (+ ?i 1)))\n(progn (bind ?x 0) (progn$ (create$ 1 2 3) (bind ?x (+ ?x ?field))))\n(progn (/ 4 0))\n(progn 1 (/ 4 0))\n(if (/ 4 0) then 1)\n(if TRUE then (/ 4 0))\n(while TRUE (/ 4 0))\n(switch 1 (case 1 then (/ 4 0)))\n(exit)\n";
+    let dir = workspace("control-form-values", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let expected = "CLIPS> (progn$ (?x (create$ 1 2 3)) (* ?x 10))\n30\nCLIPS> (progn$ (?x (create$ 1 2 3)) (if (= ?x 2) then (break)) (* ?x 10))\nCLIPS> (progn$ (?x (create$)) 1)\nFALSE\nCLIPS> (progn$ (?x (create$ 1 2)) (printout t ?x))\n12CLIPS> (foreach ?x (create$ a b) (sym-cat ?x ?x))\nbb\nCLIPS> (loop-for-count 3 (+ 1 2))\nFALSE\nCLIPS> (bind ?i 0)\n0\nCLIPS> (while (< ?i 3) (bind ?i (+ ?i 1)))\nFALSE\nCLIPS> (progn (bind ?x 0) (progn$ (create$ 1 2 3) (bind ?x (+ ?x ?field))))\nFALSE\nCLIPS> (progn (/ 4 0))\nFALSE\nCLIPS> (progn 1 (/ 4 0))\nFALSE\nCLIPS> (if (/ 4 0) then 1)\nFALSE\nCLIPS> (if TRUE then (/ 4 0))\nFALSE\nCLIPS> (while TRUE (/ 4 0))\nFALSE\nCLIPS> (switch 1 (case 1 then (/ 4 0)))\nFALSE\nCLIPS> (exit)\n";
+    assert_eq!(text(&out.stdout), expected);
+}
+
+#[test]
+fn a_failing_fact_set_query_answers_false_or_nothing_found() {
+    // Expected output from CLIPS 6.4 (through clipspy's Eval, as above).
+    let program = "(deftemplate MAN (slot n))\n(assert (MAN (n 1)))\n(do-for-all-facts ((?i MAN)) TRUE (+ (eval \"(gensym)\") 2))\n(any-factp ((?i MAN)) (> (/ 4 0) 1))\n(find-all-facts ((?i MAN)) (> (/ 4 0) 1))\n(do-for-fact ((?i MAN)) TRUE (/ 4 0))\n(find-fact ((?i MAN)) (> (/ 4 0) 1))\n(exit)\n";
+    let dir = workspace("query-error-values", &[("s.clp", program)]);
+    let out = clipsx(&["-f", "s.clp"], &dir, "");
+    let expected = "CLIPS> (deftemplate MAN (slot n))\nCLIPS> (assert (MAN (n 1)))\n<Fact-1>\nCLIPS> (do-for-all-facts ((?i MAN)) TRUE (+ (eval \"(gensym)\") 2))\nFALSE\nCLIPS> (any-factp ((?i MAN)) (> (/ 4 0) 1))\nFALSE\nCLIPS> (find-all-facts ((?i MAN)) (> (/ 4 0) 1))\n()\nCLIPS> (do-for-fact ((?i MAN)) TRUE (/ 4 0))\nFALSE\nCLIPS> (find-fact ((?i MAN)) (> (/ 4 0) 1))\n()\nCLIPS> (exit)\n";
+    assert_eq!(text(&out.stdout), expected);
+}
+
+#[test]
 fn the_console_prints_strings_quoted_but_not_escaped() {
     // CLIPS's PrintAtom writes a string result between quotes, its contents as they are.
     let program = "(str-cat \"a\" \"\\\"\" \"b\")\n(create$ \"x\" y)\n(exit)\n";

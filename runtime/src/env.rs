@@ -239,6 +239,18 @@ pub struct Environment {
     /// Variables bound by `bind` at the console's prompt (and under `-f`): they last from
     /// one command to the next, as in CLIPS's console.
     pub(crate) console_frame: crate::Frame,
+    /// The value a builtin chose for its own failure ([`Environment::fail_with`]), until its
+    /// call returns.
+    pub(crate) raised_value: Option<Value>,
+    /// The value of the builtin call that failed last: what the console prints after the
+    /// error.
+    pub(crate) error_value: Option<Value>,
+    /// Set by an error that CLIPS follows with the WARNING form of `[PRCCODE4]` (a fact
+    /// asserted despite a failing field, a dynamic constraint violation): whether that
+    /// message has an empty line before it. Cleared by each command and rule firing.
+    pub(crate) halt_warning: Option<bool>,
+    /// See [`Environment::argument_unbound`].
+    pub(crate) argument_unbound: bool,
 }
 
 /// A map from a type to one value of it: per-environment state of crates built on the
@@ -292,6 +304,10 @@ impl Environment {
             interrupt_noticed_at: None,
             in_actions: false,
             console_frame: Default::default(),
+            raised_value: None,
+            error_value: None,
+            halt_warning: None,
+            argument_unbound: false,
         }
     }
 
@@ -336,6 +352,8 @@ impl Environment {
             arg_types,
             implementation: crate::function::Implementation::Host(std::sync::Arc::new(f)),
             doc: "",
+            on_error: Default::default(),
+            returns: crate::function::Types::ANY,
         });
     }
 
@@ -561,6 +579,42 @@ impl Environment {
         crate::eval::Unwind::Error
     }
 
+    /// True while a rule's actions, a deffunction or a method run: constructs are in use
+    /// then, and `(clear)` refuses.
+    pub fn constructs_in_use(&self) -> bool {
+        self.in_actions || self.call_depth > 0
+    }
+
+    /// Whether the builtin running was given an unbound variable (reported already; FALSE
+    /// stands in its place).
+    pub fn argument_unbound(&self) -> bool {
+        self.argument_unbound
+    }
+
+    /// Makes the `[PRCCODE4]` that follows the error under way CLIPS's WARNING form (with an
+    /// empty line before it when `newline_before`).
+    pub fn halt_with_warning(&mut self, newline_before: bool) {
+        self.halt_warning = Some(newline_before);
+    }
+
+    /// `[PRCCODE4]`: the actions of `what` were halted by an error.
+    pub(crate) fn execution_halted(&mut self, what: &str) {
+        let id = Some(ErrorId::new("PRCCODE", 4));
+        let message = format!("Execution halted during the actions of {what}.");
+        let span = self.loading.last().map_or(Span::default(), |l| l.at);
+        let diag = match self.halt_warning {
+            Some(newline_before) => {
+                let diag = Diagnostic::warning(id, message, span);
+                match newline_before {
+                    true => diag,
+                    false => diag.without_newline(),
+                }
+            }
+            None => Diagnostic::error(id, message, span).without_newline(),
+        };
+        self.report(&diag);
+    }
+
     /// `[ARGACCES2]`: argument `index` (0-based) of the call is not of an accepted type.
     pub fn type_error(&mut self, args: &Args, index: usize, expected: &str) -> crate::eval::Unwind {
         let message = format!(
@@ -630,11 +684,18 @@ impl ParseEnv for EnvView<'_> {
         }
         let builtin = self.env.functions.get(self.env.functions.lookup(name)?);
         args.iter().enumerate().find_map(|(i, arg)| {
-            let clipsx_lang::ast::ExprKind::Literal(lit) = &arg.kind else {
-                return None;
-            };
             let expected = builtin.arg_types.of(i);
-            let actual = crate::function::Types::of(&crate::eval::literal_value(lit));
+            let actual = match &arg.kind {
+                clipsx_lang::ast::ExprKind::Literal(lit) => {
+                    crate::function::Types::of(&crate::eval::literal_value(lit))
+                }
+                // A call of a builtin: the types it can return.
+                clipsx_lang::ast::ExprKind::Call(call) if call.builtin && !call.expands() => {
+                    let id = self.env.functions.lookup(&call.name.text)?;
+                    self.env.functions.get(id).returns
+                }
+                _ => return None,
+            };
             (!expected.contains(actual)).then(|| {
                 Diagnostic::error(
                     Some(ErrorId::new("ARGACCES", 2)),
@@ -648,6 +709,13 @@ impl ParseEnv for EnvView<'_> {
                 .without_newline()
             })
         })
+    }
+
+    fn returns_multifield(&self, name: &str) -> bool {
+        self.binds_to_builtin(name)
+            && self.env.functions.lookup(name).is_some_and(|id| {
+                self.env.functions.get(id).returns == crate::function::Types::MULTIFIELD
+            })
     }
 
     fn binds_to_builtin(&self, name: &str) -> bool {

@@ -3,8 +3,7 @@
 //! unwind the evaluation with [`Unwind::Error`].
 
 use crate::env::Environment;
-use crate::facts::FactId;
-use crate::function::{Args, Implementation};
+use crate::function::{Args, FunctionId, Implementation};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
 use clipsx_lang::diagnostic::ErrorId;
@@ -62,7 +61,7 @@ impl Frame {
     }
 
     /// Removes a binding (a loop variable going out of scope).
-    fn unset(&mut self, name: &str) {
+    pub(crate) fn unset(&mut self, name: &str) {
         if let Some(i) = self.locals.iter().rposition(|(n, _)| &**n == name) {
             self.locals.remove(i);
         }
@@ -192,7 +191,8 @@ impl Environment {
                 };
                 self.check_spliced_arity(name, arity, values.len())?;
             }
-            return self.call_deffunction(name, &def, values);
+            let result = self.call_deffunction(name, &def, values);
+            return self.procedure_failed(result);
         }
         let generic = match procedure {
             true => self.generic_to_call(name),
@@ -202,7 +202,8 @@ impl Environment {
             self.eval_depth += 1;
             let values = self.procedure_args(&call.args, frame, "generic function", name);
             self.eval_depth -= 1;
-            return self.call_generic(&key, values?);
+            let result = self.call_generic(&key, values?);
+            return self.procedure_failed(result);
         }
         let Some(id) = self.functions.lookup(name) else {
             return Err(self.error(
@@ -210,6 +211,39 @@ impl Environment {
                 format!("No function, generic function or deffunction of name {name} exists for external call."),
             ));
         };
+        self.raised_value = None;
+        let result = self.call_builtin_expr(id, call, frame);
+        if let Err(Unwind::Error) = result {
+            // What the console prints after the error: the value the function chose for its
+            // own failure, else its usual error value (a failing argument included).
+            let chosen = self.raised_value.take();
+            self.error_value = chosen.or_else(|| self.functions.get(id).on_error.value());
+        }
+        result
+    }
+
+    /// A deffunction or generic function that fails has FALSE for its value.
+    fn procedure_failed(&mut self, result: Eval) -> Eval {
+        if let Err(Unwind::Error) = result {
+            self.error_value = Some(Value::boolean(false));
+        }
+        result
+    }
+
+    /// Makes the builtin that is running fail with `value` for its value (CLIPS's `/` answers
+    /// 1.0 after a division by zero): returns the error to propagate.
+    pub fn fail_with(&mut self, error: Unwind, value: Value) -> Unwind {
+        self.raised_value = Some(value);
+        error
+    }
+
+    /// The value of the builtin call that failed last (see [`Environment::fail_with`]).
+    pub fn take_error_value(&mut self) -> Option<Value> {
+        self.error_value.take()
+    }
+
+    fn call_builtin_expr(&mut self, id: FunctionId, call: &Call, frame: &mut Frame) -> Eval {
+        let name = call.name.text.as_str();
         match self.functions.get(id).implementation.clone() {
             Implementation::Strict(f) => {
                 // As in CLIPS, an unbound variable is reported and the function still runs
@@ -220,6 +254,7 @@ impl Environment {
                     let arity = self.functions.get(id).arity;
                     self.check_spliced_arity(name, arity, values.len())?;
                 }
+                self.argument_unbound = unbound;
                 let result = f(
                     self,
                     &Args {
@@ -227,6 +262,7 @@ impl Environment {
                         values,
                     },
                 );
+                self.argument_unbound = false;
                 if unbound {
                     return Err(Unwind::Error);
                 }
@@ -477,10 +513,7 @@ impl Environment {
             Ok(v) | Err(Unwind::Return(v)) => Ok(v),
             Err(Unwind::Break) => Ok(Value::boolean(false)),
             Err(Unwind::Error) => {
-                self.error(
-                    ErrorId::new("PRCCODE", 4),
-                    format!("Execution halted during the actions of deffunction '{name}'."),
-                );
+                self.execution_halted(&format!("deffunction '{name}'"));
                 Err(Unwind::Error)
             }
         }
@@ -578,16 +611,29 @@ impl Environment {
     /// `?f:slot` inside a fact-set query: the slot of the fact bound to `?f`.
     fn member_slot(&mut self, name: &str, frame: &Frame) -> Eval {
         let (var, slot) = name.split_once(':').expect("caller checked");
-        let fact = match frame.get(var) {
-            Some(Value::Fact(id)) => self.facts.get(*id).cloned(),
-            _ => None,
+        let id = match frame.get(var) {
+            Some(Value::Fact(id)) => *id,
+            _ => {
+                return Err(self.error(
+                    ErrorId::new("EVALUATN", 1),
+                    format!("Variable ?{name} is unbound."),
+                ))
+            }
         };
-        let Some(fact) = fact else {
-            return Err(self.error(
-                ErrorId::new("EVALUATN", 1),
-                format!("Variable ?{name} is unbound."),
-            ));
+        let Some(fact) = self.facts.get(id).cloned() else {
+            let message = format!(
+                "The variable/slot reference ?{name} cannot be resolved because the referenced fact f-{} has been retracted.",
+                id.0
+            );
+            return Err(self.error(ErrorId::new("PRNTUTIL", 12), message));
         };
+        if self.templates.get(fact.template).slot_index(slot).is_none() {
+            let message = format!(
+                "The variable/slot reference ?{name} is invalid because the referenced fact f-{} does not contain the specified slot.",
+                id.0
+            );
+            return Err(self.error(ErrorId::new("PRNTUTIL", 13), message));
+        }
         self.slot_value(&fact, slot)
     }
 
@@ -649,6 +695,8 @@ impl Environment {
         };
         let var = form.variable.as_ref().map(|v| v.text.clone());
         let index_name = var.as_ref().map(|v| format!("{v}-index"));
+        // The value is the last action's in the last iteration (FALSE when there is none, no
+        // value after a break), as in CLIPS.
         let mut result = Ok(Value::boolean(false));
         for (i, value) in list.as_slice().iter().enumerate() {
             if let (Some(v), Some(ix)) = (&var, &index_name) {
@@ -656,12 +704,15 @@ impl Environment {
                 frame.set(ix, Value::Integer(i as i64 + 1));
             }
             match self.eval_actions(&form.body, frame) {
-                Err(Unwind::Break) => break,
+                Err(Unwind::Break) => {
+                    result = Ok(Value::Void);
+                    break;
+                }
                 Err(e) => {
                     result = Err(e);
                     break;
                 }
-                Ok(_) => {}
+                Ok(v) => result = Ok(v),
             }
         }
         if let (Some(v), Some(ix)) = (&var, &index_name) {
@@ -724,110 +775,6 @@ impl Environment {
         }
     }
 
-    /// The fact-set queries: every combination of facts of the member variables' templates
-    /// (the first variable varying slowest, facts in index order) is tried against the query.
-    fn query(&mut self, query: &Query, frame: &mut Frame) -> Eval {
-        let mut candidates: Vec<Vec<FactId>> = Vec::with_capacity(query.templates.len());
-        for member in &query.templates {
-            let mut ids = Vec::new();
-            for t in &member.templates {
-                let name = match self.eval(t, frame)? {
-                    Value::Symbol(s) => s,
-                    _ => continue,
-                };
-                if let Some(template) = self.find_template(&name) {
-                    ids.extend(self.facts.of_template(template).map(|f| f.id));
-                }
-            }
-            ids.sort();
-            candidates.push(ids);
-        }
-        let names: Vec<&str> = query
-            .templates
-            .iter()
-            .map(|t| t.variable.text.as_str())
-            .collect();
-        let saved: Vec<Option<Value>> = names.iter().map(|n| frame.get(n).cloned()).collect();
-        let result = self.query_combinations(query, &names, &candidates, frame);
-        for (name, old) in names.iter().zip(saved) {
-            match old {
-                Some(v) => frame.set(name, v),
-                None => frame.unset(name),
-            }
-        }
-        result
-    }
-
-    fn query_combinations(
-        &mut self,
-        query: &Query,
-        names: &[&str],
-        candidates: &[Vec<FactId>],
-        frame: &mut Frame,
-    ) -> Eval {
-        let mut found: Vec<Vec<FactId>> = Vec::new();
-        let mut last = Value::boolean(false);
-        let mut choice = vec![0usize; candidates.len()];
-        if candidates.iter().any(|c| c.is_empty()) {
-            return Ok(query_result(query.kind, &found, last));
-        }
-        'combinations: loop {
-            let combination: Vec<FactId> =
-                choice.iter().zip(candidates).map(|(&i, c)| c[i]).collect();
-            if combination.iter().all(|id| self.facts.get(*id).is_some()) {
-                for (name, id) in names.iter().zip(&combination) {
-                    frame.set(name, Value::Fact(*id));
-                }
-                if self.eval(&query.query, frame)?.is_true() {
-                    match query.kind {
-                        QueryKind::AnyFact | QueryKind::FindFact => {
-                            found.push(combination);
-                            break 'combinations;
-                        }
-                        QueryKind::DoForFact => {
-                            last = self.eval_actions(&query.actions, frame)?;
-                            break 'combinations;
-                        }
-                        QueryKind::DoForAllFacts => {
-                            match self.eval_actions(&query.actions, frame) {
-                                Ok(v) => last = v,
-                                Err(Unwind::Break) => break 'combinations,
-                                Err(e) => return Err(e),
-                            }
-                        }
-                        _ => found.push(combination),
-                    }
-                }
-            }
-            // The next combination: the last variable varies fastest.
-            let mut k = choice.len();
-            loop {
-                if k == 0 {
-                    break 'combinations;
-                }
-                k -= 1;
-                choice[k] += 1;
-                if choice[k] < candidates[k].len() {
-                    break;
-                }
-                choice[k] = 0;
-            }
-        }
-        if query.kind == QueryKind::DelayedDoForAllFacts {
-            for combination in &found {
-                for (name, id) in names.iter().zip(combination) {
-                    frame.set(name, Value::Fact(*id));
-                }
-                match self.eval_actions(&query.actions, frame) {
-                    Ok(v) => last = v,
-                    Err(Unwind::Break) => break,
-                    Err(e) => return Err(e),
-                }
-            }
-        }
-        Ok(query_result(query.kind, &found, last))
-    }
-
     /// Sets a defined global; false if there is none of that name.
     pub fn set_global(&mut self, name: &str, value: Value) -> bool {
         let Some(key) = self.global_key(name).map(|k| k.into_owned()) else {
@@ -878,23 +825,6 @@ fn arity_phrase(arity: clipsx_lang::Arity, count: usize) -> String {
         Some(max) if max == arity.min => format!("expected exactly {}", n(max)),
         Some(max) if count > max => format!("expected no more than {}", n(max)),
         _ => format!("expected at least {}", n(arity.min)),
-    }
-}
-
-/// What a query function returns once its combinations have been tried.
-fn query_result(kind: QueryKind, found: &[Vec<FactId>], last: Value) -> Value {
-    let facts = |sets: &[Vec<FactId>]| {
-        Value::Multifield(Multifield::new(
-            sets.iter().flatten().map(|id| Value::Fact(*id)).collect(),
-        ))
-    };
-    match kind {
-        QueryKind::AnyFact | QueryKind::AnyInstance => Value::boolean(!found.is_empty()),
-        QueryKind::FindFact
-        | QueryKind::FindAllFacts
-        | QueryKind::FindInstance
-        | QueryKind::FindAllInstances => facts(found),
-        _ => last,
     }
 }
 

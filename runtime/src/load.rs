@@ -192,6 +192,8 @@ impl Environment {
                 } else {
                     Frame::new()
                 };
+                self.error_value = None;
+                self.halt_warning = None;
                 let result = self.eval_command(&expr, &mut frame);
                 if print_result {
                     self.console_frame = frame;
@@ -210,9 +212,42 @@ impl Environment {
                     Err(crate::eval::Unwind::Error) if self.is_procedure_call(&expr) => {
                         self.write("stdout", "FALSE\n");
                     }
+                    // A failing builtin's value is printed too: its usual error value (FALSE,
+                    // 0, "", () ... after its type) or the one it chose for its failure.
+                    Err(crate::eval::Unwind::Error) => {
+                        if let Some(value) = self.failed_command_value(&expr) {
+                            if value != Value::Void {
+                                let text = format!("{}\n", value.listing_form());
+                                self.write("stdout", &text);
+                            }
+                        }
+                    }
                     _ => {}
                 }
             }
+        }
+    }
+
+    /// The value a failing command still has, which the console prints after the error: a
+    /// builtin's error value, the value `bind` was given, FALSE for a control form.
+    fn failed_command_value(&mut self, expr: &clipsx_lang::ast::Expr) -> Option<Value> {
+        use clipsx_lang::ast::{ExprKind, QueryKind};
+        match &expr.kind {
+            ExprKind::Call(_) | ExprKind::Bind(_) => self.error_value.take(),
+            ExprKind::If(_)
+            | ExprKind::While(_)
+            | ExprKind::LoopForCount(_)
+            | ExprKind::Switch(_)
+            | ExprKind::Foreach(_) => Some(Value::boolean(false)),
+            // A failing fact-set query: FALSE, or () for the find functions.
+            ExprKind::Query(q) => Some(match q.kind {
+                QueryKind::FindFact
+                | QueryKind::FindAllFacts
+                | QueryKind::FindInstance
+                | QueryKind::FindAllInstances => Value::Multifield(Default::default()),
+                _ => Value::boolean(false),
+            }),
+            _ => None,
         }
     }
 

@@ -4,6 +4,7 @@
 
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::modules::{bare_name, Portable};
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Value};
 
@@ -27,7 +28,8 @@ pub fn install(r: &mut Registry) {
                 _ => |e, a| module_of(e, a, "deffunction"),
             },
         )
-        .doc("the module the construct is defined in");
+        .doc("the module the construct is defined in")
+        .on_error(OnError::False);
     }
     r.strict_typed(
         "undeffacts",
@@ -35,14 +37,16 @@ pub fn install(r: &mut Registry) {
         ArgTypes::all(Types::SYMBOL),
         |e, a| undefine(e, a, "deffacts"),
     )
-    .doc("removes a deffacts (or every one of the current module for *)");
+    .doc("removes a deffacts (or every one of the current module for *)")
+    .returns(Types::VOID);
     r.strict_typed(
         "undefglobal",
         Arity::exactly(1),
         ArgTypes::all(Types::SYMBOL),
         |e, a| undefine(e, a, "defglobal"),
     )
-    .doc("removes a defglobal (or every one of the current module for *)");
+    .doc("removes a defglobal (or every one of the current module for *)")
+    .returns(Types::VOID);
 }
 
 /// The key of the `kind` construct `name` written in the current module means.

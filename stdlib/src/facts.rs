@@ -7,6 +7,7 @@ use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::agenda::SalienceEvaluation;
 use clipsx_runtime::facts::FactId;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{
     ArgTypes, Args, Environment, Eval, Frame, Multifield, Registry, Types, Unwind, Value,
 };
@@ -22,34 +23,51 @@ pub fn install(r: &mut Registry) {
         Arity::at_least(1),
         ArgTypes::all(Types::INTEGER.or(Types::FACT_ADDRESS).or(Types::SYMBOL)),
         retract,
-    );
+    )
+    .returns(Types::VOID);
     r.lazy("modify", Arity::at_least(1), |e, f, a| {
         change(e, f, a, "modify")
-    });
+    })
+    .on_error(OnError::False);
     r.lazy("duplicate", Arity::at_least(1), |e, f, a| {
         change(e, f, a, "duplicate")
-    });
+    })
+    .on_error(OnError::False);
     r.strict_typed(
         "facts",
         Arity::between(0, 4),
         ArgTypes::all(Types::INTEGER.or(Types::SYMBOL)),
         facts,
-    );
+    )
+    .returns(Types::VOID);
     r.strict("reset", Arity::exactly(0), |e, _| {
         e.reset();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
     r.strict("clear", Arity::exactly(0), |e, _| {
+        // While a rule or procedure runs its constructs are in use: CLIPS says so and goes on.
+        if e.constructs_in_use() {
+            e.error(
+                ErrorId::new("CONSTRCT", 1),
+                "Some constructs are still in use. Clear cannot continue.",
+            );
+            return Ok(Value::Void);
+        }
         e.clear();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
     r.strict_typed(
         "fact-index",
         Arity::exactly(1),
         ArgTypes::all(Types::FACT_ADDRESS),
         fact_index,
-    );
-    r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp);
+    )
+    .on_error(OnError::Zero)
+    .returns(Types::INTEGER);
+    r.strict_typed("fact-existp", Arity::exactly(1), fact_or_index, fact_existp)
+        .on_error(OnError::False);
     r.strict_typed(
         "ppfact",
         Arity::between(1, 3),
@@ -59,13 +77,16 @@ pub fn install(r: &mut Registry) {
         },
         ppfact,
     )
-    .doc("prints a fact one slot per line (to a logical name; nil: returns the text)");
+    .doc("prints a fact one slot per line (to a logical name; nil: returns the text)")
+    .on_error(OnError::EmptyString)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict_typed(
         "fact-relation",
         Arity::exactly(1),
         fact_or_index,
         fact_relation,
-    );
+    )
+    .on_error(OnError::False);
     r.strict_typed(
         "fact-slot-value",
         Arity::exactly(2),
@@ -74,13 +95,15 @@ pub fn install(r: &mut Registry) {
             each: &FACT_THEN_SLOT,
         },
         fact_slot_value,
-    );
+    )
+    .on_error(OnError::False);
     r.strict_typed(
         "fact-slot-names",
         Arity::exactly(1),
         fact_or_index,
         fact_slot_names,
-    );
+    )
+    .on_error(OnError::False);
     r.strict_typed(
         "watch",
         Arity::at_least(1),
@@ -90,7 +113,8 @@ pub fn install(r: &mut Registry) {
             each: &[Types::SYMBOL],
         },
         |e, a| watch(e, a, true),
-    );
+    )
+    .returns(Types::VOID);
     r.strict_typed(
         "unwatch",
         Arity::at_least(1),
@@ -100,22 +124,34 @@ pub fn install(r: &mut Registry) {
             each: &[Types::SYMBOL],
         },
         |e, a| watch(e, a, false),
-    );
+    )
+    .returns(Types::VOID);
 }
 
 /// `(assert <fact>+)`: the address of the last fact (an identical fact already present is
 /// returned instead of a new one).
 fn assert(env: &mut Environment, frame: &mut Frame, facts: &[Expr]) -> Eval {
     let mut last = Value::boolean(false);
-    for fact in facts {
-        let (template, fields) = env.eval_fact_form(fact, frame)?;
+    for (i, fact) in facts.iter().enumerate() {
+        let (template, fields, failed) = env.eval_fact_form_for_assert(fact, frame)?;
         env.check_fact_room(template, &fields)?;
         let count = env.facts().len();
         let id = env.assert_fact(template, fields);
-        if env.facts().len() > count {
+        let new = env.facts().len() > count;
+        if new {
             crate::settings::check_fact(env, id)?;
         }
         last = Value::Fact(id);
+        // As in CLIPS, a fact with a failing field is asserted all the same, and assert stops
+        // there: its value is that fact if it was the last one and new, FALSE otherwise.
+        if failed {
+            let value = match i + 1 == facts.len() && new {
+                true => last,
+                false => Value::boolean(false),
+            };
+            env.halt_with_warning(false);
+            return Err(env.fail_with(Unwind::Error, value));
+        }
     }
     Ok(last)
 }
@@ -129,16 +165,25 @@ fn fact_id(value: &Value) -> Option<FactId> {
     }
 }
 
-fn unable_to_find(env: &mut Environment, value: &Value) {
-    let index = match value {
-        Value::Fact(id) => id.0 as i64,
-        Value::Integer(i) => *i,
-        _ => 0,
-    };
-    env.error(
-        ErrorId::new("PRNTUTIL", 1),
-        format!("Unable to find fact f-{index}."),
-    );
+/// Reports a fact that is not there: `[PRNTUTIL11]` for the address of a retracted fact,
+/// `[PRNTUTIL1]` for an index. Returns the error.
+fn unable_to_find(env: &mut Environment, value: &Value) -> Unwind {
+    match value {
+        Value::Fact(id) => env.error(
+            ErrorId::new("PRNTUTIL", 11),
+            format!("The fact f-{} has been retracted.", id.0),
+        ),
+        other => {
+            let index = match other {
+                Value::Integer(i) => *i,
+                _ => 0,
+            };
+            env.error(
+                ErrorId::new("PRNTUTIL", 1),
+                format!("Unable to find fact f-{index}."),
+            )
+        }
+    }
 }
 
 /// `(retract <fact-or-index>+)` or `(retract *)`.
@@ -151,7 +196,12 @@ fn retract(env: &mut Environment, args: &Args) -> Eval {
                     env.retract_fact(id);
                 }
             }
-            Value::Symbol(_) => return Err(env.type_error(args, i, "integer or fact address")),
+            // An unbound variable (FALSE in its place) was reported already.
+            Value::Symbol(_) if env.argument_unbound() => return Err(Unwind::Error),
+            Value::Symbol(_) => {
+                let expected = "fact-address, fact-index, or the symbol *";
+                return Err(env.type_error(args, i, expected));
+            }
             other => {
                 let found = fact_id(other).is_some_and(|id| env.retract_fact(id));
                 if !found && !matches!(other, Value::Fact(_)) {
@@ -261,30 +311,51 @@ fn facts(env: &mut Environment, args: &Args) -> Eval {
     Ok(Value::Void)
 }
 
-fn fact_index(_: &mut Environment, args: &Args) -> Eval {
+fn fact_index(env: &mut Environment, args: &Args) -> Eval {
     match args.get(0) {
-        Value::Fact(id) => Ok(Value::Integer(id.0 as i64)),
+        Value::Fact(id) => {
+            // A retracted fact has no index any more (-1), and CLIPS says so.
+            if env.facts().get(*id).is_none() {
+                unable_to_find(env, args.get(0));
+                return Ok(Value::Integer(-1));
+            }
+            Ok(Value::Integer(id.0 as i64))
+        }
         _ => Ok(Value::Integer(-1)),
     }
 }
 
+/// A negative fact index is a type error in CLIPS (0 names no fact, without an error).
+fn refuse_negative(env: &mut Environment, args: &Args) -> Result<(), Unwind> {
+    match args.get(0) {
+        Value::Integer(i) if *i < 0 => Err(env.type_error(args, 0, "fact-address or fact-index")),
+        _ => Ok(()),
+    }
+}
+
 fn fact_existp(env: &mut Environment, args: &Args) -> Eval {
+    refuse_negative(env, args)?;
     Ok(Value::boolean(
         fact_id(args.get(0)).is_some_and(|id| env.facts().get(id).is_some()),
     ))
 }
 
-/// The fact named by argument 0, reporting `[PRNTUTIL1]` when there is none.
-fn existing(env: &mut Environment, args: &Args) -> Option<FactId> {
+/// The fact named by argument 0, reporting `[PRNTUTIL1]` when there is none (the caller
+/// answers FALSE). A retracted fact's address is an error ([PRNTUTIL11]), as in CLIPS.
+fn existing(env: &mut Environment, args: &Args) -> Result<Option<FactId>, Unwind> {
     let found = fact_id(args.get(0)).filter(|id| env.facts().get(*id).is_some());
     if found.is_none() {
-        unable_to_find(env, args.get(0));
+        let error = unable_to_find(env, args.get(0));
+        if matches!(args.get(0), Value::Fact(_)) {
+            return Err(error);
+        }
     }
-    found
+    Ok(found)
 }
 
 fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
-    let Some(id) = existing(env, args) else {
+    refuse_negative(env, args)?;
+    let Some(id) = existing(env, args)? else {
         return Ok(Value::boolean(false));
     };
     let template = env.facts().get(id).expect("exists").template;
@@ -292,7 +363,8 @@ fn fact_relation(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
-    let Some(id) = existing(env, args) else {
+    refuse_negative(env, args)?;
+    let Some(id) = existing(env, args)? else {
         return Ok(Value::boolean(false));
     };
     let fact = env.facts().get(id).expect("exists").clone();
@@ -301,7 +373,8 @@ fn fact_slot_value(env: &mut Environment, args: &Args) -> Eval {
 }
 
 fn fact_slot_names(env: &mut Environment, args: &Args) -> Eval {
-    let Some(id) = existing(env, args) else {
+    refuse_negative(env, args)?;
+    let Some(id) = existing(env, args)? else {
         return Ok(Value::boolean(false));
     };
     let template = env.facts().get(id).expect("exists").template;
@@ -431,11 +504,13 @@ pub fn install_agenda(r: &mut Registry) {
             e.run(limit);
             Ok(Value::Void)
         },
-    );
+    )
+    .returns(Types::VOID);
     r.strict("halt", Arity::exactly(0), |e, _| {
         e.halt();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
     r.strict("agenda", Arity::between(0, 1), |e, a| {
         let module = match crate::modules::scope(e, a)? {
             crate::modules::Scope::One(m) => Some(m),
@@ -444,7 +519,8 @@ pub fn install_agenda(r: &mut Registry) {
         e.print_agenda(module);
         Ok(Value::Void)
     })
-    .doc("prints a module's agenda (the current module's, or every module's for *)");
+    .doc("prints a module's agenda (the current module's, or every module's for *)")
+    .returns(Types::VOID);
     r.strict_typed(
         "set-strategy",
         Arity::exactly(1),
@@ -463,7 +539,9 @@ pub fn install_agenda(r: &mut Registry) {
                 None => Err(e.type_error(a, 0, "symbol")),
             }
         },
-    );
+    )
+    .on_error(OnError::Nil)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("get-strategy", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.agenda().strategy().name()))
     });
@@ -485,22 +563,31 @@ pub fn install_agenda(r: &mut Registry) {
                 )),
             }
         },
-    );
+    )
+    .on_error(OnError::Nil)
+    .returns(Types::LEXEME.or(Types::INSTANCE_NAME));
     r.strict("get-salience-evaluation", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.salience_evaluation.name()))
     });
     r.strict("refresh-agenda", Arity::between(0, 1), |e, _| {
         e.refresh_agenda();
         Ok(Value::Void)
-    });
+    })
+    .returns(Types::VOID);
 }
 
 /// `(ppfact <fact> [<logical-name> [<ignore-defaults>]])`: the fact with one slot per line;
 /// with ignore-defaults TRUE, slots holding their static default are left out.
 fn ppfact(env: &mut Environment, args: &Args) -> Eval {
+    if let Err(e) = refuse_negative(env, args) {
+        return Err(env.fail_with(e, Value::Void));
+    }
     let fact = fact_id(args.get(0)).and_then(|id| env.facts().get(id).cloned());
     let Some(fact) = fact else {
-        unable_to_find(env, args.get(0));
+        let error = unable_to_find(env, args.get(0));
+        if matches!(args.get(0), Value::Fact(_)) {
+            return Err(env.fail_with(error, Value::Void));
+        }
         return Ok(Value::Void);
     };
     let router = match args.values.get(1) {

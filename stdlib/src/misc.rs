@@ -2,22 +2,26 @@
 
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
+use clipsx_runtime::function::OnError;
 use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Multifield, Registry, Types, Value};
 
 pub fn install(r: &mut Registry) {
     r.strict("gensym", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(&next_gensym(e)))
     })
-    .doc("a new symbol genN, N counting up from 1 (or from setgen's value)");
+    .doc("a new symbol genN, N counting up from 1 (or from setgen's value)")
+    .returns(Types::SYMBOL);
     r.strict("gensym*", Arity::exactly(0), gensym_star)
-        .doc("like gensym, skipping names already in use");
+        .doc("like gensym, skipping names already in use")
+        .returns(Types::SYMBOL);
     r.strict_typed(
         "setgen",
         Arity::exactly(1),
         ArgTypes::all(Types::INTEGER),
         setgen,
     )
-    .doc("the number the next gensym symbol gets, after setting it");
+    .doc("the number the next gensym symbol gets, after setting it")
+    .on_error(OnError::Zero);
     r.strict("time", Arity::exactly(0), |_, _| {
         Ok(Value::Float(seconds_now()))
     })

@@ -14,6 +14,7 @@
 //!
 //! Nesting is bounded ([`MAX_DEPTH`]) so that no input can overflow the stack.
 
+mod analysis;
 mod constraint;
 mod construct;
 mod errors;
@@ -178,6 +179,13 @@ pub trait ParseEnv {
     /// knows CLIPS's system classes.
     fn class_exists(&self, name: &str) -> bool {
         SYSTEM_CLASSES.contains(&name)
+    }
+
+    /// Whether a call of `name` read now is a builtin that returns a multifield and nothing
+    /// else (`create$`): a `=(...)` field constraint calling it is a multifield constraint.
+    fn returns_multifield(&self, name: &str) -> bool {
+        let _ = name;
+        false
     }
 
     /// Whether a call of `name` read now means the builtin of that name for good: no
