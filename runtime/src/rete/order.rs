@@ -14,8 +14,8 @@ pub struct InsertionOrder<T: Copy + Eq + Hash> {
     live: usize,
     /// Where each item sits; made only when the set outgrows [`SEARCHED_UP_TO`] slots, since
     /// most sets (a token's children, an index bucket) stay tiny and a map per set would cost
-    /// more than the search.
-    position: Option<FxHashMap<T, usize>>,
+    /// more than the search. Boxed, so that a small set is three words smaller.
+    position: Option<Box<FxHashMap<T, usize>>>,
 }
 
 impl<T: Copy + Eq + Hash> Default for InsertionOrder<T> {
@@ -43,7 +43,7 @@ impl<T: Copy + Eq + Hash> InsertionOrder<T> {
                     }
                 }
                 position.insert(item, self.slots.len());
-                self.position = Some(position);
+                self.position = Some(Box::new(position));
             }
             None => {}
         }
