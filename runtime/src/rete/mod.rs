@@ -13,6 +13,7 @@
 //! side starts with `not` or `test`, or is empty, are matched like any other.
 
 mod activation;
+mod alpha_index;
 mod build;
 pub mod compile;
 mod index;
@@ -183,7 +184,7 @@ pub(crate) struct RuleHead {
 pub struct Matcher {
     alphas: Vec<Alpha>,
     alpha_by_pattern: FxHashMap<String, AlphaId>,
-    alphas_by_relation: FxHashMap<String, Vec<AlphaId>>,
+    alphas_by_relation: FxHashMap<String, alpha_index::RelationAlphas>,
     /// Pattern-node groups by signature, numbered in creation order.
     groups: FxHashMap<String, usize>,
     matches: Slots<AlphaMatch>,
@@ -278,7 +279,7 @@ impl Matcher {
         self.alphas_by_relation
             .entry(pattern.relation.clone())
             .or_default()
-            .push(id);
+            .add(id);
         id
     }
 
@@ -409,23 +410,24 @@ impl Environment {
     /// network, newer pattern nodes come first; the alphas of one node (same tests) feed
     /// their entry joins together, newest join first.
     pub(crate) fn match_assert(&mut self, fact: &Fact) {
-        let relation = self.templates.get(fact.template).key.clone();
-        let alphas = self
-            .matcher
-            .alphas_by_relation
-            .get(&relation)
-            .cloned()
-            .unwrap_or_default();
-        let mut groups: Vec<(usize, Vec<AlphaId>)> = Vec::new();
-        for a in alphas {
-            let g = self.matcher.alphas[a.index()].group;
-            match groups.iter_mut().find(|(gg, _)| *gg == g) {
-                Some((_, list)) => list.push(a),
-                None => groups.push((g, vec![a])),
-            }
-        }
-        groups.sort_by(|x, y| y.0.cmp(&x.0));
-        for (_, members) in groups {
+        let relation = &self.templates.get(fact.template).key;
+        let matcher = &mut self.matcher;
+        let Some(of_relation) = matcher.alphas_by_relation.get_mut(relation) else {
+            return;
+        };
+        let alphas = &matcher.alphas;
+        let candidates = of_relation.candidates(fact, |a| Arc::clone(&alphas[a.index()].pattern));
+        // Pattern nodes newest first; a node's alphas in the order they were made.
+        let mut by_group: Vec<(usize, AlphaId)> = candidates
+            .into_iter()
+            .map(|a| (self.matcher.alphas[a.index()].group, a))
+            .collect();
+        by_group.sort_by(|x, y| y.0.cmp(&x.0));
+        let groups = by_group
+            .chunk_by(|x, y| x.0 == y.0)
+            .map(|run| run.iter().map(|&(_, a)| a).collect::<Vec<AlphaId>>());
+        let groups: Vec<Vec<AlphaId>> = groups.collect();
+        for members in groups {
             if let [only] = members.as_slice() {
                 self.alpha_insert(*only, fact, true);
                 continue;
