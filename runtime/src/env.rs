@@ -39,11 +39,6 @@ pub struct ByName<T> {
     bare: HashMap<String, usize>,
 }
 
-/// `name` without its module qualifier.
-fn bare_name(name: &str) -> &str {
-    name.rsplit("::").next().unwrap_or(name)
-}
-
 impl<T> Default for ByName<T> {
     fn default() -> Self {
         ByName {
@@ -61,7 +56,10 @@ impl<T> ByName<T> {
             Some(&i) => self.items[i] = item,
             None => {
                 self.index.insert(name.to_string(), self.items.len());
-                *self.bare.entry(bare_name(name).to_string()).or_insert(0) += 1;
+                *self
+                    .bare
+                    .entry(crate::modules::bare_name(name).to_string())
+                    .or_insert(0) += 1;
                 self.items.push(item);
             }
         }
@@ -89,7 +87,7 @@ impl<T> ByName<T> {
 
     /// Whether an item of any module is called `name` (unqualified).
     pub fn has_bare_name(&self, name: &str) -> bool {
-        self.bare.contains_key(bare_name(name))
+        self.bare.contains_key(crate::modules::bare_name(name))
     }
 
     /// Removes the item called `name`, keeping the others in order; false if there is none.
@@ -98,7 +96,7 @@ impl<T> ByName<T> {
             return false;
         };
         self.items.remove(i);
-        let bare = bare_name(name);
+        let bare = crate::modules::bare_name(name);
         if let Some(n) = self.bare.get_mut(bare) {
             *n -= 1;
             if *n == 0 {
@@ -522,7 +520,7 @@ impl Environment {
     /// The key of the defglobal `?*name*` written in the current module means.
     /// (CLIPS has no `?*MOD::name*` form.)
     pub fn global_key<'n>(&self, written: &'n str) -> Option<Cow<'n, str>> {
-        if written.contains("::") {
+        if crate::modules::is_qualified(written) {
             return None;
         }
         let exists = |k: &str| self.globals.get(k).is_some();

@@ -793,7 +793,7 @@ impl Environment {
 /// CLIPS's `[ARGACCES1]` wording for `count` arguments: "expected exactly 2 arguments",
 /// "expected at least 1 argument", "expected no more than 3 arguments".
 fn bare_name_of(key: &str) -> &str {
-    key.rsplit("::").next().unwrap_or(key)
+    crate::modules::bare_name(key)
 }
 
 /// Argument expressions standing for `values`: variables of `frame` that no source can

@@ -344,7 +344,7 @@ pub fn describe_method(name: &str, method: &Method) -> String {
 }
 
 pub(crate) fn bare(key: &str) -> &str {
-    key.rsplit("::").next().unwrap_or(key)
+    crate::modules::bare_name(key)
 }
 
 impl Environment {

@@ -196,7 +196,7 @@ impl Modules {
         written: &'n str,
         exists: &dyn Fn(&str) -> bool,
     ) -> Option<Cow<'n, str>> {
-        if written.contains("::") {
+        if is_qualified(written) {
             let (module, name) = self.split(written)?;
             let key = self.key(module, name);
             let reachable = module == self.current || self.get(module).exports(kind, name);
@@ -218,7 +218,7 @@ impl Modules {
         if let Some(key) = self.resolve(kind, written, exists) {
             return Some(key);
         }
-        if written.contains("::") {
+        if is_qualified(written) {
             return None;
         }
         self.iter()
@@ -311,7 +311,17 @@ impl Modules {
 
 /// The name part of a key (`A::x` → `x`).
 pub fn bare_name(key: &str) -> &str {
+    // Names are looked up on every call: a byte search for ':' rules out most of them
+    // before the substring search runs.
+    if !is_qualified(key) {
+        return key;
+    }
     key.rsplit_once("::").map_or(key, |(_, n)| n)
+}
+
+/// Whether a written name carries a module (`A::x`).
+pub fn is_qualified(name: &str) -> bool {
+    name.as_bytes().contains(&b':') && name.contains("::")
 }
 
 #[cfg(test)]
