@@ -170,7 +170,7 @@ impl Environment {
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             let outer = std::mem::replace(&mut self.in_actions, true);
             self.eval_depth += 1;
-            self.unbound_context.push(String::new());
+            self.unbound_context.push(crate::env::Running::Actions);
             self.halt_warning = None;
             let outcome = self.eval_actions(&actions, &mut frame);
             self.unbound_context.pop();

@@ -144,6 +144,36 @@ impl ByName<Global> {
     }
 }
 
+/// A procedure running, for the message about an unbound variable in it (CLIPS's
+/// `[PRCCODE5]` names it) and for refusing to remove a deffunction while it runs. Made on
+/// every call, so it holds what the text is made of, not the text.
+#[derive(Clone)]
+pub(crate) enum Running {
+    /// A rule's actions (the message names nothing).
+    Actions,
+    Deffunction(Arc<clipsx_lang::ast::Deffunction>),
+    /// A generic function's method, with the message's text.
+    Method(String),
+}
+
+impl Running {
+    /// Whether this is a call of the deffunction called `bare` (its name without module).
+    pub(crate) fn is_deffunction(&self, bare: &str) -> bool {
+        matches!(self, Running::Deffunction(d) if d.name.name == bare)
+    }
+}
+
+impl std::fmt::Display for Running {
+    /// The end of the `[PRCCODE5]` message: ` in deffunction 'f'`, nothing for actions.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Running::Actions => Ok(()),
+            Running::Deffunction(d) => write!(f, " in deffunction '{}'", d.name.name),
+            Running::Method(text) => f.write_str(text),
+        }
+    }
+}
+
 /// Which traces `(watch ...)` has turned on.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Watch {
@@ -199,7 +229,7 @@ pub struct Environment {
     /// What CLIPS's `[PRCCODE5]` names for an unbound variable in the procedure running
     /// (` in deffunction 'f'`, empty in a rule's actions); at the top level it is
     /// `[EVALUATN1]` instead.
-    pub(crate) unbound_context: Vec<String>,
+    pub(crate) unbound_context: Vec<Running>,
     /// The deffunctions `watch deffunctions` traces (their keys).
     pub(crate) traced_deffunctions: std::collections::HashSet<String>,
     /// The expression being evaluated is a whole command (`eval_command`).

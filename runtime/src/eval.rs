@@ -465,7 +465,12 @@ impl Environment {
         Ok((values, unbound))
     }
 
-    pub fn call_deffunction(&mut self, name: &str, def: &Deffunction, values: Vec<Value>) -> Eval {
+    pub fn call_deffunction(
+        &mut self,
+        name: &str,
+        def: &Arc<Deffunction>,
+        values: Vec<Value>,
+    ) -> Eval {
         let max_depth = self.limits.max_call_depth;
         if self.call_depth >= max_depth {
             return Err(self.error(
@@ -494,14 +499,14 @@ impl Environment {
             }
             frame.set(&rest.text, Value::Multifield(Multifield::new(fields)));
         }
-        let bare = name.rsplit("::").next().unwrap_or(name).to_string();
+        let bare = crate::modules::bare_name(name);
         self.call_depth += 1;
         self.eval_depth += 1;
         if traced {
             self.trace_call(&format!("DFN >> {bare} "), &arguments);
         }
         self.unbound_context
-            .push(format!(" in deffunction '{bare}'"));
+            .push(crate::env::Running::Deffunction(Arc::clone(def)));
         let result = self.eval_actions(&def.body, &mut frame);
         self.unbound_context.pop();
         if traced {
@@ -524,8 +529,9 @@ impl Environment {
     /// another construct calls it).
     pub fn undefine_deffunction(&mut self, name: &str) -> Option<bool> {
         let key = self.visible_deffunction(name)?.into_owned();
-        let running = format!(" in deffunction '{}'", bare_name_of(&key));
-        if self.unbound_context.contains(&running) || self.procedure_referenced(&key) {
+        let bare = bare_name_of(&key);
+        let running = self.unbound_context.iter().any(|r| r.is_deffunction(bare));
+        if running || self.procedure_referenced(&key) {
             return Some(false);
         }
         self.deffunctions.remove(&key);

@@ -644,7 +644,8 @@ impl Environment {
         } else {
             let mut frame = bind_parameters(method, &args);
             let context = format!(" in generic function '{name}' method #{}", method.index);
-            self.unbound_context.push(context);
+            self.unbound_context
+                .push(crate::env::Running::Method(context));
             let result = self.eval_actions(&method.body, &mut frame);
             self.unbound_context.pop();
             result

@@ -91,8 +91,11 @@ impl Environment {
                     .without_newline(),
                 );
             }
-            let running = format!(" in deffunction '{name}'");
-            if self.deffunctions.get(&key).is_some() && self.unbound_context.contains(&running) {
+            let running = self
+                .unbound_context
+                .iter()
+                .any(|r| r.is_deffunction(crate::modules::bare_name(name)));
+            if self.deffunctions.get(&key).is_some() && running {
                 return Some(
                     Diagnostic::error(
                         Some(ErrorId::new("DFFNXPSR", 4)),
