@@ -626,21 +626,30 @@ impl Environment {
                 ))
             }
         };
-        let Some(fact) = self.facts.get(id).cloned() else {
-            let message = format!(
-                "The variable/slot reference ?{name} cannot be resolved because the referenced fact f-{} has been retracted.",
-                id.0
-            );
-            return Err(self.error(ErrorId::new("PRNTUTIL", 12), message));
-        };
-        if self.templates.get(fact.template).slot_index(slot).is_none() {
-            let message = format!(
-                "The variable/slot reference ?{name} is invalid because the referenced fact f-{} does not contain the specified slot.",
-                id.0
-            );
-            return Err(self.error(ErrorId::new("PRNTUTIL", 13), message));
+        // Read in place: this runs for every fact a query visits.
+        let found = self.facts.get(id).map(|fact| {
+            self.templates
+                .get(fact.template)
+                .slot_index(slot)
+                .map(|i| fact.fields[i].clone())
+        });
+        match found {
+            Some(Some(value)) => Ok(value),
+            None => {
+                let message = format!(
+                    "The variable/slot reference ?{name} cannot be resolved because the referenced fact f-{} has been retracted.",
+                    id.0
+                );
+                Err(self.error(ErrorId::new("PRNTUTIL", 12), message))
+            }
+            Some(None) => {
+                let message = format!(
+                    "The variable/slot reference ?{name} is invalid because the referenced fact f-{} does not contain the specified slot.",
+                    id.0
+                );
+                Err(self.error(ErrorId::new("PRNTUTIL", 13), message))
+            }
         }
-        self.slot_value(&fact, slot)
     }
 
     /// A slot of `fact`, or CLIPS's `[TMPLTDEF1]` error when its template has no such slot.
