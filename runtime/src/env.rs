@@ -216,6 +216,8 @@ pub struct Environment {
     /// Variables bound by `bind` at the console's prompt (and under `-f`): they last from
     /// one command to the next, as in CLIPS's console.
     pub(crate) console_frame: crate::Frame,
+    /// The diagnostics reported, when a host records them (`reported.rs`).
+    pub(crate) reported: crate::reported::ReportLog,
 }
 
 /// A map from a type to one value of it: per-environment state of crates built on the
@@ -269,6 +271,7 @@ impl Environment {
             interrupt_noticed_at: None,
             in_actions: false,
             console_frame: Default::default(),
+            reported: Default::default(),
         }
     }
 
@@ -521,6 +524,12 @@ impl Environment {
 
     /// Prints a diagnostic as CLIPS does, naming the file when one is being loaded.
     pub fn report(&mut self, diag: &Diagnostic) {
+        self.report_placed(diag, true);
+    }
+
+    /// [`Environment::report`]; `positioned`: the diagnostic's span is a real place.
+    fn report_placed(&mut self, diag: &Diagnostic, positioned: bool) {
+        self.log_report(diag, positioned);
         let text = match self.loading.last() {
             Some(l) => render_clips(diag, ClipsLocation::Loading(&l.file)),
             None => render_clips(diag, ClipsLocation::Command),
@@ -534,7 +543,8 @@ impl Environment {
     pub fn error(&mut self, id: ErrorId, message: impl Into<String>) -> crate::eval::Unwind {
         let span = self.loading.last().map_or(Span::default(), |l| l.at);
         let diag = Diagnostic::error(Some(id), message, span).without_newline();
-        self.report(&diag);
+        let positioned = !self.loading.is_empty();
+        self.report_placed(&diag, positioned);
         crate::eval::Unwind::Error
     }
 

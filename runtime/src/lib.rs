@@ -23,6 +23,7 @@ pub mod load;
 pub mod modules;
 pub mod random;
 pub mod references;
+pub mod reported;
 pub mod rete;
 pub mod router;
 pub mod settings;

@@ -69,6 +69,8 @@ impl ErrorId {
     pub const CLIPSX_FACT_LIMIT: ErrorId = ErrorId::new("CLIPSX", 30);
     /// A run stopped at the host's `max_firings_per_run`.
     pub const CLIPSX_FIRING_LIMIT: ErrorId = ErrorId::new("CLIPSX", 31);
+    /// A host's function (a Python function called from a rule) raised an error.
+    pub const CLIPSX_HOST_FUNCTION: ErrorId = ErrorId::new("CLIPSX", 40);
 }
 
 impl fmt::Display for ErrorId {
