@@ -12,13 +12,19 @@ pub type Factory = dyn Fn() -> Result<Environment, String> + Send + Sync;
 /// Plays one episode: `(reset)`, `?*GOAL-SELECTOR*` = `selector`, the goal trace off,
 /// `(seed seed)`, `(run)`; the episode ends when the domain ends it or the run stops.
 pub fn play(env: &mut Environment, selector: &str, seed: u32) -> Episode {
+    begin(env, selector, seed);
+    env.run(None);
+    finish_episode(env);
+    episode(env)
+}
+
+/// The start of [`play`], for drivers that run the episode themselves: `(reset)`,
+/// `?*GOAL-SELECTOR*` = `selector`, the goal trace off, `(seed seed)`.
+pub fn begin(env: &mut Environment, selector: &str, seed: u32) {
     env.reset();
     env.set_global("GOAL-SELECTOR", Value::symbol(selector));
     env.set_global("GOAL-TRACE", Value::boolean(false));
     env.rand = clipsx_runtime::random::CRand::new(seed);
-    env.run(None);
-    finish_episode(env);
-    episode(env)
 }
 
 /// Whether the environment holds a goal-reasoning domain that can use `selector`.

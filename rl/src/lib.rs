@@ -19,6 +19,7 @@ pub mod ppo;
 pub mod rng;
 pub mod select;
 pub mod spaces;
+pub mod stepper;
 pub mod train;
 
 pub use builtins::install;
