@@ -185,6 +185,24 @@ class GoalSelectionVecEnv(_SpacesMixin):
         self._native = None
 
 
+class MaskInObservation(gym.ObservationWrapper):
+    """The observation as ``{"observations": obs, "action_mask": mask}`` (float32 0/1 mask),
+    for learners that read the mask from the observation, such as Ray RLlib's
+    action-masking RLModule."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        n = env.action_space.n
+        self.observation_space = spaces.Dict({
+            "observations": env.observation_space,
+            "action_mask": spaces.Box(0.0, 1.0, (n,), np.float32),
+        })
+
+    def observation(self, observation):
+        mask = self.env.unwrapped.action_masks().astype(np.float32)
+        return {"observations": observation, "action_mask": mask}
+
+
 def env_factory(domain=None, seed=None, **options):
     """A picklable zero-argument factory of :class:`GoalSelectionEnv` (for SB3's
     ``SubprocVecEnv``, PufferLib, ...): it builds the engine where it is called."""
@@ -193,15 +211,18 @@ def env_factory(domain=None, seed=None, **options):
 
 def make_env(config):
     """A :class:`GoalSelectionEnv` from a plain dict (Ray RLlib's ``env_config``):
-    ``{"domain": path or [paths], "source": text, "seed": n, "globals": {...}, ...}``.
-    A ``worker_index``/``vector_index`` (RLlib adds them) offsets the seed."""
+    ``{"domain": path or [paths], "source": text, "seed": n, "globals": {...}, ...}``;
+    ``"mask_in_observation": True`` wraps it in :class:`MaskInObservation`. A
+    ``worker_index``/``vector_index`` (RLlib adds them) offsets the seed."""
     offset = 1000 * int(getattr(config, "worker_index", 0) or 0) + int(getattr(config, "vector_index", 0) or 0)
     config = dict(config)
     seed = config.pop("seed", None)
     if seed is not None:
         seed = int(seed) + offset
     domain = config.pop("domain", None)
-    return GoalSelectionEnv(domain, seed, **config)
+    wrap = config.pop("mask_in_observation", False)
+    env = GoalSelectionEnv(domain, seed, **config)
+    return MaskInObservation(env) if wrap else env
 
 
 def register_envs():

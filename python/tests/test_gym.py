@@ -142,3 +142,15 @@ def test_registered_with_gymnasium_and_built_from_plain_data():
     assert (factory().reset()[0] == obs).all()
     made = make_env({"domain": BLOCKSWORLD, "seed": 3, "illegal_action": "raise"})
     assert (made.reset()[0] == obs).all() and made.illegal_action == "raise"
+
+
+def test_the_mask_can_travel_in_the_observation():
+    env = make_env({"domain": BLOCKSWORLD, "mask_in_observation": True})
+    obs, _ = env.reset(seed=4)
+    assert env.observation_space.contains(obs)
+    assert (obs["action_mask"] == env.unwrapped.action_masks()).all()
+    assert obs["action_mask"].sum() == 12
+    a = int(np.flatnonzero(obs["action_mask"])[0])
+    obs, *_ = env.step(a)
+    assert env.observation_space.contains(obs)
+    assert (obs["action_mask"] == env.unwrapped.action_masks()).all()
