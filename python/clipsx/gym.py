@@ -226,8 +226,9 @@ def make_env(config):
 
 
 def register_envs():
-    """Registers ``clipsx/GoalSelection-v0`` with gymnasium (done on import, and by
-    gymnasium through the package's ``gymnasium.envs`` entry point)."""
+    """Registers ``clipsx/GoalSelection-v0`` with gymnasium; importing this module does it,
+    so ``gym.make("clipsx.gym:clipsx/GoalSelection-v0", domain=...)`` works without an
+    import (gymnasium imports the module named before the colon)."""
     if ENV_ID not in gym.registry:
         gym.register(id=ENV_ID, entry_point="clipsx.gym:GoalSelectionEnv")
 

@@ -2,8 +2,9 @@
 over the single gymnasium env, with masked random actions as MaskablePPO's rollouts take
 them (the masks are asked for at every step: env_method("action_masks")).
 
-    python python/examples/bench_vec.py --domain domains/blocksworld.clp --envs 2 4 8 --steps 4000
+    python python/examples/bench_vec.py --domain domains/blocksworld.clp --envs 1 2 4 --steps 400
 
+Each figure is the best of --repeat runs (a shared machine's load only slows runs down).
 Without stable-baselines3 it compares against a Python loop over N single envs.
 """
 
@@ -57,22 +58,27 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--domain", default="domains/blocksworld.clp")
     ap.add_argument("--envs", type=int, nargs="+", default=[1, 2, 4, 8])
-    ap.add_argument("--steps", type=int, default=4000)
+    ap.add_argument("--steps", type=int, default=400)
+    ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
     try:
         from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
     except ImportError:
         DummyVecEnv = SubprocVecEnv = None
     print(f"{'envs':>4} {'clipsx vec':>12} {'SubprocVecEnv':>14} {'DummyVecEnv':>12} {'python loop':>12}  (steps/s)")
+    nan = float("nan")
     for n in args.envs:
-        rng = np.random.default_rng(0)
-        native = bench_native(args.domain, n, args.steps, rng)
-        if SubprocVecEnv is not None:
-            sub = bench_sb3(SubprocVecEnv, args.domain, n, args.steps, rng)
-            dummy = bench_sb3(DummyVecEnv, args.domain, n, args.steps, rng)
-        else:
-            sub = dummy = float("nan")
-        loop = bench_loop(args.domain, n, args.steps, rng)
+        best = {"native": 0.0, "sub": 0.0, "dummy": 0.0, "loop": 0.0}
+        for r in range(args.repeat):
+            # The methods take turns, so a change of the machine's load hits them alike.
+            rng = np.random.default_rng(r)
+            best["native"] = max(best["native"], bench_native(args.domain, n, args.steps, rng))
+            if SubprocVecEnv is not None:
+                best["sub"] = max(best["sub"], bench_sb3(SubprocVecEnv, args.domain, n, args.steps, rng))
+                best["dummy"] = max(best["dummy"], bench_sb3(DummyVecEnv, args.domain, n, args.steps, rng))
+            best["loop"] = max(best["loop"], bench_loop(args.domain, n, args.steps, rng))
+        native, loop = best["native"], best["loop"]
+        sub, dummy = (best["sub"], best["dummy"]) if SubprocVecEnv is not None else (nan, nan)
         print(f"{n:>4} {native:>12.0f} {sub:>14.0f} {dummy:>12.0f} {loop:>12.0f}", flush=True)
 
 

@@ -137,6 +137,8 @@ def test_the_domain_can_be_given_as_text_and_bad_domains_are_refused():
 def test_registered_with_gymnasium_and_built_from_plain_data():
     env = gym.make(ENV_ID, domain=BLOCKSWORLD)
     obs, _ = env.reset(seed=3)
+    env2 = gym.make("clipsx.gym:" + ENV_ID, domain=BLOCKSWORLD)
+    assert (env2.reset(seed=3)[0] == obs).all()
     assert env.unwrapped.schema_hash == GoalSelectionEnv(BLOCKSWORLD).schema_hash
     factory = pickle.loads(pickle.dumps(env_factory(BLOCKSWORLD, seed=3)))
     assert (factory().reset()[0] == obs).all()

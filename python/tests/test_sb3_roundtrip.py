@@ -45,14 +45,16 @@ def clipsx_run_actions(binary, policy, seed):
 
 
 def model_actions(model, env, seed):
-    obs, _ = env.reset(seed=seed)
+    """The seed the episode was played with (an episode that ends before its first decision
+    is replayed with the next seed) and the model's deterministic actions in it."""
+    obs, info = env.reset(seed=seed)
     actions, done = [], False
     while not done:
         a, _ = model.predict(obs, action_masks=env.action_masks(), deterministic=True)
         actions.append(env.actions[int(a)])
         obs, _, term, trunc, _ = env.step(int(a))
         done = term or trunc
-    return actions
+    return info["seed"], actions
 
 
 def test_maskable_ppo_model_exported_runs_in_clipsx_with_the_same_actions(tmp_path):
@@ -67,8 +69,8 @@ def test_maskable_ppo_model_exported_runs_in_clipsx_with_the_same_actions(tmp_pa
     env = GoalSelectionEnv(BLOCKSWORLD)
     compared = 0
     for seed in range(12):
-        expected = model_actions(model, env, seed)
-        assert clipsx_run_actions(binary, base, seed) == expected, f"seed {seed}"
+        played, expected = model_actions(model, env, seed)
+        assert clipsx_run_actions(binary, base, played) == expected, f"seed {seed} (played {played})"
         compared += len(expected)
     assert compared >= 12
     # Back into MaskablePPO: the same deterministic choices and values.

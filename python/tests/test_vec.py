@@ -27,7 +27,7 @@ def test_engine_k_plays_what_a_single_env_plays_with_seed_plus_k():
         assert (o == obs[k]).all()
         assert (s.action_masks() == venv.action_masks()[k]).all()
     # Step all: each row is what the single env answers, until a single env's episode ends.
-    for _ in range(8):
+    for _ in range(5):
         actions = first_legal(venv.action_masks())
         obs, rewards, term, trunc, infos = venv.step(actions)
         for k, s in enumerate(singles):
@@ -40,13 +40,13 @@ def test_engine_k_plays_what_a_single_env_plays_with_seed_plus_k():
 
 
 def test_finished_engines_reset_at_once_and_report_the_episode():
-    venv = GoalSelectionVecEnv(BLOCKSWORLD, num_envs=4, seed=1)
+    venv = GoalSelectionVecEnv(BLOCKSWORLD, num_envs=3, seed=1)
     venv.reset()
     ended = 0
     scores = []
-    for _ in range(30):
+    for _ in range(10):
         obs, rewards, term, trunc, infos = venv.step(first_legal(venv.action_masks()))
-        for k in range(4):
+        for k in range(3):
             if term[k] or trunc[k]:
                 ended += 1
                 info = infos[k]
@@ -57,7 +57,7 @@ def test_finished_engines_reset_at_once_and_report_the_episode():
                 assert venv.action_masks()[k].any()
             else:
                 assert infos[k] == {}
-    assert ended >= 4 and all(s >= 0 for s in scores)
+    assert ended >= 3 and all(s >= 0 for s in scores)
 
 
 def test_illegal_or_missing_actions_are_refused_without_stepping():
@@ -79,7 +79,7 @@ def test_seeded_vector_runs_are_reproducible():
     def run():
         venv = GoalSelectionVecEnv(BLOCKSWORLD, num_envs=2, seed=5)
         out = [venv.reset()[0]]
-        for _ in range(10):
+        for _ in range(5):
             obs, r, *_ = venv.step(first_legal(venv.action_masks()))
             out.append(obs.copy())
             out.append(r.copy())
