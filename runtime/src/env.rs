@@ -279,6 +279,8 @@ pub struct Environment {
     pub(crate) halt_warning: Option<bool>,
     /// See [`Environment::argument_unbound`].
     pub(crate) argument_unbound: bool,
+    /// The diagnostics reported, when a host records them (`reported.rs`).
+    pub(crate) reported: crate::reported::ReportLog,
 }
 
 /// A map from a type to one value of it: per-environment state of crates built on the
@@ -336,6 +338,7 @@ impl Environment {
             error_value: None,
             halt_warning: None,
             argument_unbound: false,
+            reported: Default::default(),
         }
     }
 
@@ -590,6 +593,12 @@ impl Environment {
 
     /// Prints a diagnostic as CLIPS does, naming the file when one is being loaded.
     pub fn report(&mut self, diag: &Diagnostic) {
+        self.report_placed(diag, true);
+    }
+
+    /// [`Environment::report`]; `positioned`: the diagnostic's span is a real place.
+    fn report_placed(&mut self, diag: &Diagnostic, positioned: bool) {
+        self.log_report(diag, positioned);
         let text = match self.loading.last() {
             Some(l) => render_clips(diag, ClipsLocation::Loading(&l.file)),
             None => render_clips(diag, ClipsLocation::Command),
@@ -603,7 +612,8 @@ impl Environment {
     pub fn error(&mut self, id: ErrorId, message: impl Into<String>) -> crate::eval::Unwind {
         let span = self.loading.last().map_or(Span::default(), |l| l.at);
         let diag = Diagnostic::error(Some(id), message, span).without_newline();
-        self.report(&diag);
+        let positioned = !self.loading.is_empty();
+        self.report_placed(&diag, positioned);
         crate::eval::Unwind::Error
     }
 

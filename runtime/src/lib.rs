@@ -24,6 +24,7 @@ pub mod modules;
 mod query;
 pub mod random;
 pub mod references;
+pub mod reported;
 pub mod rete;
 pub mod router;
 pub mod settings;
