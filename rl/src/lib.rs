@@ -14,6 +14,7 @@ pub mod eval;
 pub mod facts;
 pub mod nn;
 pub mod observe;
+pub mod plot;
 pub mod policy;
 pub mod ppo;
 pub mod rng;

@@ -48,9 +48,14 @@ impl Observer {
                 .numeric
                 .iter()
                 .map(|n| match &n.source {
-                    NumericSource::Slot { template, slot } => {
-                        TemplateView::new(env, template, &[slot.as_str()])
-                    }
+                    NumericSource::Slot {
+                        template,
+                        slot,
+                        key,
+                    } => match key {
+                        None => TemplateView::new(env, template, &[slot.as_str()]),
+                        Some((k, _)) => TemplateView::new(env, template, &[slot.as_str(), k]),
+                    },
                     NumericSource::Global(_) => None,
                 })
                 .collect(),
@@ -76,9 +81,16 @@ impl Observer {
         for (k, n) in spaces.numeric.iter().enumerate() {
             let value = match &n.source {
                 NumericSource::Global(g) => env.global(g).and_then(number),
-                NumericSource::Slot { .. } => self.numeric[k]
+                NumericSource::Slot { key, .. } => self.numeric[k]
                     .as_ref()
-                    .and_then(|v| v.facts(env).next().map(|f| v.get(f, 0)))
+                    .and_then(|v| {
+                        let mut facts = v.facts(env);
+                        match key {
+                            None => facts.next(),
+                            Some((_, want)) => facts.find(|f| same_text(v.get(f, 1), want)),
+                        }
+                        .map(|f| v.get(f, 0))
+                    })
                     .and_then(number),
             };
             let x = value.map_or(0.0, |x| ((x - n.min) / (n.max - n.min)).clamp(0.0, 1.0));
@@ -106,14 +118,23 @@ impl Observer {
         for f in v.facts(env) {
             if v.get(f, G_MODE).lexeme() != Some("FORMULATED")
                 || v.get(f, G_EXEC).lexeme() != Some("TRUE")
-                || v.get(f, G_PARENT).lexeme() != Some("nil")
             {
                 continue;
             }
             let id = v.get(f, G_ID);
-            if let Some(c) = candidates {
-                if !c.iter().any(|x| x.same(id)) {
-                    continue;
+            // The candidates the caller gives (the library's: root goals and sub-goals of
+            // dispatched central trees) decide which goals may be chosen; without them,
+            // the executable root goals.
+            match candidates {
+                Some(c) => {
+                    if !c.iter().any(|x| x.same(id)) {
+                        continue;
+                    }
+                }
+                None => {
+                    if v.get(f, G_PARENT).lexeme() != Some("nil") {
+                        continue;
+                    }
                 }
             }
             let Some(class) = spaces.class(v.get(f, G_CLASS).lexeme().unwrap_or("")) else {
@@ -147,6 +168,14 @@ impl Observer {
                 }
             }
         }
+    }
+}
+
+/// Whether `v` prints as `want` (a symbol or string compared without allocating).
+fn same_text(v: &Value, want: &str) -> bool {
+    match v.lexeme() {
+        Some(s) => s == want,
+        None => v.display().to_string() == want,
     }
 }
 

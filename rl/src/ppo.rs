@@ -20,6 +20,9 @@ pub struct Hyper {
     pub ent_coef: f32,
     pub vf_coef: f32,
     pub max_grad_norm: f32,
+    /// The trainer multiplies every reward by this before it enters the rollout (scores
+    /// are reported unscaled); 1 is SB3's behaviour without a reward wrapper.
+    pub reward_scale: f32,
 }
 
 impl Default for Hyper {
@@ -36,6 +39,7 @@ impl Default for Hyper {
             ent_coef: 0.0,
             vf_coef: 0.5,
             max_grad_norm: 0.5,
+            reward_scale: 1.0,
         }
     }
 }
@@ -50,6 +54,7 @@ impl Hyper {
             "gae_lambda": f(self.gae_lambda), "clip_range": f(self.clip_range),
             "normalize_advantage": self.normalize_advantage, "ent_coef": f(self.ent_coef),
             "vf_coef": f(self.vf_coef), "max_grad_norm": f(self.max_grad_norm),
+            "reward_scale": f(self.reward_scale),
         })
     }
 }

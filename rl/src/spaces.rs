@@ -16,7 +16,13 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 /// Where a numeric feature reads its value.
 #[derive(Clone, Debug, PartialEq)]
 pub enum NumericSource {
-    Slot { template: String, slot: String },
+    /// Slot `slot` of the first fact of `template` (with `key`: the first whose slot
+    /// `key.0` holds the value printed as `key.1`).
+    Slot {
+        template: String,
+        slot: String,
+        key: Option<(String, String)>,
+    },
     Global(String),
 }
 
@@ -268,7 +274,9 @@ pub fn compute(env: &Environment) -> Result<Spaces, String> {
     if let Some(v) = TemplateView::new(
         env,
         "rl-numeric-feature",
-        &["name", "template", "slot", "global", "min", "max"],
+        &[
+            "name", "template", "slot", "global", "min", "max", "key-slot", "key",
+        ],
     ) {
         for f in v.facts(env) {
             let name = text(v.get(f, 0));
@@ -277,6 +285,8 @@ pub fn compute(env: &Environment) -> Result<Spaces, String> {
             let global = text(v.get(f, 3));
             let min = number(v.get(f, 4)).unwrap_or(0.0);
             let max = number(v.get(f, 5)).unwrap_or(1.0);
+            let key_slot = text(v.get(f, 6));
+            let key = text(v.get(f, 7));
             if !(max > min) || !min.is_finite() || !max.is_finite() {
                 return Err(format!(
                     "numeric feature {name}: max ({max}) must be greater than min ({min})"
@@ -301,9 +311,23 @@ pub fn compute(env: &Environment) -> Result<Spaces, String> {
                             "numeric feature {name}: template {template} has no slot {slot}"
                         ))
                     }
+                    Some(t)
+                        if key_slot != "nil"
+                            && !key_slot.is_empty()
+                            && env.templates().get(t).slot_index(&key_slot).is_none() =>
+                    {
+                        return Err(format!(
+                            "numeric feature {name}: template {template} has no slot {key_slot} (its key-slot)"
+                        ))
+                    }
                     Some(_) => {}
                 }
-                NumericSource::Slot { template, slot }
+                let key = (key_slot != "nil" && !key_slot.is_empty()).then(|| (key_slot, key));
+                NumericSource::Slot {
+                    template,
+                    slot,
+                    key,
+                }
             } else {
                 return Err(format!(
                     "numeric feature {name}: give either a global or a template and a slot"

@@ -92,6 +92,7 @@ struct Collector {
     scratch: [Vec<f32>; 2],
     k: usize,
     gamma: f32,
+    reward_scale: f32,
 }
 
 impl Selector for Collector {
@@ -147,7 +148,7 @@ impl Selector for Collector {
         self.score += r;
         if self.in_episode {
             if let Some(last) = self.buf.rewards.last_mut() {
-                *last += r as f32;
+                *last += r as f32 * self.reward_scale;
             }
         }
     }
@@ -166,6 +167,9 @@ impl Selector for Collector {
         self.score = 0.0;
     }
 }
+
+/// Every training game's seed has this bit set.
+pub const TRAINING_SEEDS: u32 = 1 << 31;
 
 /// How many episodes in a row may pass without a single decision before training gives up
 /// (a domain whose goals never reach `(rl-select-goal)`).
@@ -210,12 +214,15 @@ fn worker(
         scratch: Default::default(),
         k,
         gamma: config.hyper.gamma,
+        reward_scale: config.hyper.reward_scale,
     };
     set_selector(&mut env, Box::new(collector));
     let mut seeds = Rng::new(config.seed.wrapping_mul(31).wrapping_add(1000 + k as u64));
     let mut idle = 0;
     while !stop.load(Ordering::Relaxed) {
-        let ep = play(&mut env, "rl", seeds.next_u64() as u32);
+        // Training games are seeded at or above 2^31: evaluation's seeds (S + i) and the
+        // domains' benchmark sets lie below, so training never plays them.
+        let ep = play(&mut env, "rl", seeds.next_u64() as u32 | TRAINING_SEEDS);
         // A failure to build the spaces or a policy mismatch is an error of every episode.
         let error = with_state(&mut env, |s, e| s.spaces(e).err());
         if let Some(e) = error {
@@ -292,6 +299,7 @@ pub fn train(
     let mut p = Progress::default();
     let mut recent: VecDeque<f64> = VecDeque::new();
     let mut updates = 0u64;
+    let mut curve: Vec<(f64, f64)> = Vec::new();
     let result = loop {
         let mut rollouts = Vec::with_capacity(config.envs);
         let mut failed = None;
@@ -351,6 +359,7 @@ pub fn train(
             p.losses.approx_kl,
             p.losses.clip_fraction
         );
+        curve.push((p.steps as f64, p.mean_score));
         progress(&p);
         let done = p.steps >= config.total_steps;
         policy.training = training_record(config, &p);
@@ -358,6 +367,9 @@ pub fn train(
             if let Err(e) = policy
                 .save(&config.out)
                 .and_then(|_| write_atomic(&csv_path, csv.as_bytes()))
+                .and_then(|_| {
+                    crate::plot::learning_curve(&curve, None, &with_ext(&config.out, "png"))
+                })
             {
                 break Err(e);
             }
@@ -420,6 +432,7 @@ mod tests {
             scratch: Default::default(),
             k: 0,
             gamma: 0.9,
+            reward_scale: 1.0,
         };
         (c, rx, wtx)
     }

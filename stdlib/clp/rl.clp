@@ -15,8 +15,10 @@
 ;;; schema hash (FNV-1a 64 of the feature and action names) ties a policy to them:
 ;;; clipsx spaces DOMAIN.clp prints it all.
 ;;;
-;;; (rl-select-goal) asks the active selector (a policy, random, the trainer) for one of
-;;; the executable FORMULATED root goals whose action is in the space; (rl-reward N) adds
+;;; (rl-select-goal [candidates]) asks the active selector (a policy, random, the trainer)
+;;; for one of the executable FORMULATED goals whose action is in the space, among the
+;;; candidates (goal-select-rl gives the library's: root goals and the sub-goals of
+;;; dispatched central trees; without: the root goals); (rl-reward N) adds
 ;;; to the current step's reward and the episode's score; (rl-episode-end) ends the
 ;;; episode (and halts the run); (rl-episode-end truncated): a limit cut it short.
 ;;; Part of the clipsx goal-reasoning library: load with (require goal-reasoning).
@@ -28,11 +30,14 @@
 
 (deftemplate rl-numeric-feature
   "A feature in [0, 1]: (value - min) / (max - min), clamped, of slot ?slot of the first
-   fact of ?template, or of global ?global (its name without the stars); 0 when absent or
+   fact of ?template (with key-slot: the first whose slot key-slot holds key, e.g. one
+   order's deadline), or of global ?global (its name without the stars); 0 when absent or
    not a number."
   (slot name (type SYMBOL))
   (slot template (type SYMBOL) (default nil))
   (slot slot (type SYMBOL) (default nil))
+  (slot key-slot (type SYMBOL) (default nil))
+  (slot key (default nil))
   (slot global (type SYMBOL) (default nil))
   (slot min (type NUMBER) (default 0))
   (slot max (type NUMBER) (default 1)))

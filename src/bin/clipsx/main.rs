@@ -88,6 +88,10 @@ enum Command {
         /// Entropy coefficient.
         #[arg(long, value_name = "C", default_value_t = 0.0)]
         ent_coef: f32,
+        /// Multiply every reward by this in training (scores stay unscaled), e.g. 0.01 for
+        /// a domain that awards points in the hundreds.
+        #[arg(long, value_name = "F", default_value_t = 1.0)]
+        reward_scale: f32,
         /// Write a checkpoint every N updates (0: only at the end).
         #[arg(long, value_name = "N", default_value_t = 10)]
         checkpoint_every: u64,
@@ -156,6 +160,7 @@ fn main() -> ExitCode {
             epochs,
             learning_rate,
             ent_coef,
+            reward_scale,
             checkpoint_every,
         }) => {
             let mut config = clipsx_rl::train::TrainConfig {
@@ -172,6 +177,7 @@ fn main() -> ExitCode {
             config.hyper.n_epochs = epochs;
             config.hyper.learning_rate = learning_rate;
             config.hyper.ent_coef = ent_coef;
+            config.hyper.reward_scale = reward_scale;
             rl::train(&files, config)
         }
         Some(Command::Eval {

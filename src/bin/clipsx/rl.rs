@@ -102,7 +102,7 @@ pub fn train(files: &[String], config: clipsx_rl::train::TrainConfig) -> ExitCod
                 p.steps, p.episodes, p.seconds, p.steps_per_sec, p.mean_score
             );
             let base = config.out.display();
-            println!("wrote {base}.safetensors, {base}.json, {base}.csv");
+            println!("wrote {base}.safetensors, {base}.json, {base}.csv, {base}.png");
             ExitCode::SUCCESS
         }
         Err(e) => {
