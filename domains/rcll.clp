@@ -48,7 +48,7 @@
   (bind ?dir (rcll-find-dir))
   (bind ?loaded (get-deffunction-list *))
   (if (not (or (member$ rcll-report ?loaded) (member$ MAIN::rcll-report ?loaded))) then
-    (foreach ?part (create$ "game.clp" "stations.clp" "robots.clp" "agent.clp" "execution.clp")
+    (foreach ?part (create$ "game.clp" "stations.clp" "robots.clp" "agent.clp" "execution.clp" "rl.clp")
       (load* (str-cat ?dir ?part))))
   ?dir)
 

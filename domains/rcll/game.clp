@@ -372,6 +372,7 @@
 
 (deffunction rcll-award (?t ?points ?reason ?order)
   (if (<> ?points 0) then
+    (rl-reward ?points)                 ; the RL reward: the points as the game awards them
     (bind ?*RCLL-POINTS-SEQ* (+ ?*RCLL-POINTS-SEQ* 1))
     (assert (rcll-points (id ?*RCLL-POINTS-SEQ*) (time ?t) (points ?points) (reason ?reason)
                          (order ?order))))
@@ -462,4 +463,5 @@
   =>
   (modify ?g (state POST-GAME))
   (rcll-report)
+  (rl-episode-end)                      ; the end of an RL episode; halts the run
   (halt))
