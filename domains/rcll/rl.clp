@@ -124,11 +124,15 @@
   (rl-action-class (class MOUNT-CAP) (param-names order))
   (rl-action-class (class DELIVER) (param-names order)))
 
-;;; The observed world: domain-facts that hold while the game's facts say so.
+;;; The observed world: domain-facts that hold while the game's facts say so. Only with
+;;; --selector rl: in CLIPS every activation draws a number from the random stream, so
+;;; rules that activated under every selector would change the seeded games (and the
+;;; central and random agents' benchmark results); gated, they leave those untouched.
 
 (defrule rcll-rl-order-static
   (declare (salience 10000))
   (logical (rcll-order (id ?o) (complexity ?c) (cap ?cap) (competitive ?comp)))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name order-complexity) (param-values ?o ?c)))
   (assert (domain-fact (name order-cap) (param-values ?o ?cap)))
@@ -137,30 +141,35 @@
 (defrule rcll-rl-order-open
   (declare (salience 10000))
   (logical (rcll-order-open ?o))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name order-open) (param-values ?o))))
 
 (defrule rcll-rl-order-started
   (declare (salience 10000))
   (logical (rcll-order (id ?o) (started TRUE) (delivered 0)))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name order-started) (param-values ?o))))
 
 (defrule rcll-rl-order-deliverable
   (declare (salience 10000))
   (logical (rcll-window-open ?o))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name order-deliverable) (param-values ?o))))
 
 (defrule rcll-rl-order-delivered
   (declare (salience 10000))
   (logical (rcll-order (id ?o) (delivered ?n&:(> ?n 0))))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name order-delivered) (param-values ?o))))
 
 (defrule rcll-rl-mps
   (declare (salience 10000))
   (logical (rcll-machine (name ?m) (state ?s) (down ?down) (wp ?wp) (cap ?cap)))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name mps-state) (param-values ?m ?s)))
   (if ?down then (assert (domain-fact (name mps-down) (param-values ?m))))
@@ -170,12 +179,14 @@
 (defrule rcll-rl-ring-costs
   (declare (salience 10000))
   (logical (rcll-ring-cost (color ?c) (cost ?n&:(> ?n 0))))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name ring-costs) (param-values ?c))))
 
 (defrule rcll-rl-robot
   (declare (salience 10000))
   (logical (rcll-robot (name ?r) (entered TRUE) (state ?s)))
+  (test (eq ?*GOAL-SELECTOR* rl))
   =>
   (assert (domain-fact (name robot-entered) (param-values ?r)))
   (if (neq ?s BUSY) then (assert (domain-fact (name robot-free) (param-values ?r)))))
@@ -190,3 +201,58 @@
   (not (goal (mode SELECTED|EXPANDED|COMMITTED)))
   =>
   (modify ?g (mode SELECTED)))
+
+;;; Reward shaping (training sees it; the episode's total is the game's points): a
+;;; production step's points (ring, pre-cap, cap) are paid when the step's goal completes,
+;;; as the referee box does with workpiece tracking, instead of all at delivery; the
+;;; delivery takes them back (the game awards them then), and so does the game's end for a
+;;; product never delivered. So the score of an episode is the points, and the learner
+;;; hears about a step when it is taken.
+
+(deftemplate rcll-rl-credit
+  "Points paid early for goal ?goal of ?order, to be taken back at its delivery."
+  (slot goal (type SYMBOL))
+  (slot order (type SYMBOL))
+  (slot points (type INTEGER)))
+
+(deffunction rcll-rl-step-points (?class ?o ?k)
+  (bind ?p 0)
+  (do-for-fact ((?f rcll-order)) (eq ?f:id ?o)
+    (if (eq ?class MOUNT-CAP)
+     then (bind ?p 10)
+     else (bind ?p (rcll-ring-points (rcll-ring-cost-of (nth$ ?k ?f:rings))))
+          (if (and (= ?k (length$ ?f:rings)) (<> ?*RCLL-SCORING* 2023)) then
+            (bind ?p (+ ?p (rcll-precap-points ?f:complexity))))))
+  ?p)
+
+(defrule rcll-rl-credit-step
+  (declare (salience 10000))
+  (goal (id ?id) (class ?class&MOUNT-RING|MOUNT-CAP) (mode FINISHED) (outcome COMPLETED)
+        (params $?params))
+  (test (eq ?*GOAL-SELECTOR* rl))
+  (not (rcll-rl-credited ?id))
+  =>
+  (assert (rcll-rl-credited ?id))
+  (bind ?o (goal-param ?params order))
+  (bind ?p (rcll-rl-step-points ?class ?o (if (eq ?class MOUNT-RING) then (goal-param ?params ring-nr) else 0)))
+  (rl-reward ?p)
+  (assert (rcll-rl-credit (goal ?id) (order ?o) (points ?p))))
+
+(defrule rcll-rl-credit-delivered
+  (declare (salience 10000))
+  (rcll-delivered (order ?o))
+  ?c <- (rcll-rl-credit (order ?o) (points ?p))
+  (test (eq ?*GOAL-SELECTOR* rl))
+  =>
+  (retract ?c)
+  (rl-reward (- 0 ?p)))
+
+(defrule rcll-rl-credit-game-over
+  (declare (salience (+ ?*RCLL-SAL-GAME* 1)))
+  (rcll-game (state PRODUCTION))
+  (clock (now ?now&:(>= ?now ?*RCLL-GAME-TIME*)))
+  ?c <- (rcll-rl-credit (points ?p))
+  (test (eq ?*GOAL-SELECTOR* rl))
+  =>
+  (retract ?c)
+  (rl-reward (- 0 ?p)))
