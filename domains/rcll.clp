@@ -53,3 +53,18 @@
   ?dir)
 
 (defglobal ?*RCLL-DIR* = (rcll-load-parts))
+
+(deffunction rcll-benchmark-seeds ()
+  "The seeds of the 25 benchmark games (rcll/benchmark-seeds.txt): clipsx eval plays them
+   when no --seed is given. Training never does (its seeds have bit 31 set)."
+  (bind ?seeds (create$))
+  (if (open (str-cat ?*RCLL-DIR* "benchmark-seeds.txt") rcll-seeds "r") then
+    (bind ?line (readline rcll-seeds))
+    (while (neq ?line EOF)
+      (if (and (> (str-length ?line) 0) (neq (sub-string 1 1 ?line) "#")) then
+        (bind ?seeds (create$ ?seeds (string-to-field ?line))))
+      (bind ?line (readline rcll-seeds)))
+    (close rcll-seeds))
+  ?seeds)
+
+(defglobal ?*BENCHMARK-SEEDS* = (rcll-benchmark-seeds))

@@ -4,8 +4,9 @@ per selector, N, mean, median, stdev, min and max of the points, deliveries and 
 deliveries, read from each game's final line
     [rcll] game over: points N deliveries D late L
 
-    python3 domains/rcll/eval.py [--selectors central,random] [--clipsx PATH]
-                                 [--seeds FILE] [--markdown] [-- EXTRA-FILES...]
+    python3 domains/rcll/eval.py [--selectors central,random,rl] [--policy policies/rcll]
+                                 [--clipsx PATH] [--seeds FILE] [--markdown]
+                                 [-- EXTRA-FILES...]
 
 Run from the repository root; EXTRA-FILES are loaded after domains/rcll.clp (options such
 as domains/rcll/one-robot.clp)."""
@@ -14,8 +15,10 @@ import argparse, os, re, statistics, subprocess, sys, time
 HERE = os.path.dirname(os.path.abspath(__file__))
 LINE = re.compile(r"^\[rcll\] game over: points (-?\d+) deliveries (\d+) late (\d+)$", re.M)
 
-def play(clipsx, selector, seed, extra):
+def play(clipsx, selector, seed, extra, policy):
     cmd = [clipsx, "run", "domains/rcll.clp", *extra, "--selector", selector, "--seed", str(seed)]
+    if selector == "rl":
+        cmd += ["--policy", policy]
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
     m = LINE.findall(out)
     if not m:
@@ -30,6 +33,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--selectors", default="central,random")
     ap.add_argument("--clipsx", default=os.environ.get("CLIPSX", "target/release/clipsx"))
+    ap.add_argument("--policy", default="policies/rcll")
     ap.add_argument("--seeds", default=os.path.join(HERE, "benchmark-seeds.txt"))
     ap.add_argument("--markdown", action="store_true")
     ap.add_argument("extra", nargs="*")
@@ -38,7 +42,7 @@ def main():
     rows = []
     for sel in args.selectors.split(","):
         t0 = time.time()
-        games = [play(args.clipsx, sel, s, args.extra) for s in seeds]
+        games = [play(args.clipsx, sel, s, args.extra, args.policy) for s in seeds]
         wall = (time.time() - t0) / len(seeds)
         for i, metric in enumerate(("points", "deliveries", "late")):
             rows.append((sel, metric) + stats([g[i] for g in games]))

@@ -71,6 +71,42 @@ pub fn evaluate(
     games: usize,
     seed: u32,
 ) -> Result<Vec<SelectorResult>, String> {
+    let seeds: Vec<u32> = (0..games).map(|g| seed.wrapping_add(g as u32)).collect();
+    evaluate_seeds(factory, selectors, policy, &seeds)
+}
+
+/// The seeds of the domain's benchmark set: its global `?*BENCHMARK-SEEDS*` (integers),
+/// if it defines one.
+pub fn benchmark_seeds(factory: &Factory) -> Result<Option<Vec<u32>>, String> {
+    let env = factory()?;
+    let Some(v) = env.global("BENCHMARK-SEEDS") else {
+        return Ok(None);
+    };
+    let mut seeds = Vec::new();
+    for x in crate::facts::fields(&v) {
+        match x {
+            clipsx_runtime::Value::Integer(i) if *i >= 0 && *i <= u32::MAX as i64 => {
+                seeds.push(*i as u32)
+            }
+            other => {
+                return Err(format!(
+                    "?*BENCHMARK-SEEDS* holds {}, not a seed (a non-negative integer)",
+                    other.display()
+                ))
+            }
+        }
+    }
+    Ok(Some(seeds))
+}
+
+/// Plays one episode per seed with each selector. `rl` needs `policy`.
+pub fn evaluate_seeds(
+    factory: &Factory,
+    selectors: &[String],
+    policy: Option<Arc<Policy>>,
+    seeds: &[u32],
+) -> Result<Vec<SelectorResult>, String> {
+    let games = seeds.len();
     let mut out = Vec::new();
     for name in selectors {
         let mut env = factory()?;
@@ -87,8 +123,8 @@ pub fn evaluate(
         }
         let mut scores = Vec::with_capacity(games);
         let mut decisions = Vec::with_capacity(games);
-        for g in 0..games {
-            let ep = play(&mut env, name, seed.wrapping_add(g as u32));
+        for &seed in seeds {
+            let ep = play(&mut env, name, seed);
             scores.push(ep.score);
             decisions.push(ep.decisions as f64);
         }

@@ -106,11 +106,13 @@ enum Command {
         /// The policy the rl selector follows.
         #[arg(long, value_name = "FILE")]
         policy: Option<String>,
-        #[arg(long, value_name = "N", default_value_t = 100)]
-        games: usize,
-        /// The first game's seed (game i plays seed S + i).
-        #[arg(long, value_name = "S", default_value_t = 1)]
-        seed: u32,
+        /// Games per selector [default: 100, or the domain's benchmark set].
+        #[arg(long, value_name = "N")]
+        games: Option<usize>,
+        /// The first game's seed (game i plays seed S + i) [default: the domain's benchmark
+        /// set, ?*BENCHMARK-SEEDS*, if it has one; else 1].
+        #[arg(long, value_name = "S")]
+        seed: Option<u32>,
         /// Print a JSON object keyed by selector instead of the table.
         #[arg(long)]
         json: bool,

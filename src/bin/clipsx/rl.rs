@@ -117,8 +117,8 @@ pub fn eval(
     files: &[String],
     selectors: &str,
     policy: Option<&str>,
-    games: usize,
-    seed: u32,
+    games: Option<usize>,
+    seed: Option<u32>,
     json: bool,
 ) -> ExitCode {
     let selectors: Vec<String> = selectors
@@ -137,7 +137,29 @@ pub fn eval(
         None => None,
     };
     let factory = factory(files);
-    match clipsx_rl::eval::evaluate(&*factory, &selectors, policy, games, seed) {
+    // Without --seed: the domain's benchmark set if it has one (the first --games of it),
+    // else seeds 1, 2, ...
+    let benchmark = if seed.is_none() {
+        match clipsx_rl::eval::benchmark_seeds(&*factory) {
+            Ok(b) => b,
+            Err(e) => {
+                eprintln!("clipsx: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    } else {
+        None
+    };
+    let seeds: Vec<u32> = match benchmark {
+        Some(b) => b.into_iter().take(games.unwrap_or(usize::MAX)).collect(),
+        None => {
+            let first = seed.unwrap_or(1);
+            (0..games.unwrap_or(100))
+                .map(|g| first.wrapping_add(g as u32))
+                .collect()
+        }
+    };
+    match clipsx_rl::eval::evaluate_seeds(&*factory, &selectors, policy, &seeds) {
         Ok(results) => {
             if json {
                 println!(
