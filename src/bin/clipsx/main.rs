@@ -6,6 +6,12 @@ mod console;
 mod repl;
 mod rl;
 
+/// The engine allocates and frees many small values (tokens, argument vectors, facts'
+/// fields); glibc's malloc/free were about a quarter of the instructions of an RCLL game
+/// (callgrind). mimalloc's thread-local free lists cost a fraction of that.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::{Parser as ClapParser, Subcommand};
 use std::process::ExitCode;
 
