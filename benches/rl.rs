@@ -2,9 +2,10 @@
 //!
 //! * `(rl-select-goal)` latency on Blocksworld at its first decision: the observation
 //!   (36 features), the mask (80 actions) and the policy's forward pass, through the Rust
-//!   API and through the CLIPS call;
+//!   API and through the CLIPS call; the same on RCLL at its 21st decision (204 features,
+//!   46 actions);
 //! * training throughput (decisions per second) of `clipsx train` with 2 engines, on
-//!   Blocksworld and on the one-decision bandit domain (`tests/rl/bandit.clp`), and the
+//!   Blocksworld, on RCLL and on the one-decision bandit domain (`tests/rl/bandit.clp`), and the
 //!   PPO update alone (samples per second).
 
 use clipsx::rl::driver::Factory;
@@ -34,20 +35,34 @@ fn factory(file: &str) -> Arc<Factory> {
     })
 }
 
-/// Halts the run at the first decision.
-struct StopHere;
+/// `clipsx train` and `run` use mimalloc (src/bin/clipsx/main.rs); so does this benchmark.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+/// Takes the first legal action `left` times, then halts the run at the next decision.
+struct StopHere {
+    left: usize,
+}
 impl Selector for StopHere {
     fn name(&self) -> &'static str {
         "stop"
     }
-    fn select(&mut self, _: &Decision) -> Result<Choice, String> {
-        Ok(Choice::Stop)
+    fn select(&mut self, d: &Decision) -> Result<Choice, String> {
+        if self.left == 0 {
+            return Ok(Choice::Stop);
+        }
+        self.left -= 1;
+        Ok(d.mask
+            .iter()
+            .position(|m| *m)
+            .map_or(Choice::Decline, Choice::Action))
     }
 }
 
-fn select_latency() {
-    let mut env = factory("domains/blocksworld.clp")().unwrap();
-    set_selector(&mut env, Box::new(StopHere));
+/// `(rl-select-goal)` on `file` at its decision number `at` (0: the first).
+fn select_latency(file: &str, at: usize) {
+    let mut env = factory(file)().unwrap();
+    set_selector(&mut env, Box::new(StopHere { left: at }));
     env.reset();
     env.set_global("GOAL-SELECTOR", clipsx::Value::symbol("rl"));
     env.rand = clipsx::runtime::random::CRand::new(1);
@@ -75,7 +90,7 @@ fn select_latency() {
     let clips = t.elapsed().as_secs_f64() / n as f64 * 1e6;
     let facts = env.facts().len();
     println!(
-        "rl-select-goal on blocksworld ({} features, {} actions, {} legal, {facts} facts):",
+        "rl-select-goal on {file} at decision {at} ({} features, {} actions, {} legal, {facts} facts):",
         spaces.obs_dim(),
         spaces.n_actions(),
         legal
@@ -149,7 +164,8 @@ fn main() {
         .collect();
     let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
     if wanted("select") {
-        select_latency();
+        select_latency("domains/blocksworld.clp", 0);
+        select_latency("domains/rcll.clp", 20);
     }
     if wanted("update") {
         update_throughput();
@@ -159,5 +175,8 @@ fn main() {
     }
     if wanted("train-blocksworld") {
         train_throughput("domains/blocksworld.clp", 1024);
+    }
+    if wanted("train-rcll") {
+        train_throughput("domains/rcll.clp", 4096);
     }
 }
