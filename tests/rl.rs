@@ -2,7 +2,7 @@
 //! round-trip, mismatched policies are refused, evaluation plays the same episodes.
 
 use clipsx::rl::driver::Factory;
-use clipsx::rl::eval::evaluate;
+use clipsx::rl::eval::{benchmark_seeds, evaluate, evaluate_seeds};
 use clipsx::rl::policy::with_ext;
 use clipsx::rl::train::{train, TrainConfig};
 use clipsx::rl::Policy;
@@ -59,6 +59,12 @@ fn training_learns_the_bandit_and_writes_policy_csv_and_metadata() {
     let csv = std::fs::read_to_string(with_ext(&config.out, "csv")).unwrap();
     assert_eq!(csv.lines().count(), 4, "{csv}");
     assert!(csv.starts_with("steps,episodes,mean_score,"));
+    let png = std::fs::read(with_ext(&config.out, "png")).unwrap();
+    assert_eq!(
+        &png[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "the learning curve is a PNG"
+    );
     let loaded = Policy::load(&config.out).unwrap();
     assert_eq!(loaded.actor, policy.actor);
     let meta: serde_json::Value =
@@ -176,4 +182,39 @@ fn evaluation_plays_the_same_seeded_episodes_for_every_selector() {
     assert!(err.contains("needs --policy"), "{err}");
     let err = evaluate(&*f, &["nosuch".into()], None, 1, 1).unwrap_err();
     assert!(err.contains("unknown selector"), "{err}");
+}
+
+#[test]
+fn a_domains_benchmark_set_is_read_from_its_global() {
+    let f = factory(format!(
+        "{}\n(defglobal ?*BENCHMARK-SEEDS* = (create$ 5 6 7))",
+        bandit()
+    ));
+    let seeds = benchmark_seeds(&*f).unwrap().unwrap();
+    assert_eq!(seeds, vec![5, 6, 7]);
+    let a = evaluate_seeds(&*f, &["random".into()], None, &seeds).unwrap();
+    let b = evaluate(&*f, &["random".into()], None, 3, 5).unwrap();
+    assert_eq!(a[0].scores, b[0].scores);
+    let bad = factory(format!(
+        "{}\n(defglobal ?*BENCHMARK-SEEDS* = (create$ 5 x))",
+        bandit()
+    ));
+    let err = benchmark_seeds(&*bad).unwrap_err();
+    assert!(err.contains("not a seed"), "{err}");
+    assert_eq!(benchmark_seeds(&*factory(bandit())).unwrap(), None);
+}
+
+#[test]
+fn a_reward_scale_that_is_not_positive_is_refused() {
+    let mut config = TrainConfig {
+        out: out_dir("scale").join("p"),
+        total_steps: 8,
+        ..Default::default()
+    };
+    config.hyper.reward_scale = 0.0;
+    let err = train(&config, factory(bandit()), &mut |_| {}).unwrap_err();
+    assert!(
+        err.contains("--reward-scale must be a positive number"),
+        "{err}"
+    );
 }

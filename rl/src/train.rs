@@ -262,6 +262,12 @@ pub fn train(
     if config.envs == 0 || hyper.n_steps == 0 || hyper.batch_size == 0 || hyper.n_epochs == 0 {
         return Err("--envs, n_steps, batch_size and n_epochs must be at least 1".into());
     }
+    if !(hyper.reward_scale.is_finite() && hyper.reward_scale > 0.0) {
+        return Err(format!(
+            "--reward-scale must be a positive number, not {}",
+            hyper.reward_scale
+        ));
+    }
     let mut policy = Policy::new(&spaces, &config.pi, &config.vf, config.seed);
     let mut adam = Adam::new(&mut policy, hyper.learning_rate);
     let mut rng = Rng::new(config.seed ^ 0x5eed);
