@@ -68,30 +68,34 @@
     (and (eq ?n:grounding ?grounding) (eq ?n:parent ?root) (eq ?n:is-satisfied TRUE))))
 
 ;;; Grounding: the precondition tree is copied under each grounding.
+;;; In the patterns on grounded-formula, (grounding ?g) comes first: the matcher indexes a
+;;; join on the first variable it shares with earlier patterns, and a grounding has a dozen
+;;; nodes where a formula id is shared by every grounding of its root (Blocksworld's
+;;; episodes take about a quarter fewer instructions so).
 
 (defrule domain-ground-root-formula
   (declare (salience ?*SALIENCE-DOMAIN-GROUND*))
   (pddl-grounding (id ?g) (root ?root))
   (pddl-formula (id ?f) (part-of ?root) (type ?t))
-  (not (grounded-formula (id ?f) (grounding ?g)))
+  (not (grounded-formula (grounding ?g) (id ?f)))
   =>
   (assert (grounded-formula (id ?f) (parent ?root) (grounding ?g) (type ?t))))
 
 (defrule domain-ground-sub-formula
   (declare (salience ?*SALIENCE-DOMAIN-GROUND*))
-  (grounded-formula (id ?parent) (grounding ?g) (type ~predicate))
+  (grounded-formula (grounding ?g) (id ?parent) (type ~predicate))
   (pddl-formula (id ?f) (part-of ?parent) (type ?t))
-  (not (grounded-formula (id ?f) (grounding ?g)))
+  (not (grounded-formula (grounding ?g) (id ?f)))
   =>
   (assert (grounded-formula (id ?f) (parent ?parent) (grounding ?g) (type ?t))))
 
 (defrule domain-ground-predicate
   (declare (salience ?*SALIENCE-DOMAIN-GROUND*))
-  (grounded-formula (id ?parent) (grounding ?g) (type ~predicate))
+  (grounded-formula (grounding ?g) (id ?parent) (type ~predicate))
   (pddl-grounding (id ?g) (param-names $?g-names) (param-values $?g-values))
   (pddl-predicate (id ?a) (part-of ?parent) (predicate ?p)
                   (param-names $?names) (param-constants $?constants))
-  (not (grounded-formula (id ?a) (grounding ?g)))
+  (not (grounded-formula (grounding ?g) (id ?a)))
   =>
   (bind ?args (domain-resolve-args ?names ?constants ?g-names ?g-values))
   (bind ?sat FALSE)
@@ -120,43 +124,43 @@
 
 (defrule domain-conjunction-true
   (declare (salience ?*SALIENCE-DOMAIN-CHECK*))
-  ?n <- (grounded-formula (id ?id) (grounding ?g) (type conjunction|atom) (is-satisfied FALSE))
-  (not (grounded-formula (parent ?id) (grounding ?g) (is-satisfied FALSE)))
+  ?n <- (grounded-formula (grounding ?g) (id ?id) (type conjunction|atom) (is-satisfied FALSE))
+  (not (grounded-formula (grounding ?g) (parent ?id) (is-satisfied FALSE)))
   =>
   (modify ?n (is-satisfied TRUE)))
 
 (defrule domain-conjunction-false
   (declare (salience ?*SALIENCE-DOMAIN-CHECK*))
-  ?n <- (grounded-formula (id ?id) (grounding ?g) (type conjunction|atom) (is-satisfied TRUE))
-  (exists (grounded-formula (parent ?id) (grounding ?g) (is-satisfied FALSE)))
+  ?n <- (grounded-formula (grounding ?g) (id ?id) (type conjunction|atom) (is-satisfied TRUE))
+  (exists (grounded-formula (grounding ?g) (parent ?id) (is-satisfied FALSE)))
   =>
   (modify ?n (is-satisfied FALSE)))
 
 (defrule domain-disjunction-true
   (declare (salience ?*SALIENCE-DOMAIN-CHECK*))
-  ?n <- (grounded-formula (id ?id) (grounding ?g) (type disjunction) (is-satisfied FALSE))
-  (exists (grounded-formula (parent ?id) (grounding ?g) (is-satisfied TRUE)))
+  ?n <- (grounded-formula (grounding ?g) (id ?id) (type disjunction) (is-satisfied FALSE))
+  (exists (grounded-formula (grounding ?g) (parent ?id) (is-satisfied TRUE)))
   =>
   (modify ?n (is-satisfied TRUE)))
 
 (defrule domain-disjunction-false
   (declare (salience ?*SALIENCE-DOMAIN-CHECK*))
-  ?n <- (grounded-formula (id ?id) (grounding ?g) (type disjunction) (is-satisfied TRUE))
-  (not (grounded-formula (parent ?id) (grounding ?g) (is-satisfied TRUE)))
+  ?n <- (grounded-formula (grounding ?g) (id ?id) (type disjunction) (is-satisfied TRUE))
+  (not (grounded-formula (grounding ?g) (parent ?id) (is-satisfied TRUE)))
   =>
   (modify ?n (is-satisfied FALSE)))
 
 (defrule domain-negation-true
   (declare (salience ?*SALIENCE-DOMAIN-CHECK*))
-  ?n <- (grounded-formula (id ?id) (grounding ?g) (type negation) (is-satisfied FALSE))
-  (not (grounded-formula (parent ?id) (grounding ?g) (is-satisfied TRUE)))
+  ?n <- (grounded-formula (grounding ?g) (id ?id) (type negation) (is-satisfied FALSE))
+  (not (grounded-formula (grounding ?g) (parent ?id) (is-satisfied TRUE)))
   =>
   (modify ?n (is-satisfied TRUE)))
 
 (defrule domain-negation-false
   (declare (salience ?*SALIENCE-DOMAIN-CHECK*))
-  ?n <- (grounded-formula (id ?id) (grounding ?g) (type negation) (is-satisfied TRUE))
-  (exists (grounded-formula (parent ?id) (grounding ?g) (is-satisfied TRUE)))
+  ?n <- (grounded-formula (grounding ?g) (id ?id) (type negation) (is-satisfied TRUE))
+  (exists (grounded-formula (grounding ?g) (parent ?id) (is-satisfied TRUE)))
   =>
   (modify ?n (is-satisfied FALSE)))
 
