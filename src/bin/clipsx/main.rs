@@ -89,6 +89,10 @@ enum Command {
         /// Entropy coefficient.
         #[arg(long, value_name = "C", default_value_t = 0.0)]
         ent_coef: f32,
+        /// Multiply every reward by this in training (scores stay unscaled), e.g. 0.01 for
+        /// a domain that awards points in the hundreds.
+        #[arg(long, value_name = "F", default_value_t = 1.0)]
+        reward_scale: f32,
         /// Write a checkpoint every N updates (0: only at the end).
         #[arg(long, value_name = "N", default_value_t = 10)]
         checkpoint_every: u64,
@@ -103,11 +107,13 @@ enum Command {
         /// The policy the rl selector follows.
         #[arg(long, value_name = "FILE")]
         policy: Option<String>,
-        #[arg(long, value_name = "N", default_value_t = 100)]
-        games: usize,
-        /// The first game's seed (game i plays seed S + i).
-        #[arg(long, value_name = "S", default_value_t = 1)]
-        seed: u32,
+        /// Games per selector [default: 100, or the domain's benchmark set].
+        #[arg(long, value_name = "N")]
+        games: Option<usize>,
+        /// The first game's seed (game i plays seed S + i) [default: the domain's benchmark
+        /// set, ?*BENCHMARK-SEEDS*, if it has one; else 1].
+        #[arg(long, value_name = "S")]
+        seed: Option<u32>,
         /// Print a JSON object keyed by selector instead of the table.
         #[arg(long)]
         json: bool,
@@ -158,6 +164,7 @@ fn main() -> ExitCode {
             epochs,
             learning_rate,
             ent_coef,
+            reward_scale,
             checkpoint_every,
         }) => {
             let mut config = clipsx_rl::train::TrainConfig {
@@ -174,6 +181,7 @@ fn main() -> ExitCode {
             config.hyper.n_epochs = epochs;
             config.hyper.learning_rate = learning_rate;
             config.hyper.ent_coef = ent_coef;
+            config.hyper.reward_scale = reward_scale;
             rl::train(&files, config)
         }
         Some(Command::Eval {
