@@ -423,10 +423,10 @@ impl Environment {
             .map(|a| (self.matcher.alphas[a.index()].group, a))
             .collect();
         by_group.sort_by(|x, y| y.0.cmp(&x.0));
-        let groups = by_group
+        let groups: Vec<Vec<AlphaId>> = by_group
             .chunk_by(|x, y| x.0 == y.0)
-            .map(|run| run.iter().map(|&(_, a)| a).collect::<Vec<AlphaId>>());
-        let groups: Vec<Vec<AlphaId>> = groups.collect();
+            .map(|run| run.iter().map(|&(_, a)| a).collect())
+            .collect();
         for members in groups {
             if let [only] = members.as_slice() {
                 self.alpha_insert(*only, fact, true);
