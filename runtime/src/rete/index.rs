@@ -128,11 +128,35 @@ impl Matcher {
         }
     }
 
-    /// Takes match `m` (with these captures) out of join `join`'s equality index.
-    pub(super) fn index_remove(&mut self, join: JoinId, m: MatchId, captures: &[Value]) {
-        if let Some(ix) = self.joins[join.index()].index.as_mut() {
-            let key = ix.key_of(captures);
-            unfile(&mut ix.by_key, key, m);
+    /// Files (`insert`) or unfiles alpha match `m`, with these captures, in the equality
+    /// index of every join of `entries`. Joins fed by one alpha memory mostly index the
+    /// same captures, so a key is hashed again only when the captures differ.
+    pub(super) fn index_all(
+        &mut self,
+        entries: &[JoinId],
+        m: MatchId,
+        captures: &[Value],
+        insert: bool,
+    ) {
+        let mut last: Option<(JoinId, IndexKey)> = None;
+        for &j in entries {
+            let key = {
+                let Some(ix) = &self.joins[j.index()].index else {
+                    continue;
+                };
+                let same_as_last = last.and_then(|(prev, key)| {
+                    let prev = self.joins[prev.index()].index.as_ref()?;
+                    (prev.captures == ix.captures).then_some(key)
+                });
+                same_as_last.unwrap_or_else(|| ix.key_of(captures))
+            };
+            let ix = self.joins[j.index()].index.as_mut().expect("checked above");
+            if insert {
+                ix.by_key.entry(key).or_default().push(m);
+            } else {
+                unfile(&mut ix.by_key, key, m);
+            }
+            last = Some((j, key));
         }
     }
 }

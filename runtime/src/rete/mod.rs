@@ -467,9 +467,8 @@ impl Environment {
             m.alphas[alpha.index()].matches.push(id);
             m.matches_by_fact.entry(fact.id).or_default().push(id);
             let entries = m.alphas[alpha.index()].entries.clone();
-            for &j in &entries {
-                m.index_insert(j, id);
-            }
+            let captures = Arc::clone(&m.matches.get(id.0).expect("just made").captures);
+            m.index_all(&entries, id, &captures, true);
             created.push(id);
             if propagate {
                 for j in entries {
@@ -491,9 +490,9 @@ impl Environment {
             let record = self.matcher.matches.remove(id.0).expect("live match");
             let alpha = &mut self.matcher.alphas[record.alpha.index()];
             alpha.matches.remove(id);
-            for j in alpha.entries.clone() {
-                self.matcher.index_remove(j, id, &record.captures);
-            }
+            let entries = alpha.entries.clone();
+            self.matcher
+                .index_all(&entries, id, &record.captures, false);
             for token in record.tokens {
                 self.remove_token(token);
             }
