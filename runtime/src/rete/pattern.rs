@@ -11,6 +11,9 @@ use crate::value::{Multifield, Value};
 /// Every match of `fact` against `pattern`: the captured value of each field constraint, in
 /// the order CLIPS finds them (longer multifield prefixes first).
 pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) -> Vec<Vec<Value>> {
+    if fails_a_constant(pattern, fact) {
+        return Vec::new();
+    }
     let mut results = vec![vec![Value::Void; pattern.captures]];
     for slot in &pattern.slots {
         let Some(value) = fact.fields.get(slot.slot) else {
@@ -26,6 +29,38 @@ pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) ->
         }
     }
     results
+}
+
+/// Whether one of the pattern's leading constant tests fails on `fact`, found without
+/// making captures (most facts tried against a pattern fail this way). Only tests before the
+/// first one that could have an effect (a predicate, a return-value test, a multifield slot)
+/// are looked at, so what runs when the full match runs is the same.
+fn fails_a_constant(pattern: &AlphaPattern, fact: &Fact) -> bool {
+    for slot in &pattern.slots {
+        let ([c], false) = (slot.constraints.as_slice(), slot.multi_slot) else {
+            return false;
+        };
+        let Some(value) = fact.fields.get(slot.slot) else {
+            return false;
+        };
+        let alternative = match c.alternatives.as_slice() {
+            [] => &[][..],
+            [only] => only.as_slice(),
+            _ => return false,
+        };
+        for t in c.require.iter().chain(alternative) {
+            match t {
+                FieldTest::Constant(lit, negated) => {
+                    if literal_value(lit).same(value) == *negated {
+                        return true;
+                    }
+                }
+                FieldTest::Any | FieldTest::SameAs(..) => {}
+                FieldTest::Predicate(..) | FieldTest::ReturnValue(..) => return false,
+            }
+        }
+    }
+    false
 }
 
 fn match_slot(
