@@ -315,16 +315,7 @@ pub fn train(
                     env,
                     rollout,
                     scores,
-                }) => {
-                    for s in scores {
-                        p.episodes += 1;
-                        recent.push_back(s);
-                        if recent.len() > 100 {
-                            recent.pop_front();
-                        }
-                    }
-                    rollouts.push((env, *rollout));
-                }
+                }) => rollouts.push((env, *rollout, scores)),
                 Ok(ToLearner::Failed(e)) => {
                     failed = Some(e);
                     break;
@@ -338,9 +329,22 @@ pub fn train(
         if let Some(e) = failed {
             break Err(e);
         }
-        // In environment order, whichever finished first: the update is reproducible.
-        rollouts.sort_by_key(|(k, _)| *k);
-        let rollouts: Vec<Rollout> = rollouts.into_iter().map(|(_, r)| r).collect();
+        // In environment order, whichever finished first: the update and the learning
+        // curve (the last 100 scores) are reproducible.
+        rollouts.sort_by_key(|(k, _, _)| *k);
+        let rollouts: Vec<Rollout> = rollouts
+            .into_iter()
+            .map(|(_, r, scores)| {
+                for s in scores {
+                    p.episodes += 1;
+                    recent.push_back(s);
+                    if recent.len() > 100 {
+                        recent.pop_front();
+                    }
+                }
+                r
+            })
+            .collect();
         p.steps += rollouts.iter().map(|r| r.len() as u64).sum::<u64>();
         let samples = Samples::from_rollouts(&rollouts, hyper);
         p.losses = update(&mut policy, &mut adam, &samples, hyper, &mut rng);
