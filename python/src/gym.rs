@@ -106,6 +106,13 @@ fn seed32(seed: Option<u64>) -> Option<u32> {
     seed.map(|s| s as u32)
 }
 
+/// The engine behind a Python object, or an error when another thread holds it.
+fn try_lock<T>(inner: &Mutex<T>) -> PyResult<std::sync::MutexGuard<'_, T>> {
+    inner.try_lock().map_err(|_| {
+        PyRuntimeError::new_err("the environment is busy (used from two threads at once)")
+    })
+}
+
 /// One engine stepped decision by decision.
 #[pyclass(module = "clipsx._native")]
 pub struct Stepper {
@@ -114,9 +121,7 @@ pub struct Stepper {
 
 impl Stepper {
     fn lock(&self) -> PyResult<std::sync::MutexGuard<'_, RustStepper>> {
-        self.inner.try_lock().map_err(|_| {
-            PyRuntimeError::new_err("the environment is busy (used from two threads at once)")
-        })
+        try_lock(&self.inner)
     }
 }
 
@@ -189,9 +194,7 @@ pub struct Batch {
 
 impl Batch {
     fn lock(&self) -> PyResult<std::sync::MutexGuard<'_, RustBatch>> {
-        self.inner.try_lock().map_err(|_| {
-            PyRuntimeError::new_err("the environment is busy (used from two threads at once)")
-        })
+        try_lock(&self.inner)
     }
 }
 
