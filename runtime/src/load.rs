@@ -124,13 +124,7 @@ impl Environment {
         }
         for range in batch_commands(file.text()) {
             self.run_command(file, range, false);
-            while let Some(next) = self.pending_batches.pop() {
-                if self.exit_code.is_some() || self.interrupt.is_interrupted() {
-                    break;
-                }
-                self.batch_commands_of(&next, BatchMode::Echo);
-            }
-            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+            if self.run_pending_batches() {
                 return;
             }
         }
@@ -151,16 +145,23 @@ impl Environment {
             self.write("stdout", &file.text()[range.clone()]);
             self.run_command(file, range, true);
             self.flush_batch_echo();
-            while let Some(next) = self.pending_batches.pop() {
-                if self.exit_code.is_some() || self.interrupt.is_interrupted() {
-                    break;
-                }
-                self.batch_commands_of(&next, BatchMode::Echo);
-            }
-            if self.exit_code.is_some() || self.interrupt.is_interrupted() {
+            if self.run_pending_batches() {
                 return;
             }
         }
+    }
+
+    /// Runs the batch files the last command asked for (`(batch F)` inside a batch), until
+    /// one exits or is interrupted; true when the caller's batch is to stop too.
+    fn run_pending_batches(&mut self) -> bool {
+        let stop = |env: &Self| env.exit_code.is_some() || env.interrupt.is_interrupted();
+        while let Some(next) = self.pending_batches.pop() {
+            if stop(self) {
+                break;
+            }
+            self.batch_commands_of(&next, BatchMode::Echo);
+        }
+        stop(self)
     }
 
     /// Runs the first form of `file[range]` as a console command; `print_result` prints
