@@ -200,9 +200,16 @@ impl Environment {
 
     /// The tokens a join's parent holds, newest first (the root for a first join).
     pub(super) fn parent_tokens(&self, parent: Option<JoinId>) -> Vec<TokenId> {
+        let mut tokens = Vec::new();
+        self.extend_with_parent_tokens(parent, &mut tokens);
+        tokens
+    }
+
+    /// [`Self::parent_tokens`], appended to a list the caller reuses.
+    pub(super) fn extend_with_parent_tokens(&self, parent: Option<JoinId>, out: &mut Vec<TokenId>) {
         match parent {
-            Some(p) => self.matcher.joins[p.index()].memory.iter().rev().collect(),
-            None => vec![self.matcher.root],
+            Some(p) => out.extend(self.matcher.joins[p.index()].memory.iter().rev()),
+            None => out.push(self.matcher.root),
         }
     }
 

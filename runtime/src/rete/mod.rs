@@ -519,10 +519,7 @@ impl Environment {
                     lefts.extend(set.iter().rev());
                 }
             }
-            None => match parent {
-                Some(p) => lefts.extend(self.matcher.joins[p.index()].memory.iter().rev()),
-                None => lefts.push(self.matcher.root),
-            },
+            None => self.extend_with_parent_tokens(parent, &mut lefts),
         }
         for &left in &lefts {
             if !self.matcher.live(left) || !self.matcher.matches.contains(m.0) {
