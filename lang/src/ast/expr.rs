@@ -5,11 +5,18 @@
 use crate::source::Span;
 use std::sync::Arc;
 
-/// A name as written, with where it was written.
-#[derive(Clone, Debug, PartialEq)]
+/// A name as written, with where it was written. Two names are equal when their texts are,
+/// wherever they were written.
+#[derive(Clone, Debug)]
 pub struct Name {
     pub text: String,
     pub span: Span,
+}
+
+impl PartialEq for Name {
+    fn eq(&self, other: &Name) -> bool {
+        self.text == other.text
+    }
 }
 
 /// A constant as CLIPS reads it. SYMBOL, STRING and INSTANCE-NAME stay distinct.
@@ -26,10 +33,25 @@ pub enum Literal {
     InstanceName(Arc<str>),
 }
 
-#[derive(Clone, Debug, PartialEq)]
+/// An expression and where it was read. Equality and the `Debug` form are the code's alone,
+/// not where it stands: the matcher shares the tests of two rules when they are the same
+/// code, as CLIPS does, and keys its pattern nodes by their `Debug` form.
+#[derive(Clone)]
 pub struct Expr {
     pub kind: ExprKind,
     pub span: Span,
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        self.kind == other.kind
+    }
+}
+
+impl std::fmt::Debug for Expr {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.kind.fmt(f)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
