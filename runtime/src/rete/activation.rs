@@ -75,11 +75,11 @@ impl Environment {
                         parts.push(record.fact.0);
                         tags.push(record.timetag);
                     }
-                    (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll, _) => {
+                    (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll { .. }, _) => {
                         parts.push(0);
                         tags.push(0);
                     }
-                    (JoinKind::Test(_), _) if join.parent.is_none() => {
+                    (JoinKind::Test(_), _) if join.parent.is_none() || join.opens_group => {
                         parts.push(0);
                         tags.push(0);
                     }

@@ -124,7 +124,7 @@ impl Environment {
                     (kind, Some(a))
                 }
                 Step::Test(e) => (JoinKind::Test(e.clone()), None),
-                Step::NotAllBegin { end } => {
+                Step::NotAllBegin { end, exists } => {
                     // The sub-chain hangs from `parent`; the closing join comes right after the
                     // joins the group added to the parent's children (so a nested group's
                     // closing join is visited before the outer one's).
@@ -132,9 +132,13 @@ impl Environment {
                     let (last, _) =
                         self.build(steps, i + 1..*end, parent, false, new_joins, new_alphas);
                     let added = self.matcher.children_of(parent).len() - before;
-                    let (close, _) =
-                        self.matcher
-                            .join_for(parent, JoinKind::NotAll, None, false, Some(added));
+                    let (close, _) = self.matcher.join_for(
+                        parent,
+                        JoinKind::NotAll { exists: *exists },
+                        None,
+                        false,
+                        Some(added),
+                    );
                     new_joins.push(close);
                     if let Some(l) = last {
                         self.matcher.joins[l.index()]
@@ -149,6 +153,10 @@ impl Environment {
                 Step::NotAllEnd { .. } => unreachable!("consumed with its opening"),
             };
             let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
+            if i == range.start && matches!(steps[i], Step::Test(_)) && parent.is_some() {
+                // Only a negated conjunction's sub-chain starts a range below the root.
+                self.matcher.joins[join.index()].opens_group = true;
+            }
             if new {
                 self.fill_left_index(join);
                 new_joins.push(join);
@@ -161,11 +169,13 @@ impl Environment {
     }
 
     /// Matches a new net: new joins are driven from their parents' tokens, and the terminal
-    /// from the tokens of the join it hangs from.
+    /// from the tokens of the join it hangs from. As CLIPS's incremental reset walks a rule's
+    /// joins from the last, the newest join goes first: a negated conjunction's closing join
+    /// before its sub-chain (so it passes, then is blocked, as in CLIPS).
     pub(super) fn prime_new(&mut self, net: NetId, new_joins: &[JoinId]) {
         let last = self.matcher.nets[net.index()].last;
         let terminal_on_old_join = last.is_none_or(|l| !new_joins.contains(&l));
-        for &j in new_joins {
+        for &j in new_joins.iter().rev() {
             let parent = self.matcher.joins[j.index()].parent;
             if parent.is_some_and(|p| new_joins.contains(&p)) {
                 continue;
@@ -301,7 +311,7 @@ impl Environment {
                 .children_of(parent)
                 .retain(|c| *c != Child::Join(j));
             candidates.extend(parent);
-            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll) {
+            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. }) {
                 // The sub-chain of a negated conjunction ends in `Closes(j)`.
                 for (k, other) in self.matcher.joins.iter_mut().enumerate() {
                     let before = other.children.len();
@@ -322,41 +332,93 @@ impl Environment {
         }
     }
 
+    /// CLIPS's prime joins in the order its reset walks them: first the right-prime ones
+    /// (one join that every rule without patterns shares, made with the first such rule,
+    /// and one per leading `test`), then the left-prime ones (a leading `not` or `not (and
+    /// ...)`), newest join first within each.
+    fn prime_order(&self) -> Vec<Prime> {
+        let children = &self.matcher.root_children;
+        let oldest_terminal = children
+            .iter()
+            .rposition(|c| matches!(c, Child::Terminal(_)));
+        let kind = |j: JoinId| &*self.matcher.joins[j.index()].kind;
+        let mut order = Vec::new();
+        for (k, child) in children.iter().enumerate() {
+            match *child {
+                Child::Terminal(_) if Some(k) == oldest_terminal => order.push(Prime::NoPattern),
+                Child::Join(j) if matches!(kind(j), JoinKind::Test(_)) => {
+                    order.push(Prime::Join(j))
+                }
+                _ => {}
+            }
+        }
+        // By creation, newest first: a negated conjunction's closing join comes before the
+        // joins of its sub-chain, which it follows among the root's children.
+        let mut left: Vec<JoinId> = children
+            .iter()
+            .filter_map(|child| match *child {
+                Child::Join(j)
+                    if matches!(
+                        kind(j),
+                        JoinKind::Not(_) | JoinKind::NotAll { exists: false }
+                    ) =>
+                {
+                    Some(j)
+                }
+                _ => None,
+            })
+            .collect();
+        left.sort_unstable_by_key(|j| std::cmp::Reverse(j.0));
+        order.extend(left.into_iter().map(Prime::Join));
+        order
+    }
+
     /// The first step of `(reset)`: the root-level matches of the rules CLIPS primes (no
-    /// pattern, a leading `test`, a leading `not`) are dropped.
+    /// pattern, a leading `test`, a leading `not`) are dropped, prime join by prime join,
+    /// the newest activation first within the rules without patterns. Until
+    /// [`Environment::rematch_roots`], the leading negations stay unmatched while the facts
+    /// go.
     pub(crate) fn unprime_roots(&mut self) {
         self.matcher.dropping = true;
         let root = self.matcher.root;
-        let children: Vec<TokenId> = self.matcher.token(root).children.iter().collect();
-        for c in children {
-            let primed = self
-                .matcher
-                .tokens
-                .get(c.0)
-                .and_then(|t| t.join)
-                .is_some_and(|j| {
-                    !matches!(
-                        *self.matcher.joins[j.index()].kind,
-                        JoinKind::Positive(_) | JoinKind::Exists(_)
-                    )
-                });
-            if primed {
-                self.remove_token(c);
+        for prime in self.prime_order() {
+            match prime {
+                Prime::NoPattern => {
+                    let mut dropped = std::mem::take(&mut self.matcher.token_mut(root).activations);
+                    dropped.sort_by_key(|a| std::cmp::Reverse(*a));
+                    for a in dropped {
+                        self.deactivate(a);
+                    }
+                }
+                Prime::Join(j) => {
+                    let tokens: Vec<TokenId> = self
+                        .matcher
+                        .token(root)
+                        .children
+                        .iter()
+                        .rev()
+                        .filter(|t| {
+                            self.matcher
+                                .tokens
+                                .get(t.0)
+                                .is_some_and(|t| t.join == Some(j))
+                        })
+                        .collect();
+                    for t in tokens {
+                        self.remove_token(t);
+                    }
+                }
             }
         }
-        // CLIPS drops these newest activation first.
-        let mut root_activations = std::mem::take(&mut self.matcher.token_mut(root).activations);
-        root_activations.sort_by_key(|a| std::cmp::Reverse(*a));
-        for a in root_activations {
-            self.deactivate(a);
-        }
         self.matcher.dropping = false;
+        self.matcher.roots_unprimed = true;
     }
 
     /// After the facts are gone: the root's counts are reset and the rules CLIPS primes are
-    /// matched from the root again, those with no pattern (or a leading `test`) first, then
-    /// those with a leading `not`, newest first within each.
+    /// matched from the root again, prime join by prime join (see [`Self::prime_order`]);
+    /// the rules without patterns newest first.
     pub(crate) fn rematch_roots(&mut self) {
+        self.matcher.roots_unprimed = false;
         self.matcher.dropping = true;
         let root = self.matcher.root;
         for c in self.matcher.token(root).children.iter().collect::<Vec<_>>() {
@@ -366,35 +428,34 @@ impl Environment {
             j.counts.clear();
         }
         self.matcher.dropping = false;
-        let children = self.matcher.root_children.clone();
-        let no_pattern = |m: &Matcher, c: &Child| match c {
-            Child::Terminal(_) => true,
-            Child::Join(j) => matches!(*m.joins[j.index()].kind, JoinKind::Test(_)),
-            Child::Closes(_) => false,
-        };
-        for pass in [true, false] {
-            for c in &children {
-                if no_pattern(&self.matcher, c) != pass {
-                    continue;
-                }
-                match *c {
-                    Child::Terminal(net) => {
+        for prime in self.prime_order() {
+            match prime {
+                Prime::NoPattern => {
+                    let terminals: Vec<NetId> = self
+                        .matcher
+                        .root_children
+                        .iter()
+                        .filter_map(|c| match c {
+                            Child::Terminal(net) => Some(*net),
+                            _ => None,
+                        })
+                        .collect();
+                    for net in terminals {
                         if !self.matcher.nets[net.index()].removed {
                             self.activate(net, root);
                         }
                     }
-                    Child::Join(j) => {
-                        let leading_not = matches!(
-                            *self.matcher.joins[j.index()].kind,
-                            JoinKind::Not(_) | JoinKind::NotAll
-                        );
-                        if pass || leading_not {
-                            self.left_activate(j, root);
-                        }
-                    }
-                    Child::Closes(_) => {}
                 }
+                Prime::Join(j) => self.left_activate(j, root),
             }
         }
     }
+}
+
+/// One of CLIPS's prime joins (the joins its reset drives from the root).
+enum Prime {
+    /// The join shared by the rules without patterns (the root's terminals here).
+    NoPattern,
+    /// A leading `test`, `not` or `not (and ...)`.
+    Join(JoinId),
 }

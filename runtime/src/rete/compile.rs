@@ -128,6 +128,9 @@ pub enum Step {
     /// complete match.
     NotAllBegin {
         end: usize,
+        /// `exists` of several CEs: CLIPS's exists conjunction, which passes while the
+        /// sub-chain has some complete match instead.
+        exists: bool,
     },
     /// Closes the negated conjunction opened at `begin`.
     NotAllEnd {
@@ -147,7 +150,8 @@ pub fn plan(
     conditions: &[CondElem],
     slots: &SlotLookup<'_>,
 ) -> Result<Vec<Vec<Step>>, Unsupported> {
-    disjuncts(conditions)
+    let conditions: Vec<CondElem> = conditions.iter().map(without_negated_ors).collect();
+    disjuncts(&conditions)
         .into_iter()
         .map(|ces| {
             let mut bound = HashSet::new();
@@ -156,6 +160,69 @@ pub fn plan(
             Ok(steps)
         })
         .collect()
+}
+
+/// `ce` with every `or` under a `not`, `exists` or `forall` moved out of it, as CLIPS does
+/// (De Morgan): `(not (or A B))` is `(not A) (not B)`, `(exists (or A B))` is
+/// `(not (and (not A) (not B)))`, and a `forall` holding an `or` is first written as the
+/// `(not (and A (not (and B...))))` it stands for. What is left has `or`s only where
+/// [`disjuncts`] splits the rule.
+fn without_negated_ors(ce: &CondElem) -> CondElem {
+    let at = |kind| CondElem {
+        kind,
+        span: ce.span,
+    };
+    let conjunction = |mut ces: Vec<CondElem>| {
+        if ces.len() == 1 {
+            ces.pop().expect("one")
+        } else {
+            at(CondElemKind::And(ces))
+        }
+    };
+    let all = |ces: &[CondElem]| ces.iter().map(without_negated_ors).collect::<Vec<_>>();
+    let negated_each = |alternatives: Vec<Vec<CondElem>>| {
+        alternatives
+            .into_iter()
+            .map(|d| at(CondElemKind::Not(Box::new(conjunction(d)))))
+            .collect::<Vec<_>>()
+    };
+    match &ce.kind {
+        CondElemKind::Not(inner) => {
+            let inner = without_negated_ors(inner);
+            let alternatives = disjuncts(std::slice::from_ref(&inner));
+            if alternatives.len() <= 1 {
+                at(CondElemKind::Not(Box::new(inner)))
+            } else {
+                at(CondElemKind::And(negated_each(alternatives)))
+            }
+        }
+        CondElemKind::Exists(inner) => {
+            let inner = all(inner);
+            let alternatives = disjuncts(&inner);
+            if alternatives.len() <= 1 {
+                at(CondElemKind::Exists(inner))
+            } else {
+                let none = at(CondElemKind::And(negated_each(alternatives)));
+                at(CondElemKind::Not(Box::new(none)))
+            }
+        }
+        CondElemKind::Forall(inner) => {
+            let inner = all(inner);
+            let has_or = |ces: &[CondElem]| disjuncts(ces).len() > 1;
+            if inner.is_empty() || (!has_or(&inner[..1]) && !has_or(&inner[1..])) {
+                return at(CondElemKind::Forall(inner));
+            }
+            let rest = at(CondElemKind::Not(Box::new(conjunction(
+                inner[1..].to_vec(),
+            ))));
+            let counter = conjunction(vec![inner[0].clone(), rest]);
+            without_negated_ors(&at(CondElemKind::Not(Box::new(counter))))
+        }
+        CondElemKind::And(inner) => at(CondElemKind::And(all(inner))),
+        CondElemKind::Or(inner) => at(CondElemKind::Or(all(inner))),
+        CondElemKind::Logical(inner) => at(CondElemKind::Logical(all(inner))),
+        CondElemKind::Pattern(_) | CondElemKind::Test(_) => ce.clone(),
+    }
 }
 
 /// Every way of choosing one alternative of each `or`, as flat CE lists.
@@ -228,7 +295,7 @@ fn plan_ces(
                 }
                 _ => {
                     let mut local = bound.clone();
-                    not_all(steps, |s| {
+                    conjunction(steps, false, |s| {
                         plan_ces(std::slice::from_ref(inner), &mut local, logical, slots, s)
                     })?;
                 }
@@ -242,19 +309,19 @@ fn plan_ces(
                     steps.push(Step::Exists(plan_pattern(p, &mut local, logical, slots)));
                 }
                 _ => {
-                    // (exists A B) is (not (not (and A B))).
+                    // One join over the conjunction, as CLIPS's exists of several CEs.
                     let mut local = bound.clone();
-                    not_all(steps, |s| {
-                        not_all(s, |s2| plan_ces(inner, &mut local, logical, slots, s2))
+                    conjunction(steps, true, |s| {
+                        plan_ces(inner, &mut local, logical, slots, s)
                     })?;
                 }
             },
             CondElemKind::Forall(inner) => {
                 // (forall A B...) is (not (and A (not (and B...)))).
                 let mut local = bound.clone();
-                not_all(steps, |s| {
+                conjunction(steps, false, |s| {
                     plan_ces(&inner[..1], &mut local, logical, slots, s)?;
-                    not_all(s, |s2| {
+                    conjunction(s, false, |s2| {
                         plan_ces(&inner[1..], &mut local, logical, slots, s2)
                     })
                 })?;
@@ -356,17 +423,19 @@ fn calls(e: &Expr) -> u32 {
     }
 }
 
-/// Emits a negated conjunction whose sub-chain `inner` plans.
-fn not_all(
+/// Emits a negated conjunction (or, with `exists`, an exists conjunction) whose sub-chain
+/// `inner` plans.
+fn conjunction(
     steps: &mut Vec<Step>,
+    exists: bool,
     inner: impl FnOnce(&mut Vec<Step>) -> Result<(), Unsupported>,
 ) -> Result<(), Unsupported> {
     let begin = steps.len();
-    steps.push(Step::NotAllBegin { end: 0 });
+    steps.push(Step::NotAllBegin { end: 0, exists });
     inner(steps)?;
     let end = steps.len();
     steps.push(Step::NotAllEnd { begin });
-    steps[begin] = Step::NotAllBegin { end };
+    steps[begin] = Step::NotAllBegin { end, exists };
     Ok(())
 }
 

@@ -4,8 +4,9 @@
 //! Patterns are numbered in the order they are written, the patterns of a `not (and ...)`
 //! included. A join is labelled by the CEs it spans: `CEs 1 - 3` while every CE is a single
 //! pattern, `CEs 1 (P1) , 2 (P2 - P3)` once one spans several. A `test` CE is part of the
-//! join before it and is not listed, except as the first CE, where it stands as a pattern
-//! whose only match is `*`, as the empty left-hand side does.
+//! join before it and is not listed, except as the first CE of the rule or of a `not (and
+//! ...)`, where it has a join of its own and stands as a pattern: the rule's first test is
+//! matched by `*` once something has passed it, a negated conjunction's by nothing.
 
 use super::*;
 
@@ -114,7 +115,7 @@ impl Environment {
         // join), each marked whether it lies inside the conjunction.
         let mut joins: Vec<(JoinId, bool)> = Vec::new();
         for &j in &chain {
-            if let JoinKind::NotAll = &*self.matcher.joins[j.index()].kind {
+            if let JoinKind::NotAll { .. } = &*self.matcher.joins[j.index()].kind {
                 joins.extend(self.sub_chain(j).into_iter().map(|s| (s, true)));
             }
             joins.push((j, false));
@@ -125,8 +126,10 @@ impl Environment {
         let mut in_conjunction = false;
         for (position, &(j, inside)) in joins.iter().enumerate() {
             let join = &self.matcher.joins[j.index()];
-            let first_test = matches!(&*join.kind, JoinKind::Test(_)) && join.parent.is_none();
-            let closes = matches!(&*join.kind, JoinKind::NotAll);
+            // A test that opens the rule or a negated conjunction has a join of its own.
+            let first_test = matches!(&*join.kind, JoinKind::Test(_))
+                && (join.parent.is_none() || join.opens_group);
+            let closes = matches!(&*join.kind, JoinKind::NotAll { .. });
             if join.alpha.is_some() || first_test {
                 let number = patterns.len() + 1;
                 let matches = match join.alpha {
@@ -135,7 +138,12 @@ impl Environment {
                         .iter()
                         .map(|m| format!("f-{}", self.matcher.alpha_match(m).fact.0))
                         .collect(),
-                    None => vec!["*".to_string()],
+                    // Its one match, `*`, is listed once something has passed the test; a
+                    // test opening a negated conjunction lists none.
+                    None if join.parent.is_none() && !join.memory.is_empty() => {
+                        vec!["*".to_string()]
+                    }
+                    None => Vec::new(),
                 };
                 patterns.push(Section::Pattern { number, matches });
                 match spans.last_mut() {

@@ -87,8 +87,12 @@ enum JoinKind {
     Not(PatternStep),
     Exists(PatternStep),
     Test(Expr),
-    /// Closes a negated conjunction: its right input is the sub-chain ending at `last`.
-    NotAll,
+    /// Closes a negated conjunction: its right input is the sub-chain ending at `last`. With
+    /// `exists`, CLIPS's exists conjunction: it passes while the sub-chain has a complete
+    /// match instead.
+    NotAll {
+        exists: bool,
+    },
 }
 
 /// Where a join sends the tokens that pass it.
@@ -125,6 +129,9 @@ struct Join {
     /// No live rule needs it any more: it is out of every successor list and holds nothing
     /// (its id stays, so the arena's other ids keep their meaning).
     pruned: bool,
+    /// A `test` that opens a `not (and ...)`: a join of its own, whose partial matches hold
+    /// a `*` for it, as a leading `test`'s do.
+    opens_group: bool,
 }
 
 /// Where an earlier variable's value is found: the ancestor join that binds it, and which of
@@ -134,6 +141,12 @@ struct Join {
 struct VarSource {
     join: JoinId,
     capture: Option<usize>,
+}
+
+/// What a token made, in the order [`Environment::remove_descendants`] takes it away.
+enum Made {
+    Token(TokenId),
+    Activation(ActivationId),
 }
 
 /// A partial match: the root, or a join passed on top of its parent token.
@@ -201,6 +214,9 @@ pub struct Matcher {
     /// While subtrees are dropped wholesale (reset, rule removal), negated conjunctions that
     /// lose their matches do not pass again.
     dropping: bool,
+    /// Between the two halves of a reset: the root-level negations (a rule's leading `not`
+    /// or `not (and ...)`) stay unmatched while the facts go, as CLIPS marks their parent.
+    roots_unprimed: bool,
     /// Emptied candidate lists, reused so that a join activation allocates none (activations
     /// nest, so there is one list per level in use).
     spare_matches: Vec<Vec<MatchId>>,
@@ -236,6 +252,7 @@ impl Default for Matcher {
             nets_by_rule: FxHashMap::default(),
             agenda: Agenda::default(),
             dropping: false,
+            roots_unprimed: false,
             spare_matches: Vec::new(),
             spare_tokens: Vec::new(),
         }
@@ -300,7 +317,7 @@ impl Matcher {
         share: bool,
         at: Option<usize>,
     ) -> (JoinId, bool) {
-        if share && !matches!(kind, JoinKind::NotAll) {
+        if share && !matches!(kind, JoinKind::NotAll { .. }) {
             // The newest matching child is reused.
             let children = match parent {
                 Some(p) => &self.joins[p.index()].children,
@@ -355,6 +372,7 @@ impl Matcher {
             sources,
             index_sources,
             pruned: false,
+            opens_group: false,
         });
         let children = self.children_of(parent);
         let at = at.unwrap_or(0).min(children.len());
@@ -493,7 +511,8 @@ impl Environment {
             let entries = alpha.entries.clone();
             self.matcher
                 .index_all(&entries, id, &record.captures, false);
-            for token in record.tokens {
+            // Newest first, as CLIPS walks the partial matches made from an alpha match.
+            for &token in record.tokens.iter().rev() {
                 self.remove_token(token);
             }
             // The most recently blocked first, as CLIPS takes them.
@@ -609,14 +628,16 @@ impl Environment {
                     self.pass(j, left, None);
                 }
             }
-            JoinKind::NotAll => {
+            JoinKind::NotAll { exists } => {
                 // The sub-chain ran first (it comes first among the parent's children).
                 let count = self.matcher.joins[j.index()]
                     .counts
                     .get(&left)
                     .copied()
                     .unwrap_or(0);
-                if count == 0 {
+                // An exists conjunction whose sub-chain completed while this token was being
+                // propagated has passed already (see `closes`).
+                if (count == 0) != *exists && !(*exists && self.has_child_at(left, j)) {
                     self.pass(j, left, None);
                 }
             }
@@ -725,8 +746,29 @@ impl Environment {
             .or_insert(0);
         *count += 1;
         if *count == 1 {
-            self.remove_child_at(owner, c);
+            if self.conjunction_exists(c) {
+                self.pass(c, owner, None);
+            } else {
+                self.remove_child_at(owner, c);
+            }
         }
+    }
+
+    fn has_child_at(&self, parent: TokenId, j: JoinId) -> bool {
+        self.matcher.token(parent).children.iter().any(|c| {
+            self.matcher
+                .tokens
+                .get(c.0)
+                .is_some_and(|t| t.join == Some(j))
+        })
+    }
+
+    /// Whether the closing join `c` is an exists conjunction's.
+    fn conjunction_exists(&self, c: JoinId) -> bool {
+        matches!(
+            *self.matcher.joins[c.index()].kind,
+            JoinKind::NotAll { exists: true }
+        )
     }
 
     /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
@@ -762,7 +804,9 @@ impl Environment {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         match &*kind {
             JoinKind::Not(_) => {
-                self.pass(j, token, None);
+                if !(self.matcher.roots_unprimed && token == self.matcher.root) {
+                    self.pass(j, token, None);
+                }
             }
             JoinKind::Exists(_) => self.remove_child_at(token, j),
             _ => {}
@@ -775,12 +819,7 @@ impl Environment {
             return;
         };
         self.tms_token_removed(id);
-        for child in token.children.iter() {
-            self.remove_token(child);
-        }
-        for a in &token.activations {
-            self.deactivate(*a);
-        }
+        self.remove_descendants(&token);
         if let Some(j) = token.join {
             self.matcher.joins[j.index()].memory.remove(id);
             // The not/exists/negated-conjunction joins below counted matches for this token.
@@ -821,8 +860,83 @@ impl Environment {
                     .or_insert(0);
                 *count = count.saturating_sub(1);
                 if *count == 0 {
-                    self.pass(c, owner, None);
+                    if self.conjunction_exists(c) {
+                        self.remove_child_at(owner, c);
+                    } else if !(self.matcher.roots_unprimed && owner == self.matcher.root) {
+                        self.pass(c, owner, None);
+                    }
                 }
+            }
+        }
+    }
+
+    /// Removes what was made from `token` (already out of the arena) the way CLIPS deletes
+    /// the partial matches made from one: CLIPS makes one copy of a partial match per
+    /// successor of its join, in successor order (newest successor first), and deletes them
+    /// newest first, so here the oldest successor goes first; at a successor join, the
+    /// newest child token first, each with what was made from it. Without child tokens,
+    /// only the activations show, and their ids give the order of their making exactly
+    /// (also for a rule added after the token).
+    fn remove_descendants(&mut self, token: &Token) {
+        let successors = match token.join {
+            Some(j) => self.matcher.joins[j.index()].children.len(),
+            None => self.matcher.root_children.len(),
+        };
+        if token.children.is_empty() {
+            let mut activations = token.activations.clone();
+            activations.sort_unstable_by_key(|a| std::cmp::Reverse(*a));
+            for a in activations {
+                self.deactivate(a);
+            }
+            return;
+        }
+        if successors <= 1 {
+            for t in token.children.iter().rev() {
+                self.remove_token(t);
+            }
+            for &a in token.activations.iter().rev() {
+                self.deactivate(a);
+            }
+            return;
+        }
+        // The whole order is settled before anything goes: removing one token can make
+        // others, which may reuse the ids of tokens already removed, so each id is visited
+        // once.
+        let mut plan: Vec<Made> = Vec::with_capacity(token.children.iter().count());
+        for k in (0..successors).rev() {
+            let child = match token.join {
+                Some(j) => self.matcher.joins[j.index()].children[k],
+                None => self.matcher.root_children[k],
+            };
+            match child {
+                Child::Terminal(net) => plan.extend(
+                    token
+                        .activations
+                        .iter()
+                        .rev()
+                        .filter(|a| self.matcher.agenda.get(**a).is_some_and(|a| a.net == net))
+                        .map(|a| Made::Activation(*a)),
+                ),
+                Child::Join(c) => plan.extend(
+                    token
+                        .children
+                        .iter()
+                        .rev()
+                        .filter(|t| {
+                            self.matcher
+                                .tokens
+                                .get(t.0)
+                                .is_some_and(|t| t.join == Some(c))
+                        })
+                        .map(Made::Token),
+                ),
+                Child::Closes(_) => {}
+            }
+        }
+        for made in plan {
+            match made {
+                Made::Token(t) => self.remove_token(t),
+                Made::Activation(a) => self.deactivate(a),
             }
         }
     }

@@ -1,0 +1,17 @@
+; The order (reset) drops and makes the activations of rules without patterns, with a
+; leading test (two rules with the same test share it) and with a leading not.
+(defrule r1 => )
+(defrule t1 (test (> 2 1)) => )
+(defrule n1 (not (x)) => )
+(defrule r2 => )
+(defrule t2 (test (> 2 1)) => )
+(defrule n2 (not (y)) => )
+(defrule t3 (test (< 1 2)) => )
+(watch activations)
+(reset)
+(reset)
+(assert (x))
+(reset)
+(assert (x))
+(retract 1)
+(reset)

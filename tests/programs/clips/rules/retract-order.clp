@@ -1,0 +1,17 @@
+; Retracting a fact takes away the partial matches made from it newest first, each with
+; what was made from it, across rules that share joins.
+(defrule r (a) (b ?x) => )
+(defrule s (a) => )
+(defrule u (a) (b ?x) (c) => )
+(defrule v (b ?x) (a) => )
+(watch activations)
+(assert (a))
+(assert (b 1))
+(assert (b 2))
+(assert (c))
+(retract 1)
+(assert (a))
+(retract 2)
+(retract 5)
+(assert (a))
+(retract 4)
