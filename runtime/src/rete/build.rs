@@ -125,19 +125,19 @@ impl Environment {
                 }
                 Step::Test(e) => (JoinKind::Test(e.clone()), None),
                 Step::NotAllBegin { end, exists } => {
-                    // The sub-chain hangs from `parent`; the closing join comes right after the
-                    // joins the group added to the parent's children (so a nested group's
-                    // closing join is visited before the outer one's).
-                    let before = self.matcher.children_of(parent).len();
+                    // The sub-chain hangs from `parent` and is shared like any joins, as in
+                    // CLIPS; the closing join is not. CLIPS puts a join from the right second
+                    // among its parent's successors (right after the newest one), so the
+                    // closing join goes there.
                     let (last, _) =
-                        self.build(steps, i + 1..*end, parent, false, new_joins, new_alphas);
-                    let added = self.matcher.children_of(parent).len() - before;
+                        self.build(steps, i + 1..*end, parent, share, new_joins, new_alphas);
+                    let at = usize::from(!self.matcher.children_of(parent).is_empty());
                     let (close, _) = self.matcher.join_for(
                         parent,
                         JoinKind::NotAll { exists: *exists },
                         None,
                         false,
-                        Some(added),
+                        Some(at),
                     );
                     new_joins.push(close);
                     if let Some(l) = last {
@@ -179,6 +179,27 @@ impl Environment {
             let parent = self.matcher.joins[j.index()].parent;
             if parent.is_some_and(|p| new_joins.contains(&p)) {
                 continue;
+            }
+            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. }) {
+                // A sub-chain shared with an older rule already holds its complete matches:
+                // they count for the new closing join before it sees its parent's tokens
+                // (CLIPS primes such a join from its right memory).
+                let end = (0..self.matcher.joins.len())
+                    .map(|k| JoinId(k as u32))
+                    .find(|e| {
+                        self.matcher.joins[e.index()]
+                            .children
+                            .contains(&Child::Closes(j))
+                    });
+                if let Some(end) = end.filter(|e| !new_joins.contains(e)) {
+                    let complete: Vec<TokenId> =
+                        self.matcher.joins[end.index()].memory.iter().collect();
+                    for t in complete {
+                        if self.matcher.live(t) {
+                            self.closes(j, t);
+                        }
+                    }
+                }
             }
             for token in self.parent_tokens(parent) {
                 self.left_activate(j, token);
@@ -379,7 +400,8 @@ impl Environment {
     /// [`Environment::rematch_roots`], the leading negations stay unmatched while the facts
     /// go.
     pub(crate) fn unprime_roots(&mut self) {
-        self.matcher.dropping = true;
+        // Not `dropping`: as in CLIPS, a negated conjunction whose sub-chain loses a match here
+        // passes again, until its own turn marks it.
         let root = self.matcher.root;
         for prime in self.prime_order() {
             match prime {
@@ -391,6 +413,9 @@ impl Environment {
                     }
                 }
                 Prime::Join(j) => {
+                    if !matches!(*self.matcher.joins[j.index()].kind, JoinKind::Test(_)) {
+                        self.matcher.joins[j.index()].unprimed = true;
+                    }
                     let tokens: Vec<TokenId> = self
                         .matcher
                         .token(root)
@@ -410,15 +435,12 @@ impl Environment {
                 }
             }
         }
-        self.matcher.dropping = false;
-        self.matcher.roots_unprimed = true;
     }
 
     /// After the facts are gone: the root's counts are reset and the rules CLIPS primes are
     /// matched from the root again, prime join by prime join (see [`Self::prime_order`]);
     /// the rules without patterns newest first.
     pub(crate) fn rematch_roots(&mut self) {
-        self.matcher.roots_unprimed = false;
         self.matcher.dropping = true;
         let root = self.matcher.root;
         for c in self.matcher.token(root).children.iter().collect::<Vec<_>>() {
@@ -446,7 +468,10 @@ impl Environment {
                         }
                     }
                 }
-                Prime::Join(j) => self.left_activate(j, root),
+                Prime::Join(j) => {
+                    self.matcher.joins[j.index()].unprimed = false;
+                    self.left_activate(j, root);
+                }
             }
         }
     }

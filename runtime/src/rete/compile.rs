@@ -281,7 +281,9 @@ fn plan_ces(
             },
             // A not or exists of tests alone is one test, as in CLIPS: it adds no partial
             // match of its own (no `*` in an activation's basis).
-            CondElemKind::Not(_) | CondElemKind::Exists(_) if tests_only(ce).is_some() => {
+            CondElemKind::Not(_) | CondElemKind::Exists(_) | CondElemKind::Forall(_)
+                if tests_only(ce).is_some() =>
+            {
                 let e = tests_only(ce).expect("checked");
                 match steps.last_mut() {
                     Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e)),
@@ -333,8 +335,8 @@ fn plan_ces(
 }
 
 /// The one expression a CE made only of tests stands for (`(not (test X))` is
-/// `(test (not X))`, `(exists (test X) (test Y))` is `(test (and X Y))`); `None` when it
-/// holds a pattern.
+/// `(test (not X))`, `(exists (test X) (test Y))` is `(test (and X Y))`, a `forall` of
+/// tests the test it stands for); `None` when it holds a pattern.
 fn tests_only(ce: &CondElem) -> Option<Expr> {
     let call = |name: &str, args: Vec<Expr>| Expr {
         kind: clipsx_lang::ast::ExprKind::Call(clipsx_lang::ast::Call {
@@ -359,6 +361,15 @@ fn tests_only(ce: &CondElem) -> Option<Expr> {
         CondElemKind::Test(e) => Some(e.clone()),
         CondElemKind::And(inner) | CondElemKind::Exists(inner) => all(inner),
         CondElemKind::Not(inner) => Some(call("not", vec![tests_only(inner)?])),
+        // (forall A B...) is (not (and A (not (and B...)))).
+        CondElemKind::Forall(inner) if !inner.is_empty() => {
+            let first = tests_only(&inner[0])?;
+            let rest = all(&inner[1..])?;
+            Some(call(
+                "not",
+                vec![call("and", vec![first, call("not", vec![rest])])],
+            ))
+        }
         _ => None,
     }
 }

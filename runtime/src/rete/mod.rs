@@ -132,6 +132,10 @@ struct Join {
     /// A `test` that opens a `not (and ...)`: a join of its own, whose partial matches hold
     /// a `*` for it, as a leading `test`'s do.
     opens_group: bool,
+    /// A leading `not` or `not (and ...)` between the two halves of a reset (CLIPS marks
+    /// its parent): for the root, it neither passes when its matches go nor counts the
+    /// complete matches of its sub-chain, until the reset primes it again.
+    unprimed: bool,
 }
 
 /// Where an earlier variable's value is found: the ancestor join that binds it, and which of
@@ -158,7 +162,9 @@ struct Token {
     /// The not/exists matches counted for this token, with their join.
     blocked_by: Vec<(MatchId, JoinId)>,
     activations: Vec<ActivationId>,
-    /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join).
+    /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join);
+    /// when a shared sub-chain closes several, the others are in
+    /// [`Matcher::more_counts_for`].
     counts_for: Option<(TokenId, JoinId)>,
     /// The left indexes this token is filed in, with its key there.
     indexed: Vec<(JoinId, IndexKey)>,
@@ -214,13 +220,14 @@ pub struct Matcher {
     /// While subtrees are dropped wholesale (reset, rule removal), negated conjunctions that
     /// lose their matches do not pass again.
     dropping: bool,
-    /// Between the two halves of a reset: the root-level negations (a rule's leading `not`
-    /// or `not (and ...)`) stay unmatched while the facts go, as CLIPS marks their parent.
-    roots_unprimed: bool,
     /// Emptied candidate lists, reused so that a join activation allocates none (activations
     /// nest, so there is one list per level in use).
     spare_matches: Vec<Vec<MatchId>>,
     spare_tokens: Vec<Vec<TokenId>>,
+    /// The (owner, closing join) pairs a sub-chain's complete match counts for besides its
+    /// token's `counts_for`: a sub-chain shared by several conjunctions (rare, so kept out of
+    /// every token).
+    more_counts_for: FxHashMap<TokenId, Vec<(TokenId, JoinId)>>,
 }
 
 impl Default for Matcher {
@@ -252,9 +259,9 @@ impl Default for Matcher {
             nets_by_rule: FxHashMap::default(),
             agenda: Agenda::default(),
             dropping: false,
-            roots_unprimed: false,
             spare_matches: Vec::new(),
             spare_tokens: Vec::new(),
+            more_counts_for: FxHashMap::default(),
         }
     }
 }
@@ -373,6 +380,7 @@ impl Matcher {
             index_sources,
             pruned: false,
             opens_group: false,
+            unprimed: false,
         });
         let children = self.children_of(parent);
         let at = at.unwrap_or(0).min(children.len());
@@ -729,7 +737,10 @@ impl Environment {
 
     /// `sub` completed the sub-chain of the negated conjunction closed by `c`: it blocks the
     /// token that entered the conjunction.
-    fn closes(&mut self, c: JoinId, sub: TokenId) {
+    pub(super) fn closes(&mut self, c: JoinId, sub: TokenId) {
+        if self.matcher.joins[c.index()].unprimed {
+            return; // only root-level joins are unprimed, and their owner is the root
+        }
         let level = self.matcher.joins[c.index()].parent;
         let mut owner = sub;
         while self.matcher.token(owner).join != level {
@@ -739,7 +750,15 @@ impl Environment {
                 .parent
                 .expect("the owner is an ancestor");
         }
-        self.matcher.token_mut(sub).counts_for = Some((owner, c));
+        match self.matcher.token(sub).counts_for {
+            None => self.matcher.token_mut(sub).counts_for = Some((owner, c)),
+            Some(_) => self
+                .matcher
+                .more_counts_for
+                .entry(sub)
+                .or_default()
+                .push((owner, c)),
+        }
         let count = self.matcher.joins[c.index()]
             .counts
             .entry(owner)
@@ -804,7 +823,7 @@ impl Environment {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         match &*kind {
             JoinKind::Not(_) => {
-                if !(self.matcher.roots_unprimed && token == self.matcher.root) {
+                if !(self.matcher.joins[j.index()].unprimed && token == self.matcher.root) {
                     self.pass(j, token, None);
                 }
             }
@@ -851,21 +870,40 @@ impl Environment {
                 record.blocking.remove((id, *j));
             }
         }
-        if let (Some((owner, c)), false) = (token.counts_for, self.matcher.dropping) {
-            // A complete match of a negated conjunction is gone: its owner may pass again.
-            if self.matcher.live(owner) {
-                let count = self.matcher.joins[c.index()]
-                    .counts
-                    .entry(owner)
-                    .or_insert(0);
-                *count = count.saturating_sub(1);
-                if *count == 0 {
-                    if self.conjunction_exists(c) {
-                        self.remove_child_at(owner, c);
-                    } else if !(self.matcher.roots_unprimed && owner == self.matcher.root) {
-                        self.pass(c, owner, None);
-                    }
+        if let Some(first) = token.counts_for {
+            let more = if self.matcher.more_counts_for.is_empty() {
+                Vec::new()
+            } else {
+                self.matcher.more_counts_for.remove(&id).unwrap_or_default()
+            };
+            if !self.matcher.dropping {
+                // The newest count first, as CLIPS deletes the copies it made.
+                for (owner, c) in more.into_iter().rev().chain(std::iter::once(first)) {
+                    self.uncount_complete_match(owner, c);
                 }
+            }
+        }
+    }
+
+    /// A complete match of the sub-chain of the negated (or exists) conjunction `c` that
+    /// counted for `owner` is gone: the owner may pass again (or stop passing).
+    fn uncount_complete_match(&mut self, owner: TokenId, c: JoinId) {
+        if !self.matcher.live(owner) {
+            return;
+        }
+        let count = self.matcher.joins[c.index()]
+            .counts
+            .entry(owner)
+            .or_insert(0);
+        if *count == 0 {
+            return; // it was not counted (it came while `c` was unprimed)
+        }
+        *count -= 1;
+        if *count == 0 {
+            if self.conjunction_exists(c) {
+                self.remove_child_at(owner, c);
+            } else if !(self.matcher.joins[c.index()].unprimed && owner == self.matcher.root) {
+                self.pass(c, owner, None);
             }
         }
     }

@@ -1,0 +1,20 @@
+; Negated conjunctions share the joins of their sub-chains with other rules, as CLIPS
+; shares any joins: a new rule whose sub-chain is already matched starts blocked, and
+; (reset) drives the shared joins once for all the rules on them.
+(defrule should-not-fire-4e (not (and (test (> 5 3)) (factoid))) =>)
+(defrule should-fire-6c (declare (salience 19)) (forall (test (> 5 3)) (factoid)) =>)
+(defrule tests-only (forall (test (> 5 3)) (test (< 5 3))) =>)
+(defrule main-chain (a) (b ?x) (c ?x) =>)
+(defrule sub-chain (a) (not (and (b ?x) (c ?x))) =>)
+(watch activations)
+(reset)
+(assert (factoid))
+(agenda)
+(assert (a) (b 1))
+(assert (c 1))
+(defrule later (a) (not (and (b ?x) (c ?x))) (d) =>)
+(assert (d))
+(retract 3)
+(agenda)
+(reset)
+(agenda)
