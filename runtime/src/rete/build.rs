@@ -26,12 +26,7 @@ impl Environment {
             );
             let net = NetId(self.matcher.nets.len() as u32);
             let complexity = compile::complexity(&steps);
-            let logical = steps
-                .iter()
-                .take_while(
-                    |s| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical),
-                )
-                .count();
+            let logical = compile::logical_joins(&steps);
             self.matcher
                 .nets_by_rule
                 .entry(Arc::clone(&head.rule))

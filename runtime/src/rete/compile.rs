@@ -374,6 +374,27 @@ fn tests_only(ce: &CondElem) -> Option<Expr> {
     }
 }
 
+/// How many of a disjunct's joins, from the first, its `logical` CEs span: one per pattern
+/// step, and one per negated or exists conjunction (its closing join; the sub-chain's joins
+/// are off the rule's chain).
+pub fn logical_joins(steps: &[Step]) -> usize {
+    let is_logical =
+        |s: &Step| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical);
+    let mut joins = 0;
+    let mut i = 0;
+    while i < steps.len() {
+        match &steps[i] {
+            s if is_logical(s) => i += 1,
+            Step::NotAllBegin { end, .. } if steps[i + 1..*end].iter().any(is_logical) => {
+                i = end + 1;
+            }
+            _ => break,
+        }
+        joins += 1;
+    }
+    joins
+}
+
 /// A rule disjunct's complexity, as the complexity, simplicity and lex strategies use it: one
 /// per pattern, constant test, compared variable and top-level call in a test.
 pub fn complexity(steps: &[Step]) -> u32 {
