@@ -194,6 +194,9 @@ pub(crate) struct Loading {
     pub file: Arc<SourceFile>,
     /// Where the construct being processed ends, for CLIPS's "Line N".
     pub at: Span,
+    /// `load`, not `load*`: a progress mark per construct (or, with compilations watched,
+    /// what [`Environment::announce_compilation`] prints).
+    pub progress: bool,
 }
 
 pub struct Environment {
@@ -712,6 +715,10 @@ impl ParseEnv for EnvView<'_> {
     }
 
     fn module_exists(&self, name: &str) -> bool {
+        self.env.modules.id(name).is_some()
+    }
+
+    fn module_defined(&self, name: &str) -> bool {
         self.env.modules.id(name).is_some()
     }
 

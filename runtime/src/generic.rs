@@ -411,16 +411,17 @@ impl Environment {
             body: m.body,
             pretty,
         };
-        match placement(&methods.list, &method.restrictions, wildcard) {
+        let announced = match placement(&methods.list, &method.restrictions, wildcard) {
             Placement::Same(i) => {
                 method.index = methods.list[i].index;
+                let index = method.index;
                 methods.list[i] = Arc::new(method);
+                (index, false)
             }
             Placement::Insert(mut at) => {
                 let wanted = m.index.map(|i| i as u32);
-                if let Some(old) =
-                    wanted.and_then(|i| methods.list.iter().position(|x| x.index == i))
-                {
+                let replaced = wanted.and_then(|i| methods.list.iter().position(|x| x.index == i));
+                if let Some(old) = replaced {
                     methods.list.remove(old);
                     if old < at {
                         at -= 1;
@@ -439,8 +440,13 @@ impl Environment {
                 if watched {
                     methods.traces.methods.insert(method.index);
                 }
+                let index = method.index;
                 methods.list.insert(at, Arc::new(method));
+                (index, replaced.is_none())
             }
+        };
+        if self.printing_compilations() {
+            self.announce_method(announced.0, announced.1);
         }
     }
 

@@ -6,6 +6,7 @@
 
 pub mod agenda;
 pub mod atomic_write;
+mod compilations;
 pub mod define;
 pub mod engine;
 pub mod env;

@@ -36,6 +36,7 @@ impl Environment {
         self.loading.push(Loading {
             file: Arc::clone(&file),
             at: Default::default(),
+            progress,
         });
         loop {
             let result = {
@@ -46,7 +47,11 @@ impl Environment {
             if let Some(l) = self.loading.last_mut() {
                 l.at = clipsx_lang::Span::point(parser.last_end().saturating_sub(1));
             }
-            if progress {
+            if progress && self.watch.compilations {
+                if let Some(named) = parser.last_named().cloned() {
+                    self.announce_compilation(&named);
+                }
+            } else if progress {
                 if let Some(keyword) = parser.last_construct_named() {
                     self.write("stdout", progress_mark(keyword));
                 }
@@ -71,7 +76,8 @@ impl Environment {
             }
         }
         self.loading.pop();
-        if progress {
+        // The progress marks end with a line break; what compilations print ends its lines.
+        if progress && !self.watch.compilations {
             self.write("stdout", "\n");
         }
         ok

@@ -9,7 +9,7 @@ mod id;
 mod render;
 
 pub use id::ErrorId;
-pub use render::{clips_line, render_clips, ClipsLocation, Report};
+pub use render::{clips_line, clips_line_at, render_clips, ClipsLocation, Report};
 
 use crate::source::Span;
 

@@ -55,10 +55,15 @@ pub fn render_clips(diag: &Diagnostic, location: ClipsLocation<'_>) -> String {
 /// CLIPS's line count at the moment it reported: the line of the last character of the token
 /// it stopped at.
 pub fn clips_line(file: &SourceFile, diag: &Diagnostic) -> u32 {
-    let at = if diag.span.is_empty() {
-        diag.span.start
+    clips_line_at(file, diag.span)
+}
+
+/// The line of the last character of `span` (CLIPS counts lines as it reads tokens).
+pub fn clips_line_at(file: &SourceFile, span: crate::source::Span) -> u32 {
+    let at = if span.is_empty() {
+        span.start
     } else {
-        diag.span.end - 1
+        span.end - 1
     };
     file.line_of(at)
 }

@@ -2,7 +2,7 @@
 //! `deftemplate`, in `template.rs`; `defgeneric` and `defmethod`, in `method.rs`), each
 //! pretty-printed as CLIPS prints it.
 
-use super::{Arity, PResult, ParseEnv, Parser, TemplateShape};
+use super::{Arity, Named, PResult, ParseEnv, Parser, TemplateShape};
 use crate::ast::*;
 use crate::diagnostic::{Diagnostic, ErrorId};
 use crate::lexer::{Token, TokenKind};
@@ -94,7 +94,23 @@ impl<'s> Parser<'s> {
         if let Some(diag) = env.check_import_conflict(keyword, &name.name) {
             return Err(diag);
         }
-        self.named = Some(keyword);
+        // CLIPS cannot take a module out while anything refers to it, and a module is
+        // referred to once defined (MAIN alone may be defined again).
+        if keyword == "defmodule" && name.name != "MAIN" && env.module_defined(&name.name) {
+            return Err(Diagnostic::error(
+                Some(ErrorId::new("CSTRCPSR", 4)),
+                format!(
+                    "Cannot redefine defmodule '{}' while it is in use.",
+                    name.name
+                ),
+                name.span,
+            ));
+        }
+        self.named = Some(Named {
+            keyword,
+            name: name.name.clone(),
+            span: name.span,
+        });
         let mut next = self.next_token();
         let mut comment = None;
         if matches!(next.kind, TokenKind::String | TokenKind::UnterminatedString) {
@@ -470,8 +486,12 @@ impl<'s> Parser<'s> {
             self.defglobal_module = None;
             return Err(self.syntax_error("defglobal", tok, "`?*name*`"));
         }
-        self.named = Some("defglobal");
         let name = self.var_name(tok);
+        self.named = Some(Named {
+            keyword: "defglobal",
+            name: name.text.clone(),
+            span: name.span,
+        });
         self.pp.save(" ");
         let eq = self.next_token();
         if !self.is_symbol(eq, "=") {
@@ -772,7 +792,11 @@ impl<'s> Parser<'s> {
     fn cool_construct(&mut self, keyword: &'static str) -> PResult<ConstructKind> {
         let first = self.next_token();
         let name = (first.kind == TokenKind::Symbol).then(|| self.name(first));
-        self.named = Some(keyword);
+        self.named = Some(Named {
+            keyword,
+            name: name.as_ref().map(|n| n.text.clone()).unwrap_or_default(),
+            span: first.span,
+        });
         let mut depth = 1usize;
         let mut tok = first;
         loop {

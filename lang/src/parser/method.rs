@@ -1,7 +1,7 @@
 //! `defgeneric` and `defmethod`: the method's index, comment and parameter restrictions
 //! (classes and a query), with CLIPS's `GENRCPSR` errors, pretty-printed as CLIPS prints them.
 
-use super::{Arity, PResult, ParseEnv, Parser};
+use super::{Arity, Named, PResult, ParseEnv, Parser};
 use crate::ast::*;
 use crate::diagnostic::{Diagnostic, ErrorId};
 use crate::lexer::TokenKind;
@@ -55,7 +55,11 @@ impl<'s> Parser<'s> {
         if let Some(diag) = env.check_import_conflict("defgeneric", &name.name) {
             return Err(diag);
         }
-        self.named = Some("defmethod");
+        self.named = Some(Named {
+            keyword: "defmethod",
+            name: name.name.clone(),
+            span: name.span,
+        });
         let mut next = self.next_token();
         let mut index = None;
         if next.kind == TokenKind::Integer {

@@ -142,6 +142,12 @@ pub trait ParseEnv {
         true
     }
 
+    /// Whether a defmodule called `name` has been defined (a second one is refused).
+    fn module_defined(&self, name: &str) -> bool {
+        let _ = name;
+        false
+    }
+
     /// What is known of the relation `name` of a pattern or fact.
     fn template_shape(&self, name: &str) -> TemplateShape {
         let _ = name;
@@ -287,6 +293,15 @@ impl ParseEnv for AcceptAll {}
 
 type PResult<T> = Result<T, Diagnostic>;
 
+/// A construct whose name was read: its keyword, its name (without a module) and where the
+/// name was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Named {
+    pub keyword: &'static str,
+    pub name: String,
+    pub span: Span,
+}
+
 /// Reads one source file form by form.
 pub struct Parser<'s> {
     file: &'s SourceFile,
@@ -307,8 +322,8 @@ pub struct Parser<'s> {
     /// The module of a defglobal whose remaining variables are still to be read.
     defglobal_module: Option<String>,
     defglobal_start_offset: u32,
-    /// The keyword of the last construct whose name was read successfully.
-    named: Option<&'static str>,
+    /// The last construct whose name was read successfully.
+    named: Option<Named>,
     completion_errors: bool,
     /// The first token of the action `group_actions` read last (some CLIPS parsers rewrite
     /// the echo with it when an action fails).
@@ -392,7 +407,13 @@ impl<'s> Parser<'s> {
     /// `load` prints its progress mark (`*` for a rule, `%` for a template, ...) at that point,
     /// even if the construct then fails.
     pub fn last_construct_named(&self) -> Option<&'static str> {
-        self.named
+        self.named.as_ref().map(|n| n.keyword)
+    }
+
+    /// The last construct attempted whose name was read successfully, with that name (what
+    /// `load` prints under `(watch compilations)`).
+    pub fn last_named(&self) -> Option<&Named> {
+        self.named.as_ref()
     }
 
     /// The next construct of a file being loaded, skipping (and reporting once, with

@@ -13,9 +13,22 @@ impl Environment {
         // shared joins already hold, then one pass over the facts feeds the new pattern nodes.
         let mut all_new_joins = Vec::new();
         let mut all_new_alphas = Vec::new();
+        let print_marks = self.printing_compilations();
         for steps in disjuncts {
             let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
+            // What `watch compilations` shows: `+j` for each join made, `=j` for each shared
+            // one, then CLIPS's terminal join, never shared. A rule without patterns shares
+            // CLIPS's one empty join with the others.
+            let mut marks = String::new();
+            if steps.is_empty() {
+                let shared = self
+                    .matcher
+                    .root_children
+                    .iter()
+                    .any(|c| matches!(c, Child::Terminal(_)));
+                marks.push_str(if shared { "=j" } else { "+j" });
+            }
             let (last, _) = self.build(
                 &steps,
                 0..steps.len(),
@@ -23,7 +36,12 @@ impl Environment {
                 true,
                 &mut new_joins,
                 &mut new_alphas,
+                &mut marks,
             );
+            if print_marks {
+                marks.push_str("+j\n");
+                self.write("stdout", &marks);
+            }
             let net = NetId(self.matcher.nets.len() as u32);
             let complexity = compile::complexity(&steps);
             let logical = compile::logical_joins(&steps);
@@ -92,6 +110,7 @@ impl Environment {
         mut share: bool,
         new_joins: &mut Vec<JoinId>,
         new_alphas: &mut Vec<AlphaId>,
+        marks: &mut String,
     ) -> (Option<JoinId>, bool) {
         let mut i = range.start;
         while i < range.end {
@@ -124,17 +143,44 @@ impl Environment {
                     // CLIPS; the closing join is not. CLIPS puts a join from the right second
                     // among its parent's successors (right after the newest one), so the
                     // closing join goes there.
-                    let (last, _) =
-                        self.build(steps, i + 1..*end, parent, share, new_joins, new_alphas);
-                    let at = usize::from(!self.matcher.children_of(parent).is_empty());
-                    let (close, _) = self.matcher.join_for(
+                    let (last, all_shared) = self.build(
+                        steps,
+                        i + 1..*end,
                         parent,
-                        JoinKind::NotAll { exists: *exists },
-                        None,
-                        false,
-                        Some(at),
+                        share,
+                        new_joins,
+                        new_alphas,
+                        marks,
                     );
+                    // The closing join too, when another rule closes the same sub-chain.
+                    let kind = JoinKind::NotAll { exists: *exists };
+                    let siblings = match parent {
+                        Some(p) => &self.matcher.joins[p.index()].children,
+                        None => &self.matcher.root_children,
+                    };
+                    let same_close = last.filter(|_| share && all_shared).and_then(|l| {
+                        siblings.iter().find_map(|c| match *c {
+                            Child::Join(j)
+                                if *self.matcher.joins[j.index()].kind == kind
+                                    && self.matcher.joins[l.index()]
+                                        .children
+                                        .contains(&Child::Closes(j)) =>
+                            {
+                                Some(j)
+                            }
+                            _ => None,
+                        })
+                    });
+                    if let Some(close) = same_close {
+                        marks.push_str("=j");
+                        parent = Some(close);
+                        i = *end + 1;
+                        continue;
+                    }
+                    let at = usize::from(!self.matcher.children_of(parent).is_empty());
+                    let (close, _) = self.matcher.join_for(parent, kind, None, false, Some(at));
                     new_joins.push(close);
+                    marks.push_str("+j");
                     if let Some(l) = last {
                         self.matcher.joins[l.index()]
                             .children
@@ -148,6 +194,7 @@ impl Environment {
                 Step::NotAllEnd { .. } => unreachable!("consumed with its opening"),
             };
             let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
+            marks.push_str(if new { "+j" } else { "=j" });
             if i == range.start && matches!(steps[i], Step::Test(_)) && parent.is_some() {
                 // Only a negated conjunction's sub-chain starts a range below the root.
                 self.matcher.joins[join.index()].opens_group = true;

@@ -189,6 +189,14 @@ fn without_negated_ors(ce: &CondElem) -> CondElem {
     match &ce.kind {
         CondElemKind::Not(inner) => {
             let inner = without_negated_ors(inner);
+            // (not (not X)) is (exists X), as CLIPS reads it: one join.
+            if let CondElemKind::Not(x) = &inner.kind {
+                let ces = match &x.kind {
+                    CondElemKind::And(v) => v.clone(),
+                    _ => vec![(**x).clone()],
+                };
+                return at(CondElemKind::Exists(ces));
+            }
             let alternatives = disjuncts(std::slice::from_ref(&inner));
             if alternatives.len() <= 1 {
                 at(CondElemKind::Not(Box::new(inner)))
