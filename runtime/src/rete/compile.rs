@@ -150,8 +150,15 @@ pub fn plan(
     conditions: &[CondElem],
     slots: &SlotLookup<'_>,
 ) -> Result<Vec<Vec<Step>>, Unsupported> {
-    let conditions: Vec<CondElem> = conditions.iter().map(without_negated_ors).collect();
-    disjuncts(&conditions)
+    // Most rules have nothing to rewrite; they are not copied.
+    let rewritten: Vec<CondElem>;
+    let conditions = if conditions.iter().any(|ce| needs_rewrite(ce, false)) {
+        rewritten = conditions.iter().map(without_negated_ors).collect();
+        &rewritten[..]
+    } else {
+        conditions
+    };
+    disjuncts(conditions)
         .into_iter()
         .map(|ces| {
             let mut bound = HashSet::new();
@@ -160,6 +167,24 @@ pub fn plan(
             Ok(steps)
         })
         .collect()
+}
+
+/// Whether [`without_negated_ors`] changes `ce`: an `or` under a `not`, `exists` or
+/// `forall` (`negated`: `ce` is itself under one), or a `(not (not ...))`.
+fn needs_rewrite(ce: &CondElem, negated: bool) -> bool {
+    match &ce.kind {
+        CondElemKind::Or(inner) => negated || inner.iter().any(|c| needs_rewrite(c, negated)),
+        CondElemKind::Not(inner) => {
+            matches!(inner.kind, CondElemKind::Not(_)) || needs_rewrite(inner, true)
+        }
+        CondElemKind::Exists(inner) | CondElemKind::Forall(inner) => {
+            inner.iter().any(|c| needs_rewrite(c, true))
+        }
+        CondElemKind::And(inner) | CondElemKind::Logical(inner) => {
+            inner.iter().any(|c| needs_rewrite(c, negated))
+        }
+        CondElemKind::Pattern(_) | CondElemKind::Test(_) => false,
+    }
 }
 
 /// `ce` with every `or` under a `not`, `exists` or `forall` moved out of it, as CLIPS does

@@ -63,8 +63,9 @@ struct AlphaMatch {
     timetag: u64,
     captures: Arc<[Value]>,
     alpha: AlphaId,
-    /// Tokens built on this match, oldest first.
-    tokens: Vec<TokenId>,
+    /// Tokens built on this match, oldest first. A set: they leave in any order (a token's
+    /// descendants go newest first, and each has its own match).
+    tokens: InsertionOrder<TokenId>,
     /// (token, join) pairs whose not/exists join this match satisfies, oldest first. A set,
     /// not a list: a fact can block thousands of tokens, and each leaves on its own.
     blocking: InsertionOrder<(TokenId, JoinId)>,
@@ -486,7 +487,7 @@ impl Environment {
                 timetag: fact.timetag,
                 captures: captures.into(),
                 alpha,
-                tokens: Vec::new(),
+                tokens: InsertionOrder::default(),
                 blocking: InsertionOrder::default(),
             };
             let id = MatchId(m.matches.insert(record));
@@ -520,7 +521,7 @@ impl Environment {
             self.matcher
                 .index_all(&entries, id, &record.captures, false);
             // Newest first, as CLIPS walks the partial matches made from an alpha match.
-            for &token in record.tokens.iter().rev() {
+            for token in record.tokens.iter().rev() {
                 self.remove_token(token);
             }
             // The most recently blocked first, as CLIPS takes them.
@@ -859,10 +860,7 @@ impl Environment {
         }
         if let Some(m) = token.matched {
             if let Some(record) = self.matcher.matches.get_mut(m.0) {
-                // Searched from the newest: tokens mostly go in the reverse of their making.
-                if let Some(i) = record.tokens.iter().rposition(|t| *t == id) {
-                    record.tokens.remove(i);
-                }
+                record.tokens.remove(id);
             }
         }
         for (m, j) in &token.blocked_by {
