@@ -111,6 +111,10 @@ pub struct PatternStep {
     pub binds: Vec<(VarName, usize)>,
     /// Inside a `logical` CE.
     pub logical: bool,
+    /// For a not or exists: the tests of `test` CEs right after it, which CLIPS makes the
+    /// join's secondary test: the join passes a partial match only if they hold for it
+    /// (they do not count in the rule's complexity).
+    pub secondary: Vec<Expr>,
 }
 
 /// One step of a rule's plan, in the order the rule's CEs are written.
@@ -308,8 +312,10 @@ fn plan_ces(
             CondElemKind::Logical(inner) => plan_ces(inner, bound, true, slots, steps)?,
             CondElemKind::And(inner) => plan_ces(inner, bound, logical, slots, steps)?,
             CondElemKind::Test(e) => match steps.last_mut() {
-                // A test after a pattern becomes part of that pattern's join, as in CLIPS.
+                // A test after a pattern becomes part of that pattern's join, as in CLIPS;
+                // after a not or exists, that join's secondary test.
                 Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e.clone())),
+                Some(Step::Not(p) | Step::Exists(p)) => p.secondary.push(e.clone()),
                 _ => steps.push(Step::Test(e.clone())),
             },
             // A not or exists of tests alone is one test, as in CLIPS: it adds no partial
@@ -320,6 +326,7 @@ fn plan_ces(
                 let e = tests_only(ce).expect("checked");
                 match steps.last_mut() {
                     Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e)),
+                    Some(Step::Not(p) | Step::Exists(p)) => p.secondary.push(e),
                     _ => steps.push(Step::Test(e)),
                 }
             }
@@ -721,6 +728,7 @@ fn plan_pattern(
         address: p.binding.as_ref().map(|b| VarName::from(b.text.as_str())),
         binds: shared_names(&local),
         logical,
+        secondary: Vec::new(),
     }
 }
 

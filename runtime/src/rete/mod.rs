@@ -571,7 +571,9 @@ impl Environment {
                             match &*kind {
                                 JoinKind::Not(_) => self.remove_child_at(left, j),
                                 _ => {
-                                    self.pass(j, left, None);
+                                    if self.secondary_holds(p, left) {
+                                        self.pass(j, left, None);
+                                    }
                                 }
                             }
                         }
@@ -623,7 +625,7 @@ impl Environment {
                     JoinKind::Not(_) => count == 0,
                     _ => count > 0,
                 };
-                if passes {
+                if passes && self.secondary_holds(p, left) {
                     self.pass(j, left, None);
                 }
             }
@@ -783,6 +785,20 @@ impl Environment {
         })
     }
 
+    /// Whether the secondary test of not/exists pattern `p` (the tests after it) holds for
+    /// `token`.
+    fn secondary_holds(&mut self, p: &PatternStep, token: TokenId) -> bool {
+        if p.secondary.is_empty() {
+            return true;
+        }
+        let mut frame = self.token_frame(token);
+        p.secondary.iter().all(|e| {
+            self.eval(e, &mut frame)
+                .map(|v| v.is_true())
+                .unwrap_or(false)
+        })
+    }
+
     /// Whether the closing join `c` is an exists conjunction's.
     fn conjunction_exists(&self, c: JoinId) -> bool {
         matches!(
@@ -823,8 +839,10 @@ impl Environment {
         }
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         match &*kind {
-            JoinKind::Not(_) => {
-                if !(self.matcher.joins[j.index()].unprimed && token == self.matcher.root) {
+            JoinKind::Not(p) => {
+                if !(self.matcher.joins[j.index()].unprimed && token == self.matcher.root)
+                    && self.secondary_holds(p, token)
+                {
                     self.pass(j, token, None);
                 }
             }

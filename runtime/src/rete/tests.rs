@@ -58,6 +58,7 @@ fn pattern(relation: &str, fields: &[F]) -> PatternStep {
         address: None,
         binds,
         logical: false,
+        secondary: Vec::new(),
     }
 }
 
