@@ -218,3 +218,93 @@ fn a_reward_scale_that_is_not_positive_is_refused() {
         "{err}"
     );
 }
+
+/// The bandit with priorities: the hot arm's goal has priority 1, the other 0, so the
+/// priority selector always pulls the hot arm.
+fn prioritised_bandit() -> String {
+    let src = bandit().replace(
+        "(assert (goal (id PULL-left) (class PULL) (mode FORMULATED) (is-executable TRUE)",
+        "(assert (goal (id PULL-left) (class PULL) (mode FORMULATED) (is-executable TRUE) (priority (if (eq ?hot left) then 1 else 0))",
+    );
+    let src = src.replace(
+        "(assert (goal (id PULL-right) (class PULL) (mode FORMULATED) (is-executable TRUE)",
+        "(assert (goal (id PULL-right) (class PULL) (mode FORMULATED) (is-executable TRUE) (priority (if (eq ?hot right) then 1 else 0))",
+    );
+    assert_ne!(src, bandit());
+    src
+}
+
+#[test]
+fn imitation_learns_the_priority_selector_s_choice() {
+    let dir = out_dir("imitate");
+    let mut config = TrainConfig {
+        out: dir.join("bandit"),
+        total_steps: 256,
+        imitate: 256,
+        envs: 2,
+        seed: 5,
+        checkpoint_every: 0,
+        ..Default::default()
+    };
+    config.hyper.n_steps = 64;
+    config.hyper.batch_size = 32;
+    config.hyper.learning_rate = 3e-3;
+    let (policy, progress) = train(&config, factory(prioritised_bandit()), &mut |_| {}).unwrap();
+    // Every imitation episode played the teacher's (the hot) arm.
+    assert_eq!(progress.mean_score, 1.0, "{progress:?}");
+    assert!(progress.losses.policy_gradient_loss < 0.2, "{progress:?}");
+    assert_eq!(policy.training["imitation_steps"], 256);
+    let results = evaluate(
+        &*factory(prioritised_bandit()),
+        &["rl".into()],
+        Some(Arc::new(policy)),
+        40,
+        1,
+    )
+    .unwrap();
+    assert_eq!(results[0].score.mean, 1.0, "{results:?}");
+}
+
+#[test]
+fn training_starts_from_the_initial_policy_and_refuses_one_that_does_not_fit() {
+    let dir = out_dir("init");
+    let mut config = TrainConfig {
+        out: dir.join("a"),
+        total_steps: 64,
+        envs: 1,
+        seed: 6,
+        checkpoint_every: 0,
+        ..Default::default()
+    };
+    config.hyper.n_steps = 64;
+    let (first, _) = train(&config, factory(bandit()), &mut |_| {}).unwrap();
+    // With a learning rate of 0 the updates leave the weights as they came.
+    config.out = dir.join("b");
+    config.seed = 7;
+    config.init = Some(first.clone());
+    config.hyper.learning_rate = 0.0;
+    let (second, _) = train(&config, factory(bandit()), &mut |_| {}).unwrap();
+    assert_eq!(second.actor, first.actor);
+    assert_eq!(second.critic, first.critic);
+    let fresh = train(
+        &TrainConfig {
+            init: None,
+            ..config.clone()
+        },
+        factory(bandit()),
+        &mut |_| {},
+    )
+    .unwrap()
+    .0;
+    assert_ne!(fresh.actor, first.actor, "seed 7 alone starts elsewhere");
+    // A policy of other spaces is refused.
+    let other = Policy::new(
+        &clipsx::rl::Spaces::from_names(vec!["x()".into()], vec!["Y".into()]),
+        &[4],
+        &[4],
+        1,
+    );
+    config.init = Some(other);
+    let err = train(&config, factory(bandit()), &mut |_| {}).unwrap_err();
+    assert!(err.contains("the initial policy does not fit"), "{err}");
+}

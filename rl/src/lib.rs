@@ -12,6 +12,7 @@ pub mod builtins;
 pub mod driver;
 pub mod eval;
 pub mod facts;
+pub mod imitate;
 pub mod nn;
 pub mod observe;
 pub mod plot;

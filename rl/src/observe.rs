@@ -18,6 +18,7 @@ const G_MODE: usize = 2;
 const G_EXEC: usize = 3;
 const G_PARENT: usize = 4;
 const G_PARAMS: usize = 5;
+const G_PRIORITY: usize = 6;
 
 /// What a decision sees: the features, which actions are legal, and the goal each legal
 /// action stands for.
@@ -27,6 +28,10 @@ pub struct Decision {
     pub mask: Vec<bool>,
     /// For each action, the id of the goal it selects (the first asserted of its goals).
     pub goal: Vec<Option<Value>>,
+    /// The legal action whose goal has the highest `priority` (the first asserted among
+    /// equals): what the library's priority selector (`goal-select-priority`) would
+    /// choose among these goals. The trainer's imitation phase learns from it.
+    pub highest_priority: Option<usize>,
 }
 
 impl Decision {
@@ -42,7 +47,15 @@ impl Observer {
             goal: TemplateView::new(
                 env,
                 "goal",
-                &["id", "class", "mode", "is-executable", "parent", "params"],
+                &[
+                    "id",
+                    "class",
+                    "mode",
+                    "is-executable",
+                    "parent",
+                    "params",
+                    "priority",
+                ],
             ),
             numeric: spaces
                 .numeric
@@ -78,6 +91,8 @@ impl Observer {
         d.mask.resize(spaces.n_actions(), false);
         d.goal.clear();
         d.goal.resize(spaces.n_actions(), None);
+        d.highest_priority = None;
+        let mut best_priority = f64::NEG_INFINITY;
         for (k, n) in spaces.numeric.iter().enumerate() {
             let value = match &n.source {
                 NumericSource::Global(g) => env.global(g).and_then(number),
@@ -165,6 +180,11 @@ impl Observer {
                 if !d.mask[a] {
                     d.mask[a] = true;
                     d.goal[a] = Some(id.clone());
+                    let priority = number(v.get(f, G_PRIORITY)).unwrap_or(0.0);
+                    if d.highest_priority.is_none() || priority > best_priority {
+                        d.highest_priority = Some(a);
+                        best_priority = priority;
+                    }
                 }
             }
         }

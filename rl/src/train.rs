@@ -3,6 +3,9 @@
 //! the trainer as the RL selector and, once it has `n_steps` decisions, hands its rollout
 //! to the learner and waits for the updated policy (SB3's synchronous VecEnv rollout).
 //! The learner runs the PPO update, writes the CSV learning curve and atomic checkpoints.
+//! Two warm starts: `init` (a saved policy to go on from) and `imitate` (the first
+//! decisions follow the priority selector and are learnt by behaviour cloning,
+//! [`crate::imitate`]).
 
 use crate::driver::{play, Factory};
 use crate::nn::masked;
@@ -32,6 +35,17 @@ pub struct TrainConfig {
     pub checkpoint_every: u64,
     /// What the JSON records as the domain.
     pub domain: String,
+    /// Start from this policy (its weights; it must fit the domain's spaces) instead of a
+    /// fresh one.
+    pub init: Option<Policy>,
+    /// The first this many decisions (of `total_steps`, rounded up to whole rollouts) play
+    /// the priority selector's choice and train by behaviour cloning; then PPO.
+    pub imitate: u64,
+    /// In the imitation phase, the share of decisions (0-1) that play the policy's own
+    /// choice (argmax) while still learning the teacher's label: DAgger's mixture, so the
+    /// policy also learns what the teacher would do in the states its own mistakes lead
+    /// to. 0: pure behaviour cloning.
+    pub dagger: f64,
 }
 
 impl Default for TrainConfig {
@@ -46,6 +60,9 @@ impl Default for TrainConfig {
             vf: vec![64, 64],
             checkpoint_every: 10,
             domain: String::new(),
+            init: None,
+            imitate: 0,
+            dagger: 0.0,
         }
     }
 }
@@ -72,7 +89,8 @@ enum ToLearner {
 }
 
 enum ToWorker {
-    Policy(Arc<Policy>),
+    /// The policy of the next rollout, and whether it plays the teacher's choices.
+    Policy(Arc<Policy>, bool),
     Stop,
 }
 
@@ -93,6 +111,11 @@ struct Collector {
     k: usize,
     gamma: f32,
     reward_scale: f32,
+    /// Learn the priority selector's choice (imitation) instead of PPO's sample.
+    teacher: bool,
+    /// With `teacher`: the share of decisions that play the policy's argmax, not the
+    /// teacher's choice (the step records the teacher's choice as its label).
+    dagger: f64,
 }
 
 impl Selector for Collector {
@@ -116,7 +139,10 @@ impl Selector for Collector {
                 scores,
             });
             match self.rx.recv() {
-                Ok(ToWorker::Policy(p)) => self.policy = p,
+                Ok(ToWorker::Policy(p, teacher)) => {
+                    self.policy = p;
+                    self.teacher = teacher;
+                }
                 Ok(ToWorker::Stop) | Err(_) => {
                     self.stop.store(true, Ordering::Relaxed);
                     return Ok(Choice::Stop);
@@ -129,7 +155,19 @@ impl Selector for Collector {
         }
         let logits = self.policy.logits(&d.obs, &mut self.scratch);
         let m = masked(&logits, &d.mask);
-        let Some(a) = self.rng.categorical(&m.logp, &d.mask) else {
+        let (a, play) = if self.teacher {
+            let own = self.dagger > 0.0 && self.rng.uniform() < self.dagger;
+            let play = if own {
+                crate::nn::argmax_masked(&logits, &d.mask)
+            } else {
+                d.highest_priority
+            };
+            (d.highest_priority, play)
+        } else {
+            let a = self.rng.categorical(&m.logp, &d.mask);
+            (a, a)
+        };
+        let (Some(a), Some(play)) = (a, play) else {
             return Ok(Choice::Decline);
         };
         let value = self.policy.value(&d.obs, &mut self.scratch);
@@ -142,7 +180,7 @@ impl Selector for Collector {
         b.values.push(value);
         b.logp.push(m.logp[a]);
         self.in_episode = true;
-        Ok(Choice::Action(a))
+        Ok(Choice::Action(play))
     }
     fn reward(&mut self, r: f64) {
         self.score += r;
@@ -215,6 +253,8 @@ fn worker(
         k,
         gamma: config.hyper.gamma,
         reward_scale: config.hyper.reward_scale,
+        teacher: config.imitate > 0,
+        dagger: config.dagger,
     };
     set_selector(&mut env, Box::new(collector));
     let mut seeds = Rng::new(config.seed.wrapping_mul(31).wrapping_add(1000 + k as u64));
@@ -268,7 +308,16 @@ pub fn train(
             hyper.reward_scale
         ));
     }
-    let mut policy = Policy::new(&spaces, &config.pi, &config.vf, config.seed);
+    let mut policy = match &config.init {
+        Some(p) => {
+            p.check(&spaces)
+                .map_err(|e| format!("the initial policy does not fit the domain: {e}"))?;
+            let mut p = p.clone();
+            p.training = serde_json::Value::Null;
+            p
+        }
+        None => Policy::new(&spaces, &config.pi, &config.vf, config.seed),
+    };
     let mut adam = Adam::new(&mut policy, hyper.learning_rate);
     let mut rng = Rng::new(config.seed ^ 0x5eed);
     let csv_path = with_ext(&config.out, "csv");
@@ -306,6 +355,8 @@ pub fn train(
     let mut recent: VecDeque<f64> = VecDeque::new();
     let mut updates = 0u64;
     let mut curve: Vec<(f64, f64)> = Vec::new();
+    // Whether the rollouts being collected follow the teacher.
+    let mut imitating = config.imitate > 0;
     let result = loop {
         let mut rollouts = Vec::with_capacity(config.envs);
         let mut failed = None;
@@ -347,7 +398,11 @@ pub fn train(
             .collect();
         p.steps += rollouts.iter().map(|r| r.len() as u64).sum::<u64>();
         let samples = Samples::from_rollouts(&rollouts, hyper);
-        p.losses = update(&mut policy, &mut adam, &samples, hyper, &mut rng);
+        p.losses = if imitating {
+            crate::imitate::update(&mut policy, &mut adam, &samples, hyper, &mut rng)
+        } else {
+            update(&mut policy, &mut adam, &samples, hyper, &mut rng)
+        };
         updates += 1;
         p.seconds = start.elapsed().as_secs_f64();
         p.steps_per_sec = p.steps as f64 / p.seconds.max(1e-9);
@@ -387,9 +442,10 @@ pub fn train(
         if done {
             break Ok(());
         }
+        imitating = p.steps < config.imitate;
         let shared = Arc::new(policy.clone());
         for w in &to_workers {
-            let _ = w.send(ToWorker::Policy(shared.clone()));
+            let _ = w.send(ToWorker::Policy(shared.clone(), imitating));
         }
     };
     stop_all(&to_workers);
@@ -409,6 +465,9 @@ fn training_record(config: &TrainConfig, p: &Progress) -> serde_json::Value {
         "seed": config.seed,
         "seconds": (p.seconds * 10.0).round() / 10.0,
         "mean_score_last_100": p.mean_score,
+        "imitation_steps": config.imitate,
+        "dagger": config.dagger,
+        "init_from": config.init.as_ref().map(|p| p.training.clone()),
         "hyperparameters": config.hyper.to_json(),
     })
 }
@@ -443,6 +502,8 @@ mod tests {
             k: 0,
             gamma: 0.9,
             reward_scale: 1.0,
+            teacher: false,
+            dagger: 0.0,
         };
         (c, rx, wtx)
     }
@@ -452,6 +513,7 @@ mod tests {
             obs: obs.to_vec(),
             mask: vec![true, false],
             goal: vec![None, None],
+            highest_priority: Some(0),
         }
     }
 
@@ -479,12 +541,44 @@ mod tests {
     }
 
     #[test]
+    fn the_teacher_plays_the_highest_priority_action_and_records_it() {
+        let (mut c, _rx, _wtx) = collector(8);
+        c.teacher = true;
+        let mut d = decision([1.0, 0.0]);
+        d.mask = vec![true, true];
+        d.highest_priority = Some(1);
+        // Whatever the policy would sample, the step is the teacher's.
+        for _ in 0..5 {
+            assert!(matches!(c.select(&d), Ok(Choice::Action(1))));
+        }
+        assert_eq!(c.buf.actions, vec![1; 5]);
+        d.mask = vec![false, false];
+        d.highest_priority = None;
+        assert!(matches!(c.select(&d), Ok(Choice::Decline)));
+    }
+
+    #[test]
+    fn dagger_plays_the_policy_s_choice_but_learns_the_teacher_s() {
+        let (mut c, _rx, _wtx) = collector(8);
+        c.teacher = true;
+        c.dagger = 1.0;
+        let mut d = decision([1.0, 0.0]);
+        d.mask = vec![true, true];
+        let own =
+            crate::nn::argmax_masked(&c.policy.logits(&d.obs, &mut Default::default()), &d.mask)
+                .unwrap();
+        d.highest_priority = Some(1 - own);
+        assert!(matches!(c.select(&d), Ok(Choice::Action(a)) if a == own));
+        assert_eq!(c.buf.actions, vec![1 - own], "the label is the teacher's");
+    }
+
+    #[test]
     fn a_full_rollout_is_handed_over_with_the_bootstrap_value() {
         let (mut c, rx, wtx) = collector(2);
         c.select(&decision([1.0, 0.0])).unwrap();
         c.select(&decision([0.0, 1.0])).unwrap();
         let p = c.policy.clone();
-        wtx.send(ToWorker::Policy(p.clone())).unwrap();
+        wtx.send(ToWorker::Policy(p.clone(), false)).unwrap();
         // The third decision hands over the two steps, then is the new rollout's first.
         c.select(&decision([1.0, 1.0])).unwrap();
         let Ok(ToLearner::Rollout { rollout, .. }) = rx.try_recv() else {

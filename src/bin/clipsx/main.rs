@@ -96,6 +96,17 @@ enum Command {
         /// Write a checkpoint every N updates (0: only at the end).
         #[arg(long, value_name = "N", default_value_t = 10)]
         checkpoint_every: u64,
+        /// Start from this policy's weights (it must fit the domain's spaces).
+        #[arg(long, value_name = "FILE")]
+        init_from: Option<String>,
+        /// Warm start: the first N of the --steps decisions play the priority selector's
+        /// choice and train the policy to imitate it (behaviour cloning); PPO follows.
+        #[arg(long, value_name = "N", default_value_t = 0)]
+        imitate: u64,
+        /// In the imitation phase, the share (0-1) of decisions that play the policy's own
+        /// choice while learning the teacher's (DAgger); 0: pure behaviour cloning.
+        #[arg(long, value_name = "F", default_value_t = 0.0)]
+        dagger: f64,
     },
     /// Play the same seeded episodes with each selector and print the score statistics.
     Eval {
@@ -166,7 +177,18 @@ fn main() -> ExitCode {
             ent_coef,
             reward_scale,
             checkpoint_every,
+            init_from,
+            imitate,
+            dagger,
         }) => {
+            let init = match init_from.map(|p| clipsx_rl::Policy::load(std::path::Path::new(&p))) {
+                None => None,
+                Some(Ok(p)) => Some(p),
+                Some(Err(e)) => {
+                    eprintln!("clipsx: --init-from: {e}");
+                    return ExitCode::FAILURE;
+                }
+            };
             let mut config = clipsx_rl::train::TrainConfig {
                 out: out.into(),
                 total_steps: steps,
@@ -174,6 +196,9 @@ fn main() -> ExitCode {
                 seed,
                 checkpoint_every,
                 domain: files.join(" "),
+                init,
+                imitate,
+                dagger,
                 ..Default::default()
             };
             config.hyper.n_steps = n_steps;
