@@ -82,9 +82,17 @@ impl Environment {
                 ));
             }
         }
-        // Deep expressions and deffunction recursion continue on a fresh stack segment
-        // instead of overflowing the caller's thread.
-        stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame))
+        match expr.kind {
+            // A leaf evaluates nothing beneath it: no stack to grow.
+            ExprKind::Literal(_)
+            | ExprKind::Variable(_)
+            | ExprKind::MultiVariable(_)
+            | ExprKind::Global(_)
+            | ExprKind::MultiGlobal(_) => self.eval_here(expr, frame),
+            // Deep expressions and deffunction recursion continue on a fresh stack segment
+            // instead of overflowing the caller's thread.
+            _ => stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame)),
+        }
     }
 
     fn eval_here(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
@@ -205,7 +213,7 @@ impl Environment {
             let result = self.call_generic(&key, values?);
             return self.procedure_failed(result);
         }
-        let Some(id) = self.functions.lookup(name) else {
+        let Some(id) = self.functions.lookup_cached(name, &call.resolved) else {
             return Err(self.error(
                 ErrorId::new("EVALUATN", 2),
                 format!("No function, generic function or deffunction of name {name} exists for external call."),

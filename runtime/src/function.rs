@@ -4,9 +4,10 @@
 use crate::env::Environment;
 use crate::eval::{Eval, Frame};
 use crate::value::Value;
-use clipsx_lang::ast::Expr;
+use clipsx_lang::ast::{Expr, ResolveCache};
 use clipsx_lang::Arity;
 use rustc_hash::FxHashMap as HashMap;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Index of a builtin in its [`Registry`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -191,10 +192,24 @@ impl Registered<'_> {
     }
 }
 
-#[derive(Default)]
 pub struct Registry {
     functions: Vec<Builtin>,
     by_name: HashMap<&'static str, FunctionId>,
+    /// This registry's identity among every registry of the process (never 0): what a
+    /// call's [`ResolveCache`] records next to the function's index, so an index one
+    /// registry stored is never taken for another's.
+    stamp: u32,
+}
+
+impl Default for Registry {
+    fn default() -> Self {
+        static NEXT: AtomicU32 = AtomicU32::new(1);
+        Registry {
+            functions: Vec::new(),
+            by_name: HashMap::default(),
+            stamp: NEXT.fetch_add(1, Ordering::Relaxed),
+        }
+    }
 }
 
 impl Registry {
@@ -267,6 +282,20 @@ impl Registry {
         self.by_name.get(name).copied()
     }
 
+    /// [`Registry::lookup`], remembered in `cache` (a call's): the next call with the same
+    /// cache is an index, no hashing. Sound because a name, once registered, keeps its id
+    /// for the registry's life (registering it again replaces the builtin in place, and
+    /// nothing is ever removed); a name not found is not remembered.
+    pub fn lookup_cached(&self, name: &str, cache: &ResolveCache) -> Option<FunctionId> {
+        let packed = cache.get();
+        if (packed >> 32) as u32 == self.stamp {
+            return Some(FunctionId(packed as u32));
+        }
+        let id = self.lookup(name)?;
+        cache.set((u64::from(self.stamp) << 32) | u64::from(id.0));
+        Some(id)
+    }
+
     pub fn get(&self, id: FunctionId) -> &Builtin {
         &self.functions[id.0 as usize]
     }
@@ -294,5 +323,57 @@ impl Args<'_> {
 
     pub fn get(&self, i: usize) -> &Value {
         &self.values[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn nothing(_: &mut Environment, _: &Args) -> Eval {
+        Ok(Value::Void)
+    }
+
+    fn one(_: &mut Environment, _: &Args) -> Eval {
+        Ok(Value::Integer(1))
+    }
+
+    #[test]
+    fn a_cached_lookup_answers_the_id_and_survives_re_registration() {
+        let mut r = Registry::default();
+        r.strict("a", Arity::ANY, nothing);
+        r.strict("b", Arity::ANY, nothing);
+        let cache = ResolveCache::default();
+        let id = r.lookup_cached("b", &cache);
+        assert_eq!(id, r.lookup("b"));
+        assert_ne!(cache.get(), 0);
+        // Registering the name again replaces the builtin under the same id.
+        r.strict("b", Arity::exactly(1), one);
+        assert_eq!(r.lookup_cached("b", &cache), id);
+        assert_eq!(r.get(id.unwrap()).arity, Arity::exactly(1));
+    }
+
+    #[test]
+    fn a_name_not_found_is_not_remembered() {
+        let mut r = Registry::default();
+        let cache = ResolveCache::default();
+        assert_eq!(r.lookup_cached("later", &cache), None);
+        assert_eq!(cache.get(), 0);
+        r.strict("later", Arity::ANY, nothing);
+        assert_eq!(r.lookup_cached("later", &cache), r.lookup("later"));
+    }
+
+    #[test]
+    fn another_registry_does_not_take_an_index_it_did_not_store() {
+        let mut first = Registry::default();
+        first.strict("x", Arity::ANY, nothing);
+        first.strict("y", Arity::ANY, nothing);
+        let mut second = Registry::default();
+        second.strict("y", Arity::ANY, nothing);
+        let cache = ResolveCache::default();
+        assert_eq!(first.lookup_cached("y", &cache), first.lookup("y"));
+        // The same call evaluated by another environment resolves in its own registry.
+        assert_eq!(second.lookup_cached("y", &cache), second.lookup("y"));
+        assert_ne!(first.lookup("y"), second.lookup("y"));
     }
 }

@@ -238,12 +238,17 @@ impl Modules {
         if visited.contains(&module) {
             return None;
         }
-        visited.push(module);
         let own = self.key(module, name);
         if exists(&own) {
             return Some(own);
         }
-        for port in self.get(module).ports() {
+        let ports = self.get(module).ports();
+        if ports.iter().all(|p| p.import_from.is_none()) {
+            // Nothing imported (every program without defmodules): no walk to remember.
+            return None;
+        }
+        visited.push(module);
+        for port in ports {
             let Some(from) = &port.import_from else {
                 continue;
             };

@@ -57,7 +57,14 @@ impl Value {
     }
 
     pub fn boolean(b: bool) -> Value {
-        Value::symbol(if b { "TRUE" } else { "FALSE" })
+        // Every test and predicate answers one of these two: share their text (per thread,
+        // so environments on other threads never touch the same count).
+        thread_local! {
+            static TRUE: Atom = Atom::from("TRUE");
+            static FALSE: Atom = Atom::from("FALSE");
+        }
+        let atom = if b { &TRUE } else { &FALSE };
+        Value::Symbol(atom.with(Arc::clone))
     }
 
     /// CLIPS truth: everything but the symbol FALSE is true.

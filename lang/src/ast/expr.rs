@@ -65,6 +65,46 @@ pub struct Call {
     /// The reader bound the call to the builtin of that name: no deffunction or generic
     /// function had the name then, and as in CLIPS one defined later does not take over.
     pub builtin: bool,
+    /// Where the evaluator remembers which builtin the name resolved to (the reader leaves
+    /// it empty; see [`ResolveCache`]).
+    pub resolved: ResolveCache,
+}
+
+/// A word the evaluator may fill with what a name resolved to, so a call evaluated again
+/// skips the lookup. The reader never reads it, and it takes no part in comparing or
+/// printing trees: it is a cache, not syntax. Whoever fills it must make every value
+/// self-validating (the runtime packs the identity of its function registry with the
+/// function's index), since one tree may be evaluated by several environments and threads.
+#[derive(Default)]
+pub struct ResolveCache(std::sync::atomic::AtomicU64);
+
+impl ResolveCache {
+    /// 0 when nothing was stored.
+    pub fn get(&self) -> u64 {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    pub fn set(&self, value: u64) {
+        self.0.store(value, std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl Clone for ResolveCache {
+    fn clone(&self) -> Self {
+        ResolveCache(std::sync::atomic::AtomicU64::new(self.get()))
+    }
+}
+
+impl PartialEq for ResolveCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for ResolveCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ResolveCache")
+    }
 }
 
 /// The name of the call the reader wraps a `$?x` argument in while sequence-operator

@@ -286,6 +286,7 @@ impl<'s> Parser<'s> {
                 name: relation,
                 args,
                 builtin: false,
+                resolved: Default::default(),
             }),
             span,
         })
@@ -395,6 +396,7 @@ impl<'s> Parser<'s> {
                     name,
                     args: values,
                     builtin: false,
+                    resolved: Default::default(),
                 }),
                 span,
             };

@@ -162,6 +162,7 @@ impl<'s> Parser<'s> {
                             },
                             args: vec![arg],
                             builtin: false,
+                            resolved: Default::default(),
                         }),
                         span,
                     }
@@ -193,6 +194,7 @@ impl<'s> Parser<'s> {
                 name: self.name(name),
                 args,
                 builtin,
+                resolved: Default::default(),
             }),
             span,
         })

@@ -591,6 +591,7 @@ impl<'s> Parser<'s> {
                 name: self.name(name),
                 args,
                 builtin: false,
+                resolved: Default::default(),
             }),
             span,
         })

@@ -321,6 +321,7 @@ impl<'s> Parser<'s> {
                 name: self.name(name),
                 args: actions.exprs,
                 builtin: false,
+                resolved: Default::default(),
             }),
             span,
         })
@@ -568,6 +569,7 @@ impl<'s> Parser<'s> {
                     name: self.name(slot),
                     args: values,
                     builtin: false,
+                    resolved: Default::default(),
                 }),
                 span,
             });
@@ -596,6 +598,7 @@ impl<'s> Parser<'s> {
                 name: self.name(name),
                 args: Vec::new(),
                 builtin: false,
+                resolved: Default::default(),
             }),
             span,
         })

@@ -277,6 +277,7 @@ fn tests_only(ce: &CondElem) -> Option<Expr> {
             },
             args,
             builtin: true,
+            resolved: Default::default(),
         }),
         span: ce.span,
     };
