@@ -451,6 +451,13 @@ impl Environment {
     }
 
     pub fn global(&self, name: &str) -> Option<&Value> {
+        if self.modules.only_main() {
+            // Every global is MAIN's, filed under its bare name: one lookup.
+            if crate::modules::is_qualified(name) {
+                return None;
+            }
+            return self.globals.get(name).map(|g| &g.value);
+        }
         let key = self.global_key(name)?;
         self.globals.get(&key).map(|g| &g.value)
     }

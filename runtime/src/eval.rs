@@ -29,7 +29,7 @@ pub type Eval<T = Value> = Result<T, Unwind>;
 /// The local variables of one deffunction call, rule firing or command.
 #[derive(Default, Debug)]
 pub struct Frame {
-    locals: Vec<(std::sync::Arc<str>, Value)>,
+    locals: Vec<(Arc<str>, Value)>,
 }
 
 impl Frame {
@@ -41,31 +41,44 @@ impl Frame {
         self.locals
             .iter()
             .rev()
-            .find(|(n, _)| &**n == name)
+            .find(|(n, _)| same_name(n, name))
             .map(|(_, v)| v)
     }
 
     pub fn set(&mut self, name: &str, value: Value) {
-        match self.locals.iter_mut().rev().find(|(n, _)| &**n == name) {
+        match self.locals.iter_mut().rev().find(|(n, _)| same_name(n, name)) {
             Some(slot) => slot.1 = value,
             None => self.locals.push((name.into(), value)),
         }
     }
 
     /// As [`Frame::set`], with a name the caller shares (no copy of the text).
-    pub fn set_shared(&mut self, name: &std::sync::Arc<str>, value: Value) {
-        match self.locals.iter_mut().rev().find(|(n, _)| n == name) {
+    pub fn set_shared(&mut self, name: &Arc<str>, value: Value) {
+        let found = self
+            .locals
+            .iter_mut()
+            .rev()
+            .find(|(n, _)| Arc::ptr_eq(n, name) || same_name(n, name));
+        match found {
             Some(slot) => slot.1 = value,
-            None => self.locals.push((std::sync::Arc::clone(name), value)),
+            None => self.locals.push((Arc::clone(name), value)),
         }
     }
 
     /// Removes a binding (a loop variable going out of scope).
     pub(crate) fn unset(&mut self, name: &str) {
-        if let Some(i) = self.locals.iter().rposition(|(n, _)| &**n == name) {
+        if let Some(i) = self.locals.iter().rposition(|(n, _)| same_name(n, name)) {
             self.locals.remove(i);
         }
     }
+}
+
+/// Whether two variable names are the same. Names are short and most pairs differ in their
+/// first byte, which is compared before the rest (a call of `memcmp` per pair otherwise).
+#[inline]
+fn same_name(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    a.len() == b.len() && a.first() == b.first() && a == b
 }
 
 impl Environment {
@@ -800,7 +813,8 @@ impl Environment {
 
     /// Sets a defined global; false if there is none of that name.
     pub fn set_global(&mut self, name: &str, value: Value) -> bool {
-        let Some(key) = self.global_key(name).map(|k| k.into_owned()) else {
+        // The key borrows from `name`, not from the environment: no copy needed.
+        let Some(key) = self.global_key(name) else {
             return false;
         };
         match self.globals.get_mut(&key) {

@@ -123,6 +123,11 @@ impl Modules {
         &self.list[id.index()].name
     }
 
+    /// Whether MAIN is the only module (no defmodule was read): every key is a bare name.
+    pub fn only_main(&self) -> bool {
+        self.list.len() == 1
+    }
+
     pub fn current_name(&self) -> &str {
         self.name(self.current)
     }
