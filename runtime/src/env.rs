@@ -270,6 +270,8 @@ pub struct Environment {
     /// The value a builtin chose for its own failure ([`Environment::fail_with`]), until its
     /// call returns.
     pub(crate) raised_value: Option<Value>,
+    /// Spare vectors for builtin calls' arguments.
+    pub(crate) arg_vecs: crate::arg_vecs::ArgVecs,
     /// The value of the builtin call that failed last: what the console prints after the
     /// error.
     pub(crate) error_value: Option<Value>,
@@ -335,6 +337,7 @@ impl Environment {
             in_actions: false,
             console_frame: Default::default(),
             raised_value: None,
+            arg_vecs: Default::default(),
             error_value: None,
             halt_warning: None,
             argument_unbound: false,

@@ -270,19 +270,31 @@ impl Environment {
                 // As in CLIPS, an unbound variable is reported and the function still runs
                 // with FALSE in its place (so its own type check may report too); the call
                 // then fails all the same.
-                let (values, unbound) = self.eval_args_inner(&call.args, frame, true)?;
-                if call.expands() {
-                    let arity = self.functions.get(id).arity;
-                    self.check_spliced_arity(name, arity, values.len())?;
-                }
+                let mut values = self.arg_vecs.take(call.args.len());
+                let evaluated = self
+                    .eval_args_into(&call.args, frame, true, &mut values)
+                    .and_then(|unbound| match call.expands() {
+                        true => {
+                            let arity = self.functions.get(id).arity;
+                            self.check_spliced_arity(name, arity, values.len())?;
+                            Ok(unbound)
+                        }
+                        false => Ok(unbound),
+                    });
+                let unbound = match evaluated {
+                    Ok(unbound) => unbound,
+                    Err(e) => {
+                        self.arg_vecs.give(values);
+                        return Err(e);
+                    }
+                };
                 self.argument_unbound = unbound;
-                let result = f(
-                    self,
-                    &Args {
-                        function: name,
-                        values,
-                    },
-                );
+                let args = Args {
+                    function: name,
+                    values,
+                };
+                let result = f(self, &args);
+                self.arg_vecs.give(args.values);
                 self.argument_unbound = false;
                 if unbound {
                     return Err(Unwind::Error);
@@ -372,19 +384,18 @@ impl Environment {
         name: &str,
     ) -> Eval<Vec<Value>> {
         let mut values = Vec::with_capacity(args.len());
-        for i in 0..args.len() {
-            let failed = match self.eval_args(&args[i..=i], frame) {
-                Ok(v) if v.contains(&Value::Void) => {
+        for arg in args {
+            let start = values.len();
+            let one = std::slice::from_ref(arg);
+            let failed = match self.eval_args_into(one, frame, false, &mut values) {
+                Ok(_) if values[start..].contains(&Value::Void) => {
                     let message = format!(
                         "Functions without a return value are illegal as {kind} arguments."
                     );
                     let _ = self.error(ErrorId::new("PRCCODE", 2), message);
                     true
                 }
-                Ok(v) => {
-                    values.extend(v);
-                    false
-                }
+                Ok(_) => false,
                 Err(Unwind::Error) => true,
                 Err(other) => return Err(other),
             };
@@ -450,6 +461,18 @@ impl Environment {
         past_unbound: bool,
     ) -> Eval<(Vec<Value>, bool)> {
         let mut values = Vec::with_capacity(args.len());
+        let unbound = self.eval_args_into(args, frame, past_unbound, &mut values)?;
+        Ok((values, unbound))
+    }
+
+    /// `eval_args_inner`, appending to `values` (a spare vector, or the arguments so far).
+    fn eval_args_into(
+        &mut self,
+        args: &[Expr],
+        frame: &mut Frame,
+        past_unbound: bool,
+        values: &mut Vec<Value>,
+    ) -> Eval<bool> {
         let mut unbound = false;
         for arg in args {
             // After an unbound variable, CLIPS's function stops reading its arguments at its
@@ -483,7 +506,7 @@ impl Environment {
             };
             values.push(value);
         }
-        Ok((values, unbound))
+        Ok(unbound)
     }
 
     pub fn call_deffunction(

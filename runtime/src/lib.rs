@@ -5,6 +5,7 @@
 //! them. The fact base, the Rete matcher and the agenda come with the engine issue.
 
 pub mod agenda;
+mod arg_vecs;
 pub mod atomic_write;
 pub mod define;
 pub mod engine;
