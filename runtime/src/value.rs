@@ -63,8 +63,9 @@ impl Value {
             static TRUE: Atom = Atom::from("TRUE");
             static FALSE: Atom = Atom::from("FALSE");
         }
-        let atom = if b { &TRUE } else { &FALSE };
-        Value::Symbol(atom.with(Arc::clone))
+        let (atom, text) = if b { (&TRUE, "TRUE") } else { (&FALSE, "FALSE") };
+        // (While the thread's locals are being destroyed, a fresh copy.)
+        Value::Symbol(atom.try_with(Arc::clone).unwrap_or_else(|_| Atom::from(text)))
     }
 
     /// CLIPS truth: everything but the symbol FALSE is true.
