@@ -26,60 +26,7 @@ pub enum Unwind {
 
 pub type Eval<T = Value> = Result<T, Unwind>;
 
-/// The local variables of one deffunction call, rule firing or command.
-#[derive(Default, Debug)]
-pub struct Frame {
-    locals: Vec<(Arc<str>, Value)>,
-}
-
-impl Frame {
-    pub fn new() -> Frame {
-        Frame::default()
-    }
-
-    pub fn get(&self, name: &str) -> Option<&Value> {
-        self.locals
-            .iter()
-            .rev()
-            .find(|(n, _)| same_name(n, name))
-            .map(|(_, v)| v)
-    }
-
-    pub fn set(&mut self, name: &str, value: Value) {
-        match self.locals.iter_mut().rev().find(|(n, _)| same_name(n, name)) {
-            Some(slot) => slot.1 = value,
-            None => self.locals.push((name.into(), value)),
-        }
-    }
-
-    /// As [`Frame::set`], with a name the caller shares (no copy of the text).
-    pub fn set_shared(&mut self, name: &Arc<str>, value: Value) {
-        let found = self
-            .locals
-            .iter_mut()
-            .rev()
-            .find(|(n, _)| Arc::ptr_eq(n, name) || same_name(n, name));
-        match found {
-            Some(slot) => slot.1 = value,
-            None => self.locals.push((Arc::clone(name), value)),
-        }
-    }
-
-    /// Removes a binding (a loop variable going out of scope).
-    pub(crate) fn unset(&mut self, name: &str) {
-        if let Some(i) = self.locals.iter().rposition(|(n, _)| same_name(n, name)) {
-            self.locals.remove(i);
-        }
-    }
-}
-
-/// Whether two variable names are the same. Names are short and most pairs differ in their
-/// first byte, which is compared before the rest (a call of `memcmp` per pair otherwise).
-#[inline]
-fn same_name(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    a.len() == b.len() && a.first() == b.first() && a == b
-}
+pub use crate::frame::Frame;
 
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {

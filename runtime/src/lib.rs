@@ -13,6 +13,7 @@ pub mod env;
 pub mod eval;
 pub mod facts;
 pub mod files;
+mod frame;
 mod focus;
 pub mod function;
 pub mod generic;

@@ -1,0 +1,101 @@
+//! The local variables of one deffunction call, rule firing or command, found by name
+//! (newest first). A name is bound at most once in a frame. Names a pattern shares are
+//! kept as the same `Arc<str>`, without copying their text.
+
+use crate::value::Value;
+use std::sync::Arc;
+
+/// The local variables of one deffunction call, rule firing or command.
+#[derive(Default, Debug)]
+pub struct Frame {
+    locals: Vec<(Arc<str>, Value)>,
+}
+
+impl Frame {
+    pub fn new() -> Frame {
+        Frame::default()
+    }
+
+    // Inlined where variables are read (the evaluator's hottest lookup).
+    #[inline]
+    pub fn get(&self, name: &str) -> Option<&Value> {
+        self.locals
+            .iter()
+            .rev()
+            .find(|(n, _)| same_name(n, name))
+            .map(|(_, v)| v)
+    }
+
+    pub fn set(&mut self, name: &str, value: Value) {
+        match self.locals.iter_mut().rev().find(|(n, _)| same_name(n, name)) {
+            Some(slot) => slot.1 = value,
+            None => self.locals.push((name.into(), value)),
+        }
+    }
+
+    /// As [`Frame::set`], with a name the caller shares (no copy of the text).
+    pub fn set_shared(&mut self, name: &Arc<str>, value: Value) {
+        let found = self
+            .locals
+            .iter_mut()
+            .rev()
+            .find(|(n, _)| Arc::ptr_eq(n, name) || same_name(n, name));
+        match found {
+            Some(slot) => slot.1 = value,
+            None => self.locals.push((Arc::clone(name), value)),
+        }
+    }
+
+    /// Removes a binding (a loop variable going out of scope).
+    pub(crate) fn unset(&mut self, name: &str) {
+        if let Some(i) = self.locals.iter().rposition(|(n, _)| same_name(n, name)) {
+            self.locals.remove(i);
+        }
+    }
+}
+
+/// Whether two names are the same. Names are short and most pairs differ in their first
+/// byte, which is compared before the rest (a call of `memcmp` per pair otherwise).
+#[inline]
+fn same_name(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    a.len() == b.len() && a.first() == b.first() && a == b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_and_written_names_find_each_other() {
+        let mut frame = Frame::new();
+        let shared: Arc<str> = Arc::from("goal-id");
+        frame.set_shared(&shared, Value::Integer(1));
+        assert_eq!(frame.get("goal-id"), Some(&Value::Integer(1)));
+        // Setting the same name written out replaces the binding, not adds one.
+        frame.set("goal-id", Value::Integer(2));
+        assert_eq!(frame.locals.len(), 1);
+        frame.set("x", Value::Integer(3));
+        frame.set_shared(&Arc::from("x"), Value::Integer(4));
+        assert_eq!(frame.get("x"), Some(&Value::Integer(4)));
+        assert_eq!(frame.locals.len(), 2);
+    }
+
+    #[test]
+    fn names_of_one_length_stay_apart() {
+        let long = "a-rather-long-variable-name";
+        let mut frame = Frame::new();
+        frame.set(long, Value::Integer(1));
+        frame.set("ab", Value::Integer(2));
+        frame.set("ac", Value::Integer(3));
+        frame.set("", Value::Integer(4));
+        assert_eq!(frame.get(long), Some(&Value::Integer(1)));
+        assert_eq!(frame.get("ab"), Some(&Value::Integer(2)));
+        assert_eq!(frame.get("ac"), Some(&Value::Integer(3)));
+        assert_eq!(frame.get(""), Some(&Value::Integer(4)));
+        assert_eq!(frame.get("a"), None);
+        frame.unset("ab");
+        assert_eq!(frame.get("ab"), None);
+        assert_eq!(frame.get("ac"), Some(&Value::Integer(3)));
+    }
+}
