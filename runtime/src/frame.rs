@@ -27,7 +27,12 @@ impl Frame {
     }
 
     pub fn set(&mut self, name: &str, value: Value) {
-        match self.locals.iter_mut().rev().find(|(n, _)| same_name(n, name)) {
+        match self
+            .locals
+            .iter_mut()
+            .rev()
+            .find(|(n, _)| same_name(n, name))
+        {
             Some(slot) => slot.1 = value,
             None => self.locals.push((name.into(), value)),
         }

@@ -38,7 +38,7 @@ impl Environment {
                         },
                         _ => return Err(self.query_restriction_error()),
                     };
-                    ids.extend(self.facts.of_template(template).map(|f| f.id));
+                    ids.extend(self.facts.ids_of_template(template));
                 }
             }
             candidates.push(ids);

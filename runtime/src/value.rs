@@ -63,9 +63,16 @@ impl Value {
             static TRUE: Atom = Atom::from("TRUE");
             static FALSE: Atom = Atom::from("FALSE");
         }
-        let (atom, text) = if b { (&TRUE, "TRUE") } else { (&FALSE, "FALSE") };
+        let (atom, text) = if b {
+            (&TRUE, "TRUE")
+        } else {
+            (&FALSE, "FALSE")
+        };
         // (While the thread's locals are being destroyed, a fresh copy.)
-        Value::Symbol(atom.try_with(Arc::clone).unwrap_or_else(|_| Atom::from(text)))
+        Value::Symbol(
+            atom.try_with(Arc::clone)
+                .unwrap_or_else(|_| Atom::from(text)),
+        )
     }
 
     /// CLIPS truth: everything but the symbol FALSE is true.

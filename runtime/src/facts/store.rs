@@ -4,7 +4,7 @@ use super::{Fact, FactId, TemplateId};
 use crate::spare::ReleaseSpare;
 use crate::value::Value;
 use rustc_hash::FxHashMap;
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
@@ -35,7 +35,12 @@ fn same_fields(a: &[Value], b: &[Value]) -> bool {
 
 #[derive(Default)]
 pub struct FactStore {
-    facts: BTreeMap<u64, Arc<Fact>>,
+    /// The facts by index: hashed, since the evaluator and the matcher look facts up by
+    /// index far more often than facts come and go (a `?f:slot` in a query reads one per
+    /// slot per fact visited).
+    facts: FxHashMap<u64, Arc<Fact>>,
+    /// Every fact's index, in order (what iteration follows).
+    order: BTreeSet<u64>,
     /// The facts by the hash of their identity, oldest first (several when hashes collide
     /// or with fact duplication on).
     by_key: FxHashMap<u64, Vec<u64>>,
@@ -60,7 +65,7 @@ impl FactStore {
 
     /// Facts in index order.
     pub fn iter(&self) -> impl Iterator<Item = &Arc<Fact>> {
-        self.facts.values()
+        self.order.iter().map(|i| &self.facts[i])
     }
 
     /// The facts of one template, in index order.
@@ -70,6 +75,14 @@ impl FactStore {
             .into_iter()
             .flat_map(|ids| ids.iter())
             .filter_map(|i| self.facts.get(i))
+    }
+
+    /// The indices of one template's facts, in order (no fact looked up).
+    pub fn ids_of_template(&self, template: TemplateId) -> impl Iterator<Item = FactId> + '_ {
+        self.by_template
+            .get(&template)
+            .into_iter()
+            .flat_map(|ids| ids.iter().map(|&i| FactId(i)))
     }
 
     pub fn len(&self) -> usize {
@@ -109,6 +122,7 @@ impl FactStore {
             .push(id.0);
         self.by_template.entry(template).or_default().insert(id.0);
         self.facts.insert(id.0, Arc::clone(&fact));
+        self.order.insert(id.0);
         fact
     }
 
@@ -120,6 +134,8 @@ impl FactStore {
 
     pub fn remove(&mut self, id: FactId) -> Option<Arc<Fact>> {
         let fact = self.facts.remove(&id.0)?;
+        self.facts.release_spare();
+        self.order.remove(&id.0);
         if let Some(ids) = self.by_template.get_mut(&fact.template) {
             ids.remove(&id.0);
         }
@@ -167,6 +183,7 @@ impl FactStore {
     /// Removes every fact and starts the indices at 1 again (`reset`, `clear`).
     pub fn clear(&mut self) {
         self.facts.clear();
+        self.order.clear();
         self.by_key.clear();
         self.by_template.clear();
         self.next_index = 1;
@@ -193,7 +210,34 @@ mod tests {
         s.remove(f3);
         assert_eq!(ids(&s, a), vec![f1]);
         assert!(ids(&s, TemplateId(7)).is_empty());
+        let all = |s: &FactStore| s.iter().map(|f| f.id).collect::<Vec<_>>();
+        assert_eq!(all(&s), vec![f1, f2]);
+        assert_eq!(s.ids_of_template(a).collect::<Vec<_>>(), vec![f1]);
         s.clear();
         assert!(ids(&s, a).is_empty() && ids(&s, b).is_empty());
+        assert!(all(&s).is_empty() && s.ids_of_template(a).next().is_none());
+    }
+
+    #[test]
+    fn iteration_stays_in_index_order_past_many_facts() {
+        let mut s = FactStore::new();
+        let t = TemplateId(0);
+        let ids: Vec<FactId> = (0..500)
+            .map(|i| s.insert(t, vec![Value::Integer(i)]).id)
+            .collect();
+        for id in ids.iter().step_by(3) {
+            s.remove(*id);
+        }
+        let kept: Vec<FactId> = ids
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| i % 3 != 0)
+            .map(|(_, id)| *id)
+            .collect();
+        assert_eq!(s.iter().map(|f| f.id).collect::<Vec<_>>(), kept);
+        assert_eq!(s.ids_of_template(t).collect::<Vec<_>>(), kept);
+        assert!(kept
+            .iter()
+            .all(|id| s.get(*id).is_some_and(|f| f.id == *id)));
     }
 }
