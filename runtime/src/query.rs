@@ -82,9 +82,11 @@ impl Environment {
         if candidates.iter().any(|c| c.is_empty()) {
             return Ok(query_result(query.kind, &found, last));
         }
+        // One buffer for every combination tried; only the ones kept are copied.
+        let mut combination: Vec<FactId> = Vec::with_capacity(candidates.len());
         'combinations: loop {
-            let combination: Vec<FactId> =
-                choice.iter().zip(candidates).map(|(&i, c)| c[i]).collect();
+            combination.clear();
+            combination.extend(choice.iter().zip(candidates).map(|(&i, c)| c[i]));
             if combination.iter().all(|id| self.facts.get(*id).is_some()) {
                 for (name, id) in names.iter().zip(&combination) {
                     frame.set(name, Value::Fact(*id));
@@ -92,7 +94,7 @@ impl Environment {
                 if self.eval(&query.query, frame)?.is_true() {
                     match query.kind {
                         QueryKind::AnyFact | QueryKind::FindFact => {
-                            found.push(combination);
+                            found.push(combination.clone());
                             break 'combinations;
                         }
                         QueryKind::DoForFact => {
@@ -106,7 +108,7 @@ impl Environment {
                                 Err(e) => return Err(e),
                             }
                         }
-                        _ => found.push(combination),
+                        _ => found.push(combination.clone()),
                     }
                 }
             }
