@@ -273,6 +273,8 @@ pub struct Environment {
     /// The value a builtin chose for its own failure ([`Environment::fail_with`]), until its
     /// call returns.
     pub(crate) raised_value: Option<Value>,
+    /// Spare vectors for builtin calls' arguments.
+    pub(crate) arg_vecs: crate::arg_vecs::ArgVecs,
     /// The value of the builtin call that failed last: what the console prints after the
     /// error.
     pub(crate) error_value: Option<Value>,
@@ -338,6 +340,7 @@ impl Environment {
             in_actions: false,
             console_frame: Default::default(),
             raised_value: None,
+            arg_vecs: Default::default(),
             error_value: None,
             halt_warning: None,
             argument_unbound: false,
@@ -454,6 +457,13 @@ impl Environment {
     }
 
     pub fn global(&self, name: &str) -> Option<&Value> {
+        if self.modules.only_main() {
+            // Every global is MAIN's, filed under its bare name: one lookup.
+            if crate::modules::is_qualified(name) {
+                return None;
+            }
+            return self.globals.get(name).map(|g| &g.value);
+        }
         let key = self.global_key(name)?;
         self.globals.get(&key).map(|g| &g.value)
     }

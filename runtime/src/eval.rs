@@ -26,47 +26,7 @@ pub enum Unwind {
 
 pub type Eval<T = Value> = Result<T, Unwind>;
 
-/// The local variables of one deffunction call, rule firing or command.
-#[derive(Default, Debug)]
-pub struct Frame {
-    locals: Vec<(std::sync::Arc<str>, Value)>,
-}
-
-impl Frame {
-    pub fn new() -> Frame {
-        Frame::default()
-    }
-
-    pub fn get(&self, name: &str) -> Option<&Value> {
-        self.locals
-            .iter()
-            .rev()
-            .find(|(n, _)| &**n == name)
-            .map(|(_, v)| v)
-    }
-
-    pub fn set(&mut self, name: &str, value: Value) {
-        match self.locals.iter_mut().rev().find(|(n, _)| &**n == name) {
-            Some(slot) => slot.1 = value,
-            None => self.locals.push((name.into(), value)),
-        }
-    }
-
-    /// As [`Frame::set`], with a name the caller shares (no copy of the text).
-    pub fn set_shared(&mut self, name: &std::sync::Arc<str>, value: Value) {
-        match self.locals.iter_mut().rev().find(|(n, _)| n == name) {
-            Some(slot) => slot.1 = value,
-            None => self.locals.push((std::sync::Arc::clone(name), value)),
-        }
-    }
-
-    /// Removes a binding (a loop variable going out of scope).
-    pub(crate) fn unset(&mut self, name: &str) {
-        if let Some(i) = self.locals.iter().rposition(|(n, _)| &**n == name) {
-            self.locals.remove(i);
-        }
-    }
-}
+pub use crate::frame::Frame;
 
 impl Environment {
     pub fn eval(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
@@ -82,9 +42,17 @@ impl Environment {
                 ));
             }
         }
-        // Deep expressions and deffunction recursion continue on a fresh stack segment
-        // instead of overflowing the caller's thread.
-        stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame))
+        match expr.kind {
+            // A leaf evaluates nothing beneath it: no stack to grow.
+            ExprKind::Literal(_)
+            | ExprKind::Variable(_)
+            | ExprKind::MultiVariable(_)
+            | ExprKind::Global(_)
+            | ExprKind::MultiGlobal(_) => self.eval_here(expr, frame),
+            // Deep expressions and deffunction recursion continue on a fresh stack segment
+            // instead of overflowing the caller's thread.
+            _ => stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame)),
+        }
     }
 
     fn eval_here(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
@@ -205,7 +173,7 @@ impl Environment {
             let result = self.call_generic(&key, values?);
             return self.procedure_failed(result);
         }
-        let Some(id) = self.functions.lookup(name) else {
+        let Some(id) = self.functions.lookup_cached(name, &call.resolved) else {
             return Err(self.error(
                 ErrorId::new("EVALUATN", 2),
                 format!("No function, generic function or deffunction of name {name} exists for external call."),
@@ -249,19 +217,31 @@ impl Environment {
                 // As in CLIPS, an unbound variable is reported and the function still runs
                 // with FALSE in its place (so its own type check may report too); the call
                 // then fails all the same.
-                let (values, unbound) = self.eval_args_inner(&call.args, frame, true)?;
-                if call.expands() {
-                    let arity = self.functions.get(id).arity;
-                    self.check_spliced_arity(name, arity, values.len())?;
-                }
+                let mut values = self.arg_vecs.take(call.args.len());
+                let evaluated = self
+                    .eval_args_into(&call.args, frame, true, &mut values)
+                    .and_then(|unbound| match call.expands() {
+                        true => {
+                            let arity = self.functions.get(id).arity;
+                            self.check_spliced_arity(name, arity, values.len())?;
+                            Ok(unbound)
+                        }
+                        false => Ok(unbound),
+                    });
+                let unbound = match evaluated {
+                    Ok(unbound) => unbound,
+                    Err(e) => {
+                        self.arg_vecs.give(values);
+                        return Err(e);
+                    }
+                };
                 self.argument_unbound = unbound;
-                let result = f(
-                    self,
-                    &Args {
-                        function: name,
-                        values,
-                    },
-                );
+                let args = Args {
+                    function: name,
+                    values,
+                };
+                let result = f(self, &args);
+                self.arg_vecs.give(args.values);
                 self.argument_unbound = false;
                 if unbound {
                     return Err(Unwind::Error);
@@ -351,19 +331,18 @@ impl Environment {
         name: &str,
     ) -> Eval<Vec<Value>> {
         let mut values = Vec::with_capacity(args.len());
-        for i in 0..args.len() {
-            let failed = match self.eval_args(&args[i..=i], frame) {
-                Ok(v) if v.contains(&Value::Void) => {
+        for arg in args {
+            let start = values.len();
+            let one = std::slice::from_ref(arg);
+            let failed = match self.eval_args_into(one, frame, false, &mut values) {
+                Ok(_) if values[start..].contains(&Value::Void) => {
                     let message = format!(
                         "Functions without a return value are illegal as {kind} arguments."
                     );
                     let _ = self.error(ErrorId::new("PRCCODE", 2), message);
                     true
                 }
-                Ok(v) => {
-                    values.extend(v);
-                    false
-                }
+                Ok(_) => false,
                 Err(Unwind::Error) => true,
                 Err(other) => return Err(other),
             };
@@ -429,6 +408,18 @@ impl Environment {
         past_unbound: bool,
     ) -> Eval<(Vec<Value>, bool)> {
         let mut values = Vec::with_capacity(args.len());
+        let unbound = self.eval_args_into(args, frame, past_unbound, &mut values)?;
+        Ok((values, unbound))
+    }
+
+    /// `eval_args_inner`, appending to `values` (a spare vector, or the arguments so far).
+    fn eval_args_into(
+        &mut self,
+        args: &[Expr],
+        frame: &mut Frame,
+        past_unbound: bool,
+        values: &mut Vec<Value>,
+    ) -> Eval<bool> {
         let mut unbound = false;
         for arg in args {
             // After an unbound variable, CLIPS's function stops reading its arguments at its
@@ -462,7 +453,7 @@ impl Environment {
             };
             values.push(value);
         }
-        Ok((values, unbound))
+        Ok(unbound)
     }
 
     pub fn call_deffunction(
@@ -792,7 +783,8 @@ impl Environment {
 
     /// Sets a defined global; false if there is none of that name.
     pub fn set_global(&mut self, name: &str, value: Value) -> bool {
-        let Some(key) = self.global_key(name).map(|k| k.into_owned()) else {
+        // The key borrows from `name`, not from the environment: no copy needed.
+        let Some(key) = self.global_key(name) else {
             return false;
         };
         match self.globals.get_mut(&key) {

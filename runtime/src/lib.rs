@@ -5,6 +5,7 @@
 //! them. The fact base, the Rete matcher and the agenda come with the engine issue.
 
 pub mod agenda;
+mod arg_vecs;
 pub mod atomic_write;
 mod compilations;
 pub mod define;
@@ -14,6 +15,7 @@ pub mod eval;
 pub mod facts;
 pub mod files;
 mod focus;
+mod frame;
 pub mod function;
 pub mod generic;
 mod generic_checks;

@@ -123,6 +123,11 @@ impl Modules {
         &self.list[id.index()].name
     }
 
+    /// Whether MAIN is the only module (no defmodule was read): every key is a bare name.
+    pub fn only_main(&self) -> bool {
+        self.list.len() == 1
+    }
+
     pub fn current_name(&self) -> &str {
         self.name(self.current)
     }
@@ -238,12 +243,17 @@ impl Modules {
         if visited.contains(&module) {
             return None;
         }
-        visited.push(module);
         let own = self.key(module, name);
         if exists(&own) {
             return Some(own);
         }
-        for port in self.get(module).ports() {
+        let ports = self.get(module).ports();
+        if ports.iter().all(|p| p.import_from.is_none()) {
+            // Nothing imported (every program without defmodules): no walk to remember.
+            return None;
+        }
+        visited.push(module);
+        for port in ports {
             let Some(from) = &port.import_from else {
                 continue;
             };

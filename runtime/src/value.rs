@@ -57,7 +57,22 @@ impl Value {
     }
 
     pub fn boolean(b: bool) -> Value {
-        Value::symbol(if b { "TRUE" } else { "FALSE" })
+        // Every test and predicate answers one of these two: share their text (per thread,
+        // so environments on other threads never touch the same count).
+        thread_local! {
+            static TRUE: Atom = Atom::from("TRUE");
+            static FALSE: Atom = Atom::from("FALSE");
+        }
+        let (atom, text) = if b {
+            (&TRUE, "TRUE")
+        } else {
+            (&FALSE, "FALSE")
+        };
+        // (While the thread's locals are being destroyed, a fresh copy.)
+        Value::Symbol(
+            atom.try_with(Arc::clone)
+                .unwrap_or_else(|_| Atom::from(text)),
+        )
     }
 
     /// CLIPS truth: everything but the symbol FALSE is true.

@@ -302,6 +302,7 @@ impl<'s> Parser<'s> {
                 name: relation,
                 args,
                 builtin: false,
+                resolved: Default::default(),
             }),
             span,
         })
@@ -411,6 +412,7 @@ impl<'s> Parser<'s> {
                     name,
                     args: values,
                     builtin: false,
+                    resolved: Default::default(),
                 }),
                 span,
             };

@@ -612,6 +612,7 @@ impl<'s> Parser<'s> {
                 name: self.name(name),
                 args,
                 builtin: false,
+                resolved: Default::default(),
             }),
             span,
         })

@@ -386,6 +386,7 @@ fn tests_only(ce: &CondElem) -> Option<Expr> {
             },
             args,
             builtin: true,
+            resolved: Default::default(),
         }),
         span: ce.span,
     };
