@@ -5,7 +5,7 @@
 use crate::env::Environment;
 use std::collections::HashMap;
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufRead, BufReader, Read, Seek, SeekFrom, Write};
 
 /// The access modes `open` accepts, as C's `fopen` names them.
 pub const MODES: [&str; 12] = [
@@ -35,9 +35,95 @@ impl Input {
     }
 }
 
+/// How many bytes a file reads ahead at a time.
+const READ_AHEAD: usize = 8192;
+
+/// A file `open` opened, used the way C's stdio uses a `FILE`: one position for reading and
+/// writing, a read-ahead buffer, and characters pushed back by `unget-char` (or a reader)
+/// that come before it. Writes go straight to the file, at the position reading reached.
 struct OpenFile {
-    input: Option<Input>,
-    output: Option<File>,
+    file: File,
+    reads: bool,
+    writes: bool,
+    /// Read ahead of the position the program sees: `buffer[at..]` is still to be read.
+    buffer: Vec<u8>,
+    at: usize,
+    pushed: Vec<u8>,
+}
+
+impl OpenFile {
+    fn getc(&mut self) -> Option<u8> {
+        if let Some(c) = self.pushed.pop() {
+            return Some(c);
+        }
+        if !self.reads {
+            return None;
+        }
+        if self.at == self.buffer.len() {
+            self.buffer.resize(READ_AHEAD, 0);
+            let n = self.file.read(&mut self.buffer).unwrap_or(0);
+            self.buffer.truncate(n);
+            self.at = 0;
+        }
+        let c = *self.buffer.get(self.at)?;
+        self.at += 1;
+        Some(c)
+    }
+
+    /// Forgets what was read ahead, moving the file back to the position the program saw.
+    fn drop_read_ahead(&mut self) -> bool {
+        let unread = (self.buffer.len() - self.at) as i64;
+        self.buffer.clear();
+        self.at = 0;
+        unread == 0 || self.file.seek(SeekFrom::Current(-unread)).is_ok()
+    }
+
+    fn write(&mut self, text: &[u8]) {
+        if !self.writes {
+            return;
+        }
+        self.pushed.clear();
+        if self.drop_read_ahead() {
+            let _ = self.file.write_all(text);
+        }
+    }
+
+    /// The position the program sees (pushed-back characters count back from it, as in
+    /// C's `ftell`); `None` when that is before the start or the file cannot tell.
+    fn tell(&mut self) -> Option<i64> {
+        let os = self.file.stream_position().ok()? as i64;
+        let position = os - (self.buffer.len() - self.at) as i64 - self.pushed.len() as i64;
+        (position >= 0).then_some(position)
+    }
+
+    /// C's `fseek`: pushed-back characters are dropped whether or not it succeeds; false
+    /// when the position would be before the start of the file.
+    fn seek(&mut self, offset: i64, whence: Whence) -> bool {
+        let current = self.tell();
+        self.pushed.clear();
+        let target = match whence {
+            Whence::Start => SeekFrom::Start(offset.max(0) as u64),
+            Whence::Current => match current.and_then(|c| c.checked_add(offset)) {
+                Some(t) if t >= 0 => SeekFrom::Start(t as u64),
+                _ => return false,
+            },
+            Whence::End => SeekFrom::End(offset),
+        };
+        if whence == Whence::Start && offset < 0 {
+            return false;
+        }
+        self.buffer.clear();
+        self.at = 0;
+        self.file.seek(target).is_ok()
+    }
+}
+
+/// Where `seek` counts its offset from (C's `SEEK_SET`, `SEEK_CUR`, `SEEK_END`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Whence {
+    Start,
+    Current,
+    End,
 }
 
 /// The files `open` has opened, by logical name, and the dribble file.
@@ -68,21 +154,22 @@ impl Files {
             "a+" => options.read(true).append(true).create(true),
             _ => return false,
         };
-        let Ok(file) = options.open(path) else {
+        let Ok(mut file) = options.open(path) else {
             return false;
         };
-        let reads = base.starts_with('r') || base.ends_with('+');
-        let writes = base != "r";
-        let output = if writes { file.try_clone().ok() } else { None };
-        if writes && output.is_none() {
+        // glibc starts a file opened with "a" at its end (and one opened with "a+" at 0).
+        if base == "a" && file.seek(SeekFrom::End(0)).is_err() {
             return false;
         }
-        let input = reads.then(|| Input {
-            reader: Box::new(BufReader::new(file)),
+        let file = OpenFile {
+            file,
+            reads: base.starts_with('r') || base.ends_with('+'),
+            writes: base != "r",
+            buffer: Vec::new(),
+            at: 0,
             pushed: Vec::new(),
-        });
-        self.open
-            .insert(name.to_string(), OpenFile { input, output });
+        };
+        self.open.insert(name.to_string(), file);
         self.order.push(name.to_string());
         true
     }
@@ -93,9 +180,7 @@ impl Files {
             return false;
         };
         self.order.retain(|n| n != name);
-        if let Some(out) = &mut file.output {
-            let _ = out.flush();
-        }
+        let _ = file.file.flush();
         true
     }
 
@@ -114,13 +199,52 @@ impl Files {
     pub fn write(&mut self, name: &str, text: &str) -> bool {
         match self.open.get_mut(name) {
             Some(file) => {
-                if let Some(out) = &mut file.output {
-                    let _ = out.write_all(text.as_bytes());
-                }
+                file.write(text.as_bytes());
                 true
             }
             None => false,
         }
+    }
+
+    /// Flushes the file opened as `name`; false if none is.
+    pub fn flush(&mut self, name: &str) -> bool {
+        match self.open.get_mut(name) {
+            Some(file) => {
+                let _ = file.file.flush();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Flushes every open file; false if none is open.
+    pub fn flush_all(&mut self) -> bool {
+        for file in self.open.values_mut() {
+            let _ = file.file.flush();
+        }
+        !self.open.is_empty()
+    }
+
+    /// The position in the file opened as `name`: `None` if no file is open under that name,
+    /// `Some(None)` when the position cannot be told (before the start).
+    pub fn tell(&mut self, name: &str) -> Option<Option<i64>> {
+        self.open.get_mut(name).map(OpenFile::tell)
+    }
+
+    /// Moves the position in the file opened as `name`; false if none is, or the position
+    /// is not possible.
+    pub fn seek(&mut self, name: &str, offset: i64, whence: Whence) -> bool {
+        self.open
+            .get_mut(name)
+            .is_some_and(|f| f.seek(offset, whence))
+    }
+
+    /// Back to the start of the file opened as `name`; false if none is.
+    pub fn rewind(&mut self, name: &str) -> bool {
+        self.open.get_mut(name).is_some_and(|f| {
+            f.seek(0, Whence::Start);
+            true
+        })
     }
 
     /// The next byte read from `name` (`stdin` reads the process's standard input):
@@ -134,18 +258,19 @@ impl Files {
             return Some(input.getc());
         }
         let file = self.open.get_mut(name)?;
-        Some(file.input.as_mut().and_then(Input::getc))
+        Some(file.getc())
     }
 
     /// Pushes a byte back, to be read again first.
     pub fn ungetc(&mut self, name: &str, c: u8) {
-        let input = if is_stdin(name) {
-            self.stdin.as_mut()
-        } else {
-            self.open.get_mut(name).and_then(|f| f.input.as_mut())
-        };
-        if let Some(input) = input {
+        if is_stdin(name) {
+            let input = self.stdin.get_or_insert_with(|| Input {
+                reader: Box::new(BufReader::new(std::io::stdin())),
+                pushed: Vec::new(),
+            });
             input.pushed.push(c);
+        } else if let Some(file) = self.open.get_mut(name) {
+            file.pushed.push(c);
         }
     }
 
@@ -199,6 +324,8 @@ pub(crate) struct BatchInput {
     pub file: std::sync::Arc<clipsx_lang::SourceFile>,
     pub pos: usize,
     pub echo: Vec<u8>,
+    /// Characters `unget-char` pushed back that are not the file's own (read first).
+    pub pushed: Vec<u8>,
 }
 
 impl Environment {
@@ -207,6 +334,9 @@ impl Environment {
     pub fn getc(&mut self, name: &str) -> Option<Option<u8>> {
         if is_stdin(name) {
             if let Some(b) = self.batch_input.last_mut() {
+                if let Some(c) = b.pushed.pop() {
+                    return Some(Some(c));
+                }
                 if let Some(&c) = b.file.text().as_bytes().get(b.pos) {
                     b.pos += 1;
                     b.echo.push(c);
@@ -231,6 +361,8 @@ impl Environment {
                     }
                     return;
                 }
+                b.pushed.push(c);
+                return;
             }
         }
         self.router.files.ungetc(name, c);

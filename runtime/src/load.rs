@@ -116,6 +116,7 @@ impl Environment {
                 file: Arc::clone(file),
                 pos: 0,
                 echo: Vec::new(),
+                pushed: Vec::new(),
             });
             self.batch_echo_commands(file);
             self.flush_batch_echo();

@@ -25,6 +25,7 @@ mod modules;
 mod multifield;
 mod predicate;
 mod settings;
+mod streams;
 mod string;
 mod templates;
 mod textpro;
@@ -43,6 +44,7 @@ pub fn install(env: &mut Environment) {
     io::install(registry);
     format::install(registry);
     files::install(registry);
+    streams::install(registry);
     math::install(registry);
     trig::install(registry);
     misc::install(registry);
