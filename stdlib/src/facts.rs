@@ -42,6 +42,7 @@ pub fn install(r: &mut Registry) {
     .returns(Types::VOID);
     r.strict("reset", Arity::exactly(0), |e, _| {
         e.reset();
+        crate::error_code::clear(e);
         Ok(Value::Void)
     })
     .returns(Types::VOID);
@@ -55,6 +56,7 @@ pub fn install(r: &mut Registry) {
             return Ok(Value::Void);
         }
         e.clear();
+        crate::error_code::clear(e);
         Ok(Value::Void)
     })
     .returns(Types::VOID);

@@ -4,6 +4,7 @@
 //! An opened file is a logical name of its own (`printout`, `format` and the readers take
 //! it); `t` and `stdin` read the process's standard input.
 
+use crate::error_code;
 use crate::io::{illegal_name, logical_name, output_name, unrecognized, NAME_TYPES};
 use crate::multifield::{read_fields, report_open_string};
 use clipsx_lang::diagnostic::ErrorId;
@@ -164,8 +165,20 @@ fn input_name(env: &mut Environment, args: &Args) -> Eval<String> {
 }
 
 fn read_with(env: &mut Environment, args: &Args, reader: Reader) -> Eval {
-    let name = input_name(env, args)?;
-    Ok(match reader {
+    if let Reader::Field = reader {
+        // `read` clears the error code first, and records why it fails (get-error).
+        error_code::clear(env);
+    }
+    let name = match input_name(env, args) {
+        Ok(name) => name,
+        Err(e) => {
+            if let Reader::Field = reader {
+                error_code::set_symbol(env, "LOGICAL_NAME_ERROR");
+            }
+            return Err(e);
+        }
+    };
+    let value = match reader {
         Reader::Char => match env.getc(&name).flatten() {
             Some(c) => Value::Integer(i64::from(c)),
             None => Value::Integer(-1),
@@ -174,17 +187,28 @@ fn read_with(env: &mut Environment, args: &Args, reader: Reader) -> Eval {
             Some(line) => Value::string(&line),
             None => Value::symbol("EOF"),
         },
-        Reader::Field if clipsx_runtime::files::is_stdin(&name) => read_stdin_field(env, &name),
-        Reader::Field => read_field(env, &name).0,
+        Reader::Field => {
+            let field = match clipsx_runtime::files::is_stdin(&name) {
+                true => read_stdin_field(env, &name),
+                false => read_field(env, &name).map(|(v, _)| v),
+            };
+            field.unwrap_or_else(|| {
+                error_code::set_symbol(env, "EOF");
+                Value::symbol("EOF")
+            })
+        }
         // A field the end of the file cuts off reads as EOF, as in CLIPS. (CLIPS 6.4 also
         // returns FALSE for every read-number after its first number; we do not.)
         Reader::Number => match read_field(env, &name) {
-            (_, true) => Value::symbol("EOF"),
-            (v @ (Value::Integer(_) | Value::Float(_)), _) => v,
-            (Value::Symbol(s), _) if &*s == "EOF" => Value::symbol("EOF"),
-            _ => Value::boolean(false),
+            None | Some((_, true)) => Value::symbol("EOF"),
+            Some((v @ (Value::Integer(_) | Value::Float(_)), _)) => v,
+            _ => {
+                error_code::set_symbol(env, "READ_ERROR");
+                Value::boolean(false)
+            }
         },
-    })
+    };
+    Ok(value)
 }
 
 /// The rest of the current line (without its end), or `None` at end of file.
@@ -205,18 +229,16 @@ fn read_line(env: &mut Environment, name: &str) -> Option<String> {
 }
 
 /// `read` from standard input, as CLIPS reads it: a whole line is read and its first field
-/// kept (the rest of the line is dropped); blank lines are skipped; EOF at the end.
-fn read_stdin_field(env: &mut Environment, name: &str) -> Value {
+/// kept (the rest of the line is dropped); blank lines are skipped; `None` at the end.
+fn read_stdin_field(env: &mut Environment, name: &str) -> Option<Value> {
     loop {
-        let Some(line) = read_line(env, name) else {
-            return Value::symbol("EOF");
-        };
+        let line = read_line(env, name)?;
         let (fields, open_string) = read_fields(&line);
         if open_string {
             report_open_string(env);
         }
         if let Some(first) = fields.into_iter().next() {
-            return first;
+            return Some(first);
         }
     }
 }
@@ -227,16 +249,16 @@ fn delimiter(c: u8) -> bool {
 }
 
 /// The next field of the input, read as CLIPS's scanner reads it (comments and white space
-/// skipped; parentheses and other punctuation read as symbols), or the symbol EOF; and
-/// whether the end of the input ended the field.
-fn read_field(env: &mut Environment, name: &str) -> (Value, bool) {
+/// skipped; parentheses and other punctuation read as symbols), and whether the end of the
+/// input ended the field; `None` at the end of the input.
+fn read_field(env: &mut Environment, name: &str) -> Option<(Value, bool)> {
     // White space and comments before the field.
     let first = loop {
         match env.getc(name).flatten() {
-            None => return (Value::symbol("EOF"), false),
+            None => return None,
             Some(b';') => loop {
                 match env.getc(name).flatten() {
-                    None => return (Value::symbol("EOF"), false),
+                    None => return None,
                     Some(b'\n' | b'\r') => break,
                     Some(_) => {}
                 }
@@ -291,7 +313,7 @@ fn read_field(env: &mut Environment, name: &str) -> (Value, bool) {
         Some(v) => v,
         None => Value::symbol(&text),
     };
-    (value, at_end)
+    Some((value, at_end))
 }
 
 /// `(put-char [<logical-name>] <code>)`.
@@ -403,7 +425,10 @@ mod tests {
         env.eval_str(&format!("(open \"{path}\" n)"));
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::Float(1.5)));
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::boolean(false)));
+        // A field that is no number sets the error code, which read-number never clears.
+        assert_eq!(env.eval_str("(get-error)"), Some(Value::symbol("READ_ERROR")));
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::Integer(7)));
+        assert_eq!(env.eval_str("(get-error)"), Some(Value::symbol("READ_ERROR")));
         // A field cut off by the end of the file is EOF, as in CLIPS.
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::symbol("EOF")));
         env.eval_str("(close n)");

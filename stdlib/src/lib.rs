@@ -11,6 +11,7 @@ mod console;
 mod construct_admin;
 mod constructs;
 mod control;
+mod error_code;
 mod eval_build;
 mod fact_files;
 mod facts;
@@ -45,6 +46,7 @@ pub fn install(env: &mut Environment) {
     format::install(registry);
     files::install(registry);
     streams::install(registry);
+    error_code::install(registry);
     math::install(registry);
     trig::install(registry);
     misc::install(registry);

@@ -1,7 +1,7 @@
 //! Arithmetic and numeric comparison.
 
 use crate::args::{number, Number};
-use crate::trig::{math_error, unary, MathError};
+use crate::trig::{math_error, succeeded, unary, MathError};
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::function::OnError;
@@ -174,7 +174,7 @@ fn power(env: &mut Environment, args: &Args) -> Eval {
     if (base == 0.0 && exponent <= 0.0) || (base < 0.0 && exponent.trunc() != exponent) {
         return Err(math_error(env, "**", MathError::Domain));
     }
-    Ok(Value::Float(base.powf(exponent)))
+    succeeded(env, "**", base.powf(exponent))
 }
 
 /// C's `(long long)` conversion of a double as CLIPS's host does it: the integer part, or the

@@ -1,6 +1,7 @@
 //! Strings and symbols. Positions and lengths count characters; case changes and comparisons
 //! work on bytes, as CLIPS's C library calls do (only ASCII letters change case).
 
+use crate::error_code;
 use crate::args::{integer, lexeme};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::lexer::{self, TokenKind};
@@ -229,13 +230,30 @@ pub(crate) fn first_field(text: &str) -> (Value, Option<Diagnostic>) {
     }
 }
 
+/// `(string-to-field <text>)`, which also sets the error code (`get-error`): FALSE, `EOF`
+/// for a string with no field, `INVALID_ARGUMENT` for an argument of another type.
 fn string_to_field(env: &mut Environment, args: &Args) -> Eval {
-    let text = lexeme(env, args, 0, TEXT_NAME)?;
+    error_code::clear(env);
+    let text = match lexeme(env, args, 0, TEXT_NAME) {
+        Ok(text) => text,
+        Err(e) => {
+            error_code::set_symbol(env, "INVALID_ARGUMENT");
+            return Err(e);
+        }
+    };
     let (value, report) = first_field(text);
     if let Some(diag) = report {
         env.report(&diag);
     }
+    if text_has_no_field(text) {
+        error_code::set_symbol(env, "EOF");
+    }
     Ok(value)
+}
+
+/// True when the first token of `text` is the end of the text.
+fn text_has_no_field(text: &str) -> bool {
+    lexer::tokenize(text)[0].kind == TokenKind::Eof
 }
 
 #[cfg(test)]

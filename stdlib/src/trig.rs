@@ -3,6 +3,7 @@
 //! asymptotes, are errors with CLIPS's `[EMATHFUN]` messages.
 
 use crate::args::number;
+use crate::error_code;
 use clipsx_lang::diagnostic::ErrorId;
 use clipsx_lang::Arity;
 use clipsx_runtime::function::OnError;
@@ -32,7 +33,24 @@ pub(crate) fn math_error(env: &mut Environment, function: &str, e: MathError) ->
             format!("Singularity at asymptote in '{function}' function."),
         ),
     };
+    let code = ["DOMAIN_ERROR", "ARGUMENT_OVERFLOW", "SINGULARITY_AT_ASYMPTOTE"][usize::from(n) - 1];
+    error_code::set_symbol(env, code);
     env.error(ErrorId::new("EMATHFUN", n), text)
+}
+
+/// The math functions that can fail: each clears the error code (`get-error`) when it
+/// succeeds, as CLIPS's do before they start.
+const CAN_FAIL: [&str; 20] = [
+    "tan", "sec", "csc", "cot", "acos", "asin", "atan2", "asec", "acsc", "csch", "coth",
+    "acosh", "atanh", "asech", "acsch", "acoth", "log", "log10", "sqrt", "**",
+];
+
+/// The value of a math function that succeeded (see [`CAN_FAIL`]).
+pub(crate) fn succeeded(env: &mut Environment, function: &str, value: f64) -> Eval {
+    if CAN_FAIL.contains(&function) {
+        error_code::clear(env);
+    }
+    Ok(Value::Float(value))
 }
 
 /// Applies `f` to the single numeric argument.
@@ -43,7 +61,7 @@ pub(crate) fn unary(
 ) -> Eval {
     let x = number(env, args, 0)?.as_f64();
     match f(x) {
-        Ok(y) => Ok(Value::Float(y)),
+        Ok(y) => succeeded(env, args.function, y),
         Err(e) => Err(math_error(env, args.function, e)),
     }
 }
@@ -132,7 +150,7 @@ fn atan2(env: &mut Environment, args: &Args) -> Eval {
     if x == 0.0 && y == 0.0 {
         return Err(math_error(env, "atan2", MathError::Domain));
     }
-    Ok(Value::Float(y.atan2(x)))
+    succeeded(env, "atan2", y.atan2(x))
 }
 
 #[cfg(test)]
