@@ -45,7 +45,7 @@ pub fn to_python<'py>(
             PyList::new(py, items?)?.into_any()
         }
         Value::Fact(id) => fact(py, env, *id)?,
-        Value::DummyFact => py.None().into_bound(py),
+        Value::DummyFact | Value::DummyInstance | Value::NullPointer => py.None().into_bound(py),
     })
 }
 

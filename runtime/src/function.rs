@@ -45,6 +45,8 @@ impl Types {
     pub const FACT_ADDRESS: Types = Types(64);
     /// No value: what a command such as `(run)` returns (only in return types).
     pub const VOID: Types = Types(128);
+    pub const INSTANCE_ADDRESS: Types = Types(256);
+    pub const EXTERNAL_ADDRESS: Types = Types(512);
     pub const NUMBER: Types = Types(1 | 2);
     pub const LEXEME: Types = Types(4 | 8);
     pub const ANY: Types = Types(u16::MAX);
@@ -67,6 +69,8 @@ impl Types {
             Value::InstanceName(_) => Types::INSTANCE_NAME,
             Value::Multifield(_) => Types::MULTIFIELD,
             Value::Fact(_) | Value::DummyFact => Types::FACT_ADDRESS,
+            Value::DummyInstance => Types::INSTANCE_ADDRESS,
+            Value::NullPointer => Types::EXTERNAL_ADDRESS,
             Value::Void => Types(0),
         }
     }

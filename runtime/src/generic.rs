@@ -199,6 +199,8 @@ pub fn class_of(value: &Value) -> &'static str {
         Value::InstanceName(_) => "INSTANCE-NAME",
         Value::Multifield(_) => "MULTIFIELD",
         Value::Fact(_) | Value::DummyFact => "FACT-ADDRESS",
+        Value::DummyInstance => "INSTANCE-ADDRESS",
+        Value::NullPointer => "EXTERNAL-ADDRESS",
         Value::Void => "",
     }
 }

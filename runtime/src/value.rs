@@ -23,6 +23,12 @@ pub enum Value {
     Fact(crate::facts::FactId),
     /// The placeholder fact address a FACT-ADDRESS slot gets by default, `<Dummy Fact>`.
     DummyFact,
+    /// The placeholder instance address an INSTANCE-ADDRESS slot gets by default,
+    /// `<Dummy Instance>` (clipsx has no instances otherwise).
+    DummyInstance,
+    /// The external address an EXTERNAL-ADDRESS slot gets by default: C's NULL pointer,
+    /// `<Pointer-C-(nil)>` as CLIPS 6.4 prints it on Linux.
+    NullPointer,
 }
 
 /// An immutable sequence of single-field values.
@@ -76,6 +82,8 @@ impl Value {
             Value::Float(_) => "FLOAT",
             Value::Multifield(_) => "MULTIFIELD",
             Value::Fact(_) | Value::DummyFact => "FACT-ADDRESS",
+            Value::DummyInstance => "INSTANCE-ADDRESS",
+            Value::NullPointer => "EXTERNAL-ADDRESS",
         }
     }
 
@@ -105,7 +113,7 @@ impl Value {
             Value::Float(f) => f.to_bits().hash(state),
             Value::Multifield(m) => m.as_slice().iter().for_each(|v| v.hash_into(state)),
             Value::Fact(id) => id.hash(state),
-            Value::Void | Value::DummyFact => {}
+            Value::Void | Value::DummyFact | Value::DummyInstance | Value::NullPointer => {}
         }
     }
 
@@ -170,6 +178,8 @@ impl fmt::Display for Display<'_> {
             (Value::Float(x), _) => f.write_str(&format_float(*x)),
             (Value::Fact(id), _) => write!(f, "<Fact-{}>", id.0),
             (Value::DummyFact, _) => f.write_str("<Dummy Fact>"),
+            (Value::DummyInstance, _) => f.write_str("<Dummy Instance>"),
+            (Value::NullPointer, _) => f.write_str("<Pointer-C-(nil)>"),
             (Value::Multifield(m), Style::PrintForm) => {
                 f.write_str("(")?;
                 write_fields(f, m.as_slice())?;

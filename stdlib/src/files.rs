@@ -426,9 +426,15 @@ mod tests {
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::Float(1.5)));
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::boolean(false)));
         // A field that is no number sets the error code, which read-number never clears.
-        assert_eq!(env.eval_str("(get-error)"), Some(Value::symbol("READ_ERROR")));
+        assert_eq!(
+            env.eval_str("(get-error)"),
+            Some(Value::symbol("READ_ERROR"))
+        );
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::Integer(7)));
-        assert_eq!(env.eval_str("(get-error)"), Some(Value::symbol("READ_ERROR")));
+        assert_eq!(
+            env.eval_str("(get-error)"),
+            Some(Value::symbol("READ_ERROR"))
+        );
         // A field cut off by the end of the file is EOF, as in CLIPS.
         assert_eq!(env.eval_str("(read-number n)"), Some(Value::symbol("EOF")));
         env.eval_str("(close n)");

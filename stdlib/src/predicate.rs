@@ -78,10 +78,10 @@ pub fn install(r: &mut Registry) {
     })
     .doc("TRUE for a fact address (of a retracted fact too)")
     .on_error(OnError::False);
-    r.strict("external-addressp", Arity::exactly(1), |_, _| {
-        Ok(Value::boolean(false))
+    r.strict("external-addressp", Arity::exactly(1), |_, a| {
+        Ok(Value::boolean(matches!(a.get(0), Value::NullPointer)))
     })
-    .doc("TRUE for an external address (a host's pointer); clipsx has none, so FALSE")
+    .doc("TRUE for an external address (the only one clipsx has: the NULL pointer an EXTERNAL-ADDRESS slot gets by default)")
     .on_error(OnError::False);
     r.strict("type", Arity::exactly(1), type_of)
         .doc("the type of the argument, as a symbol");

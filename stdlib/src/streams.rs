@@ -130,7 +130,8 @@ fn seek(env: &mut Environment, args: &Args) -> Eval {
             _ => {
                 // CLIPS reports this one without halting: the call answers FALSE and
                 // evaluation goes on.
-                let _ = env.type_error(args, 2, "symbol with value seek-set, seek-cur, or seek-end");
+                let _ =
+                    env.type_error(args, 2, "symbol with value seek-set, seek-cur, or seek-end");
                 return Ok(Value::boolean(false));
             }
         },

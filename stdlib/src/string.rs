@@ -1,8 +1,8 @@
 //! Strings and symbols. Positions and lengths count characters; case changes and comparisons
 //! work on bytes, as CLIPS's C library calls do (only ASCII letters change case).
 
-use crate::error_code;
 use crate::args::{integer, lexeme};
+use crate::error_code;
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::lexer::{self, TokenKind};
 use clipsx_lang::{Arity, Span};

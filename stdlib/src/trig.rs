@@ -33,7 +33,11 @@ pub(crate) fn math_error(env: &mut Environment, function: &str, e: MathError) ->
             format!("Singularity at asymptote in '{function}' function."),
         ),
     };
-    let code = ["DOMAIN_ERROR", "ARGUMENT_OVERFLOW", "SINGULARITY_AT_ASYMPTOTE"][usize::from(n) - 1];
+    let code = [
+        "DOMAIN_ERROR",
+        "ARGUMENT_OVERFLOW",
+        "SINGULARITY_AT_ASYMPTOTE",
+    ][usize::from(n) - 1];
     error_code::set_symbol(env, code);
     env.error(ErrorId::new("EMATHFUN", n), text)
 }
@@ -41,8 +45,8 @@ pub(crate) fn math_error(env: &mut Environment, function: &str, e: MathError) ->
 /// The math functions that can fail: each clears the error code (`get-error`) when it
 /// succeeds, as CLIPS's do before they start.
 const CAN_FAIL: [&str; 20] = [
-    "tan", "sec", "csc", "cot", "acos", "asin", "atan2", "asec", "acsc", "csch", "coth",
-    "acosh", "atanh", "asech", "acsch", "acoth", "log", "log10", "sqrt", "**",
+    "tan", "sec", "csc", "cot", "acos", "asin", "atan2", "asec", "acsc", "csch", "coth", "acosh",
+    "atanh", "asech", "acsch", "acoth", "log", "log10", "sqrt", "**",
 ];
 
 /// The value of a math function that succeeded (see [`CAN_FAIL`]).

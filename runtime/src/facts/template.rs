@@ -118,8 +118,9 @@ pub fn constraints_of(attributes: &[clipsx_lang::ast::SlotAttribute]) -> Constra
 }
 
 /// The default CLIPS derives from a slot's constraints when it gives none: the first allowed
-/// value, else the range's minimum, else the "zero" of the first allowed type (`nil`, `""`,
-/// `0`, `0.0`, `[nil]`, ...). A multislot gets its minimum cardinality of such values.
+/// value, else the range's low end (its high end if the low one is ?VARIABLE), else the "zero"
+/// of the first allowed type (`nil`, `""`, `0`, `0.0`, `[nil]`, `<Dummy Instance>`,
+/// `<Dummy Fact>`, `<Pointer-C-(nil)>`). A multislot gets its minimum cardinality of such values.
 pub fn derived_default(slot_multi: bool, c: &Constraints) -> Value {
     let single = derived_single(c);
     if slot_multi {
@@ -152,9 +153,9 @@ fn derived_single(c: &Constraints) -> Value {
         INTEGER,
         FLOAT,
         INSTANCE_NAME,
+        INSTANCE_ADDRESS,
         FACT_ADDRESS,
         EXTERNAL_ADDRESS,
-        INSTANCE_ADDRESS,
     ]
     .into_iter()
     .find(|t| types & t != 0)
@@ -170,7 +171,8 @@ fn derived_single(c: &Constraints) -> Value {
         }
     }
     if first == INTEGER || first == FLOAT {
-        if let Some(lo) = &c.range.0 {
+        // The range's low end, else (`?VARIABLE` there) its high end.
+        if let Some(lo) = c.range.0.as_ref().or(c.range.1.as_ref()) {
             return match (first, lo) {
                 (INTEGER, Value::Float(f)) => Value::Integer(*f as i64),
                 (FLOAT, Value::Integer(i)) => Value::Float(*i as f64),
@@ -183,7 +185,9 @@ fn derived_single(c: &Constraints) -> Value {
         INTEGER => Value::Integer(0),
         FLOAT => Value::Float(0.0),
         INSTANCE_NAME => Value::InstanceName("nil".into()),
+        INSTANCE_ADDRESS => Value::DummyInstance,
         FACT_ADDRESS => Value::DummyFact,
+        EXTERNAL_ADDRESS => Value::NullPointer,
         _ => Value::symbol("nil"),
     }
 }
@@ -245,6 +249,8 @@ pub fn value_type_bit(v: &Value) -> u16 {
         Value::Float(_) => FLOAT,
         Value::InstanceName(_) => INSTANCE_NAME,
         Value::Fact(_) | Value::DummyFact => FACT_ADDRESS,
+        Value::DummyInstance => INSTANCE_ADDRESS,
+        Value::NullPointer => EXTERNAL_ADDRESS,
         Value::Multifield(_) | Value::Void => 0,
     }
 }
