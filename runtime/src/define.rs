@@ -16,7 +16,11 @@ impl Environment {
     pub fn define(&mut self, construct: Construct) -> Result<(), DefineFailed> {
         let pretty = construct.pretty;
         match construct.kind {
-            ConstructKind::Deftemplate(t) => self.define_template(t, pretty)?,
+            ConstructKind::Deftemplate(t) => {
+                let defined = self.define_template(t, pretty);
+                self.forget_read_defaults();
+                defined?
+            }
             ConstructKind::Defrule(r) => self.define_rule(r, pretty)?,
             ConstructKind::Deffacts(d) => {
                 let key = self.defining_key(&d.name);

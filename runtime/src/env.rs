@@ -799,6 +799,20 @@ impl ParseEnv for EnvView<'_> {
         self.env.global_key(name).is_some()
     }
 
+    fn read_default(
+        &mut self,
+        exprs: &[Expr],
+        dynamic: bool,
+        multi: bool,
+        at: clipsx_lang::Span,
+    ) -> Result<(), Diagnostic> {
+        self.env.read_default(exprs, dynamic, multi, at)
+    }
+
+    fn check_slot(&mut self, slot: &clipsx_lang::ast::SlotDef) -> Result<(), Diagnostic> {
+        self.env.check_slot_default(slot)
+    }
+
     /// Salience expressions are evaluated when read, as CLIPS does.
     fn check_salience(&mut self, salience: &Expr) -> Result<(), Diagnostic> {
         if matches!(salience.kind, clipsx_lang::ast::ExprKind::Literal(_)) {

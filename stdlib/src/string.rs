@@ -20,13 +20,15 @@ pub fn install(r: &mut Registry) {
     })
     .doc("a string of the arguments' texts joined")
     .on_error(OnError::EmptyString)
-    .returns(Types::STRING);
+    // CLIPS declares str-cat and sym-cat as giving a string or symbol (the read-time type
+    // checks of calls go by that).
+    .returns(Types::LEXEME);
     r.strict_typed("sym-cat", Arity::at_least(1), field, |e, a| {
         concatenate(e, a).map(|s| Value::symbol(&s))
     })
     .doc("a symbol of the arguments' texts joined")
     .on_error(OnError::Nil)
-    .returns(Types::SYMBOL);
+    .returns(Types::LEXEME);
     r.strict_typed("str-length", Arity::exactly(1), lexeme, str_length)
         .doc("the number of characters of a string or symbol")
         .on_error(OnError::Zero)

@@ -69,6 +69,21 @@ impl Diagnostic {
         }
     }
 
+    /// A failure already reported (an evaluation error while reading): CLIPS prints only the
+    /// `ERROR:` echo of the construct after it.
+    pub fn reported(span: Span) -> Diagnostic {
+        Diagnostic {
+            newline_before: false,
+            ..Diagnostic::error(None, "", span)
+        }
+        .with_label("this failed (reported above)")
+    }
+
+    /// True for [`Diagnostic::reported`]: there is no message of its own to print.
+    pub fn is_reported(&self) -> bool {
+        self.id.is_none() && self.message.is_empty()
+    }
+
     /// Drops the empty line CLIPS prints before most reports.
     pub fn without_newline(mut self) -> Diagnostic {
         self.newline_before = false;

@@ -24,6 +24,14 @@ pub enum ClipsLocation<'a> {
 /// ```
 pub fn render_clips(diag: &Diagnostic, location: ClipsLocation<'_>) -> String {
     let mut out = String::new();
+    if diag.is_reported() {
+        if let Some(echo) = &diag.echo {
+            out.push_str("\nERROR:\n");
+            out.push_str(echo);
+            out.push('\n');
+        }
+        return out;
+    }
     let warning = diag.severity == Severity::Warning;
     if diag.newline_before {
         out.push('\n');

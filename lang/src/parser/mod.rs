@@ -234,6 +234,21 @@ pub trait ParseEnv {
         Ok(())
     }
 
+    /// A slot's `default` (`dynamic` false) or `default-dynamic` expressions have been read,
+    /// `multi` for a multislot: CLIPS refuses a single-field slot's call that can only give a
+    /// multifield (`[DEFAULT1]`), and evaluates a `default`'s expressions now. `at` is the
+    /// attribute's closing parenthesis.
+    fn read_default(
+        &mut self,
+        exprs: &[Expr],
+        dynamic: bool,
+        multi: bool,
+        at: crate::source::Span,
+    ) -> Result<(), Diagnostic> {
+        let _ = (exprs, dynamic, multi, at);
+        Ok(())
+    }
+
     /// Checks a deftemplate slot when it has been read (CLIPS checks its constraints and
     /// default value then).
     fn check_slot(&mut self, slot: &SlotDef) -> Result<(), Diagnostic> {

@@ -457,6 +457,7 @@ impl<'s> Parser<'s> {
                 tok.span,
             ));
         }
+        env.read_default(&exprs, dynamic, multi, tok.span)?;
         if dynamic {
             Ok(SlotAttributeKind::DefaultDynamic(exprs))
         } else {

@@ -1,6 +1,7 @@
 //! The fact base: templates (explicit and implied), facts with their indices and time tags,
 //! and CLIPS's printed forms of both.
 
+mod default_check;
 mod ops;
 mod store;
 pub mod template;

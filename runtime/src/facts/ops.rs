@@ -43,9 +43,13 @@ impl Environment {
                         default = SlotDefault::Required
                     }
                     SlotAttributeKind::Default(DefaultValue::Exprs(exprs)) => {
-                        let values = self
-                            .eval_args(exprs, &mut Frame::new())
-                            .map_err(|_| DefineFailed)?;
+                        // Evaluated once, when the slot was read (as CLIPS does).
+                        let values = match self.take_read_default(exprs) {
+                            Some(values) => values,
+                            None => self
+                                .eval_args(exprs, &mut Frame::new())
+                                .map_err(|_| DefineFailed)?,
+                        };
                         default = SlotDefault::Value(slot_value(s.multi, values));
                     }
                     SlotAttributeKind::DefaultDynamic(exprs) => {
