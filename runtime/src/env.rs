@@ -116,6 +116,13 @@ impl<T> ByName<T> {
         self.index.clear();
         self.bare.clear();
     }
+
+    /// Gives back the room kept beyond what the table holds (`release-mem`).
+    pub(crate) fn shrink_to_fit(&mut self) {
+        self.items.shrink_to_fit();
+        self.index.shrink_to_fit();
+        self.bare.shrink_to_fit();
+    }
 }
 
 /// Constructs of one kind, by name, in definition order.

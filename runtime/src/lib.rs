@@ -20,6 +20,7 @@ pub mod generic_watch;
 pub mod interrupt;
 pub mod limits;
 pub mod load;
+pub mod memory;
 pub mod modules;
 mod query;
 pub mod random;

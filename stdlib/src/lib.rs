@@ -21,6 +21,7 @@ mod generics;
 mod io;
 mod library;
 mod math;
+mod memory;
 mod misc;
 mod modules;
 mod multifield;
@@ -48,6 +49,7 @@ pub fn install(env: &mut Environment) {
     streams::install(registry);
     error_code::install(registry);
     math::install(registry);
+    memory::install(registry);
     trig::install(registry);
     misc::install(registry);
     predicate::install(registry);

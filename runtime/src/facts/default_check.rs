@@ -59,7 +59,7 @@ impl Environment {
 
     /// Forgets the values of defaults read (a deftemplate was defined, or failed).
     pub(crate) fn forget_read_defaults(&mut self) {
-        self.extension_mut::<ReadDefaults>().0.clear();
+        drop(self.take_extension::<ReadDefaults>());
     }
 
     /// The `[CSTRNCHK1]` check of a slot's default expressions that are not all constants,

@@ -164,6 +164,12 @@ impl FactStore {
         Some(Modified::Changed { old, slots })
     }
 
+    /// Gives back the room the maps keep beyond what they hold (`release-mem`).
+    pub(crate) fn shrink_to_fit(&mut self) {
+        self.by_key.shrink_to_fit();
+        self.by_template.shrink_to_fit();
+    }
+
     /// Removes every fact and starts the indices at 1 again (`reset`, `clear`).
     pub fn clear(&mut self) {
         self.facts.clear();

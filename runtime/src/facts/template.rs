@@ -332,4 +332,10 @@ impl Templates {
         self.list.clear();
         self.by_name.clear();
     }
+
+    /// Gives back the room the table keeps beyond what it holds (`release-mem`).
+    pub(crate) fn shrink_to_fit(&mut self) {
+        self.list.shrink_to_fit();
+        self.by_name.shrink_to_fit();
+    }
 }

@@ -7,8 +7,12 @@
 //! peak memory there; with immediate purging and no eager arena commit peak memory is as
 //! glibc's and the speed stays.
 
+use clipsx_runtime::memory::Counting;
+
+/// mimalloc, with the per-thread count of live bytes and blocks `mem-used` and
+/// `mem-requests` report.
 #[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+static ALLOCATOR: Counting<mimalloc::MiMalloc> = Counting(mimalloc::MiMalloc);
 
 /// mimalloc 3's option numbers (`mi_option_e` in the bundled `mimalloc.h` of
 /// libmimalloc-sys 0.1.49, whose version Cargo.lock pins; the crate names only some).
@@ -50,4 +54,26 @@ static CONFIGURE: extern "C" fn() = configure;
 pub fn configure_late() {
     #[cfg(not(target_os = "linux"))]
     configure();
+}
+
+/// Registers the probe `mem-used`, `mem-requests` and `release-mem` ask (see
+/// `clipsx_runtime::memory`).
+pub fn register_probe() {
+    clipsx_runtime::memory::set_probe(Counting::<mimalloc::MiMalloc>::probe(release));
+}
+
+/// Makes mimalloc give its free pages back to the system; the committed bytes that fell.
+fn release() -> u64 {
+    let committed = || {
+        let mut commit = 0usize;
+        let mut ignored = [0usize; 7];
+        let [a, b, c, d, e, f, g] = &mut ignored;
+        // SAFETY: every pointer is to a live local usize that mi_process_info writes.
+        unsafe { libmimalloc_sys::mi_process_info(a, b, c, d, e, &mut commit, f, g) };
+        commit as u64
+    };
+    let before = committed();
+    // SAFETY: collecting has no preconditions; it only frees what mimalloc holds unused.
+    unsafe { libmimalloc_sys::mi_collect(true) };
+    before.saturating_sub(committed())
 }

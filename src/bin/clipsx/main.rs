@@ -133,6 +133,7 @@ enum Command {
 
 fn main() -> ExitCode {
     allocator::configure_late();
+    allocator::register_probe();
     let args: Vec<String> = std::env::args().collect();
     if let Some(actions) = console::compat_flags(&args[1..]) {
         return console::run_compat(actions);
