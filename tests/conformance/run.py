@@ -8,7 +8,12 @@ CLIPSX defaults to target/debug/clipsx. Each NAME.tst runs in a fresh process, t
 suite's own driver (testall.tst) runs it: testall's global settings first, then
 (batch "NAME.tst"), under the console's batch-with-echo flag (-f). Every transcript the test
 dribbles into Actual/X.out is compared line by line with Expected/X.out, as compline.clp
-does. One line per test: name, PASS/FAIL, differing line count; then the pass count.
+does. One line per test: name, PASS/PASS*/FAIL, differing line count; then the pass counts.
+
+A few expected lines carry a note the CLIPS developers added by hand (`52109 ;; Reference
+mem-used number`, `TRUE ; FALSE on unsupported systems`), which no CLIPS prints. Such a line
+is also judged the way its note says (see `judge`); a test whose only differences are
+annotated lines judged correct is PASS* (it fails the strict count, which is kept).
 
 If clipsx wrote no Actual/X.out (no dribble-on yet), the transcript is cut from the console's
 output instead: what follows the echoed (dribble-on "Actual//X.out") up to and including the
@@ -71,15 +76,84 @@ def emulate_dribble(console, name):
     return "TRUE\n" + rest[: end + len("CLIPS> (dribble-off)")] + "\n"
 
 
+# Expected lines the CLIPS developers annotated by hand: `VALUE ;; NOTE` (or `VALUE ; NOTE`).
+# No CLIPS prints the note, so such a line never matches exactly; it is judged the way its
+# note says instead, and a test whose only differences are such lines passes as PASS*.
+ANNOTATED = re.compile(r"^(?P<value>.*?\S)\s+;;?\s*(?P<note>\S.*)$")
+NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+POINTER = re.compile(r"<Pointer-C-[^>]*>")
+NULL_POINTER = re.compile(r"<Pointer-C-(?:\(nil\)|0x0+|0+|NULL)>")
+
+
+def shape(text):
+    """The text with its pointers and numbers taken out, and those values in order."""
+    values = []
+
+    def take(m):
+        values.append(m.group(0))
+        return "\0"
+
+    return NUMBER.sub(take, POINTER.sub(take, text)), values
+
+
+def judge(expected, actual, state):
+    """How an annotated expected line judges the actual line: None when the line carries
+    no note this runner knows (it is compared strictly), else True or False. `state` keeps
+    the actual values of the last "reference" line for "same as above" notes."""
+    if expected.startswith("CLIPS> "):
+        return None  # an echoed command: its comment is part of the input
+    m = ANNOTATED.match(expected)
+    if not m:
+        return None
+    value, note = m.group("value"), m.group("note").lower()
+    (e_shape, e_values), (a_shape, a_values) = shape(value), shape(actual.rstrip())
+    if "unsupported systems" in note:
+        # The platform's answer is the text before the note.
+        return actual.rstrip() == value
+    if "null pointer" in note:
+        pointers_null = all(NULL_POINTER.fullmatch(v) for v in a_values if v.startswith("<"))
+        numbers_same = [v for v in e_values if not v.startswith("<")] == [
+            v for v in a_values if not v.startswith("<")
+        ]
+        return e_shape == a_shape and pointers_null and numbers_same
+    close = re.search(r"close to (-?[\d.]+)", note)
+    if close:
+        target = float(close.group(1))
+        if e_shape != a_shape or len(a_values) != len(e_values):
+            return False
+        return all(
+            a == e or (NUMBER.fullmatch(a) and abs(float(a) - target) <= 1e-6 * max(1.0, abs(target)))
+            for e, a in zip(e_values, a_values)
+        )
+    if "same as" in note:
+        return e_shape == a_shape and state.get("reference") == a_values
+    if "reference" in note:
+        state["reference"] = a_values
+        return e_shape == a_shape
+    if "different" in note:
+        return e_shape == a_shape
+    return None
+
+
 def differing_lines(expected, actual):
-    """compline.clp's count: differing line pairs, plus the surplus of the longer file."""
+    """compline.clp's count: differing line pairs, plus the surplus of the longer file; and
+    the differing pairs whose expected line is annotated by hand, with their verdict."""
     e, a = expected.split("\n"), actual.split("\n")
     if e and e[-1] == "":
         e.pop()
     if a and a[-1] == "":
         a.pop()
     n = sum(1 for x, y in zip(e, a) if x != y)
-    return n + abs(len(e) - len(a)), [(i + 1, x, y) for i, (x, y) in enumerate(zip(e, a)) if x != y]
+    details, annotated, state = [], [], {}
+    for i, (x, y) in enumerate(zip(e, a)):
+        if x == y:
+            continue
+        verdict = judge(x, y, state)
+        if verdict is None:
+            details.append((i + 1, x, y))
+        else:
+            annotated.append((i + 1, x, y, verdict))
+    return n + abs(len(e) - len(a)), details, annotated
 
 
 def read(path):
@@ -113,7 +187,7 @@ def run_test(work, clipsx, name, setup, timeout):
         status = "timeout"
     with open(os.path.join(work, "Results", name + ".console"), "w", encoding="latin-1") as f:
         f.write(console)
-    total, details = 0, []
+    total, details, annotated = 0, [], []
     for o in outputs:
         expected_path = os.path.join(work, "Expected", o)
         if not os.path.exists(expected_path):
@@ -126,10 +200,11 @@ def run_test(work, clipsx, name, setup, timeout):
             actual = emulate_dribble(console, o) or ""
             with open(actual_path, "w", encoding="latin-1") as f:
                 f.write(actual)
-        n, d = differing_lines(expected, actual)
+        n, d, ann = differing_lines(expected, actual)
         total += n
         details.extend((o,) + x for x in d)
-    return total, status, details
+        annotated.extend((o,) + x for x in ann)
+    return total, status, details, annotated
 
 
 def main():
@@ -159,17 +234,27 @@ def main():
     for d in ("Actual", "Results", "Temp"):
         os.makedirs(os.path.join(work, d), exist_ok=True)
     setup = settings(work)
-    passed = 0
+    passed = passed_judged = 0
     for name in names:
-        n, status, details = run_test(work, clipsx, name, setup, args.timeout)
+        n, status, details, annotated = run_test(work, clipsx, name, setup, args.timeout)
         ok = n == 0 and status is None
+        # Every difference is on an annotated line, judged as its note says.
+        unjudged = n - sum(1 for *_, verdict in annotated if verdict)
+        ok_judged = ok or (status is None and n > 0 and unjudged == 0)
         passed += ok
+        passed_judged += ok_judged
         extra = f" ({status})" if status else ""
-        print(f"{name:<10} {'PASS' if ok else 'FAIL'} {n}{extra}", flush=True)
+        result = "PASS" if ok else "PASS*" if ok_judged else "FAIL"
+        notes = f" [{len(annotated)} annotated, {unjudged} after judging]" if annotated else ""
+        print(f"{name:<10} {result:<5} {n}{notes}{extra}", flush=True)
         if args.diff and not ok:
+            for o, i, e, a, verdict in annotated:
+                mark = "ok" if verdict else "NOT OK"
+                print(f"    {o}:{i} annotated ({mark})\n      expected: {e}\n      actual:   {a}")
             for o, i, e, a in details[:6]:
                 print(f"    {o}:{i}\n      expected: {e}\n      actual:   {a}")
-    print(f"passed {passed} of {len(names)}")
+    print(f"passed {passed} of {len(names)} strictly; {passed_judged} of {len(names)} "
+          f"with annotated lines judged (PASS*)")
     if not args.keep:
         shutil.rmtree(work)
 
