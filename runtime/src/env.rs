@@ -816,6 +816,15 @@ impl ParseEnv for EnvView<'_> {
         self.env.read_default(exprs, dynamic, multi, at)
     }
 
+    fn check_rule_constraints(
+        &self,
+        lhs: &[clipsx_lang::ast::CondElem],
+        actions: &[Expr],
+        at: clipsx_lang::Span,
+    ) -> Option<Diagnostic> {
+        self.env.check_rule_constraints(lhs, actions, at)
+    }
+
     fn check_slot(&mut self, slot: &clipsx_lang::ast::SlotDef) -> Result<(), Diagnostic> {
         self.env.check_slot_default(slot)
     }

@@ -28,6 +28,7 @@ pub mod references;
 pub mod reported;
 pub mod rete;
 pub mod router;
+mod rule_constraints;
 pub mod settings;
 mod spare;
 mod statistics;

@@ -246,9 +246,9 @@ fn first_unbound<'a>(
     }
 }
 
-/// An expression as CLIPS prints it in this message: calls with their arguments separated by
-/// single spaces, multifield variables without their `$`.
-fn expression_text(e: &Expr) -> String {
+/// An expression as CLIPS prints it in its rule analysis messages: calls with their arguments
+/// separated by single spaces, multifield variables without their `$`.
+pub fn expression_text(e: &Expr) -> String {
     match &e.kind {
         ExprKind::Literal(lit) => match lit {
             Literal::Symbol(s) => s.to_string(),

@@ -145,6 +145,11 @@ impl<'s> Parser<'s> {
         if let Some(diag) = super::analysis::unbound_in_lhs(&lhs.conditions, actions.end.span) {
             return Err(diag);
         }
+        if let Some(diag) =
+            env.check_rule_constraints(&lhs.conditions, &actions.exprs, actions.end.span)
+        {
+            return Err(diag);
+        }
         let at = actions.end.span;
         if let Some(diag) =
             super::analysis::invalid_modify_slot(&lhs.conditions, &actions.exprs, &*env, at)

@@ -24,6 +24,7 @@ mod method;
 mod scope;
 mod slot_check;
 mod special;
+pub use analysis::expression_text;
 pub use special::visit;
 mod template;
 
@@ -225,6 +226,20 @@ pub trait ParseEnv {
         rest: Option<&crate::ast::MethodParam>,
     ) -> Option<Diagnostic> {
         let _ = (name, index, params, rest);
+        None
+    }
+
+    /// A rule has been read and its variables checked: CLIPS's constraint analysis of the
+    /// whole rule (`[RULECSTR1]`-`[RULECSTR3]`, `[CSTRNCHK1]` of multislot groups), which
+    /// needs the templates' slot constraints and the functions' types. `at` is where the rule
+    /// ends.
+    fn check_rule_constraints(
+        &self,
+        lhs: &[crate::ast::CondElem],
+        actions: &[Expr],
+        at: Span,
+    ) -> Option<Diagnostic> {
+        let _ = (lhs, actions, at);
         None
     }
 

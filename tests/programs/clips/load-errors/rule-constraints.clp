@@ -1,0 +1,50 @@
+; The constraint analysis of a rule's patterns and actions when it is read: what a field
+; can hold (its slot's type, allowed values and range, constants, | and &, =(...) calls)
+; and what a variable carries from its earlier fields and the functions it was passed to.
+(deftemplate item
+   (slot name (type SYMBOL))
+   (slot count (type INTEGER) (range 0 10))
+   (slot price (type FLOAT INTEGER) (range 100 200))
+   (slot color (allowed-symbols red green blue))
+   (slot label (type STRING SYMBOL) (allowed-symbols none))
+   (multislot tags (cardinality 1 3))
+   (multislot codes (type INTEGER) (cardinality ?VARIABLE 2)))
+(deftemplate box (multislot content (cardinality 4 ?VARIABLE)) (slot size (type INTEGER)))
+; [RULECSTR1]
+(defrule c1 (item (name ?n) (count ?n)) =>)
+(defrule c2 (item (count ?c)) (item (price ?c)) =>)
+(defrule c3 (item (color ?c&~red)) (item (color ?c&~green&~blue)) =>)
+(defrule c4 (item (color yellow)) =>)
+(defrule c5 (item (count ?c)) (item (price ?p)) (box (size ?c|?p)) =>)
+(defrule c6 (item (count ?c)) (item (count ?d&:(> ?d 5))) (box (size ?c|?d&~3)) (item (name ?c)) =>)
+(defrule c7 (item (name =(+ 1 2))) =>)
+(defrule c8 (data x&y) =>)
+(defrule c9 (data ?x&:(numberp ?x)) (item (label ?x)) =>)
+(defrule c10 (item (label ?l&~none&:(stringp ?l))) (item (name ?l)) =>)
+(defrule c11 (item (codes $?c)) (box (content $?c)) =>)
+(defrule c12 (data ?x&:(> ?x 0)) (item (name ?x)) =>)
+; [CSTRNCHK1]: the fields of a multislot cannot add up to its cardinality
+(defrule g1 (item (tags ? ? ? ?)) =>)
+(defrule g2 (item (codes $?a)) (item (codes $?b)) (box (content $?a $?b)) =>)
+(defrule g3 (box (content ?)) =>)
+; [CSTRNCHK1]: a constant the slot refuses, checked as each slot is read
+(defrule k1 (item (color ~yellow)) =>)
+(defrule k2 (item (count 5.0)) =>)
+(defrule k3 (item (name ?x) (count ?x)) (item (count 11)) =>)
+(defrule k4 (item (name ?x) (count ?y&:(> ?y ?x)) (color yellow)) =>)
+; [RULECSTR2]
+(defrule p1 (item (name ?n) (count ?c&:(< ?c ?n))) =>)
+(defrule p2 (item (name ?n)) (test (> (+ 1 2) 0)) (test (>= ?n 1)) =>)
+; [RULECSTR3]
+(defrule r1 (item (name ?n)) => (printout t (+ ?n 1) crlf))
+(defrule r2 => (bind ?s (sym-cat a b)) (printout t (* 2 ?s) crlf))
+; accepted
+(defrule ok1 (item (count ?c)) (item (price ?c)) (box (size ?c)) => (printout t (+ ?c 1) crlf))
+(defrule ok2 (item (color ?c&~red)) (item (color ?c&~green)) =>)
+(defrule ok3 (item (count ?c)) (box (size ?c|?d)) =>)
+(defrule ok4 (item (name ?n)) => (bind ?n 3) (printout t (+ ?n 1) crlf))
+(defrule ok5 (item (tags $?t)) (box (content $?t ? ? ?)) =>)
+(defrule ok6 (item (label ?l)) (not (item (name ?l))) =>)
+(defrule ok7 (item (name ?n)) (test (or (numberp ?n) (eq ?n a))) =>)
+(defrule ok8 (item (count ?c)) => (loop-for-count (?c 1 2) (printout t (+ ?c 1) crlf)))
+(rules)
