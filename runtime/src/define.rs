@@ -14,7 +14,12 @@ pub struct DefineFailed;
 impl Environment {
     /// Defines `construct` (a construct that read without syntax errors).
     pub fn define(&mut self, construct: Construct) -> Result<(), DefineFailed> {
-        let pretty = construct.pretty;
+        // The text as read (for messages), and the text kept (none under conserve-mem).
+        let full = construct.pretty;
+        let pretty = match self.settings.conserve_memory {
+            true => String::new(),
+            false => full.clone(),
+        };
         match construct.kind {
             ConstructKind::Deftemplate(t) => {
                 let defined = self.define_template(t, pretty);
@@ -45,7 +50,7 @@ impl Environment {
                     let value = match self.eval(&def.value, &mut Frame::new()) {
                         Ok(v) | Err(Unwind::Return(v)) => v,
                         Err(Unwind::Error) | Err(Unwind::Break) => {
-                            let echo = pretty.strip_suffix(')').unwrap_or(&pretty);
+                            let echo = full.strip_suffix(')').unwrap_or(&full);
                             let text = format!("\nERROR:\n{echo}\n");
                             self.write("stderr", &text);
                             return Err(DefineFailed);
@@ -84,7 +89,7 @@ impl Environment {
                 }
             }
             ConstructKind::Cool(_) => {
-                let keyword = construct_keyword(&pretty);
+                let keyword = construct_keyword(&full);
                 let diag = Diagnostic::error(
                     Some(ErrorId::CLIPSX_COOL),
                     format!("The {keyword} construct is read but not supported yet."),

@@ -15,6 +15,9 @@ pub struct Settings {
     /// is spliced into the call's arguments (the reader marks it, see
     /// [`clipsx_lang::ast::SEQUENCE_EXPANSION`]).
     pub sequence_operator_recognition: bool,
+    /// `conserve-mem on`: constructs defined from then on keep no pretty-printed text
+    /// (`ppdefrule` and the like print nothing for them).
+    pub conserve_memory: bool,
 }
 
 impl Default for Settings {
@@ -24,6 +27,7 @@ impl Default for Settings {
             reset_globals: true,
             dynamic_constraint_checking: false,
             sequence_operator_recognition: false,
+            conserve_memory: false,
         }
     }
 }

@@ -189,7 +189,8 @@ fn pretty_print(env: &mut Environment, args: &Args, kind: &str) -> Eval {
     let name = name.to_string();
     match pretty_text(env, kind, &name) {
         Some(text) => {
-            let text = if text.ends_with('\n') {
+            // A construct defined under conserve-mem has no text: nothing is printed.
+            let text = if text.is_empty() || text.ends_with('\n') {
                 text
             } else {
                 format!("{text}\n")

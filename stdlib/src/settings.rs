@@ -1,6 +1,6 @@
 //! Behaviour switches: `set-fact-duplication`, `get-fact-duplication`, `set-reset-globals`,
 //! `get-reset-globals`, `set-dynamic-constraint-checking`, `get-dynamic-constraint-checking`,
-//! `set-sequence-operator-recognition`, `get-sequence-operator-recognition`.
+//! `set-sequence-operator-recognition`, `get-sequence-operator-recognition`, `conserve-mem`.
 //! Each `set-` function returns the previous value; any value but FALSE turns the switch on.
 //! (CLIPS 6.4 has no `set-static-constraint-checking`: literal values are always checked.)
 
@@ -10,9 +10,17 @@ use clipsx_runtime::facts::template::violation;
 use clipsx_runtime::facts::FactId;
 use clipsx_runtime::function::OnError;
 use clipsx_runtime::settings::Settings;
-use clipsx_runtime::{Args, Environment, Eval, Registry, Unwind, Value};
+use clipsx_runtime::{ArgTypes, Args, Environment, Eval, Registry, Types, Unwind, Value};
 
 pub fn install(r: &mut Registry) {
+    r.strict_typed(
+        "conserve-mem",
+        Arity::exactly(1),
+        ArgTypes::all(Types::SYMBOL),
+        conserve_mem,
+    )
+    .doc("nothing; on: constructs defined from then on keep no pretty-printed text (off: they do)")
+    .returns(Types::VOID);
     r.strict(
         "set-sequence-operator-recognition",
         Arity::exactly(1),
@@ -117,4 +125,18 @@ fn slot_violation(c: &clipsx_runtime::facts::Constraints, value: &Value) -> Opti
         return Some("does not satisfy the cardinality restrictions".into());
     }
     m.as_slice().iter().find_map(|v| violation(c, v))
+}
+
+/// `(conserve-mem on|off)`.
+fn conserve_mem(env: &mut Environment, args: &Args) -> Eval {
+    let on = match args.get(0) {
+        Value::Symbol(s) if &**s == "on" => true,
+        Value::Symbol(s) if &**s == "off" => false,
+        Value::Symbol(_) => {
+            return Err(env.type_error(args, 0, "symbol with value on or off"));
+        }
+        _ => return Err(env.type_error(args, 0, "symbol")),
+    };
+    env.settings.conserve_memory = on;
+    Ok(Value::Void)
 }
