@@ -13,9 +13,22 @@ impl Environment {
         // shared joins already hold, then one pass over the facts feeds the new pattern nodes.
         let mut all_new_joins = Vec::new();
         let mut all_new_alphas = Vec::new();
+        let print_marks = self.printing_compilations();
         for steps in disjuncts {
             let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
+            // What `watch compilations` shows: `+j` for each join made, `=j` for each shared
+            // one, then CLIPS's terminal join, never shared. A rule without patterns shares
+            // CLIPS's one empty join with the others.
+            let mut marks = String::new();
+            if steps.is_empty() {
+                let shared = self
+                    .matcher
+                    .root_children
+                    .iter()
+                    .any(|c| matches!(c, Child::Terminal(_)));
+                marks.push_str(if shared { "=j" } else { "+j" });
+            }
             let (last, _) = self.build(
                 &steps,
                 0..steps.len(),
@@ -23,15 +36,15 @@ impl Environment {
                 true,
                 &mut new_joins,
                 &mut new_alphas,
+                &mut marks,
             );
+            if print_marks {
+                marks.push_str("+j\n");
+                self.write("stdout", &marks);
+            }
             let net = NetId(self.matcher.nets.len() as u32);
             let complexity = compile::complexity(&steps);
-            let logical = steps
-                .iter()
-                .take_while(
-                    |s| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical),
-                )
-                .count();
+            let logical = compile::logical_joins(&steps);
             self.matcher
                 .nets_by_rule
                 .entry(Arc::clone(&head.rule))
@@ -97,6 +110,7 @@ impl Environment {
         mut share: bool,
         new_joins: &mut Vec<JoinId>,
         new_alphas: &mut Vec<AlphaId>,
+        marks: &mut String,
     ) -> (Option<JoinId>, bool) {
         let mut i = range.start;
         while i < range.end {
@@ -124,18 +138,49 @@ impl Environment {
                     (kind, Some(a))
                 }
                 Step::Test(e) => (JoinKind::Test(e.clone()), None),
-                Step::NotAllBegin { end } => {
-                    // The sub-chain hangs from `parent`; the closing join comes right after the
-                    // joins the group added to the parent's children (so a nested group's
-                    // closing join is visited before the outer one's).
-                    let before = self.matcher.children_of(parent).len();
-                    let (last, _) =
-                        self.build(steps, i + 1..*end, parent, false, new_joins, new_alphas);
-                    let added = self.matcher.children_of(parent).len() - before;
-                    let (close, _) =
-                        self.matcher
-                            .join_for(parent, JoinKind::NotAll, None, false, Some(added));
+                Step::NotAllBegin { end, exists } => {
+                    // The sub-chain hangs from `parent` and is shared like any joins, as in
+                    // CLIPS; the closing join is not. CLIPS puts a join from the right second
+                    // among its parent's successors (right after the newest one), so the
+                    // closing join goes there.
+                    let (last, all_shared) = self.build(
+                        steps,
+                        i + 1..*end,
+                        parent,
+                        share,
+                        new_joins,
+                        new_alphas,
+                        marks,
+                    );
+                    // The closing join too, when another rule closes the same sub-chain.
+                    let kind = JoinKind::NotAll { exists: *exists };
+                    let siblings = match parent {
+                        Some(p) => &self.matcher.joins[p.index()].children,
+                        None => &self.matcher.root_children,
+                    };
+                    let same_close = last.filter(|_| share && all_shared).and_then(|l| {
+                        siblings.iter().find_map(|c| match *c {
+                            Child::Join(j)
+                                if *self.matcher.joins[j.index()].kind == kind
+                                    && self.matcher.joins[l.index()]
+                                        .children
+                                        .contains(&Child::Closes(j)) =>
+                            {
+                                Some(j)
+                            }
+                            _ => None,
+                        })
+                    });
+                    if let Some(close) = same_close {
+                        marks.push_str("=j");
+                        parent = Some(close);
+                        i = *end + 1;
+                        continue;
+                    }
+                    let at = usize::from(!self.matcher.children_of(parent).is_empty());
+                    let (close, _) = self.matcher.join_for(parent, kind, None, false, Some(at));
                     new_joins.push(close);
+                    marks.push_str("+j");
                     if let Some(l) = last {
                         self.matcher.joins[l.index()]
                             .children
@@ -149,6 +194,11 @@ impl Environment {
                 Step::NotAllEnd { .. } => unreachable!("consumed with its opening"),
             };
             let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
+            marks.push_str(if new { "+j" } else { "=j" });
+            if i == range.start && matches!(steps[i], Step::Test(_)) && parent.is_some() {
+                // Only a negated conjunction's sub-chain starts a range below the root.
+                self.matcher.joins[join.index()].opens_group = true;
+            }
             if new {
                 self.fill_left_index(join);
                 new_joins.push(join);
@@ -161,14 +211,37 @@ impl Environment {
     }
 
     /// Matches a new net: new joins are driven from their parents' tokens, and the terminal
-    /// from the tokens of the join it hangs from.
+    /// from the tokens of the join it hangs from. As CLIPS's incremental reset walks a rule's
+    /// joins from the last, the newest join goes first: a negated conjunction's closing join
+    /// before its sub-chain (so it passes, then is blocked, as in CLIPS).
     pub(super) fn prime_new(&mut self, net: NetId, new_joins: &[JoinId]) {
         let last = self.matcher.nets[net.index()].last;
         let terminal_on_old_join = last.is_none_or(|l| !new_joins.contains(&l));
-        for &j in new_joins {
+        for &j in new_joins.iter().rev() {
             let parent = self.matcher.joins[j.index()].parent;
             if parent.is_some_and(|p| new_joins.contains(&p)) {
                 continue;
+            }
+            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. }) {
+                // A sub-chain shared with an older rule already holds its complete matches:
+                // they count for the new closing join before it sees its parent's tokens
+                // (CLIPS primes such a join from its right memory).
+                let end = (0..self.matcher.joins.len())
+                    .map(|k| JoinId(k as u32))
+                    .find(|e| {
+                        self.matcher.joins[e.index()]
+                            .children
+                            .contains(&Child::Closes(j))
+                    });
+                if let Some(end) = end.filter(|e| !new_joins.contains(e)) {
+                    let complete: Vec<TokenId> =
+                        self.matcher.joins[end.index()].memory.iter().collect();
+                    for t in complete {
+                        if self.matcher.live(t) {
+                            self.closes(j, t);
+                        }
+                    }
+                }
             }
             for token in self.parent_tokens(parent) {
                 self.left_activate(j, token);
@@ -301,7 +374,7 @@ impl Environment {
                 .children_of(parent)
                 .retain(|c| *c != Child::Join(j));
             candidates.extend(parent);
-            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll) {
+            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. }) {
                 // The sub-chain of a negated conjunction ends in `Closes(j)`.
                 for (k, other) in self.matcher.joins.iter_mut().enumerate() {
                     let before = other.children.len();
@@ -322,40 +395,93 @@ impl Environment {
         }
     }
 
-    /// The first step of `(reset)`: the root-level matches of the rules CLIPS primes (no
-    /// pattern, a leading `test`, a leading `not`) are dropped.
-    pub(crate) fn unprime_roots(&mut self) {
-        self.matcher.dropping = true;
-        let root = self.matcher.root;
-        let children: Vec<TokenId> = self.matcher.token(root).children.iter().collect();
-        for c in children {
-            let primed = self
-                .matcher
-                .tokens
-                .get(c.0)
-                .and_then(|t| t.join)
-                .is_some_and(|j| {
-                    !matches!(
-                        *self.matcher.joins[j.index()].kind,
-                        JoinKind::Positive(_) | JoinKind::Exists(_)
-                    )
-                });
-            if primed {
-                self.remove_token(c);
+    /// CLIPS's prime joins in the order its reset walks them: first the right-prime ones
+    /// (one join that every rule without patterns shares, made with the first such rule,
+    /// and one per leading `test`), then the left-prime ones (a leading `not` or `not (and
+    /// ...)`), newest join first within each.
+    fn prime_order(&self) -> Vec<Prime> {
+        let children = &self.matcher.root_children;
+        let oldest_terminal = children
+            .iter()
+            .rposition(|c| matches!(c, Child::Terminal(_)));
+        let kind = |j: JoinId| &*self.matcher.joins[j.index()].kind;
+        let mut order = Vec::new();
+        for (k, child) in children.iter().enumerate() {
+            match *child {
+                Child::Terminal(_) if Some(k) == oldest_terminal => order.push(Prime::NoPattern),
+                Child::Join(j) if matches!(kind(j), JoinKind::Test(_)) => {
+                    order.push(Prime::Join(j))
+                }
+                _ => {}
             }
         }
-        // CLIPS drops these newest activation first.
-        let mut root_activations = std::mem::take(&mut self.matcher.token_mut(root).activations);
-        root_activations.sort_by_key(|a| std::cmp::Reverse(*a));
-        for a in root_activations {
-            self.deactivate(a);
+        // By creation, newest first: a negated conjunction's closing join comes before the
+        // joins of its sub-chain, which it follows among the root's children.
+        let mut left: Vec<JoinId> = children
+            .iter()
+            .filter_map(|child| match *child {
+                Child::Join(j)
+                    if matches!(
+                        kind(j),
+                        JoinKind::Not(_) | JoinKind::NotAll { exists: false }
+                    ) =>
+                {
+                    Some(j)
+                }
+                _ => None,
+            })
+            .collect();
+        left.sort_unstable_by_key(|j| std::cmp::Reverse(j.0));
+        order.extend(left.into_iter().map(Prime::Join));
+        order
+    }
+
+    /// The first step of `(reset)`: the root-level matches of the rules CLIPS primes (no
+    /// pattern, a leading `test`, a leading `not`) are dropped, prime join by prime join,
+    /// the newest activation first within the rules without patterns. Until
+    /// [`Environment::rematch_roots`], the leading negations stay unmatched while the facts
+    /// go.
+    pub(crate) fn unprime_roots(&mut self) {
+        // Not `dropping`: as in CLIPS, a negated conjunction whose sub-chain loses a match here
+        // passes again, until its own turn marks it.
+        let root = self.matcher.root;
+        for prime in self.prime_order() {
+            match prime {
+                Prime::NoPattern => {
+                    let mut dropped = std::mem::take(&mut self.matcher.token_mut(root).activations);
+                    dropped.sort_by_key(|a| std::cmp::Reverse(*a));
+                    for a in dropped {
+                        self.deactivate(a);
+                    }
+                }
+                Prime::Join(j) => {
+                    if !matches!(*self.matcher.joins[j.index()].kind, JoinKind::Test(_)) {
+                        self.matcher.joins[j.index()].unprimed = true;
+                    }
+                    let tokens: Vec<TokenId> = self
+                        .matcher
+                        .token(root)
+                        .children
+                        .iter()
+                        .rev()
+                        .filter(|t| {
+                            self.matcher
+                                .tokens
+                                .get(t.0)
+                                .is_some_and(|t| t.join == Some(j))
+                        })
+                        .collect();
+                    for t in tokens {
+                        self.remove_token(t);
+                    }
+                }
+            }
         }
-        self.matcher.dropping = false;
     }
 
     /// After the facts are gone: the root's counts are reset and the rules CLIPS primes are
-    /// matched from the root again, those with no pattern (or a leading `test`) first, then
-    /// those with a leading `not`, newest first within each.
+    /// matched from the root again, prime join by prime join (see [`Self::prime_order`]);
+    /// the rules without patterns newest first.
     pub(crate) fn rematch_roots(&mut self) {
         self.matcher.dropping = true;
         let root = self.matcher.root;
@@ -366,35 +492,37 @@ impl Environment {
             j.counts.clear();
         }
         self.matcher.dropping = false;
-        let children = self.matcher.root_children.clone();
-        let no_pattern = |m: &Matcher, c: &Child| match c {
-            Child::Terminal(_) => true,
-            Child::Join(j) => matches!(*m.joins[j.index()].kind, JoinKind::Test(_)),
-            Child::Closes(_) => false,
-        };
-        for pass in [true, false] {
-            for c in &children {
-                if no_pattern(&self.matcher, c) != pass {
-                    continue;
-                }
-                match *c {
-                    Child::Terminal(net) => {
+        for prime in self.prime_order() {
+            match prime {
+                Prime::NoPattern => {
+                    let terminals: Vec<NetId> = self
+                        .matcher
+                        .root_children
+                        .iter()
+                        .filter_map(|c| match c {
+                            Child::Terminal(net) => Some(*net),
+                            _ => None,
+                        })
+                        .collect();
+                    for net in terminals {
                         if !self.matcher.nets[net.index()].removed {
                             self.activate(net, root);
                         }
                     }
-                    Child::Join(j) => {
-                        let leading_not = matches!(
-                            *self.matcher.joins[j.index()].kind,
-                            JoinKind::Not(_) | JoinKind::NotAll
-                        );
-                        if pass || leading_not {
-                            self.left_activate(j, root);
-                        }
-                    }
-                    Child::Closes(_) => {}
+                }
+                Prime::Join(j) => {
+                    self.matcher.joins[j.index()].unprimed = false;
+                    self.left_activate(j, root);
                 }
             }
         }
     }
+}
+
+/// One of CLIPS's prime joins (the joins its reset drives from the root).
+enum Prime {
+    /// The join shared by the rules without patterns (the root's terminals here).
+    NoPattern,
+    /// A leading `test`, `not` or `not (and ...)`.
+    Join(JoinId),
 }

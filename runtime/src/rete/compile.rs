@@ -128,6 +128,9 @@ pub enum Step {
     /// complete match.
     NotAllBegin {
         end: usize,
+        /// `exists` of several CEs: CLIPS's exists conjunction, which passes while the
+        /// sub-chain has some complete match instead.
+        exists: bool,
     },
     /// Closes the negated conjunction opened at `begin`.
     NotAllEnd {
@@ -147,7 +150,8 @@ pub fn plan(
     conditions: &[CondElem],
     slots: &SlotLookup<'_>,
 ) -> Result<Vec<Vec<Step>>, Unsupported> {
-    disjuncts(conditions)
+    let conditions: Vec<CondElem> = conditions.iter().map(without_negated_ors).collect();
+    disjuncts(&conditions)
         .into_iter()
         .map(|ces| {
             let mut bound = HashSet::new();
@@ -156,6 +160,77 @@ pub fn plan(
             Ok(steps)
         })
         .collect()
+}
+
+/// `ce` with every `or` under a `not`, `exists` or `forall` moved out of it, as CLIPS does
+/// (De Morgan): `(not (or A B))` is `(not A) (not B)`, `(exists (or A B))` is
+/// `(not (and (not A) (not B)))`, and a `forall` holding an `or` is first written as the
+/// `(not (and A (not (and B...))))` it stands for. What is left has `or`s only where
+/// [`disjuncts`] splits the rule.
+fn without_negated_ors(ce: &CondElem) -> CondElem {
+    let at = |kind| CondElem {
+        kind,
+        span: ce.span,
+    };
+    let conjunction = |mut ces: Vec<CondElem>| {
+        if ces.len() == 1 {
+            ces.pop().expect("one")
+        } else {
+            at(CondElemKind::And(ces))
+        }
+    };
+    let all = |ces: &[CondElem]| ces.iter().map(without_negated_ors).collect::<Vec<_>>();
+    let negated_each = |alternatives: Vec<Vec<CondElem>>| {
+        alternatives
+            .into_iter()
+            .map(|d| at(CondElemKind::Not(Box::new(conjunction(d)))))
+            .collect::<Vec<_>>()
+    };
+    match &ce.kind {
+        CondElemKind::Not(inner) => {
+            let inner = without_negated_ors(inner);
+            // (not (not X)) is (exists X), as CLIPS reads it: one join.
+            if let CondElemKind::Not(x) = &inner.kind {
+                let ces = match &x.kind {
+                    CondElemKind::And(v) => v.clone(),
+                    _ => vec![(**x).clone()],
+                };
+                return at(CondElemKind::Exists(ces));
+            }
+            let alternatives = disjuncts(std::slice::from_ref(&inner));
+            if alternatives.len() <= 1 {
+                at(CondElemKind::Not(Box::new(inner)))
+            } else {
+                at(CondElemKind::And(negated_each(alternatives)))
+            }
+        }
+        CondElemKind::Exists(inner) => {
+            let inner = all(inner);
+            let alternatives = disjuncts(&inner);
+            if alternatives.len() <= 1 {
+                at(CondElemKind::Exists(inner))
+            } else {
+                let none = at(CondElemKind::And(negated_each(alternatives)));
+                at(CondElemKind::Not(Box::new(none)))
+            }
+        }
+        CondElemKind::Forall(inner) => {
+            let inner = all(inner);
+            let has_or = |ces: &[CondElem]| disjuncts(ces).len() > 1;
+            if inner.is_empty() || (!has_or(&inner[..1]) && !has_or(&inner[1..])) {
+                return at(CondElemKind::Forall(inner));
+            }
+            let rest = at(CondElemKind::Not(Box::new(conjunction(
+                inner[1..].to_vec(),
+            ))));
+            let counter = conjunction(vec![inner[0].clone(), rest]);
+            without_negated_ors(&at(CondElemKind::Not(Box::new(counter))))
+        }
+        CondElemKind::And(inner) => at(CondElemKind::And(all(inner))),
+        CondElemKind::Or(inner) => at(CondElemKind::Or(all(inner))),
+        CondElemKind::Logical(inner) => at(CondElemKind::Logical(all(inner))),
+        CondElemKind::Pattern(_) | CondElemKind::Test(_) => ce.clone(),
+    }
 }
 
 /// Every way of choosing one alternative of each `or`, as flat CE lists.
@@ -214,7 +289,9 @@ fn plan_ces(
             },
             // A not or exists of tests alone is one test, as in CLIPS: it adds no partial
             // match of its own (no `*` in an activation's basis).
-            CondElemKind::Not(_) | CondElemKind::Exists(_) if tests_only(ce).is_some() => {
+            CondElemKind::Not(_) | CondElemKind::Exists(_) | CondElemKind::Forall(_)
+                if tests_only(ce).is_some() =>
+            {
                 let e = tests_only(ce).expect("checked");
                 match steps.last_mut() {
                     Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e)),
@@ -228,7 +305,7 @@ fn plan_ces(
                 }
                 _ => {
                     let mut local = bound.clone();
-                    not_all(steps, |s| {
+                    conjunction(steps, false, |s| {
                         plan_ces(std::slice::from_ref(inner), &mut local, logical, slots, s)
                     })?;
                 }
@@ -242,19 +319,19 @@ fn plan_ces(
                     steps.push(Step::Exists(plan_pattern(p, &mut local, logical, slots)));
                 }
                 _ => {
-                    // (exists A B) is (not (not (and A B))).
+                    // One join over the conjunction, as CLIPS's exists of several CEs.
                     let mut local = bound.clone();
-                    not_all(steps, |s| {
-                        not_all(s, |s2| plan_ces(inner, &mut local, logical, slots, s2))
+                    conjunction(steps, true, |s| {
+                        plan_ces(inner, &mut local, logical, slots, s)
                     })?;
                 }
             },
             CondElemKind::Forall(inner) => {
                 // (forall A B...) is (not (and A (not (and B...)))).
                 let mut local = bound.clone();
-                not_all(steps, |s| {
+                conjunction(steps, false, |s| {
                     plan_ces(&inner[..1], &mut local, logical, slots, s)?;
-                    not_all(s, |s2| {
+                    conjunction(s, false, |s2| {
                         plan_ces(&inner[1..], &mut local, logical, slots, s2)
                     })
                 })?;
@@ -266,8 +343,8 @@ fn plan_ces(
 }
 
 /// The one expression a CE made only of tests stands for (`(not (test X))` is
-/// `(test (not X))`, `(exists (test X) (test Y))` is `(test (and X Y))`); `None` when it
-/// holds a pattern.
+/// `(test (not X))`, `(exists (test X) (test Y))` is `(test (and X Y))`, a `forall` of
+/// tests the test it stands for); `None` when it holds a pattern.
 fn tests_only(ce: &CondElem) -> Option<Expr> {
     let call = |name: &str, args: Vec<Expr>| Expr {
         kind: clipsx_lang::ast::ExprKind::Call(clipsx_lang::ast::Call {
@@ -292,8 +369,38 @@ fn tests_only(ce: &CondElem) -> Option<Expr> {
         CondElemKind::Test(e) => Some(e.clone()),
         CondElemKind::And(inner) | CondElemKind::Exists(inner) => all(inner),
         CondElemKind::Not(inner) => Some(call("not", vec![tests_only(inner)?])),
+        // (forall A B...) is (not (and A (not (and B...)))).
+        CondElemKind::Forall(inner) if !inner.is_empty() => {
+            let first = tests_only(&inner[0])?;
+            let rest = all(&inner[1..])?;
+            Some(call(
+                "not",
+                vec![call("and", vec![first, call("not", vec![rest])])],
+            ))
+        }
         _ => None,
     }
+}
+
+/// How many of a disjunct's joins, from the first, its `logical` CEs span: one per pattern
+/// step, and one per negated or exists conjunction (its closing join; the sub-chain's joins
+/// are off the rule's chain).
+pub fn logical_joins(steps: &[Step]) -> usize {
+    let is_logical =
+        |s: &Step| matches!(s, Step::Pattern(p) | Step::Not(p) | Step::Exists(p) if p.logical);
+    let mut joins = 0;
+    let mut i = 0;
+    while i < steps.len() {
+        match &steps[i] {
+            s if is_logical(s) => i += 1,
+            Step::NotAllBegin { end, .. } if steps[i + 1..*end].iter().any(is_logical) => {
+                i = end + 1;
+            }
+            _ => break,
+        }
+        joins += 1;
+    }
+    joins
 }
 
 /// A rule disjunct's complexity, as the complexity, simplicity and lex strategies use it: one
@@ -356,17 +463,19 @@ fn calls(e: &Expr) -> u32 {
     }
 }
 
-/// Emits a negated conjunction whose sub-chain `inner` plans.
-fn not_all(
+/// Emits a negated conjunction (or, with `exists`, an exists conjunction) whose sub-chain
+/// `inner` plans.
+fn conjunction(
     steps: &mut Vec<Step>,
+    exists: bool,
     inner: impl FnOnce(&mut Vec<Step>) -> Result<(), Unsupported>,
 ) -> Result<(), Unsupported> {
     let begin = steps.len();
-    steps.push(Step::NotAllBegin { end: 0 });
+    steps.push(Step::NotAllBegin { end: 0, exists });
     inner(steps)?;
     let end = steps.len();
     steps.push(Step::NotAllEnd { begin });
-    steps[begin] = Step::NotAllBegin { end };
+    steps[begin] = Step::NotAllBegin { end, exists };
     Ok(())
 }
 

@@ -87,8 +87,12 @@ enum JoinKind {
     Not(PatternStep),
     Exists(PatternStep),
     Test(Expr),
-    /// Closes a negated conjunction: its right input is the sub-chain ending at `last`.
-    NotAll,
+    /// Closes a negated conjunction: its right input is the sub-chain ending at `last`. With
+    /// `exists`, CLIPS's exists conjunction: it passes while the sub-chain has a complete
+    /// match instead.
+    NotAll {
+        exists: bool,
+    },
 }
 
 /// Where a join sends the tokens that pass it.
@@ -125,6 +129,13 @@ struct Join {
     /// No live rule needs it any more: it is out of every successor list and holds nothing
     /// (its id stays, so the arena's other ids keep their meaning).
     pruned: bool,
+    /// A `test` that opens a `not (and ...)`: a join of its own, whose partial matches hold
+    /// a `*` for it, as a leading `test`'s do.
+    opens_group: bool,
+    /// A leading `not` or `not (and ...)` between the two halves of a reset (CLIPS marks
+    /// its parent): for the root, it neither passes when its matches go nor counts the
+    /// complete matches of its sub-chain, until the reset primes it again.
+    unprimed: bool,
 }
 
 /// Where an earlier variable's value is found: the ancestor join that binds it, and which of
@@ -136,6 +147,12 @@ struct VarSource {
     capture: Option<usize>,
 }
 
+/// What a token made, in the order [`Environment::remove_descendants`] takes it away.
+enum Made {
+    Token(TokenId),
+    Activation(ActivationId),
+}
+
 /// A partial match: the root, or a join passed on top of its parent token.
 struct Token {
     parent: Option<TokenId>,
@@ -145,7 +162,9 @@ struct Token {
     /// The not/exists matches counted for this token, with their join.
     blocked_by: Vec<(MatchId, JoinId)>,
     activations: Vec<ActivationId>,
-    /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join).
+    /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join);
+    /// when a shared sub-chain closes several, the others are in
+    /// [`Matcher::more_counts_for`].
     counts_for: Option<(TokenId, JoinId)>,
     /// The left indexes this token is filed in, with its key there.
     indexed: Vec<(JoinId, IndexKey)>,
@@ -205,6 +224,10 @@ pub struct Matcher {
     /// nest, so there is one list per level in use).
     spare_matches: Vec<Vec<MatchId>>,
     spare_tokens: Vec<Vec<TokenId>>,
+    /// The (owner, closing join) pairs a sub-chain's complete match counts for besides its
+    /// token's `counts_for`: a sub-chain shared by several conjunctions (rare, so kept out of
+    /// every token).
+    more_counts_for: FxHashMap<TokenId, Vec<(TokenId, JoinId)>>,
 }
 
 impl Default for Matcher {
@@ -238,6 +261,7 @@ impl Default for Matcher {
             dropping: false,
             spare_matches: Vec::new(),
             spare_tokens: Vec::new(),
+            more_counts_for: FxHashMap::default(),
         }
     }
 }
@@ -300,7 +324,7 @@ impl Matcher {
         share: bool,
         at: Option<usize>,
     ) -> (JoinId, bool) {
-        if share && !matches!(kind, JoinKind::NotAll) {
+        if share && !matches!(kind, JoinKind::NotAll { .. }) {
             // The newest matching child is reused.
             let children = match parent {
                 Some(p) => &self.joins[p.index()].children,
@@ -355,6 +379,8 @@ impl Matcher {
             sources,
             index_sources,
             pruned: false,
+            opens_group: false,
+            unprimed: false,
         });
         let children = self.children_of(parent);
         let at = at.unwrap_or(0).min(children.len());
@@ -493,7 +519,8 @@ impl Environment {
             let entries = alpha.entries.clone();
             self.matcher
                 .index_all(&entries, id, &record.captures, false);
-            for token in record.tokens {
+            // Newest first, as CLIPS walks the partial matches made from an alpha match.
+            for &token in record.tokens.iter().rev() {
                 self.remove_token(token);
             }
             // The most recently blocked first, as CLIPS takes them.
@@ -609,14 +636,16 @@ impl Environment {
                     self.pass(j, left, None);
                 }
             }
-            JoinKind::NotAll => {
+            JoinKind::NotAll { exists } => {
                 // The sub-chain ran first (it comes first among the parent's children).
                 let count = self.matcher.joins[j.index()]
                     .counts
                     .get(&left)
                     .copied()
                     .unwrap_or(0);
-                if count == 0 {
+                // An exists conjunction whose sub-chain completed while this token was being
+                // propagated has passed already (see `closes`).
+                if (count == 0) != *exists && !(*exists && self.has_child_at(left, j)) {
                     self.pass(j, left, None);
                 }
             }
@@ -708,7 +737,10 @@ impl Environment {
 
     /// `sub` completed the sub-chain of the negated conjunction closed by `c`: it blocks the
     /// token that entered the conjunction.
-    fn closes(&mut self, c: JoinId, sub: TokenId) {
+    pub(super) fn closes(&mut self, c: JoinId, sub: TokenId) {
+        if self.matcher.joins[c.index()].unprimed {
+            return; // only root-level joins are unprimed, and their owner is the root
+        }
         let level = self.matcher.joins[c.index()].parent;
         let mut owner = sub;
         while self.matcher.token(owner).join != level {
@@ -718,15 +750,44 @@ impl Environment {
                 .parent
                 .expect("the owner is an ancestor");
         }
-        self.matcher.token_mut(sub).counts_for = Some((owner, c));
+        match self.matcher.token(sub).counts_for {
+            None => self.matcher.token_mut(sub).counts_for = Some((owner, c)),
+            Some(_) => self
+                .matcher
+                .more_counts_for
+                .entry(sub)
+                .or_default()
+                .push((owner, c)),
+        }
         let count = self.matcher.joins[c.index()]
             .counts
             .entry(owner)
             .or_insert(0);
         *count += 1;
         if *count == 1 {
-            self.remove_child_at(owner, c);
+            if self.conjunction_exists(c) {
+                self.pass(c, owner, None);
+            } else {
+                self.remove_child_at(owner, c);
+            }
         }
+    }
+
+    fn has_child_at(&self, parent: TokenId, j: JoinId) -> bool {
+        self.matcher.token(parent).children.iter().any(|c| {
+            self.matcher
+                .tokens
+                .get(c.0)
+                .is_some_and(|t| t.join == Some(j))
+        })
+    }
+
+    /// Whether the closing join `c` is an exists conjunction's.
+    fn conjunction_exists(&self, c: JoinId) -> bool {
+        matches!(
+            *self.matcher.joins[c.index()].kind,
+            JoinKind::NotAll { exists: true }
+        )
     }
 
     /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
@@ -762,7 +823,9 @@ impl Environment {
         let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
         match &*kind {
             JoinKind::Not(_) => {
-                self.pass(j, token, None);
+                if !(self.matcher.joins[j.index()].unprimed && token == self.matcher.root) {
+                    self.pass(j, token, None);
+                }
             }
             JoinKind::Exists(_) => self.remove_child_at(token, j),
             _ => {}
@@ -775,12 +838,7 @@ impl Environment {
             return;
         };
         self.tms_token_removed(id);
-        for child in token.children.iter() {
-            self.remove_token(child);
-        }
-        for a in &token.activations {
-            self.deactivate(*a);
-        }
+        self.remove_descendants(&token);
         if let Some(j) = token.join {
             self.matcher.joins[j.index()].memory.remove(id);
             // The not/exists/negated-conjunction joins below counted matches for this token.
@@ -812,17 +870,111 @@ impl Environment {
                 record.blocking.remove((id, *j));
             }
         }
-        if let (Some((owner, c)), false) = (token.counts_for, self.matcher.dropping) {
-            // A complete match of a negated conjunction is gone: its owner may pass again.
-            if self.matcher.live(owner) {
-                let count = self.matcher.joins[c.index()]
-                    .counts
-                    .entry(owner)
-                    .or_insert(0);
-                *count = count.saturating_sub(1);
-                if *count == 0 {
-                    self.pass(c, owner, None);
+        if let Some(first) = token.counts_for {
+            let more = if self.matcher.more_counts_for.is_empty() {
+                Vec::new()
+            } else {
+                self.matcher.more_counts_for.remove(&id).unwrap_or_default()
+            };
+            if !self.matcher.dropping {
+                // The newest count first, as CLIPS deletes the copies it made.
+                for (owner, c) in more.into_iter().rev().chain(std::iter::once(first)) {
+                    self.uncount_complete_match(owner, c);
                 }
+            }
+        }
+    }
+
+    /// A complete match of the sub-chain of the negated (or exists) conjunction `c` that
+    /// counted for `owner` is gone: the owner may pass again (or stop passing).
+    fn uncount_complete_match(&mut self, owner: TokenId, c: JoinId) {
+        if !self.matcher.live(owner) {
+            return;
+        }
+        let count = self.matcher.joins[c.index()]
+            .counts
+            .entry(owner)
+            .or_insert(0);
+        if *count == 0 {
+            return; // it was not counted (it came while `c` was unprimed)
+        }
+        *count -= 1;
+        if *count == 0 {
+            if self.conjunction_exists(c) {
+                self.remove_child_at(owner, c);
+            } else if !(self.matcher.joins[c.index()].unprimed && owner == self.matcher.root) {
+                self.pass(c, owner, None);
+            }
+        }
+    }
+
+    /// Removes what was made from `token` (already out of the arena) the way CLIPS deletes
+    /// the partial matches made from one: CLIPS makes one copy of a partial match per
+    /// successor of its join, in successor order (newest successor first), and deletes them
+    /// newest first, so here the oldest successor goes first; at a successor join, the
+    /// newest child token first, each with what was made from it. Without child tokens,
+    /// only the activations show, and their ids give the order of their making exactly
+    /// (also for a rule added after the token).
+    fn remove_descendants(&mut self, token: &Token) {
+        let successors = match token.join {
+            Some(j) => self.matcher.joins[j.index()].children.len(),
+            None => self.matcher.root_children.len(),
+        };
+        if token.children.is_empty() {
+            let mut activations = token.activations.clone();
+            activations.sort_unstable_by_key(|a| std::cmp::Reverse(*a));
+            for a in activations {
+                self.deactivate(a);
+            }
+            return;
+        }
+        if successors <= 1 {
+            for t in token.children.iter().rev() {
+                self.remove_token(t);
+            }
+            for &a in token.activations.iter().rev() {
+                self.deactivate(a);
+            }
+            return;
+        }
+        // The whole order is settled before anything goes: removing one token can make
+        // others, which may reuse the ids of tokens already removed, so each id is visited
+        // once.
+        let mut plan: Vec<Made> = Vec::with_capacity(token.children.iter().count());
+        for k in (0..successors).rev() {
+            let child = match token.join {
+                Some(j) => self.matcher.joins[j.index()].children[k],
+                None => self.matcher.root_children[k],
+            };
+            match child {
+                Child::Terminal(net) => plan.extend(
+                    token
+                        .activations
+                        .iter()
+                        .rev()
+                        .filter(|a| self.matcher.agenda.get(**a).is_some_and(|a| a.net == net))
+                        .map(|a| Made::Activation(*a)),
+                ),
+                Child::Join(c) => plan.extend(
+                    token
+                        .children
+                        .iter()
+                        .rev()
+                        .filter(|t| {
+                            self.matcher
+                                .tokens
+                                .get(t.0)
+                                .is_some_and(|t| t.join == Some(c))
+                        })
+                        .map(Made::Token),
+                ),
+                Child::Closes(_) => {}
+            }
+        }
+        for made in plan {
+            match made {
+                Made::Token(t) => self.remove_token(t),
+                Made::Activation(a) => self.deactivate(a),
             }
         }
     }
