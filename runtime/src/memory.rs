@@ -1,85 +1,10 @@
 //! What `mem-used`, `mem-requests` and `release-mem` report. CLIPS counts the memory its own
-//! allocator hands out to each environment; clipsx asks the host, through a [`MemoryProbe`]
-//! the host registers once. A host whose global allocator is wrapped in [`Counting`] (the
-//! `clipsx` binary's is) registers [`Counting::probe`]: the bytes and blocks the calling
-//! thread allocated and has not freed, which is the environment's memory as long as it lives
-//! on one thread (a block freed by another thread than the one that allocated it moves the
-//! two threads' counts). Without a probe, [`in_use`] falls back to the process's resident
-//! memory (Linux), with no count.
+//! allocator hands out; clipsx asks the host's allocator, through a [`MemoryProbe`] the host
+//! registers once (the `clipsx` binary registers one that walks mimalloc's heap when asked,
+//! so allocating costs nothing more). Without a probe, [`in_use`] falls back to the
+//! process's resident memory (Linux), with no count.
 
-use std::alloc::{GlobalAlloc, Layout};
-use std::cell::Cell;
 use std::sync::OnceLock;
-
-/// A global allocator that counts, per thread, the bytes and blocks allocated and not yet
-/// freed (plain thread-local adds: no atomic operation on the allocation path).
-pub struct Counting<A>(pub A);
-
-thread_local! {
-    static BYTES: Cell<i64> = const { Cell::new(0) };
-    static BLOCKS: Cell<i64> = const { Cell::new(0) };
-}
-
-fn count(bytes: i64, blocks: i64) {
-    // `try_with`: nothing is counted while the thread's locals are being torn down.
-    let _ = BYTES.try_with(|b| b.set(b.get() + bytes));
-    let _ = BLOCKS.try_with(|b| b.set(b.get() + blocks));
-}
-
-// SAFETY: every call is passed on to the wrapped allocator unchanged; counting only adds to
-// thread-local integers, which never allocates.
-unsafe impl<A: GlobalAlloc> GlobalAlloc for Counting<A> {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        // SAFETY: the caller's guarantees for `layout` are those `A::alloc` needs.
-        let p = unsafe { self.0.alloc(layout) };
-        if !p.is_null() {
-            count(layout.size() as i64, 1);
-        }
-        p
-    }
-
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        // SAFETY: as for `alloc`.
-        let p = unsafe { self.0.alloc_zeroed(layout) };
-        if !p.is_null() {
-            count(layout.size() as i64, 1);
-        }
-        p
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from this allocator (hence from `A`) with `layout`.
-        unsafe { self.0.dealloc(ptr, layout) };
-        count(-(layout.size() as i64), -1);
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        // SAFETY: `ptr` came from `A` with `layout`; the caller guarantees `new_size`.
-        let p = unsafe { self.0.realloc(ptr, layout, new_size) };
-        if !p.is_null() {
-            count(new_size as i64 - layout.size() as i64, 0);
-        }
-        p
-    }
-}
-
-impl<A> Counting<A> {
-    /// The probe of a host whose global allocator is a `Counting`; `release` gives the
-    /// wrapped allocator's free memory back to the system.
-    pub fn probe(release: fn() -> u64) -> MemoryProbe {
-        MemoryProbe {
-            in_use: thread_in_use,
-            release,
-        }
-    }
-}
-
-/// The calling thread's live bytes and blocks, as [`Counting`] counted them.
-fn thread_in_use() -> (u64, u64) {
-    let bytes = BYTES.try_with(Cell::get).unwrap_or(0).max(0);
-    let blocks = BLOCKS.try_with(Cell::get).unwrap_or(0).max(0);
-    (bytes as u64, blocks as u64)
-}
 
 /// The questions `mem-used`, `mem-requests` and `release-mem` ask the allocator.
 pub struct MemoryProbe {
@@ -142,27 +67,5 @@ impl crate::Environment {
         self.pending_batches.shrink_to_fit();
         self.unbound_context.shrink_to_fit();
         self.generic_calls.shrink_to_fit();
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use std::alloc::System;
-
-    #[test]
-    fn counting_follows_allocations_reallocations_and_frees() {
-        let counting = Counting(System);
-        let before = thread_in_use();
-        let layout = Layout::from_size_align(100, 8).unwrap();
-        // SAFETY: the layout is valid and non-zero; each block is freed with its layout.
-        unsafe {
-            let p = counting.alloc(layout);
-            assert_eq!(thread_in_use(), (before.0 + 100, before.1 + 1));
-            let q = counting.realloc(p, layout, 300);
-            assert_eq!(thread_in_use(), (before.0 + 300, before.1 + 1));
-            counting.dealloc(q, Layout::from_size_align(300, 8).unwrap());
-        }
-        assert_eq!(thread_in_use(), before);
     }
 }

@@ -7,12 +7,8 @@
 //! peak memory there; with immediate purging and no eager arena commit peak memory is as
 //! glibc's and the speed stays.
 
-use clipsx_runtime::memory::Counting;
-
-/// mimalloc, with the per-thread count of live bytes and blocks `mem-used` and
-/// `mem-requests` report.
 #[global_allocator]
-static ALLOCATOR: Counting<mimalloc::MiMalloc> = Counting(mimalloc::MiMalloc);
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 /// mimalloc 3's option numbers (`mi_option_e` in the bundled `mimalloc.h` of
 /// libmimalloc-sys 0.1.49, whose version Cargo.lock pins; the crate names only some).
@@ -40,6 +36,8 @@ extern "C" fn configure() {
 }
 
 extern "C" {
+    /// mimalloc 3's process-wide heap (libmimalloc-sys declares it for version 2 only).
+    fn mi_heap_main() -> *mut libmimalloc_sys::mi_heap_t;
     #[link_name = "getenv"]
     fn libc_getenv(name: *const std::ffi::c_char) -> *const std::ffi::c_char;
 }
@@ -59,7 +57,47 @@ pub fn configure_late() {
 /// Registers the probe `mem-used`, `mem-requests` and `release-mem` ask (see
 /// `clipsx_runtime::memory`).
 pub fn register_probe() {
-    clipsx_runtime::memory::set_probe(Counting::<mimalloc::MiMalloc>::probe(release));
+    clipsx_runtime::memory::set_probe(clipsx_runtime::memory::MemoryProbe {
+        in_use: heap_in_use,
+        release,
+    });
+}
+
+/// The bytes and number of the blocks in use in mimalloc's main heap (every thread's, in
+/// mimalloc 3), from mimalloc's own page accounting: a walk of the heap's pages, done only
+/// when asked, so allocation itself costs nothing more.
+fn heap_in_use() -> (u64, u64) {
+    unsafe extern "C" fn area(
+        _heap: *const libmimalloc_sys::mi_heap_t,
+        area: *const libmimalloc_sys::mi_heap_area_t,
+        _block: *mut std::ffi::c_void,
+        _block_size: usize,
+        arg: *mut std::ffi::c_void,
+    ) -> bool {
+        // SAFETY: mimalloc passes a valid area for the duration of the call, and `arg` is
+        // the `(u64, u64)` that `heap_in_use` lends for the duration of the visit.
+        unsafe {
+            let total = &mut *arg.cast::<(u64, u64)>();
+            let area = &*area;
+            // `used` counts the area's allocated blocks.
+            total.0 += (area.used * area.block_size) as u64;
+            total.1 += area.used as u64;
+        }
+        true
+    }
+    let mut total = (0u64, 0u64);
+    // SAFETY: the main heap lives as long as the process; the visitor only reads the areas
+    // and writes `total`, which outlives the call.
+    unsafe {
+        libmimalloc_sys::mi_collect(false);
+        libmimalloc_sys::mi_heap_visit_blocks(
+            mi_heap_main(),
+            false,
+            Some(area),
+            (&mut total as *mut (u64, u64)).cast(),
+        );
+    }
+    total
 }
 
 /// Makes mimalloc give its free pages back to the system; the committed bytes that fell.
