@@ -116,6 +116,13 @@ impl<T> ByName<T> {
         self.index.clear();
         self.bare.clear();
     }
+
+    /// Gives back the room kept beyond what the table holds (`release-mem`).
+    pub(crate) fn shrink_to_fit(&mut self) {
+        self.items.shrink_to_fit();
+        self.index.shrink_to_fit();
+        self.bare.shrink_to_fit();
+    }
 }
 
 /// Constructs of one kind, by name, in definition order.
@@ -814,6 +821,29 @@ impl ParseEnv for EnvView<'_> {
 
     fn global_exists(&self, name: &str) -> bool {
         self.env.global_key(name).is_some()
+    }
+
+    fn read_default(
+        &mut self,
+        exprs: &[Expr],
+        dynamic: bool,
+        multi: bool,
+        at: clipsx_lang::Span,
+    ) -> Result<(), Diagnostic> {
+        self.env.read_default(exprs, dynamic, multi, at)
+    }
+
+    fn check_rule_constraints(
+        &self,
+        lhs: &[clipsx_lang::ast::CondElem],
+        actions: &[Expr],
+        at: clipsx_lang::Span,
+    ) -> Option<Diagnostic> {
+        self.env.check_rule_constraints(lhs, actions, at)
+    }
+
+    fn check_slot(&mut self, slot: &clipsx_lang::ast::SlotDef) -> Result<(), Diagnostic> {
+        self.env.check_slot_default(slot)
     }
 
     /// Salience expressions are evaluated when read, as CLIPS does.

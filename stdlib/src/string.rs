@@ -2,6 +2,7 @@
 //! work on bytes, as CLIPS's C library calls do (only ASCII letters change case).
 
 use crate::args::{integer, lexeme};
+use crate::error_code;
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::lexer::{self, TokenKind};
 use clipsx_lang::{Arity, Span};
@@ -19,13 +20,15 @@ pub fn install(r: &mut Registry) {
     })
     .doc("a string of the arguments' texts joined")
     .on_error(OnError::EmptyString)
-    .returns(Types::STRING);
+    // CLIPS declares str-cat and sym-cat as giving a string or symbol (the read-time type
+    // checks of calls go by that).
+    .returns(Types::LEXEME);
     r.strict_typed("sym-cat", Arity::at_least(1), field, |e, a| {
         concatenate(e, a).map(|s| Value::symbol(&s))
     })
     .doc("a symbol of the arguments' texts joined")
     .on_error(OnError::Nil)
-    .returns(Types::SYMBOL);
+    .returns(Types::LEXEME);
     r.strict_typed("str-length", Arity::exactly(1), lexeme, str_length)
         .doc("the number of characters of a string or symbol")
         .on_error(OnError::Zero)
@@ -229,13 +232,30 @@ pub(crate) fn first_field(text: &str) -> (Value, Option<Diagnostic>) {
     }
 }
 
+/// `(string-to-field <text>)`, which also sets the error code (`get-error`): FALSE, `EOF`
+/// for a string with no field, `INVALID_ARGUMENT` for an argument of another type.
 fn string_to_field(env: &mut Environment, args: &Args) -> Eval {
-    let text = lexeme(env, args, 0, TEXT_NAME)?;
+    error_code::clear(env);
+    let text = match lexeme(env, args, 0, TEXT_NAME) {
+        Ok(text) => text,
+        Err(e) => {
+            error_code::set_symbol(env, "INVALID_ARGUMENT");
+            return Err(e);
+        }
+    };
     let (value, report) = first_field(text);
     if let Some(diag) = report {
         env.report(&diag);
     }
+    if text_has_no_field(text) {
+        error_code::set_symbol(env, "EOF");
+    }
     Ok(value)
+}
+
+/// True when the first token of `text` is the end of the text.
+fn text_has_no_field(text: &str) -> bool {
+    lexer::tokenize(text)[0].kind == TokenKind::Eof
 }
 
 #[cfg(test)]

@@ -24,6 +24,7 @@ mod method;
 mod scope;
 mod slot_check;
 mod special;
+pub use analysis::expression_text;
 pub use special::visit;
 mod template;
 
@@ -234,9 +235,38 @@ pub trait ParseEnv {
         None
     }
 
+    /// A rule has been read and its variables checked: CLIPS's constraint analysis of the
+    /// whole rule (`[RULECSTR1]`-`[RULECSTR3]`, `[CSTRNCHK1]` of multislot groups), which
+    /// needs the templates' slot constraints and the functions' types. `at` is where the rule
+    /// ends.
+    fn check_rule_constraints(
+        &self,
+        lhs: &[crate::ast::CondElem],
+        actions: &[Expr],
+        at: Span,
+    ) -> Option<Diagnostic> {
+        let _ = (lhs, actions, at);
+        None
+    }
+
     /// Checks a rule's salience expression when it has been read (CLIPS evaluates it then).
     fn check_salience(&mut self, salience: &Expr) -> Result<(), Diagnostic> {
         let _ = salience;
+        Ok(())
+    }
+
+    /// A slot's `default` (`dynamic` false) or `default-dynamic` expressions have been read,
+    /// `multi` for a multislot: CLIPS refuses a single-field slot's call that can only give a
+    /// multifield (`[DEFAULT1]`), and evaluates a `default`'s expressions now. `at` is the
+    /// attribute's closing parenthesis.
+    fn read_default(
+        &mut self,
+        exprs: &[Expr],
+        dynamic: bool,
+        multi: bool,
+        at: crate::source::Span,
+    ) -> Result<(), Diagnostic> {
+        let _ = (exprs, dynamic, multi, at);
         Ok(())
     }
 
