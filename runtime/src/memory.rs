@@ -67,5 +67,7 @@ impl crate::Environment {
         self.pending_batches.shrink_to_fit();
         self.unbound_context.shrink_to_fit();
         self.generic_calls.shrink_to_fit();
+        // The spare argument vectors of builtin calls.
+        self.arg_vecs = Default::default();
     }
 }

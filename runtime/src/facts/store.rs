@@ -182,6 +182,7 @@ impl FactStore {
 
     /// Gives back the room the maps keep beyond what they hold (`release-mem`).
     pub(crate) fn shrink_to_fit(&mut self) {
+        self.facts.shrink_to_fit();
         self.by_key.shrink_to_fit();
         self.by_template.shrink_to_fit();
     }
