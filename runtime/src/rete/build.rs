@@ -122,9 +122,16 @@ impl Environment {
                         .contains_key(&format!("{:?}", p.alpha));
                     // A pattern joined to earlier ones by tests gets a pattern node of its own
                     // in CLIPS (its alpha memory is hashed for the join).
-                    let mut group = p.alpha.signature();
+                    // The CLIPS pattern node's path: a pattern that tests nothing has a node
+                    // of its own at the top; one whose memory is hashed for join tests is a
+                    // node apart from the same tests unhashed.
+                    let mut group = p.alpha.signature_path();
+                    if group.len() == 1 {
+                        group.push(" (nothing tested)".to_string());
+                    }
                     if !p.joins.is_empty() {
-                        group.push_str(&format!(" |{:?}", p.joins));
+                        let last = group.last_mut().expect("a segment");
+                        last.push_str(&format!(" |{:?}", p.joins));
                     }
                     let a = self.matcher.alpha_for(&p.alpha, group);
                     if !known {

@@ -45,7 +45,13 @@ impl AlphaPattern {
     /// without the variables that only bind. Patterns with the same signature share one CLIPS
     /// pattern node, which decides the order facts reach rules in.
     pub fn signature(&self) -> String {
-        let mut sig = self.relation.clone();
+        self.signature_path().concat()
+    }
+
+    /// [`Self::signature`] cut into the nodes of CLIPS's pattern tree: the relation (its
+    /// network), then one segment per tested field.
+    pub fn signature_path(&self) -> Vec<String> {
+        let mut sig = vec![self.relation.clone()];
         for slot in &self.slots {
             let tests: Vec<String> = slot
                 .constraints
@@ -61,9 +67,9 @@ impl AlphaPattern {
                 })
                 .collect();
             if slot.multi_slot {
-                sig.push_str(&format!(" [{}:{}]", slot.slot, tests.join(",")));
+                sig.push(format!(" [{}:{}]", slot.slot, tests.join(",")));
             } else if tests.iter().any(|t| !t.is_empty()) {
-                sig.push_str(&format!(" ({}:{})", slot.slot, tests.join(",")));
+                sig.push(format!(" ({}:{})", slot.slot, tests.join(",")));
             }
         }
         sig

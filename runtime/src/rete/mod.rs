@@ -20,6 +20,7 @@ mod index;
 pub mod matches;
 mod order;
 pub mod pattern;
+mod pattern_tree;
 mod slots;
 #[cfg(test)]
 mod tests;
@@ -207,6 +208,8 @@ pub struct Matcher {
     alphas_by_relation: FxHashMap<String, alpha_index::RelationAlphas>,
     /// Pattern-node groups by signature, numbered in creation order.
     groups: FxHashMap<String, usize>,
+    /// Where each group stands in CLIPS's walk of its pattern tree.
+    pattern_tree: pattern_tree::PatternTree,
     matches: Slots<AlphaMatch>,
     matches_by_fact: FxHashMap<FactId, Vec<MatchId>>,
     joins: Vec<Join>,
@@ -250,6 +253,7 @@ impl Default for Matcher {
             alpha_by_pattern: FxHashMap::default(),
             alphas_by_relation: FxHashMap::default(),
             groups: FxHashMap::default(),
+            pattern_tree: Default::default(),
             matches: Slots::default(),
             matches_by_fact: FxHashMap::default(),
             joins: Vec::new(),
@@ -285,15 +289,23 @@ impl Matcher {
     }
 
     /// The alpha memory for `pattern`, shared with every identical pattern. `group` is the
-    /// signature of the CLIPS pattern node it stands for.
-    fn alpha_for(&mut self, pattern: &AlphaPattern, group: String) -> AlphaId {
+    /// path of the CLIPS pattern node it stands for (see [`pattern_tree`]).
+    fn alpha_for(&mut self, pattern: &AlphaPattern, group: Vec<String>) -> AlphaId {
         let key = format!("{pattern:?}");
         if let Some(&id) = self.alpha_by_pattern.get(&key) {
             return id;
         }
         let id = AlphaId(self.alphas.len() as u32);
         let next_group = self.groups.len();
-        let group = *self.groups.entry(group).or_insert(next_group);
+        let signature = group.concat();
+        let group = match self.groups.get(&signature) {
+            Some(&g) => g,
+            None => {
+                self.groups.insert(signature, next_group);
+                self.pattern_tree.add(group);
+                next_group
+            }
+        };
         self.alphas.push(Alpha {
             pattern: Arc::new(pattern.clone()),
             group,
@@ -444,12 +456,16 @@ impl Environment {
         };
         let alphas = &matcher.alphas;
         let candidates = of_relation.candidates(fact, |a| Arc::clone(&alphas[a.index()].pattern));
-        // Pattern nodes newest first; a node's alphas in the order they were made.
+        // Pattern nodes in the order CLIPS's walk of the pattern tree reaches them; a node's
+        // alphas in the order they were made.
         let mut by_group: Vec<(usize, AlphaId)> = candidates
             .into_iter()
-            .map(|a| (self.matcher.alphas[a.index()].group, a))
+            .map(|a| {
+                let group = self.matcher.alphas[a.index()].group;
+                (self.matcher.pattern_tree.rank(group), a)
+            })
             .collect();
-        by_group.sort_by(|x, y| y.0.cmp(&x.0));
+        by_group.sort_by_key(|x| x.0);
         let groups: Vec<Vec<AlphaId>> = by_group
             .chunk_by(|x, y| x.0 == y.0)
             .map(|run| run.iter().map(|&(_, a)| a).collect())
