@@ -177,6 +177,11 @@ impl Environment {
             self.eval_depth -= 1;
             self.in_actions = outer;
             match outcome {
+                // A (halt) in the actions of a watched rule says so, as in CLIPS.
+                Ok(_) | Err(Unwind::Break) if self.halted && self.watch.rules => {
+                    self.halt_warning = Some(false);
+                    self.execution_halted(&format!("defrule '{}'", activation.rule_name()));
+                }
                 Ok(_) | Err(Unwind::Break) => {}
                 // `(return)` in a rule's actions also ends its module's focus.
                 Err(Unwind::Return(_)) => {

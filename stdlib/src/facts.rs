@@ -2,7 +2,7 @@
 //! `reset`, `clear`, `fact-index`, `fact-existp`, `fact-relation`, `fact-slot-value`,
 //! `fact-slot-names`, `watch`, `unwatch`.
 
-use clipsx_lang::ast::{Expr, ExprKind};
+use clipsx_lang::ast::{Expr, ExprKind, Literal};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::agenda::SalienceEvaluation;
@@ -216,6 +216,24 @@ fn retract(env: &mut Environment, args: &Args) -> Eval {
 }
 
 /// `(modify <fact> (<slot> <value>*)*)` and `duplicate`.
+/// A slot's values as written in `modify` or `duplicate`, with each `=` that marks a value
+/// call (`(s =(+ ?x 1))`, as in a fact) dropped: the call's value is the field.
+fn without_value_call_marks(args: &[Expr]) -> std::borrow::Cow<'_, [Expr]> {
+    let is_mark = |i: usize| {
+        matches!(&args[i].kind, ExprKind::Literal(Literal::Symbol(s)) if &**s == "=")
+            && args
+                .get(i + 1)
+                .is_some_and(|next| matches!(next.kind, ExprKind::Call(_)))
+    };
+    if !(0..args.len()).any(is_mark) {
+        return std::borrow::Cow::Borrowed(args);
+    }
+    let kept = (0..args.len())
+        .filter(|&i| !is_mark(i))
+        .map(|i| args[i].clone());
+    std::borrow::Cow::Owned(kept.collect())
+}
+
 fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &str) -> Eval {
     let target = match env.eval(&args[0], frame) {
         Ok(v) => v,
@@ -263,7 +281,7 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
             return Err(Unwind::Error);
         };
         let multi = template.slots[index].multi;
-        let values = env.eval_args(&slot.args, frame)?;
+        let values = env.eval_args(&without_value_call_marks(&slot.args), frame)?;
         let value = env.slot_value_for(template_id, index, multi, values)?;
         updates.push((index, value));
     }

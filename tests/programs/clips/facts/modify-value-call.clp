@@ -1,0 +1,10 @@
+; =(...) in the slots of modify and duplicate: the call's value is the field, as in a fact.
+(deftemplate status (slot search-depth (type INTEGER)) (multislot m))
+(defrule go ?n <- (status (search-depth ?d&:(< ?d 3))) => (duplicate ?n (search-depth =(+ 1 ?d))))
+(defrule stop (status (search-depth 3)) => (printout t "stop" crlf) (halt) (printout t "after" crlf))
+(defrule last (status (search-depth 2)) => (halt))
+(assert (status (search-depth 1)))
+(assert (status (search-depth 10) (m =(+ 1 2) x)))
+(watch facts)
+(run)
+(facts)
