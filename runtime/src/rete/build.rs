@@ -116,27 +116,26 @@ impl Environment {
         while i < range.end {
             let (kind, alpha) = match &steps[i] {
                 Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => {
-                    let known = self
-                        .matcher
-                        .alpha_by_pattern
-                        .contains_key(&format!("{:?}", p.alpha));
-                    // A pattern joined to earlier ones by tests gets a pattern node of its own
-                    // in CLIPS (its alpha memory is hashed for the join).
-                    // The CLIPS pattern node's path: a pattern that tests nothing has a node
-                    // of its own at the top; one whose memory is hashed for join tests is a
-                    // node apart from the same tests unhashed.
-                    let mut group = p.alpha.signature_path();
-                    if group.len() == 1 {
-                        group.push(" (nothing tested)".to_string());
-                    }
-                    if !p.joins.is_empty() {
-                        let last = group.last_mut().expect("a segment");
-                        last.push_str(&format!(" |{:?}", p.joins));
-                    }
-                    let a = self.matcher.alpha_for(&p.alpha, group);
-                    if !known {
-                        new_alphas.push(a);
-                    }
+                    let key = format!("{:?}", p.alpha);
+                    let a = match self.matcher.alpha_by_pattern.get(&key) {
+                        Some(&a) => a,
+                        None => {
+                            // The CLIPS pattern node's path: a pattern that tests nothing has
+                            // a node of its own at the top; one whose memory is hashed for
+                            // join tests is a node apart from the same tests unhashed.
+                            let mut group = p.alpha.signature_path();
+                            if group.len() == 1 {
+                                group.push(" (nothing tested)".to_string());
+                            }
+                            if !p.joins.is_empty() {
+                                let last = group.last_mut().expect("a segment");
+                                last.push_str(&format!(" |{:?}", p.joins));
+                            }
+                            let a = self.matcher.new_alpha(key, &p.alpha, group);
+                            new_alphas.push(a);
+                            a
+                        }
+                    };
                     let kind = match &steps[i] {
                         Step::Pattern(_) => JoinKind::Positive(p.clone()),
                         Step::Not(_) => JoinKind::Not(p.clone()),

@@ -288,13 +288,10 @@ impl Matcher {
         self.matches.get(id.0).expect("live match")
     }
 
-    /// The alpha memory for `pattern`, shared with every identical pattern. `group` is the
-    /// path of the CLIPS pattern node it stands for (see [`pattern_tree`]).
-    fn alpha_for(&mut self, pattern: &AlphaPattern, group: Vec<String>) -> AlphaId {
-        let key = format!("{pattern:?}");
-        if let Some(&id) = self.alpha_by_pattern.get(&key) {
-            return id;
-        }
+    /// A new alpha memory for `pattern` (its `Debug` form `key`; identical patterns share
+    /// one, found by that key). `group` is the path of the CLIPS pattern node it stands for
+    /// (see [`pattern_tree`]).
+    fn new_alpha(&mut self, key: String, pattern: &AlphaPattern, group: Vec<String>) -> AlphaId {
         let id = AlphaId(self.alphas.len() as u32);
         let next_group = self.groups.len();
         let signature = group.concat();
