@@ -1,0 +1,230 @@
+//! Taking matches away: a retracted fact's alpha matches and the tokens made from them, a
+//! token's descendants and activations in the order CLIPS deletes partial matches, and what
+//! a not, exists or negated conjunction does when the matches that held it go.
+
+use super::*;
+
+impl Environment {
+    /// Removes a retracted fact's matches, the tokens built on them, and lets through the
+    /// tokens they blocked.
+    pub(crate) fn match_retract(&mut self, fact: FactId) {
+        let Some(ids) = self.matcher.matches_by_fact.remove(&fact) else {
+            return;
+        };
+        self.matcher.matches_by_fact.release_spare();
+        for id in ids {
+            let record = self.matcher.matches.remove(id.0).expect("live match");
+            let alpha = &mut self.matcher.alphas[record.alpha.index()];
+            alpha.matches.remove(id);
+            let entries = alpha.entries.clone();
+            self.matcher
+                .index_all(&entries, id, &record.captures, false);
+            // Newest first, as CLIPS walks the partial matches made from an alpha match.
+            for token in record.tokens.iter().rev() {
+                self.remove_token(token);
+            }
+            // The most recently blocked first, as CLIPS takes them.
+            for (token, join) in record.blocking.iter().rev() {
+                self.unblock(token, join, id);
+            }
+        }
+    }
+
+    /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
+    /// negated conjunction whose state changed).
+    pub(super) fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
+        let children: Vec<TokenId> = self.matcher.token(parent).children.iter().collect();
+        for c in children {
+            if self
+                .matcher
+                .tokens
+                .get(c.0)
+                .is_some_and(|t| t.join == Some(j))
+            {
+                self.remove_token(c);
+            }
+        }
+    }
+
+    /// Match `m`, which satisfied `token`'s not/exists join `j`, is gone.
+    pub(super) fn unblock(&mut self, token: TokenId, j: JoinId, m: MatchId) {
+        let Some(t) = self.matcher.tokens.get_mut(token.0) else {
+            return;
+        };
+        t.blocked_by.retain(|b| *b != (m, j));
+        let count = self.matcher.joins[j.index()]
+            .counts
+            .entry(token)
+            .or_insert(0);
+        *count = count.saturating_sub(1);
+        if *count > 0 {
+            return;
+        }
+        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
+        match &*kind {
+            JoinKind::Not(p) => {
+                if !(self.matcher.joins[j.index()].unprimed && token == self.matcher.root)
+                    && self.secondary_holds(p, token)
+                {
+                    self.pass(j, token, None);
+                }
+            }
+            JoinKind::Exists(_) => self.remove_child_at(token, j),
+            _ => {}
+        }
+    }
+
+    /// Removes a token, its descendants and their activations.
+    pub(super) fn remove_token(&mut self, id: TokenId) {
+        let Some(token) = self.matcher.tokens.remove(id.0) else {
+            return;
+        };
+        self.tms_token_removed(id);
+        self.remove_descendants(&token);
+        if let Some(j) = token.join {
+            self.matcher.joins[j.index()].memory.remove(id);
+            // The not/exists/negated-conjunction joins below counted matches for this token.
+            for k in 0..self.matcher.joins[j.index()].children.len() {
+                if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
+                    let counts = &mut self.matcher.joins[c.index()].counts;
+                    if !counts.is_empty() && counts.remove(&id).is_some() {
+                        counts.release_spare();
+                    }
+                }
+            }
+            self.left_index_remove(id, &token);
+        }
+        if let Some(parent) = token.parent {
+            if let Some(p) = self.matcher.tokens.get_mut(parent.0) {
+                p.children.remove(id);
+            }
+        }
+        if let Some(m) = token.matched {
+            if let Some(record) = self.matcher.matches.get_mut(m.0) {
+                record.tokens.remove(id);
+            }
+        }
+        for (m, j) in &token.blocked_by {
+            if let Some(record) = self.matcher.matches.get_mut(m.0) {
+                record.blocking.remove((id, *j));
+            }
+        }
+        if let Some(first) = token.counts_for {
+            let more = if self.matcher.more_counts_for.is_empty() {
+                Vec::new()
+            } else {
+                self.matcher.more_counts_for.remove(&id).unwrap_or_default()
+            };
+            if !self.matcher.dropping {
+                // The newest count first, as CLIPS deletes the copies it made.
+                for (owner, c) in more.into_iter().rev().chain(std::iter::once(first)) {
+                    self.uncount_complete_match(owner, c);
+                }
+            }
+        }
+    }
+
+    /// A complete match of the sub-chain of the negated (or exists) conjunction `c` that
+    /// counted for `owner` is gone: the owner may pass again (or stop passing).
+    pub(super) fn uncount_complete_match(&mut self, owner: TokenId, c: JoinId) {
+        if !self.matcher.live(owner) {
+            return;
+        }
+        let count = self.matcher.joins[c.index()]
+            .counts
+            .entry(owner)
+            .or_insert(0);
+        if *count == 0 {
+            return; // it was not counted (it came while `c` was unprimed)
+        }
+        *count -= 1;
+        if *count == 0 {
+            if self.conjunction_exists(c) {
+                self.remove_child_at(owner, c);
+            } else if !(self.matcher.joins[c.index()].unprimed && owner == self.matcher.root) {
+                self.pass(c, owner, None);
+            }
+        }
+    }
+
+    /// Removes what was made from `token` (already out of the arena) the way CLIPS deletes
+    /// the partial matches made from one: CLIPS makes one copy of a partial match per
+    /// successor of its join, in successor order (newest successor first), and deletes them
+    /// newest first, so here the oldest successor goes first; at a successor join, the
+    /// newest child token first, each with what was made from it. Without child tokens,
+    /// only the activations show, and their ids give the order of their making exactly
+    /// (also for a rule added after the token).
+    pub(super) fn remove_descendants(&mut self, token: &Token) {
+        let successors = match token.join {
+            Some(j) => self.matcher.joins[j.index()].children.len(),
+            None => self.matcher.root_children.len(),
+        };
+        if token.children.is_empty() {
+            let mut activations = token.activations.clone();
+            activations.sort_unstable_by_key(|a| std::cmp::Reverse(*a));
+            for a in activations {
+                self.deactivate(a);
+            }
+            return;
+        }
+        if successors <= 1 {
+            for t in token.children.iter().rev() {
+                self.remove_token(t);
+            }
+            for &a in token.activations.iter().rev() {
+                self.deactivate(a);
+            }
+            return;
+        }
+        // The whole order is settled before anything goes: removing one token can make
+        // others, which may reuse the ids of tokens already removed, so each id is visited
+        // once.
+        let mut plan: Vec<Made> = Vec::with_capacity(token.children.iter().count());
+        for k in (0..successors).rev() {
+            let child = match token.join {
+                Some(j) => self.matcher.joins[j.index()].children[k],
+                None => self.matcher.root_children[k],
+            };
+            match child {
+                Child::Terminal(net) => plan.extend(
+                    token
+                        .activations
+                        .iter()
+                        .rev()
+                        .filter(|a| self.matcher.agenda.get(**a).is_some_and(|a| a.net == net))
+                        .map(|a| Made::Activation(*a)),
+                ),
+                Child::Join(c) => plan.extend(
+                    token
+                        .children
+                        .iter()
+                        .rev()
+                        .filter(|t| {
+                            self.matcher
+                                .tokens
+                                .get(t.0)
+                                .is_some_and(|t| t.join == Some(c))
+                        })
+                        .map(Made::Token),
+                ),
+                Child::Closes(_) => {}
+            }
+        }
+        for made in plan {
+            match made {
+                Made::Token(t) => self.remove_token(t),
+                Made::Activation(a) => self.deactivate(a),
+            }
+        }
+    }
+
+    /// Takes an activation off the agenda, with the watch trace.
+    pub(super) fn deactivate(&mut self, a: ActivationId) {
+        if let Some(activation) = self.matcher.agenda.remove(a) {
+            if self.watch.activations {
+                let line = format!("<== Activation {}\n", activation.line());
+                self.write("wtrace", &line);
+            }
+        }
+    }
+}
