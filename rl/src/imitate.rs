@@ -68,25 +68,7 @@ pub fn update(
     hyper: &Hyper,
     rng: &mut Rng,
 ) -> Losses {
-    let mut mean = Losses::default();
-    for _ in 0..hyper.n_epochs {
-        mean = Losses::default();
-        let perm = rng.permutation(samples.len());
-        let batches: Vec<&[usize]> = perm.chunks(hyper.batch_size.max(1)).collect();
-        let nb = batches.len() as f32;
-        for idx in batches {
-            let b = samples.select(idx);
-            let (l, mut g) = evaluate(p, &b, hyper);
-            g.clip(hyper.max_grad_norm);
-            adam.step(p, &mut g);
-            mean.policy_gradient_loss += l.policy_gradient_loss / nb;
-            mean.value_loss += l.value_loss / nb;
-            mean.entropy_loss += l.entropy_loss / nb;
-            mean.loss += l.loss / nb;
-            mean.approx_kl += l.approx_kl / nb;
-        }
-    }
-    mean
+    crate::ppo::minibatch_epochs(p, adam, samples, hyper, rng, |p, b| evaluate(p, b, hyper))
 }
 
 #[cfg(test)]

@@ -383,6 +383,24 @@ pub fn update(
     hyper: &Hyper,
     rng: &mut Rng,
 ) -> Losses {
+    minibatch_epochs(p, adam, samples, hyper, rng, |p, b| {
+        let e = evaluate(p, b, hyper);
+        (e.losses, e.grads)
+    })
+}
+
+/// The loop of an update: `n_epochs` passes over `samples` in shuffled minibatches of
+/// `batch_size` (the last one partial); for each, `step` gives the losses and gradients,
+/// which are clipped to `max_grad_norm` and applied by `adam`. Returns the mean losses of
+/// the last epoch. PPO and imitation share it; they differ only in `step`.
+pub(crate) fn minibatch_epochs(
+    p: &mut Policy,
+    adam: &mut Adam,
+    samples: &Samples,
+    hyper: &Hyper,
+    rng: &mut Rng,
+    mut step: impl FnMut(&Policy, &Samples) -> (Losses, Grads),
+) -> Losses {
     let mut mean = Losses::default();
     for _ in 0..hyper.n_epochs {
         mean = Losses::default();
@@ -391,15 +409,15 @@ pub fn update(
         let nb = batches.len() as f32;
         for idx in batches {
             let b = samples.select(idx);
-            let mut e = evaluate(p, &b, hyper);
-            e.grads.clip(hyper.max_grad_norm);
-            adam.step(p, &mut e.grads);
-            mean.policy_gradient_loss += e.losses.policy_gradient_loss / nb;
-            mean.value_loss += e.losses.value_loss / nb;
-            mean.entropy_loss += e.losses.entropy_loss / nb;
-            mean.loss += e.losses.loss / nb;
-            mean.approx_kl += e.losses.approx_kl / nb;
-            mean.clip_fraction += e.losses.clip_fraction / nb;
+            let (losses, mut grads) = step(p, &b);
+            grads.clip(hyper.max_grad_norm);
+            adam.step(p, &mut grads);
+            mean.policy_gradient_loss += losses.policy_gradient_loss / nb;
+            mean.value_loss += losses.value_loss / nb;
+            mean.entropy_loss += losses.entropy_loss / nb;
+            mean.loss += losses.loss / nb;
+            mean.approx_kl += losses.approx_kl / nb;
+            mean.clip_fraction += losses.clip_fraction / nb;
         }
     }
     mean

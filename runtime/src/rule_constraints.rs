@@ -13,7 +13,6 @@
 
 use crate::env::Environment;
 use crate::facts::template::{type_bits, Constraints};
-use crate::function::Types;
 use crate::value::Value;
 use clipsx_lang::ast::{
     AllowedKind, BindTarget, CondElem, CondElemKind, Constraint, Expr, ExprKind, Pattern,
@@ -222,23 +221,6 @@ fn number(v: &Option<Value>) -> Option<f64> {
         Some(Value::Float(f)) => Some(*f),
         _ => None,
     }
-}
-
-/// The slot type bits of the single-field types in a set of function types.
-fn slot_bits(types: Types) -> u16 {
-    [
-        (Types::SYMBOL, type_bits::SYMBOL),
-        (Types::STRING, type_bits::STRING),
-        (Types::INTEGER, type_bits::INTEGER),
-        (Types::FLOAT, type_bits::FLOAT),
-        (Types::INSTANCE_NAME, type_bits::INSTANCE_NAME),
-        (Types::INSTANCE_ADDRESS, type_bits::INSTANCE_ADDRESS),
-        (Types::EXTERNAL_ADDRESS, type_bits::EXTERNAL_ADDRESS),
-        (Types::FACT_ADDRESS, type_bits::FACT_ADDRESS),
-    ]
-    .into_iter()
-    .filter(|(t, _)| types.contains(*t))
-    .fold(0, |bits, (_, b)| bits | b)
 }
 
 /// Where in the rule a field is, for the messages.
@@ -502,7 +484,7 @@ impl Analysis<'_> {
             ExprKind::Call(call) if call.builtin && !call.expands() => {
                 match self.env.functions.lookup(&call.name.text) {
                     Some(id) => {
-                        let bits = slot_bits(self.env.functions.get(id).returns);
+                        let bits = type_bits::of_types(self.env.functions.get(id).returns);
                         if bits == 0 {
                             ALL_TYPES
                         } else {
@@ -541,7 +523,7 @@ impl Analysis<'_> {
             let ExprKind::Variable(v) = &arg.kind else {
                 continue;
             };
-            let accepted = slot_bits(arg_types.of(i));
+            let accepted = type_bits::of_types(arg_types.of(i));
             if accepted == 0 || accepted == ALL_TYPES {
                 continue;
             }
@@ -615,7 +597,7 @@ impl Analysis<'_> {
                     let ExprKind::Variable(v) = &arg.kind else {
                         continue;
                     };
-                    let accepted = slot_bits(arg_types.of(i));
+                    let accepted = type_bits::of_types(arg_types.of(i));
                     if accepted == 0 || accepted == ALL_TYPES {
                         continue;
                     }

@@ -150,7 +150,7 @@ impl Environment {
                 }
                 continue;
             }
-            let singles = slot_type_bits(self.return_types(e));
+            let singles = type_bits::of_types(self.return_types(e));
             if c.types != 0 && singles != 0 && c.types & singles == 0 {
                 return Some((
                     "The function return value",
@@ -189,21 +189,4 @@ fn single_field_error(at: Span) -> Diagnostic {
         "The default value for a single field slot must be a single field value.",
         at,
     )
-}
-
-/// The slot type bits ([`type_bits`]) of the single-field types in a set of return types.
-fn slot_type_bits(types: Types) -> u16 {
-    [
-        (Types::SYMBOL, type_bits::SYMBOL),
-        (Types::STRING, type_bits::STRING),
-        (Types::INTEGER, type_bits::INTEGER),
-        (Types::FLOAT, type_bits::FLOAT),
-        (Types::INSTANCE_NAME, type_bits::INSTANCE_NAME),
-        (Types::INSTANCE_ADDRESS, type_bits::INSTANCE_ADDRESS),
-        (Types::EXTERNAL_ADDRESS, type_bits::EXTERNAL_ADDRESS),
-        (Types::FACT_ADDRESS, type_bits::FACT_ADDRESS),
-    ]
-    .into_iter()
-    .filter(|(t, _)| types.contains(*t))
-    .fold(0, |bits, (_, b)| bits | b)
 }

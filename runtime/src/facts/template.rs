@@ -32,6 +32,25 @@ pub mod type_bits {
     pub const INSTANCE_ADDRESS: u16 = 32;
     pub const EXTERNAL_ADDRESS: u16 = 64;
     pub const FACT_ADDRESS: u16 = 128;
+
+    /// The slot type bits of the single-field types in a set of function types (what a
+    /// function returns or accepts, against what a slot allows).
+    pub fn of_types(types: crate::function::Types) -> u16 {
+        use crate::function::Types;
+        [
+            (Types::SYMBOL, SYMBOL),
+            (Types::STRING, STRING),
+            (Types::INTEGER, INTEGER),
+            (Types::FLOAT, FLOAT),
+            (Types::INSTANCE_NAME, INSTANCE_NAME),
+            (Types::INSTANCE_ADDRESS, INSTANCE_ADDRESS),
+            (Types::EXTERNAL_ADDRESS, EXTERNAL_ADDRESS),
+            (Types::FACT_ADDRESS, FACT_ADDRESS),
+        ]
+        .into_iter()
+        .filter(|(t, _)| types.contains(*t))
+        .fold(0, |bits, (_, b)| bits | b)
+    }
 }
 
 /// A slot's constraint attributes.

@@ -464,19 +464,9 @@ impl Environment {
                     if !matches!(*self.matcher.joins[j.index()].kind, JoinKind::Test(_)) {
                         self.matcher.joins[j.index()].unprimed = true;
                     }
-                    let tokens: Vec<TokenId> = self
-                        .matcher
-                        .token(root)
-                        .children
-                        .iter()
-                        .rev()
-                        .filter(|t| {
-                            self.matcher
-                                .tokens
-                                .get(t.0)
-                                .is_some_and(|t| t.join == Some(j))
-                        })
-                        .collect();
+                    let m = &self.matcher;
+                    let tokens: Vec<TokenId> =
+                        m.tokens_at(&m.token(root).children, j).rev().collect();
                     for t in tokens {
                         self.remove_token(t);
                     }

@@ -281,6 +281,17 @@ impl Matcher {
         self.tokens.get_mut(id.0).expect("live token")
     }
 
+    /// The tokens among `children` (a token's child set) that passed join `j`, oldest first.
+    fn tokens_at<'a>(
+        &'a self,
+        children: &'a InsertionOrder<TokenId>,
+        j: JoinId,
+    ) -> impl DoubleEndedIterator<Item = TokenId> + 'a {
+        children
+            .iter()
+            .filter(move |t| self.tokens.get(t.0).is_some_and(|t| t.join == Some(j)))
+    }
+
     fn live(&self, id: TokenId) -> bool {
         self.tokens.contains(id.0)
     }
@@ -766,12 +777,8 @@ impl Environment {
     }
 
     fn has_child_at(&self, parent: TokenId, j: JoinId) -> bool {
-        self.matcher.token(parent).children.iter().any(|c| {
-            self.matcher
-                .tokens
-                .get(c.0)
-                .is_some_and(|t| t.join == Some(j))
-        })
+        let m = &self.matcher;
+        m.tokens_at(&m.token(parent).children, j).next().is_some()
     }
 
     /// Whether the secondary test of not/exists pattern `p` (the tests after it) holds for

@@ -33,16 +33,10 @@ impl Environment {
     /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
     /// negated conjunction whose state changed).
     pub(super) fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
-        let children: Vec<TokenId> = self.matcher.token(parent).children.iter().collect();
+        let m = &self.matcher;
+        let children: Vec<TokenId> = m.tokens_at(&m.token(parent).children, j).collect();
         for c in children {
-            if self
-                .matcher
-                .tokens
-                .get(c.0)
-                .is_some_and(|t| t.join == Some(j))
-            {
-                self.remove_token(c);
-            }
+            self.remove_token(c);
         }
     }
 
@@ -195,16 +189,9 @@ impl Environment {
                         .map(|a| Made::Activation(*a)),
                 ),
                 Child::Join(c) => plan.extend(
-                    token
-                        .children
-                        .iter()
+                    self.matcher
+                        .tokens_at(&token.children, c)
                         .rev()
-                        .filter(|t| {
-                            self.matcher
-                                .tokens
-                                .get(t.0)
-                                .is_some_and(|t| t.join == Some(c))
-                        })
                         .map(Made::Token),
                 ),
                 Child::Closes(_) => {}
