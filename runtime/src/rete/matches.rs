@@ -35,10 +35,13 @@ enum Section {
     Join { label: String, matches: Vec<String> },
 }
 
-/// A top-level CE of a disjunct, by the range of pattern numbers it holds.
-struct CeSpan {
-    first: usize,
-    last: usize,
+/// A join as CLIPS's `matches` describes it: its CE number (how many joins lead to it) and
+/// the range of patterns it spans.
+struct JoinInfo {
+    join: JoinId,
+    which_ce: usize,
+    begin: usize,
+    end: usize,
 }
 
 impl Environment {
@@ -116,21 +119,18 @@ impl Environment {
         let mut joins: Vec<(JoinId, bool)> = Vec::new();
         for &j in &chain {
             if let JoinKind::NotAll { .. } = &*self.matcher.joins[j.index()].kind {
-                joins.extend(self.sub_chain(j).into_iter().map(|s| (s, true)));
+                self.push_sub_chain(j, &mut joins);
             }
             joins.push((j, false));
         }
         let mut patterns = Vec::new();
-        let mut spans: Vec<CeSpan> = Vec::new();
         let mut partial = Vec::new();
-        let mut in_conjunction = false;
-        for (position, &(j, inside)) in joins.iter().enumerate() {
+        // The listed joins, as CLIPS's join information array: each with the range of
+        // patterns it spans.
+        let mut infos: Vec<JoinInfo> = Vec::new();
+        for &(j, _) in &joins {
             let join = &self.matcher.joins[j.index()];
-            // A test that opens the rule or a negated conjunction has a join of its own.
-            let first_test = matches!(&*join.kind, JoinKind::Test(_))
-                && (join.parent.is_none() || join.opens_group);
-            let closes = matches!(&*join.kind, JoinKind::NotAll { .. });
-            if join.alpha.is_some() || first_test {
+            let (begin, end) = if join.alpha.is_some() || self.standalone_test(j) {
                 let number = patterns.len() + 1;
                 let matches = match join.alpha {
                     Some(a) => self.matcher.alphas[a.index()]
@@ -146,21 +146,28 @@ impl Environment {
                     None => Vec::new(),
                 };
                 patterns.push(Section::Pattern { number, matches });
-                match spans.last_mut() {
-                    // A later pattern of the negated conjunction being read.
-                    Some(span) if inside && in_conjunction => span.last = number,
-                    _ => spans.push(CeSpan {
-                        first: number,
-                        last: number,
-                    }),
+                (number, number)
+            } else if matches!(&*join.kind, JoinKind::NotAll { .. }) {
+                // The patterns of its sub-chain (already listed).
+                let spanned: Vec<&JoinInfo> = self
+                    .sub_chain(j)
+                    .into_iter()
+                    .filter_map(|s| infos.iter().find(|i| i.join == s))
+                    .collect();
+                match (spanned.first(), spanned.last()) {
+                    (Some(first), Some(last)) => (first.begin, last.end),
+                    _ => continue,
                 }
-                in_conjunction = inside;
-            } else if closes {
-                in_conjunction = false;
             } else {
                 continue; // a test CE after another CE belongs to the join before it
-            }
-            if position == 0 {
+            };
+            infos.push(JoinInfo {
+                join: j,
+                which_ce: self.which_ce(j),
+                begin,
+                end,
+            });
+            if infos.len() == 1 {
                 continue;
             }
             // Newest first, as CLIPS lists a beta memory (it hashes memories of equality
@@ -172,7 +179,7 @@ impl Environment {
                 .map(|t| crate::agenda::basis_text(&self.basis(t).0))
                 .collect();
             partial.push(Section::Join {
-                label: label(&spans, patterns.len(), inside),
+                label: self.beta_label(&infos),
                 matches,
             });
         }
@@ -185,6 +192,103 @@ impl Environment {
         }
         patterns.extend(partial);
         patterns
+    }
+
+    /// A `test` CE that has a join of its own: the rule's first CE, or the first of a
+    /// negated conjunction.
+    fn standalone_test(&self, j: JoinId) -> bool {
+        let join = &self.matcher.joins[j.index()];
+        matches!(&*join.kind, JoinKind::Test(_)) && (join.parent.is_none() || join.opens_group)
+    }
+
+    /// How many joins CLIPS would have from the first to `j` (a test after another CE has
+    /// none of its own).
+    fn which_ce(&self, j: JoinId) -> usize {
+        let mut count = 0;
+        let mut current = Some(j);
+        while let Some(c) = current {
+            let join = &self.matcher.joins[c.index()];
+            if !matches!(&*join.kind, JoinKind::Test(_)) || self.standalone_test(c) {
+                count += 1;
+            }
+            current = join.parent;
+        }
+        count
+    }
+
+    /// The label of the last join of `infos`, as CLIPS builds it: the joins on its chain
+    /// (back to the first), runs of single-pattern CEs as `a - b`, each with its pattern
+    /// range once some CE on the chain spans several patterns.
+    fn beta_label(&self, infos: &[JoinInfo]) -> String {
+        let last = infos.len() - 1;
+        let mut marked = vec![false; infos.len()];
+        let mut nested = false;
+        let mut to_print = 0usize;
+        let mut from = last as isize;
+        let mut current = Some(infos[last].join);
+        while let Some(j) = current {
+            if let Some(k) = (0..=from.max(-1))
+                .rev()
+                .find(|&k| k >= 0 && infos[k as usize].join == j)
+            {
+                let info = &infos[k as usize];
+                marked[k as usize] = true;
+                to_print += 1;
+                nested |= info.begin != info.end;
+                from = k - 1;
+            }
+            current = self.matcher.joins[j.index()].parent;
+        }
+        let ce = |info: &JoinInfo| match (nested, info.begin == info.end) {
+            (false, _) => format!("{}", info.which_ce),
+            (true, true) => format!("{} (P{})", info.which_ce, info.begin),
+            (true, false) => format!("{} (P{} - P{})", info.which_ce, info.begin, info.end),
+        };
+        let mut text = String::from("CEs ");
+        let mut i = 0;
+        while i <= last {
+            if !marked[i] {
+                i += 1;
+                continue;
+            }
+            to_print -= 1;
+            let start = i;
+            let mut end = i;
+            if infos[i].begin == infos[i].end {
+                for j in i + 1..=last {
+                    if !marked[j] {
+                        continue;
+                    }
+                    if infos[j].begin != infos[j].end {
+                        break;
+                    }
+                    to_print -= 1;
+                    i = j;
+                    end = j;
+                }
+            }
+            text.push_str(&ce(&infos[start]));
+            if start != end {
+                text.push_str(" - ");
+                text.push_str(&ce(&infos[end]));
+            }
+            if to_print > 0 {
+                text.push_str(" , ");
+            }
+            i += 1;
+        }
+        text
+    }
+
+    /// The joins of the conjunction closed by `close`, first to last, each nested
+    /// conjunction's own sub-chain before its closing join; all marked inside.
+    fn push_sub_chain(&self, close: JoinId, joins: &mut Vec<(JoinId, bool)>) {
+        for s in self.sub_chain(close) {
+            if let JoinKind::NotAll { .. } = &*self.matcher.joins[s.index()].kind {
+                self.push_sub_chain(s, joins);
+            }
+            joins.push((s, true));
+        }
     }
 
     /// The joins of the negated conjunction closed by `close`, first to last.
@@ -209,31 +313,6 @@ impl Environment {
         chain.reverse();
         chain
     }
-}
-
-/// A join's label: `CEs 1 - n` while each CE is one pattern (inside a negated conjunction,
-/// each CE before it), otherwise each CE with its patterns.
-fn label(spans: &[CeSpan], patterns: usize, inside: bool) -> String {
-    let settled = if inside {
-        &spans[..spans.len().saturating_sub(1)]
-    } else {
-        spans
-    };
-    if settled.iter().all(|s| s.first == s.last) {
-        return format!("CEs 1 - {patterns}");
-    }
-    let parts: Vec<String> = spans
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            if s.first == s.last {
-                format!("{} (P{})", i + 1, s.first)
-            } else {
-                format!("{} (P{} - P{})", i + 1, s.first, s.last)
-            }
-        })
-        .collect();
-    format!("CEs {}", parts.join(" , "))
 }
 
 fn list(text: &mut String, heading: &str, matches: &[String]) {
