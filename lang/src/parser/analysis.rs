@@ -45,6 +45,91 @@ struct Walk {
     number: usize,
 }
 
+/// `[ANALYSIS1]` for a pattern address bound twice, `[ANALYSIS2]` for one bound before in a
+/// pattern's field: the first met, in the scope rules of [`unbound_in_lhs`] (an `or`'s
+/// branches and the inside of `not`, `exists` and `forall` apart). CLIPS reports it and
+/// goes on with the check of unbound variables (`[ANALYSIS4]`), without the one of mixed
+/// variables.
+pub(super) fn misused_pattern_address(ces: &[CondElem], at: Span) -> Option<Diagnostic> {
+    let mut number = 0;
+    let (name, ce, twice) = first_misused(ces, &mut Addresses::default(), &mut number)?;
+    let message = if twice {
+        format!("Duplicate pattern-address ?{name} found in CE #{ce}.")
+    } else {
+        format!(
+            "Pattern-address ?{name} used in CE #{ce} was previously bound within a pattern CE."
+        )
+    };
+    let id = ErrorId::new("ANALYSIS", if twice { 1 } else { 2 });
+    Some(Diagnostic::error(Some(id), message, at))
+}
+
+/// The variables bound so far as pattern addresses and in patterns' fields.
+#[derive(Clone, Default)]
+struct Addresses {
+    addresses: HashSet<String>,
+    fields: HashSet<String>,
+}
+
+/// The first misused address: its name, its CE's number, and whether it was bound twice.
+fn first_misused(
+    ces: &[CondElem],
+    seen: &mut Addresses,
+    number: &mut usize,
+) -> Option<(String, usize, bool)> {
+    for ce in ces {
+        let found = match &ce.kind {
+            CondElemKind::Pattern(p) => {
+                *number += 1;
+                let mut found = None;
+                if let Some(b) = &p.binding {
+                    if seen.addresses.contains(&b.text) {
+                        found = Some((b.text.clone(), *number, true));
+                    } else if seen.fields.contains(&b.text) {
+                        found = Some((b.text.clone(), *number, false));
+                    }
+                    seen.addresses.insert(b.text.clone());
+                }
+                for item in &p.items {
+                    let constraints = match item {
+                        PatternItem::Field(c) => std::slice::from_ref(c),
+                        PatternItem::Slot(s) => s.constraints.as_slice(),
+                    };
+                    for term in constraints
+                        .iter()
+                        .flat_map(|c| c.alternatives.iter().flatten())
+                    {
+                        if let TermKind::Variable(v) | TermKind::MultiVariable(v) = &term.kind {
+                            seen.fields.insert(v.clone());
+                        }
+                    }
+                }
+                found
+            }
+            CondElemKind::Test(_) => {
+                *number += 1;
+                None
+            }
+            CondElemKind::And(list) | CondElemKind::Logical(list) => {
+                first_misused(list, seen, number)
+            }
+            CondElemKind::Not(inner) => {
+                first_misused(std::slice::from_ref(inner), &mut seen.clone(), number)
+            }
+            CondElemKind::Exists(list) | CondElemKind::Forall(list) => {
+                first_misused(list, &mut seen.clone(), number)
+            }
+            CondElemKind::Or(branches) => branches
+                .iter()
+                .find_map(|b| first_misused(std::slice::from_ref(b), &mut seen.clone(), number)),
+        };
+        if found.is_some() {
+            return found;
+        }
+    }
+    None
+}
+
 impl Walk {
     fn ces(&mut self, ces: &[CondElem], bound: &mut HashSet<String>) -> Option<Found> {
         ces.iter().find_map(|ce| self.ce(ce, bound))

@@ -155,10 +155,16 @@ impl<'s> Parser<'s> {
         let mut known = std::collections::HashSet::new();
         super::scope::lhs_bindings(&lhs.conditions, &mut known);
         super::scope::check_actions(&actions.exprs, &known, "RHS of defrule", env)?;
-        if let Some(diag) = super::analysis::mixed_variable(&lhs.conditions, actions.end.span) {
+        let at = actions.end.span;
+        if let Some(mut diag) = super::analysis::misused_pattern_address(&lhs.conditions, at) {
+            diag.follow_up
+                .extend(super::analysis::unbound_in_lhs(&lhs.conditions, at));
             return Err(diag);
         }
-        if let Some(diag) = super::analysis::unbound_in_lhs(&lhs.conditions, actions.end.span) {
+        if let Some(diag) = super::analysis::mixed_variable(&lhs.conditions, at) {
+            return Err(diag);
+        }
+        if let Some(diag) = super::analysis::unbound_in_lhs(&lhs.conditions, at) {
             return Err(diag);
         }
         if let Some(diag) =
@@ -166,7 +172,6 @@ impl<'s> Parser<'s> {
         {
             return Err(diag);
         }
-        let at = actions.end.span;
         if let Some(diag) =
             super::analysis::invalid_modify_slot(&lhs.conditions, &actions.exprs, &*env, at)
         {

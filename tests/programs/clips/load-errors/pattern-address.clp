@@ -1,0 +1,10 @@
+; Pattern addresses bound twice ([ANALYSIS1]) or after a field binding ([ANALYSIS2]).
+(defrule r1 ?f <- (a) ?f <- (b) =>)
+(defrule r2 (a ?f) ?f <- (b) =>)
+(defrule r3 ?f <- (a) (b ?f) =>)
+(defrule r4 ?f <- (a) (test (> 1 0)) ?f <- (b) =>)
+(defrule r5 (or ?f <- (a) ?f <- (b)) =>)
+(defrule r6 (a ?f) (test (> ?f 0)) ?f <- (b) (c ?g) =>)
+(defrule r7 (a ?x) ?f <- (b) ?f <- (c) (d ?y&:(> ?y ?z)) =>)
+(defrule r8 ?f <- (a ?f) =>)
+(defrule r9 (a $?f) ?f <- (b) =>)
