@@ -102,13 +102,19 @@ impl Environment {
 
     /// Retracts a fact; false if there is none with that index.
     pub fn retract_fact(&mut self, id: FactId) -> bool {
+        self.retract_showing(id, None)
+    }
+
+    /// [`Environment::retract_fact`], whose `watch facts` line shows only the slots `only`
+    /// (a modify that became a retraction shows the slots it changed).
+    fn retract_showing(&mut self, id: FactId, only: Option<&[usize]>) -> bool {
         let Some(fact) = self.facts.remove(id) else {
             return false;
         };
         if self.watch.facts {
             let line = format!(
                 "<== {}\n",
-                fact.listing(self.templates.get(fact.template), None)
+                fact.listing(self.templates.get(fact.template), only)
             );
             self.write("wtrace", &line);
         }
@@ -128,10 +134,12 @@ impl Environment {
         }
         // Without fact duplication, a change that makes the fact equal to another one
         // retracts it and answers the other, as CLIPS's retract-and-assert does.
-        let changed = fields.iter().zip(&fact.fields).any(|(a, b)| !a.same(b));
-        if changed && !self.settings.fact_duplication {
+        let changed: Vec<usize> = (0..fields.len())
+            .filter(|&i| !fields[i].same(&fact.fields[i]))
+            .collect();
+        if !changed.is_empty() && !self.settings.fact_duplication {
             if let Some(existing) = self.facts.find(fact.template, &fields) {
-                self.retract_fact(id);
+                self.retract_showing(id, Some(&changed));
                 return Some(existing);
             }
         }
@@ -145,6 +153,19 @@ impl Environment {
                 self.write("wtrace", &line);
             }
             self.match_retract(id);
+            // CLIPS's modify is a retract and an assert: from a rule with logical CEs, the
+            // changed fact's support is the rule's partial match alone, and when retracting
+            // the fact took that match away (the fact was in the logical CEs), it asserts
+            // nothing.
+            if let Some(support) = self.tms.current {
+                self.tms_retracted(id);
+                if !self.matcher.holds(support) {
+                    self.facts.remove(id);
+                    self.tms_flush();
+                    return None;
+                }
+                self.tms_asserted(id, true);
+            }
             let new = Arc::clone(self.facts.get(id).expect("just modified"));
             if self.watch.facts {
                 let line = format!(

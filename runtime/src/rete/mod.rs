@@ -292,6 +292,11 @@ impl Matcher {
             .filter(move |t| self.tokens.get(t.0).is_some_and(|t| t.join == Some(j)))
     }
 
+    /// Whether partial match `id` still exists (a logical support may have gone).
+    pub(crate) fn holds(&self, id: TokenId) -> bool {
+        self.live(id)
+    }
+
     fn live(&self, id: TokenId) -> bool {
         self.tokens.contains(id.0)
     }
