@@ -146,9 +146,8 @@ impl Environment {
                 Step::Test(e) => (JoinKind::Test(e.clone()), None),
                 Step::NotAllBegin { end, exists } => {
                     // The sub-chain hangs from `parent` and is shared like any joins, as in
-                    // CLIPS; the closing join is not. CLIPS puts a join from the right second
-                    // among its parent's successors (right after the newest one), so the
-                    // closing join goes there.
+                    // CLIPS. A new closing join goes where CLIPS puts a join from the right:
+                    // second among its parent's successors (right after the newest one).
                     let (last, all_shared) = self.build(
                         steps,
                         i + 1..*end,
@@ -232,13 +231,7 @@ impl Environment {
                 // A sub-chain shared with an older rule already holds its complete matches:
                 // they count for the new closing join before it sees its parent's tokens
                 // (CLIPS primes such a join from its right memory).
-                let end = (0..self.matcher.joins.len())
-                    .map(|k| JoinId(k as u32))
-                    .find(|e| {
-                        self.matcher.joins[e.index()]
-                            .children
-                            .contains(&Child::Closes(j))
-                    });
+                let end = self.matcher.sub_chain_end(j);
                 if let Some(end) = end.filter(|e| !new_joins.contains(e)) {
                     let complete: Vec<TokenId> =
                         self.matcher.joins[end.index()].memory.iter().collect();

@@ -114,21 +114,20 @@ impl Environment {
             current = self.matcher.joins[j.index()].parent;
         }
         chain.reverse();
-        // The joins in pattern order (a negated conjunction's sub-chain before its closing
-        // join), each marked whether it lies inside the conjunction.
-        let mut joins: Vec<(JoinId, bool)> = Vec::new();
+        // The joins in pattern order (a conjunction's sub-chain before its closing join).
+        let mut joins: Vec<JoinId> = Vec::new();
         for &j in &chain {
             if let JoinKind::NotAll { .. } = &*self.matcher.joins[j.index()].kind {
                 self.push_sub_chain(j, &mut joins);
             }
-            joins.push((j, false));
+            joins.push(j);
         }
         let mut patterns = Vec::new();
         let mut partial = Vec::new();
         // The listed joins, as CLIPS's join information array: each with the range of
         // patterns it spans.
         let mut infos: Vec<JoinInfo> = Vec::new();
-        for &(j, _) in &joins {
+        for &j in &joins {
             let join = &self.matcher.joins[j.index()];
             let (begin, end) = if join.alpha.is_some() || self.standalone_test(j) {
                 let number = patterns.len() + 1;
@@ -281,27 +280,20 @@ impl Environment {
     }
 
     /// The joins of the conjunction closed by `close`, first to last, each nested
-    /// conjunction's own sub-chain before its closing join; all marked inside.
-    fn push_sub_chain(&self, close: JoinId, joins: &mut Vec<(JoinId, bool)>) {
+    /// conjunction's own sub-chain before its closing join.
+    fn push_sub_chain(&self, close: JoinId, joins: &mut Vec<JoinId>) {
         for s in self.sub_chain(close) {
             if let JoinKind::NotAll { .. } = &*self.matcher.joins[s.index()].kind {
                 self.push_sub_chain(s, joins);
             }
-            joins.push((s, true));
+            joins.push(s);
         }
     }
 
     /// The joins of the negated conjunction closed by `close`, first to last.
     fn sub_chain(&self, close: JoinId) -> Vec<JoinId> {
         let owner = self.matcher.joins[close.index()].parent;
-        let Some(end) = (0..self.matcher.joins.len())
-            .map(|i| JoinId(i as u32))
-            .find(|&j| {
-                self.matcher.joins[j.index()]
-                    .children
-                    .contains(&Child::Closes(close))
-            })
-        else {
+        let Some(end) = self.matcher.sub_chain_end(close) else {
             return Vec::new();
         };
         let mut chain = Vec::new();

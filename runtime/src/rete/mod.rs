@@ -292,6 +292,15 @@ impl Matcher {
             .filter(move |t| self.tokens.get(t.0).is_some_and(|t| t.join == Some(j)))
     }
 
+    /// The last join of the sub-chain that the closing join `close` closes.
+    fn sub_chain_end(&self, close: JoinId) -> Option<JoinId> {
+        (0..self.joins.len()).map(|i| JoinId(i as u32)).find(|&j| {
+            self.joins[j.index()]
+                .children
+                .contains(&Child::Closes(close))
+        })
+    }
+
     /// Whether partial match `id` still exists (a logical support may have gone).
     pub(crate) fn holds(&self, id: TokenId) -> bool {
         self.live(id)
