@@ -12,7 +12,8 @@ impl Environment {
             return;
         };
         self.matcher.matches_by_fact.release_spare();
-        for id in ids {
+        // The newest match first: CLIPS keeps a fact's pattern matches newest first.
+        for id in ids.into_iter().rev() {
             let record = self.matcher.matches.remove(id.0).expect("live match");
             let alpha = &mut self.matcher.alphas[record.alpha.index()];
             alpha.matches.remove(id);
