@@ -49,27 +49,44 @@ impl AlphaPattern {
     }
 
     /// [`Self::signature`] cut into the nodes of CLIPS's pattern tree: the relation (its
-    /// network), then one segment per tested field.
+    /// network), then the nodes of each tested field. A field of a multislot (or of an
+    /// ordered fact) is a node even when it tests nothing (it counts the fields), and the
+    /// last one says so; a field tested only against one constant is two nodes, as CLIPS
+    /// files constants under a selector node for the field, shared by every constant.
     pub fn signature_path(&self) -> Vec<String> {
         let mut sig = vec![self.relation.clone()];
         for slot in &self.slots {
-            let tests: Vec<String> = slot
-                .constraints
-                .iter()
-                .map(|c| {
-                    let mut t = String::new();
-                    for test in c.require.iter().chain(c.alternatives.iter().flatten()) {
-                        if *test != FieldTest::Any {
-                            t.push_str(&format!("{test:?}"));
-                        }
+            let last = slot.constraints.len().saturating_sub(1);
+            for (i, c) in slot.constraints.iter().enumerate() {
+                let tests: Vec<&FieldTest> = c
+                    .require
+                    .iter()
+                    .chain(c.alternatives.iter().flatten())
+                    .filter(|t| **t != FieldTest::Any)
+                    .collect();
+                let field = match slot.multi_slot {
+                    true => format!("{}:{}{}", slot.slot, i, if c.multi { "$" } else { "" }),
+                    false if tests.is_empty() => continue,
+                    false => format!("{}", slot.slot),
+                };
+                let end = if slot.multi_slot && i == last {
+                    " end"
+                } else {
+                    ""
+                };
+                match tests.as_slice() {
+                    [FieldTest::Constant(value, false)] if c.alternatives.len() <= 1 => {
+                        sig.push(format!(" ({field} selector)"));
+                        sig.push(format!(" ={value:?}{end}"));
                     }
-                    format!("{}{}", if c.multi { "$" } else { "" }, t)
-                })
-                .collect();
-            if slot.multi_slot {
-                sig.push(format!(" [{}:{}]", slot.slot, tests.join(",")));
-            } else if tests.iter().any(|t| !t.is_empty()) {
-                sig.push(format!(" ({}:{})", slot.slot, tests.join(",")));
+                    _ => {
+                        let text: String = tests.iter().map(|t| format!("{t:?}")).collect();
+                        sig.push(format!(" ({field}:{text}{end})"));
+                    }
+                }
+            }
+            if slot.multi_slot && slot.constraints.is_empty() {
+                sig.push(format!(" ({}: empty)", slot.slot));
             }
         }
         sig
