@@ -10,7 +10,7 @@
 
 use crate::nn::masked;
 use crate::policy::Policy;
-use crate::ppo::{Adam, Grads, Hyper, Losses, Samples};
+use crate::ppo::{Adam, Grads, Hyper, Losses, Pass, Samples};
 use crate::rng::Rng;
 
 /// The imitation loss of one minibatch and its gradient: `policy_gradient_loss` holds the
@@ -21,12 +21,9 @@ pub fn evaluate(p: &Policy, b: &Samples, hyper: &Hyper) -> (Losses, Grads) {
     let n = b.len();
     let na = b.n_actions;
     let nf = n as f32;
-    let mut ta = crate::nn::Trace::default();
-    let mut tc = crate::nn::Trace::default();
-    p.actor.forward(&b.obs, n, &mut ta);
-    p.critic.forward(&b.obs, n, &mut tc);
-    let logits = p.actor.output(&ta);
-    let values = p.critic.output(&tc);
+    let pass = Pass::forward(p, b);
+    let logits = pass.logits(p);
+    let values = pass.values(p);
     let mut d_logits = vec![0.0f32; n * na];
     let mut d_values = vec![0.0f32; n];
     let mut l = Losses::default();
@@ -52,10 +49,7 @@ pub fn evaluate(p: &Policy, b: &Samples, hyper: &Hyper) -> (Losses, Grads) {
         d_values[i] = hyper.vf_coef * 2.0 * err / nf;
     }
     l.loss = l.policy_gradient_loss + hyper.vf_coef * l.value_loss;
-    let mut grads = Grads::zeros(p);
-    p.actor.backward(&ta, &d_logits, &mut grads.actor);
-    p.critic.backward(&tc, &d_values, &mut grads.critic);
-    (l, grads)
+    (l, pass.backward(p, &d_logits, &d_values))
 }
 
 /// One imitation update over `samples` (the teacher's steps): `n_epochs` passes of

@@ -291,17 +291,50 @@ pub struct Evaluated {
     pub grads: Grads,
 }
 
+/// The actor's and the critic's forward pass over a minibatch, kept for their backward pass
+/// (PPO and imitation differ only in the loss between the two).
+pub(crate) struct Pass {
+    actor: crate::nn::Trace,
+    critic: crate::nn::Trace,
+}
+
+impl Pass {
+    pub(crate) fn forward(p: &Policy, b: &Samples) -> Pass {
+        let mut pass = Pass {
+            actor: crate::nn::Trace::default(),
+            critic: crate::nn::Trace::default(),
+        };
+        p.actor.forward(&b.obs, b.len(), &mut pass.actor);
+        p.critic.forward(&b.obs, b.len(), &mut pass.critic);
+        pass
+    }
+
+    /// The logits, `n_actions` per sample.
+    pub(crate) fn logits<'t>(&'t self, p: &Policy) -> &'t [f32] {
+        p.actor.output(&self.actor)
+    }
+
+    pub(crate) fn values<'t>(&'t self, p: &Policy) -> &'t [f32] {
+        p.critic.output(&self.critic)
+    }
+
+    /// The gradients of a loss whose derivatives by the logits and values are given.
+    pub(crate) fn backward(&self, p: &Policy, d_logits: &[f32], d_values: &[f32]) -> Grads {
+        let mut grads = Grads::zeros(p);
+        p.actor.backward(&self.actor, d_logits, &mut grads.actor);
+        p.critic.backward(&self.critic, d_values, &mut grads.critic);
+        grads
+    }
+}
+
 /// `evaluate_actions` + the loss of `train()` + `backward()` for one minibatch.
 pub fn evaluate(p: &Policy, b: &Samples, hyper: &Hyper) -> Evaluated {
     let n = b.len();
     let na = b.n_actions;
     let nf = n as f32;
-    let mut ta = crate::nn::Trace::default();
-    let mut tc = crate::nn::Trace::default();
-    p.actor.forward(&b.obs, n, &mut ta);
-    p.critic.forward(&b.obs, n, &mut tc);
-    let logits = p.actor.output(&ta);
-    let values: Vec<f32> = p.critic.output(&tc).to_vec();
+    let pass = Pass::forward(p, b);
+    let logits = pass.logits(p);
+    let values = pass.values(p);
 
     // Advantages, normalised over the minibatch with the unbiased std (torch's default).
     let mut adv = b.advantages.clone();
@@ -362,13 +395,11 @@ pub fn evaluate(p: &Policy, b: &Samples, hyper: &Hyper) -> Evaluated {
     l.entropy_loss = -entropies.iter().sum::<f32>() / nf;
     l.loss =
         l.policy_gradient_loss + hyper.ent_coef * l.entropy_loss + hyper.vf_coef * l.value_loss;
-    let mut grads = Grads::zeros(p);
-    p.actor.backward(&ta, &d_logits, &mut grads.actor);
-    p.critic.backward(&tc, &d_values, &mut grads.critic);
+    let grads = pass.backward(p, &d_logits, &d_values);
     Evaluated {
         logp: logp_new,
         entropy: entropies,
-        values,
+        values: values.to_vec(),
         losses: l,
         grads,
     }
