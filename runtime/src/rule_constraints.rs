@@ -501,6 +501,27 @@ impl Analysis<'_> {
         }
     }
 
+    /// The variables passed to builtin `call` as arguments whose types it restricts: each
+    /// with its argument's position and the slot type bits the argument takes.
+    fn restricted_variables<'c>(
+        &self,
+        call: &'c clipsx_lang::ast::Call,
+    ) -> Vec<(usize, &'c String, u16)> {
+        let Some(id) = self.env.functions.lookup(&call.name.text) else {
+            return Vec::new();
+        };
+        let arg_types = self.env.functions.get(id).arg_types;
+        call.args
+            .iter()
+            .enumerate()
+            .filter_map(|(i, arg)| match &arg.kind {
+                ExprKind::Variable(v) => Some((i, v, type_bits::of_types(arg_types.of(i)))),
+                _ => None,
+            })
+            .filter(|&(_, _, accepted)| accepted != 0 && accepted != ALL_TYPES)
+            .collect()
+    }
+
     /// A predicate or test: each builtin call's variable arguments must have types the
     /// argument takes (`[RULECSTR2]`), and are narrowed to them. Calls inside `and` and `not`
     /// count; the alternatives of an `or` narrow nothing.
@@ -517,16 +538,7 @@ impl Analysis<'_> {
                 .iter()
                 .find_map(|a| self.predicate(a, vars, place, sep));
         }
-        let id = self.env.functions.lookup(&call.name.text)?;
-        let arg_types = self.env.functions.get(id).arg_types;
-        for (i, arg) in call.args.iter().enumerate() {
-            let ExprKind::Variable(v) = &arg.kind else {
-                continue;
-            };
-            let accepted = type_bits::of_types(arg_types.of(i));
-            if accepted == 0 || accepted == ALL_TYPES {
-                continue;
-            }
+        for (i, v, accepted) in self.restricted_variables(call) {
             let Some(known) = vars.get(v) else { continue };
             if known.possible_types() & accepted == 0 {
                 return Some((
@@ -589,18 +601,7 @@ impl Analysis<'_> {
                 if !call.builtin || call.expands() {
                     return;
                 }
-                let Some(id) = self.env.functions.lookup(&call.name.text) else {
-                    return;
-                };
-                let arg_types = self.env.functions.get(id).arg_types;
-                for (i, arg) in call.args.iter().enumerate() {
-                    let ExprKind::Variable(v) = &arg.kind else {
-                        continue;
-                    };
-                    let accepted = type_bits::of_types(arg_types.of(i));
-                    if accepted == 0 || accepted == ALL_TYPES {
-                        continue;
-                    }
+                for (i, v, accepted) in self.restricted_variables(call) {
                     if known(v).is_some_and(|types| types & accepted == 0) {
                         found = Some((
                             ErrorId::new("RULECSTR", 3),

@@ -32,6 +32,19 @@ pub struct Pattern {
     pub items: Vec<PatternItem>,
 }
 
+impl Pattern {
+    /// Every term of every field's (or slot's) constraints, in written order.
+    pub fn terms(&self) -> impl Iterator<Item = &Term> {
+        self.items
+            .iter()
+            .flat_map(|item| match item {
+                PatternItem::Field(c) => std::slice::from_ref(c),
+                PatternItem::Slot(s) => s.constraints.as_slice(),
+            })
+            .flat_map(|c| c.alternatives.iter().flatten())
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum PatternItem {
     /// A field of an ordered pattern.

@@ -90,18 +90,9 @@ fn first_misused(
                     }
                     seen.addresses.insert(b.text.clone());
                 }
-                for item in &p.items {
-                    let constraints = match item {
-                        PatternItem::Field(c) => std::slice::from_ref(c),
-                        PatternItem::Slot(s) => s.constraints.as_slice(),
-                    };
-                    for term in constraints
-                        .iter()
-                        .flat_map(|c| c.alternatives.iter().flatten())
-                    {
-                        if let TermKind::Variable(v) | TermKind::MultiVariable(v) = &term.kind {
-                            seen.fields.insert(v.clone());
-                        }
+                for term in p.terms() {
+                    if let TermKind::Variable(v) | TermKind::MultiVariable(v) = &term.kind {
+                        seen.fields.insert(v.clone());
                     }
                 }
                 found

@@ -132,20 +132,11 @@ pub(super) fn lhs_bindings(ces: &[CondElem], out: &mut HashSet<String>) {
                 if let Some(b) = &p.binding {
                     out.insert(b.text.clone());
                 }
-                for item in &p.items {
-                    let constraints = match item {
-                        PatternItem::Field(c) => std::slice::from_ref(c),
-                        PatternItem::Slot(s) => s.constraints.as_slice(),
-                    };
-                    for term in constraints
-                        .iter()
-                        .flat_map(|c| c.alternatives.iter().flatten())
+                for term in p.terms() {
+                    if let (false, TermKind::Variable(v) | TermKind::MultiVariable(v)) =
+                        (term.negated, &term.kind)
                     {
-                        if let (false, TermKind::Variable(v) | TermKind::MultiVariable(v)) =
-                            (term.negated, &term.kind)
-                        {
-                            out.insert(v.clone());
-                        }
+                        out.insert(v.clone());
                     }
                 }
             }
