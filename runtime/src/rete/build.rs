@@ -233,8 +233,7 @@ impl Environment {
                 // (CLIPS primes such a join from its right memory).
                 let end = self.matcher.sub_chain_end(j);
                 if let Some(end) = end.filter(|e| !new_joins.contains(e)) {
-                    let complete: Vec<TokenId> =
-                        self.matcher.joins[end.index()].memory.iter().collect();
+                    let complete: Vec<TokenId> = self.matcher.memory(end).collect();
                     for t in complete {
                         if self.matcher.live(t) {
                             self.closes(j, t);
@@ -249,7 +248,7 @@ impl Environment {
         if terminal_on_old_join {
             // Copied from the shared join's memory, newest first.
             let tokens: Vec<TokenId> = match last {
-                Some(l) => self.matcher.joins[l.index()].memory.iter().rev().collect(),
+                Some(l) => self.matcher.memory(l).rev().collect(),
                 None => vec![self.matcher.root],
             };
             for t in tokens {
@@ -264,7 +263,7 @@ impl Environment {
         let Some(parent) = self.matcher.joins[j.index()].parent else {
             return;
         };
-        let tokens: Vec<TokenId> = self.matcher.joins[parent.index()].memory.iter().collect();
+        let tokens: Vec<TokenId> = self.matcher.memory(parent).collect();
         for token in tokens {
             self.file_in_left_index(j, token);
         }
@@ -280,7 +279,7 @@ impl Environment {
     /// [`Self::parent_tokens`], appended to a list the caller reuses.
     pub(super) fn extend_with_parent_tokens(&self, parent: Option<JoinId>, out: &mut Vec<TokenId>) {
         match parent {
-            Some(p) => out.extend(self.matcher.joins[p.index()].memory.iter().rev()),
+            Some(p) => out.extend(self.matcher.memory(p).rev()),
             None => out.push(self.matcher.root),
         }
     }
@@ -294,7 +293,7 @@ impl Environment {
             }
             let net = NetId(i as u32);
             let tokens: Vec<TokenId> = match n.last {
-                Some(l) => self.matcher.joins[l.index()].memory.iter().collect(),
+                Some(l) => self.matcher.memory(l).collect(),
                 None => vec![self.matcher.root],
             };
             for t in tokens {
@@ -363,7 +362,7 @@ impl Environment {
                 continue;
             }
             self.matcher.dropping = true;
-            let tokens: Vec<TokenId> = join.memory.iter().collect();
+            let tokens: Vec<TokenId> = self.matcher.memory(j).collect();
             for t in tokens {
                 self.remove_token(t);
             }
@@ -457,9 +456,7 @@ impl Environment {
                     if !matches!(*self.matcher.joins[j.index()].kind, JoinKind::Test(_)) {
                         self.matcher.joins[j.index()].unprimed = true;
                     }
-                    let m = &self.matcher;
-                    let tokens: Vec<TokenId> =
-                        m.tokens_at(&m.token(root).children, j).rev().collect();
+                    let tokens: Vec<TokenId> = self.matcher.tokens_at(root, j).rev().collect();
                     for t in tokens {
                         self.remove_token(t);
                     }
@@ -474,7 +471,7 @@ impl Environment {
     pub(crate) fn rematch_roots(&mut self) {
         self.matcher.dropping = true;
         let root = self.matcher.root;
-        for c in self.matcher.token(root).children.iter().collect::<Vec<_>>() {
+        for c in self.matcher.children(root).collect::<Vec<_>>() {
             self.remove_token(c);
         }
         for j in &mut self.matcher.joins {

@@ -132,9 +132,9 @@ impl Environment {
             let (begin, end) = if join.alpha.is_some() || self.standalone_test(j) {
                 let number = patterns.len() + 1;
                 let matches = match join.alpha {
-                    Some(a) => self.matcher.alphas[a.index()]
-                        .matches
-                        .iter()
+                    Some(a) => self
+                        .matcher
+                        .alpha_matches(a)
                         .map(|m| format!("f-{}", self.matcher.alpha_match(m).fact.0))
                         .collect(),
                     // Its one match, `*`, is listed once something has passed the test; a
@@ -171,9 +171,9 @@ impl Environment {
             }
             // Newest first, as CLIPS lists a beta memory (it hashes memories of equality
             // joins, and lists those bucket by bucket: an order not reproduced here).
-            let matches = join
-                .memory
-                .iter()
+            let matches = self
+                .matcher
+                .memory(j)
                 .rev()
                 .map(|t| crate::agenda::basis_text(&self.basis(t).0))
                 .collect();

@@ -17,6 +17,7 @@ mod alpha_index;
 mod build;
 pub mod compile;
 mod index;
+mod list;
 pub mod matches;
 mod order;
 pub mod pattern;
@@ -36,6 +37,7 @@ use crate::value::Value;
 use clipsx_lang::ast::{Expr, Term, TermKind};
 use compile::{AlphaPattern, JoinTest, PatternStep};
 use index::{IndexKey, LeftIndex, StepIndex};
+use list::{Link, List, Member};
 use order::InsertionOrder;
 use rustc_hash::FxHashMap;
 use slots::Slots;
@@ -65,9 +67,12 @@ struct AlphaMatch {
     timetag: u64,
     captures: Arc<[Value]>,
     alpha: AlphaId,
-    /// Tokens built on this match, oldest first. A set: they leave in any order (a token's
-    /// descendants go newest first, and each has its own match).
-    tokens: InsertionOrder<TokenId>,
+    /// Its place in its alpha memory.
+    in_alpha: Link,
+    /// Being retracted: out of its memory, kept until the tokens built on it are gone.
+    dying: bool,
+    /// Tokens built on this match, oldest first.
+    tokens: List<OfMatch>,
     /// (token, join) pairs whose not/exists join this match satisfies, oldest first. A set,
     /// not a list: a fact can block thousands of tokens, and each leaves on its own.
     blocking: InsertionOrder<(TokenId, JoinId)>,
@@ -77,7 +82,8 @@ struct Alpha {
     pattern: Arc<AlphaPattern>,
     /// Alphas whose patterns CLIPS would test with one pattern node share a group.
     group: usize,
-    matches: InsertionOrder<MatchId>,
+    /// Oldest first.
+    matches: List<InAlpha>,
     /// The joins fed by this memory, newest first.
     entries: Vec<JoinId>,
 }
@@ -116,7 +122,7 @@ struct Join {
     /// Newest first.
     children: Vec<Child>,
     /// Tokens that passed this join, oldest first.
-    memory: InsertionOrder<TokenId>,
+    memory: List<InMemory>,
     /// Alpha matches by the values of the join's equality tests' captures.
     index: Option<StepIndex>,
     /// The parent's tokens by the values of the equality tests' earlier variables, so a new
@@ -161,7 +167,15 @@ struct Token {
     parent: Option<TokenId>,
     join: Option<JoinId>,
     matched: Option<MatchId>,
-    children: InsertionOrder<TokenId>,
+    /// The tokens made from this one, oldest first.
+    children: List<Siblings>,
+    /// Its places in its parent's children, its join's memory and its alpha match's tokens.
+    sibling: Link,
+    in_memory: Link,
+    of_match: Link,
+    /// Being removed: out of every list, its slot kept (so that its number is not handed
+    /// out again) until its descendants are gone.
+    dying: bool,
     /// The not/exists matches counted for this token, with their join.
     blocked_by: Vec<(MatchId, JoinId)>,
     activations: Vec<ActivationId>,
@@ -171,6 +185,51 @@ struct Token {
     counts_for: Option<(TokenId, JoinId)>,
     /// The left indexes this token is filed in, with its key there.
     indexed: Vec<(JoinId, IndexKey)>,
+}
+
+/// The kinds of [`list`] the matcher keeps: a token among its parent's children, in its
+/// join's memory, among its alpha match's tokens; an alpha match in its alpha memory.
+struct Siblings;
+struct InMemory;
+struct OfMatch;
+struct InAlpha;
+
+macro_rules! member {
+    ($record:ty, $kind:ty, $field:ident) => {
+        impl Member<$kind> for $record {
+            fn link(&self) -> &Link {
+                &self.$field
+            }
+            fn link_mut(&mut self) -> &mut Link {
+                &mut self.$field
+            }
+        }
+    };
+}
+
+member!(Token, Siblings, sibling);
+member!(Token, InMemory, in_memory);
+member!(Token, OfMatch, of_match);
+member!(AlphaMatch, InAlpha, in_alpha);
+
+impl Token {
+    /// A token that passed `join` on top of `parent` (with `matched`, for a positive join).
+    fn new(parent: Option<TokenId>, join: Option<JoinId>, matched: Option<MatchId>) -> Token {
+        Token {
+            parent,
+            join,
+            matched,
+            children: List::default(),
+            sibling: Link::default(),
+            in_memory: Link::default(),
+            of_match: Link::default(),
+            dying: false,
+            blocked_by: Vec::new(),
+            activations: Vec::new(),
+            counts_for: None,
+            indexed: Vec::new(),
+        }
+    }
 }
 
 /// One rule disjunct.
@@ -237,16 +296,7 @@ pub struct Matcher {
 
 impl Default for Matcher {
     fn default() -> Matcher {
-        let root = Token {
-            parent: None,
-            join: None,
-            matched: None,
-            children: InsertionOrder::default(),
-            blocked_by: Vec::new(),
-            activations: Vec::new(),
-            counts_for: None,
-            indexed: Vec::new(),
-        };
+        let root = Token::new(None, None, None);
         let mut tokens = Slots::default();
         let root = TokenId(tokens.insert(root));
         Matcher {
@@ -281,15 +331,37 @@ impl Matcher {
         self.tokens.get_mut(id.0).expect("live token")
     }
 
-    /// The tokens among `children` (a token's child set) that passed join `j`, oldest first.
-    fn tokens_at<'a>(
-        &'a self,
-        children: &'a InsertionOrder<TokenId>,
+    /// The tokens made from `parent` that passed join `j`, oldest first.
+    fn tokens_at(
+        &self,
+        parent: TokenId,
         j: JoinId,
-    ) -> impl DoubleEndedIterator<Item = TokenId> + 'a {
-        children
-            .iter()
-            .filter(move |t| self.tokens.get(t.0).is_some_and(|t| t.join == Some(j)))
+    ) -> impl DoubleEndedIterator<Item = TokenId> + '_ {
+        self.children(parent)
+            .filter(move |t| self.token(*t).join == Some(j))
+    }
+
+    /// The tokens made from `parent`, oldest first.
+    fn children(&self, parent: TokenId) -> impl DoubleEndedIterator<Item = TokenId> + '_ {
+        self.token(parent).children.iter(&self.tokens).map(TokenId)
+    }
+
+    /// The tokens in join `j`'s memory, oldest first.
+    fn memory(&self, j: JoinId) -> impl DoubleEndedIterator<Item = TokenId> + '_ {
+        self.joins[j.index()].memory.iter(&self.tokens).map(TokenId)
+    }
+
+    /// The matches in alpha memory `a`, oldest first.
+    fn alpha_matches(&self, a: AlphaId) -> impl DoubleEndedIterator<Item = MatchId> + '_ {
+        self.alphas[a.index()]
+            .matches
+            .iter(&self.matches)
+            .map(MatchId)
+    }
+
+    /// The tokens built on alpha match `m`, oldest first.
+    fn tokens_of_match(&self, m: MatchId) -> impl DoubleEndedIterator<Item = TokenId> + '_ {
+        self.alpha_match(m).tokens.iter(&self.tokens).map(TokenId)
     }
 
     /// The last join of the sub-chain that the closing join `close` closes.
@@ -307,7 +379,12 @@ impl Matcher {
     }
 
     fn live(&self, id: TokenId) -> bool {
-        self.tokens.contains(id.0)
+        self.tokens.get(id.0).is_some_and(|t| !t.dying)
+    }
+
+    /// Whether alpha match `id` still exists (it is not being retracted).
+    fn match_live(&self, id: MatchId) -> bool {
+        self.matches.get(id.0).is_some_and(|m| !m.dying)
     }
 
     fn alpha_match(&self, id: MatchId) -> &AlphaMatch {
@@ -332,7 +409,7 @@ impl Matcher {
         self.alphas.push(Alpha {
             pattern: Arc::new(pattern.clone()),
             group,
-            matches: InsertionOrder::default(),
+            matches: List::default(),
             entries: Vec::new(),
         });
         self.alpha_by_pattern.insert(key, id);
@@ -408,7 +485,7 @@ impl Matcher {
             kind: Arc::new(kind),
             alpha,
             children: Vec::new(),
-            memory: InsertionOrder::default(),
+            memory: List::default(),
             index,
             left_index,
             counts: FxHashMap::default(),
@@ -423,7 +500,7 @@ impl Matcher {
         children.insert(at, Child::Join(id));
         if let Some(a) = alpha {
             self.alphas[a.index()].entries.insert(0, id);
-            let existing: Vec<MatchId> = self.alphas[a.index()].matches.iter().collect();
+            let existing: Vec<MatchId> = self.alpha_matches(a).collect();
             for m in existing {
                 self.index_insert(id, m);
             }
@@ -526,11 +603,13 @@ impl Environment {
                 timetag: fact.timetag,
                 captures: captures.into(),
                 alpha,
-                tokens: InsertionOrder::default(),
+                in_alpha: Link::default(),
+                dying: false,
+                tokens: List::default(),
                 blocking: InsertionOrder::default(),
             };
             let id = MatchId(m.matches.insert(record));
-            m.alphas[alpha.index()].matches.push(id);
+            m.alphas[alpha.index()].matches.push(&mut m.matches, id.0);
             m.matches_by_fact.entry(fact.id).or_default().push(id);
             let entries = m.alphas[alpha.index()].entries.clone();
             let captures = Arc::clone(&m.matches.get(id.0).expect("just made").captures);
@@ -564,7 +643,7 @@ impl Environment {
             None => self.extend_with_parent_tokens(parent, &mut lefts),
         }
         for &left in &lefts {
-            if !self.matcher.live(left) || !self.matcher.matches.contains(m.0) {
+            if !self.matcher.live(left) || !self.matcher.match_live(m) {
                 continue;
             }
             match &*kind {
@@ -618,7 +697,7 @@ impl Environment {
             JoinKind::Positive(p) => {
                 let candidates = self.candidates(j, left);
                 for &m in &candidates {
-                    if self.matcher.matches.contains(m.0) && self.joins(j, left, p, m) {
+                    if self.matcher.match_live(m) && self.joins(j, left, p, m) {
                         self.pass(j, left, Some(m));
                     }
                 }
@@ -683,9 +762,8 @@ impl Environment {
             }
         } else {
             out.extend(
-                self.matcher.alphas[join.alpha.expect("pattern join").index()]
-                    .matches
-                    .iter(),
+                self.matcher
+                    .alpha_matches(join.alpha.expect("pattern join")),
             );
         }
         out
@@ -703,27 +781,17 @@ impl Environment {
     /// `left` passed join `j` (with `matched` for a positive join): the new token goes into
     /// the join's memory and on to each child.
     fn pass(&mut self, j: JoinId, left: TokenId, matched: Option<MatchId>) {
-        let token = self.new_token(Token {
-            parent: Some(left),
-            join: Some(j),
-            matched,
-            children: InsertionOrder::default(),
-            blocked_by: Vec::new(),
-            activations: Vec::new(),
-            counts_for: None,
-            indexed: Vec::new(),
-        });
-        self.matcher.token_mut(left).children.push(token);
-        self.matcher.joins[j.index()].memory.push(token);
-        self.file_in_child_indexes(j, token);
-        if let Some(m) = matched {
-            self.matcher
-                .matches
-                .get_mut(m.0)
-                .expect("live")
-                .tokens
-                .push(token);
+        let token = self.new_token(Token::new(Some(left), Some(j), matched));
+        let m = &mut self.matcher;
+        let mut siblings = m.token(left).children;
+        siblings.push(&mut m.tokens, token.0);
+        m.token_mut(left).children = siblings;
+        m.joins[j.index()].memory.push(&mut m.tokens, token.0);
+        if let Some(a) = matched {
+            let record = m.matches.get_mut(a.0).expect("live");
+            record.tokens.push(&mut m.tokens, token.0);
         }
+        self.file_in_child_indexes(j, token);
         // Matching never changes a join's children, so they are read by position.
         for k in 0..self.matcher.joins[j.index()].children.len() {
             let child = self.matcher.joins[j.index()].children[k];
@@ -792,7 +860,7 @@ impl Environment {
 
     fn has_child_at(&self, parent: TokenId, j: JoinId) -> bool {
         let m = &self.matcher;
-        m.tokens_at(&m.token(parent).children, j).next().is_some()
+        m.tokens_at(parent, j).next().is_some()
     }
 
     /// Whether the secondary test of not/exists pattern `p` (the tests after it) holds for

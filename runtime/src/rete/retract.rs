@@ -14,16 +14,19 @@ impl Environment {
         self.matcher.matches_by_fact.release_spare();
         // The newest match first: CLIPS keeps a fact's pattern matches newest first.
         for id in ids.into_iter().rev() {
-            let record = self.matcher.matches.remove(id.0).expect("live match");
-            let alpha = &mut self.matcher.alphas[record.alpha.index()];
-            alpha.matches.remove(id);
-            let entries = alpha.entries.clone();
-            self.matcher
-                .index_all(&entries, id, &record.captures, false);
+            let m = &mut self.matcher;
+            let record = m.matches.get_mut(id.0).expect("live match");
+            record.dying = true;
+            let (a, captures) = (record.alpha, Arc::clone(&record.captures));
+            m.alphas[a.index()].matches.unlink(&mut m.matches, id.0);
+            let entries = m.alphas[a.index()].entries.clone();
+            m.index_all(&entries, id, &captures, false);
             // Newest first, as CLIPS walks the partial matches made from an alpha match.
-            for token in record.tokens.iter().rev() {
+            let tokens: Vec<TokenId> = m.tokens_of_match(id).rev().collect();
+            for token in tokens {
                 self.remove_token(token);
             }
+            let record = self.matcher.matches.remove(id.0).expect("kept while dying");
             // The most recently blocked first, as CLIPS takes them.
             for (token, join) in record.blocking.iter().rev() {
                 self.unblock(token, join, id);
@@ -34,8 +37,7 @@ impl Environment {
     /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
     /// negated conjunction whose state changed).
     pub(super) fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
-        let m = &self.matcher;
-        let children: Vec<TokenId> = m.tokens_at(&m.token(parent).children, j).collect();
+        let children: Vec<TokenId> = self.matcher.tokens_at(parent, j).collect();
         for c in children {
             self.remove_token(c);
         }
@@ -69,15 +71,17 @@ impl Environment {
         }
     }
 
-    /// Removes a token, its descendants and their activations.
+    /// Removes a token, its descendants and their activations. The token leaves its lists
+    /// first, so nothing walks it while its descendants go; its slot is freed last.
     pub(super) fn remove_token(&mut self, id: TokenId) {
-        let Some(token) = self.matcher.tokens.remove(id.0) else {
+        if !self.matcher.live(id) {
             return;
-        };
+        }
+        self.unlink_token(id);
         self.tms_token_removed(id);
-        self.remove_descendants(&token);
+        self.remove_descendants(id);
+        let token = self.matcher.tokens.remove(id.0).expect("kept while dying");
         if let Some(j) = token.join {
-            self.matcher.joins[j.index()].memory.remove(id);
             // The not/exists/negated-conjunction joins below counted matches for this token.
             for k in 0..self.matcher.joins[j.index()].children.len() {
                 if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
@@ -88,16 +92,6 @@ impl Environment {
                 }
             }
             self.left_index_remove(id, &token);
-        }
-        if let Some(parent) = token.parent {
-            if let Some(p) = self.matcher.tokens.get_mut(parent.0) {
-                p.children.remove(id);
-            }
-        }
-        if let Some(m) = token.matched {
-            if let Some(record) = self.matcher.matches.get_mut(m.0) {
-                record.tokens.remove(id);
-            }
         }
         for (m, j) in &token.blocked_by {
             if let Some(record) = self.matcher.matches.get_mut(m.0) {
@@ -116,6 +110,28 @@ impl Environment {
                     self.uncount_complete_match(owner, c);
                 }
             }
+        }
+    }
+
+    /// Takes token `id` out of its parent's children, its join's memory and its alpha
+    /// match's tokens, and marks it dying. Its parent and its match stay in their arenas
+    /// until all that was made from them is gone, so their lists are there to leave.
+    fn unlink_token(&mut self, id: TokenId) {
+        let m = &mut self.matcher;
+        let token = m.tokens.get_mut(id.0).expect("live token");
+        token.dying = true;
+        let (parent, join, matched) = (token.parent, token.join, token.matched);
+        if let Some(p) = parent {
+            let mut siblings = m.token(p).children;
+            siblings.unlink(&mut m.tokens, id.0);
+            m.token_mut(p).children = siblings;
+        }
+        if let Some(j) = join {
+            m.joins[j.index()].memory.unlink(&mut m.tokens, id.0);
+        }
+        if let Some(a) = matched {
+            let record = m.matches.get_mut(a.0).expect("a token's match outlives it");
+            record.tokens.unlink(&mut m.tokens, id.0);
         }
     }
 
@@ -149,24 +165,29 @@ impl Environment {
     /// newest child token first, each with what was made from it. Without child tokens,
     /// only the activations show, and their ids give the order of their making exactly
     /// (also for a rule added after the token).
-    pub(super) fn remove_descendants(&mut self, token: &Token) {
-        let successors = match token.join {
+    pub(super) fn remove_descendants(&mut self, id: TokenId) {
+        let token = self.matcher.token(id);
+        let join = token.join;
+        let successors = match join {
             Some(j) => self.matcher.joins[j.index()].children.len(),
             None => self.matcher.root_children.len(),
         };
+        let activations = token.activations.clone();
         if token.children.is_empty() {
-            let mut activations = token.activations.clone();
+            let mut activations = activations;
             activations.sort_unstable_by_key(|a| std::cmp::Reverse(*a));
             for a in activations {
                 self.deactivate(a);
             }
             return;
         }
+        // Each removal unlinks the child, so the children are listed before any goes.
+        let children: Vec<TokenId> = self.matcher.children(id).collect();
         if successors <= 1 {
-            for t in token.children.iter().rev() {
+            for &t in children.iter().rev() {
                 self.remove_token(t);
             }
-            for &a in token.activations.iter().rev() {
+            for &a in activations.iter().rev() {
                 self.deactivate(a);
             }
             return;
@@ -174,26 +195,26 @@ impl Environment {
         // The whole order is settled before anything goes: removing one token can make
         // others, which may reuse the ids of tokens already removed, so each id is visited
         // once.
-        let mut plan: Vec<Made> = Vec::with_capacity(token.children.iter().count());
+        let mut plan: Vec<Made> = Vec::with_capacity(children.len() + activations.len());
         for k in (0..successors).rev() {
-            let child = match token.join {
+            let child = match join {
                 Some(j) => self.matcher.joins[j.index()].children[k],
                 None => self.matcher.root_children[k],
             };
             match child {
                 Child::Terminal(net) => plan.extend(
-                    token
-                        .activations
+                    activations
                         .iter()
                         .rev()
                         .filter(|a| self.matcher.agenda.get(**a).is_some_and(|a| a.net == net))
                         .map(|a| Made::Activation(*a)),
                 ),
                 Child::Join(c) => plan.extend(
-                    self.matcher
-                        .tokens_at(&token.children, c)
+                    children
+                        .iter()
                         .rev()
-                        .map(Made::Token),
+                        .filter(|t| self.matcher.token(**t).join == Some(c))
+                        .map(|t| Made::Token(*t)),
                 ),
                 Child::Closes(_) => {}
             }

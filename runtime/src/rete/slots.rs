@@ -68,6 +68,7 @@ impl<T> Slots<T> {
         self.items.iter().filter(|v| v.is_some()).count()
     }
 
+    #[cfg(test)]
     pub(super) fn contains(&self, i: u32) -> bool {
         self.get(i).is_some()
     }
