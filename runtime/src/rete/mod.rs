@@ -41,6 +41,7 @@ use list::{Link, List, Member};
 use order::InsertionOrder;
 use rustc_hash::FxHashMap;
 use slots::Slots;
+use smallvec::SmallVec;
 use std::sync::Arc;
 
 macro_rules! id_type {
@@ -177,14 +178,14 @@ struct Token {
     /// out again) until its descendants are gone.
     dying: bool,
     /// The not/exists matches counted for this token, with their join.
-    blocked_by: Vec<(MatchId, JoinId)>,
-    activations: Vec<ActivationId>,
+    blocked_by: SmallVec<[(MatchId, JoinId); 1]>,
+    activations: SmallVec<[ActivationId; 1]>,
     /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join);
     /// when a shared sub-chain closes several, the others are in
     /// [`Matcher::more_counts_for`].
     counts_for: Option<(TokenId, JoinId)>,
     /// The left indexes this token is filed in, with its key there.
-    indexed: Vec<(JoinId, IndexKey)>,
+    indexed: SmallVec<[(JoinId, IndexKey); 1]>,
 }
 
 /// The kinds of [`list`] the matcher keeps: a token among its parent's children, in its
@@ -224,10 +225,10 @@ impl Token {
             in_memory: Link::default(),
             of_match: Link::default(),
             dying: false,
-            blocked_by: Vec::new(),
-            activations: Vec::new(),
+            blocked_by: SmallVec::new(),
+            activations: SmallVec::new(),
             counts_for: None,
-            indexed: Vec::new(),
+            indexed: SmallVec::new(),
         }
     }
 }

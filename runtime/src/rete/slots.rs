@@ -1,12 +1,16 @@
 //! `Slots`: the matcher's arena for tokens and alpha matches. Ids are slot numbers, reused
-//! after removal; when the last slots empty, the arena gives its memory back, so a network
-//! that held a million partial matches does not keep their room once they are gone.
+//! after removal. The slots live in fixed-size chunks, so the arena grows without moving what
+//! it holds; when the last slots empty, whole chunks go, so a network that held a million
+//! partial matches does not keep their room once they are gone.
 
-use crate::spare::ReleaseSpare;
+/// Slots per chunk.
+const CHUNK: usize = 1024;
 
 /// Values by slot number; a removed value's number may be handed out again.
 pub(super) struct Slots<T> {
-    items: Vec<Option<T>>,
+    chunks: Vec<Box<[Option<T>; CHUNK]>>,
+    /// One past the highest slot in use: slots from here on are empty.
+    end: usize,
     /// Emptied slots, most recent last. May hold numbers past the end or of slots filled
     /// again since (after the arena shrank and grew); `insert` skips those.
     free: Vec<u32>,
@@ -15,31 +19,52 @@ pub(super) struct Slots<T> {
 impl<T> Default for Slots<T> {
     fn default() -> Slots<T> {
         Slots {
-            items: Vec::new(),
+            chunks: Vec::new(),
+            end: 0,
             free: Vec::new(),
         }
     }
 }
 
 impl<T> Slots<T> {
+    fn slot(&self, i: usize) -> Option<&Option<T>> {
+        self.chunks.get(i / CHUNK).map(|c| &c[i % CHUNK])
+    }
+
+    fn slot_mut(&mut self, i: usize) -> Option<&mut Option<T>> {
+        self.chunks.get_mut(i / CHUNK).map(|c| &mut c[i % CHUNK])
+    }
+
     /// Stores `value` in an empty slot and returns its number.
     pub(super) fn insert(&mut self, value: T) -> u32 {
         while let Some(i) = self.free.pop() {
-            if let Some(slot @ None) = self.items.get_mut(i as usize) {
-                *slot = Some(value);
-                return i;
+            if (i as usize) < self.end {
+                if let Some(slot @ None) = self.slot_mut(i as usize) {
+                    *slot = Some(value);
+                    return i;
+                }
             }
         }
-        self.items.push(Some(value));
-        (self.items.len() - 1) as u32
+        let i = self.end;
+        if i == self.chunks.len() * CHUNK {
+            let chunk: Box<[Option<T>]> = (0..CHUNK).map(|_| None).collect();
+            self.chunks.push(
+                chunk
+                    .try_into()
+                    .unwrap_or_else(|_| unreachable!("CHUNK slots")),
+            );
+        }
+        *self.slot_mut(i).expect("room made") = Some(value);
+        self.end += 1;
+        i as u32
     }
 
     /// Empties slot `i`, returning what it held.
     pub(super) fn remove(&mut self, i: u32) -> Option<T> {
-        let value = self.items.get_mut(i as usize)?.take()?;
-        if i as usize + 1 == self.items.len() {
-            while matches!(self.items.last(), Some(None)) {
-                self.items.pop();
+        let value = self.slot_mut(i as usize)?.take()?;
+        if i as usize + 1 == self.end {
+            while self.end > 0 && matches!(self.slot(self.end - 1), Some(None)) {
+                self.end -= 1;
             }
             self.shrink();
         } else {
@@ -49,23 +74,25 @@ impl<T> Slots<T> {
     }
 
     pub(super) fn get(&self, i: u32) -> Option<&T> {
-        self.items.get(i as usize)?.as_ref()
+        self.slot(i as usize)?.as_ref()
     }
 
     pub(super) fn get_mut(&mut self, i: u32) -> Option<&mut T> {
-        self.items.get_mut(i as usize)?.as_mut()
+        self.slot_mut(i as usize)?.as_mut()
     }
 
     /// How many slots the arena spans, empty ones included.
     #[cfg(test)]
     pub(super) fn span(&self) -> usize {
-        self.items.len()
+        self.end
     }
 
     /// How many slots hold a value.
     #[cfg(test)]
     pub(super) fn len(&self) -> usize {
-        self.items.iter().filter(|v| v.is_some()).count()
+        (0..self.end)
+            .filter(|&i| matches!(self.slot(i), Some(Some(_))))
+            .count()
     }
 
     #[cfg(test)]
@@ -73,21 +100,23 @@ impl<T> Slots<T> {
         self.get(i).is_some()
     }
 
-    /// Releases memory once at most a quarter of the room is in use.
+    /// Drops the chunks past the end but one (kept so that an arena that shrinks and grows
+    /// around a chunk boundary does not make and drop a chunk each time).
     fn shrink(&mut self) {
-        let capacity = self.items.capacity();
-        self.items.release_spare();
-        if self.items.capacity() < capacity {
-            let len = self.items.len();
-            self.free.retain(|&i| (i as usize) < len);
-            self.free.release_spare();
+        let wanted = self.end.div_ceil(CHUNK) + 1;
+        if self.chunks.len() > wanted {
+            self.chunks.truncate(wanted);
+            self.chunks.shrink_to_fit();
+            let end = self.end;
+            self.free.retain(|&i| (i as usize) < end);
+            self.free.shrink_to_fit();
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::Slots;
+    use super::{Slots, CHUNK};
 
     #[test]
     fn numbers_are_reused_and_stale_free_entries_are_skipped() {
@@ -113,13 +142,13 @@ mod tests {
     fn emptying_the_arena_gives_its_memory_back() {
         let mut s = Slots::default();
         let ids: Vec<u32> = (0..100_000).map(|i| s.insert(i)).collect();
-        assert!(s.items.capacity() >= 100_000);
+        assert!(s.chunks.len() * CHUNK >= 100_000);
         // Removed in an order that empties the tail last.
         for &i in ids.iter().step_by(2).chain(ids.iter().skip(1).step_by(2)) {
             s.remove(i);
         }
-        assert!(s.items.is_empty());
-        assert!(s.items.capacity() <= 128, "capacity {}", s.items.capacity());
+        assert_eq!(s.end, 0);
+        assert!(s.chunks.len() <= 1, "chunks left: {}", s.chunks.len());
         assert!(
             s.free.capacity() <= 128,
             "free capacity {}",
