@@ -755,10 +755,18 @@ impl Environment {
         let mut out = self.matcher.spare_matches.pop().unwrap_or_default();
         let join = &self.matcher.joins[j.index()];
         if let Some(ix) = &join.index {
-            if let Some(set) = self
-                .token_key(left, &join.index_sources)
-                .and_then(|key| ix.bucket(key))
-            {
+            // The key `left` was filed under in this join's left index when it was made.
+            let filed = self
+                .matcher
+                .token(left)
+                .indexed
+                .iter()
+                .find(|(c, _)| *c == j);
+            let key = match filed {
+                Some(&(_, key)) => Some(key),
+                None => self.token_key(left, &join.index_sources),
+            };
+            if let Some(set) = key.and_then(|key| ix.bucket(key)) {
                 out.extend(set.iter());
             }
         } else {

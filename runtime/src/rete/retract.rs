@@ -166,14 +166,15 @@ impl Environment {
     /// only the activations show, and their ids give the order of their making exactly
     /// (also for a rule added after the token).
     pub(super) fn remove_descendants(&mut self, id: TokenId) {
-        let token = self.matcher.token(id);
-        let join = token.join;
+        // A dying token's activations are only read here.
+        let token = self.matcher.token_mut(id);
+        let activations = std::mem::take(&mut token.activations);
+        let (join, childless) = (token.join, token.children.is_empty());
         let successors = match join {
             Some(j) => self.matcher.joins[j.index()].children.len(),
             None => self.matcher.root_children.len(),
         };
-        let activations = token.activations.clone();
-        if token.children.is_empty() {
+        if childless {
             let mut activations = activations;
             activations.sort_unstable_by_key(|a| std::cmp::Reverse(*a));
             for a in activations {
