@@ -9,7 +9,7 @@
 
 use super::compile::{JoinTest, PatternStep};
 use super::order::InsertionOrder;
-use super::{JoinId, MatchId, Matcher, Token, TokenId, VarSource};
+use super::{JoinId, MatchId, Matcher, TokenId, VarSource};
 use crate::env::Environment;
 use crate::spare::ReleaseSpare;
 use crate::value::Value;
@@ -191,8 +191,8 @@ impl Environment {
     }
 
     /// Takes a removed token out of the left indexes it was filed in.
-    pub(super) fn left_index_remove(&mut self, id: TokenId, token: &Token) {
-        for &(c, key) in &token.indexed {
+    pub(super) fn left_index_remove(&mut self, id: TokenId, indexed: &[(JoinId, IndexKey)]) {
+        for &(c, key) in indexed {
             if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
                 unfile(&mut ix.by_key, key, id);
             }

@@ -26,9 +26,15 @@ impl Environment {
             for token in tokens {
                 self.remove_token(token);
             }
-            let record = self.matcher.matches.remove(id.0).expect("kept while dying");
+            let record = self
+                .matcher
+                .matches
+                .get_mut(id.0)
+                .expect("kept while dying");
+            let blocking = std::mem::take(&mut record.blocking);
+            self.matcher.matches.free(id.0);
             // The most recently blocked first, as CLIPS takes them.
-            for (token, join) in record.blocking.iter().rev() {
+            for (token, join) in blocking.iter().rev() {
                 self.unblock(token, join, id);
             }
         }
@@ -80,8 +86,13 @@ impl Environment {
         self.unlink_token(id);
         self.tms_token_removed(id);
         self.remove_descendants(id);
-        let token = self.matcher.tokens.remove(id.0).expect("kept while dying");
-        if let Some(j) = token.join {
+        // What the rest needs is taken out, and the token dropped where it lies.
+        let token = self.matcher.token_mut(id);
+        let (join, counts_for) = (token.join, token.counts_for);
+        let blocked_by = std::mem::take(&mut token.blocked_by);
+        let indexed = std::mem::take(&mut token.indexed);
+        self.matcher.tokens.free(id.0);
+        if let Some(j) = join {
             // The not/exists/negated-conjunction joins below counted matches for this token.
             for k in 0..self.matcher.joins[j.index()].children.len() {
                 if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
@@ -91,14 +102,14 @@ impl Environment {
                     }
                 }
             }
-            self.left_index_remove(id, &token);
+            self.left_index_remove(id, &indexed);
         }
-        for (m, j) in &token.blocked_by {
+        for (m, j) in &blocked_by {
             if let Some(record) = self.matcher.matches.get_mut(m.0) {
                 record.blocking.remove((id, *j));
             }
         }
-        if let Some(first) = token.counts_for {
+        if let Some(first) = counts_for {
             let more = if self.matcher.more_counts_for.is_empty() {
                 Vec::new()
             } else {

@@ -60,8 +60,26 @@ impl<T> Slots<T> {
     }
 
     /// Empties slot `i`, returning what it held.
+    #[cfg(test)]
     pub(super) fn remove(&mut self, i: u32) -> Option<T> {
         let value = self.slot_mut(i as usize)?.take()?;
+        self.freed(i);
+        Some(value)
+    }
+
+    /// Empties slot `i`, dropping what it held where it lies (no move out); whether it held
+    /// anything.
+    pub(super) fn free(&mut self, i: u32) -> bool {
+        match self.slot_mut(i as usize) {
+            Some(slot @ Some(_)) => *slot = None,
+            _ => return false,
+        }
+        self.freed(i);
+        true
+    }
+
+    /// Slot `i` was just emptied: the end moves down past empty slots, or `i` is free.
+    fn freed(&mut self, i: u32) {
         if i as usize + 1 == self.end {
             while self.end > 0 && matches!(self.slot(self.end - 1), Some(None)) {
                 self.end -= 1;
@@ -70,7 +88,6 @@ impl<T> Slots<T> {
         } else {
             self.free.push(i);
         }
-        Some(value)
     }
 
     pub(super) fn get(&self, i: u32) -> Option<&T> {
@@ -145,7 +162,7 @@ mod tests {
         assert!(s.chunks.len() * CHUNK >= 100_000);
         // Removed in an order that empties the tail last.
         for &i in ids.iter().step_by(2).chain(ids.iter().skip(1).step_by(2)) {
-            s.remove(i);
+            assert!(s.free(i));
         }
         assert_eq!(s.end, 0);
         assert!(s.chunks.len() <= 1, "chunks left: {}", s.chunks.len());
