@@ -368,6 +368,11 @@ impl Environment {
             }
             self.matcher.dropping = false;
             let parent = self.matcher.joins[j.index()].parent;
+            // The parent's tokens forget what they counted at `j`.
+            let lefts = self.parent_tokens(parent);
+            for t in lefts {
+                self.matcher.token_mut(t).counts.retain(|(c, _)| *c != j);
+            }
             self.matcher
                 .children_of(parent)
                 .retain(|c| *c != Child::Join(j));
@@ -388,7 +393,6 @@ impl Environment {
             let join = &mut self.matcher.joins[j.index()];
             join.index = None;
             join.left_index = None;
-            join.counts.clear();
             join.pruned = true;
         }
     }
@@ -474,9 +478,7 @@ impl Environment {
         for c in self.matcher.children(root).collect::<Vec<_>>() {
             self.remove_token(c);
         }
-        for j in &mut self.matcher.joins {
-            j.counts.clear();
-        }
+        self.matcher.token_mut(root).counts.clear();
         self.matcher.dropping = false;
         for prime in self.prime_order() {
             match prime {

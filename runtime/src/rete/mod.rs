@@ -129,8 +129,6 @@ struct Join {
     /// The parent's tokens by the values of the equality tests' earlier variables, so a new
     /// alpha match finds its partners directly (none for first joins, fed by the root).
     left_index: Option<LeftIndex>,
-    /// For not, exists and negated conjunctions: per left token, how many matches satisfy it.
-    counts: FxHashMap<TokenId, u32>,
     /// Where each equality test's earlier variable is bound (by the test's position in the
     /// pattern's join tests), resolved when the join is made.
     sources: Vec<Option<VarSource>>,
@@ -177,6 +175,9 @@ struct Token {
     /// Being removed: out of every list, its slot kept (so that its number is not handed
     /// out again) until its descendants are gone.
     dying: bool,
+    /// At each not, exists or negated-conjunction join below it: how many matches (or
+    /// complete sub-chain matches) satisfy it there.
+    counts: SmallVec<[(JoinId, u32); 1]>,
     /// The not/exists matches counted for this token, with their join.
     blocked_by: SmallVec<[(MatchId, JoinId); 1]>,
     activations: SmallVec<[ActivationId; 1]>,
@@ -225,6 +226,7 @@ impl Token {
             in_memory: Link::default(),
             of_match: Link::default(),
             dying: false,
+            counts: SmallVec::new(),
             blocked_by: SmallVec::new(),
             activations: SmallVec::new(),
             counts_for: None,
@@ -365,6 +367,26 @@ impl Matcher {
         self.alpha_match(m).tokens.iter(&self.tokens).map(TokenId)
     }
 
+    /// How many matches satisfy `token` at the not/exists/conjunction join `j` (0 if none
+    /// were counted).
+    fn count(&self, token: TokenId, j: JoinId) -> u32 {
+        let counts = &self.token(token).counts;
+        counts.iter().find(|(c, _)| *c == j).map_or(0, |(_, n)| *n)
+    }
+
+    /// The count of `token` at join `j`, made 0 if there was none.
+    fn count_mut(&mut self, token: TokenId, j: JoinId) -> &mut u32 {
+        let counts = &mut self.token_mut(token).counts;
+        let at = match counts.iter().position(|(c, _)| *c == j) {
+            Some(at) => at,
+            None => {
+                counts.push((j, 0));
+                counts.len() - 1
+            }
+        };
+        &mut counts[at].1
+    }
+
     /// The last join of the sub-chain that the closing join `close` closes.
     fn sub_chain_end(&self, close: JoinId) -> Option<JoinId> {
         (0..self.joins.len()).map(|i| JoinId(i as u32)).find(|&j| {
@@ -489,7 +511,6 @@ impl Matcher {
             memory: List::default(),
             index,
             left_index,
-            counts: FxHashMap::default(),
             sources,
             index_sources,
             pruned: false,
@@ -656,10 +677,7 @@ impl Environment {
                 JoinKind::Not(p) | JoinKind::Exists(p) => {
                     if self.joins(j, left, p, m) {
                         self.record_block(left, j, m);
-                        let count = self.matcher.joins[j.index()]
-                            .counts
-                            .entry(left)
-                            .or_insert(0);
+                        let count = self.matcher.count_mut(left, j);
                         *count += 1;
                         if *count == 1 {
                             match &*kind {
@@ -714,7 +732,7 @@ impl Environment {
                     }
                 }
                 self.give_back(candidates);
-                self.matcher.joins[j.index()].counts.insert(left, count);
+                *self.matcher.count_mut(left, j) = count;
                 let passes = match &*kind {
                     JoinKind::Not(_) => count == 0,
                     _ => count > 0,
@@ -735,11 +753,7 @@ impl Environment {
             }
             JoinKind::NotAll { exists } => {
                 // The sub-chain ran first (it comes first among the parent's children).
-                let count = self.matcher.joins[j.index()]
-                    .counts
-                    .get(&left)
-                    .copied()
-                    .unwrap_or(0);
+                let count = self.matcher.count(left, j);
                 // An exists conjunction whose sub-chain completed while this token was being
                 // propagated has passed already (see `closes`).
                 if (count == 0) != *exists && !(*exists && self.has_child_at(left, j)) {
@@ -853,10 +867,7 @@ impl Environment {
                 .or_default()
                 .push((owner, c)),
         }
-        let count = self.matcher.joins[c.index()]
-            .counts
-            .entry(owner)
-            .or_insert(0);
+        let count = self.matcher.count_mut(owner, c);
         *count += 1;
         if *count == 1 {
             if self.conjunction_exists(c) {

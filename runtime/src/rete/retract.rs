@@ -51,14 +51,12 @@ impl Environment {
 
     /// Match `m`, which satisfied `token`'s not/exists join `j`, is gone.
     pub(super) fn unblock(&mut self, token: TokenId, j: JoinId, m: MatchId) {
-        let Some(t) = self.matcher.tokens.get_mut(token.0) else {
+        if !self.matcher.live(token) {
             return;
-        };
+        }
+        let t = self.matcher.token_mut(token);
         t.blocked_by.retain(|b| *b != (m, j));
-        let count = self.matcher.joins[j.index()]
-            .counts
-            .entry(token)
-            .or_insert(0);
+        let count = self.matcher.count_mut(token, j);
         *count = count.saturating_sub(1);
         if *count > 0 {
             return;
@@ -92,16 +90,7 @@ impl Environment {
         let blocked_by = std::mem::take(&mut token.blocked_by);
         let indexed = std::mem::take(&mut token.indexed);
         self.matcher.tokens.free(id.0);
-        if let Some(j) = join {
-            // The not/exists/negated-conjunction joins below counted matches for this token.
-            for k in 0..self.matcher.joins[j.index()].children.len() {
-                if let Child::Join(c) = self.matcher.joins[j.index()].children[k] {
-                    let counts = &mut self.matcher.joins[c.index()].counts;
-                    if !counts.is_empty() && counts.remove(&id).is_some() {
-                        counts.release_spare();
-                    }
-                }
-            }
+        if join.is_some() {
             self.left_index_remove(id, &indexed);
         }
         for (m, j) in &blocked_by {
@@ -152,10 +141,7 @@ impl Environment {
         if !self.matcher.live(owner) {
             return;
         }
-        let count = self.matcher.joins[c.index()]
-            .counts
-            .entry(owner)
-            .or_insert(0);
+        let count = self.matcher.count_mut(owner, c);
         if *count == 0 {
             return; // it was not counted (it came while `c` was unprimed)
         }

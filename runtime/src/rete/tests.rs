@@ -237,7 +237,6 @@ fn retracting_every_fact_empties_the_memories_and_arenas() {
     assert!(env.matcher.matches_by_fact.capacity() < 1_000);
     for join in &env.matcher.joins {
         assert!(join.memory.is_empty());
-        assert!(join.counts.is_empty());
     }
 }
 
