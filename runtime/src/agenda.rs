@@ -104,10 +104,9 @@ pub struct Activation {
     pub salience: i64,
     /// Order of creation, the strategies' tie-breaker.
     pub timetag: u64,
-    /// The facts of the match, CE by CE: the fact index, 0 for a `*` (not, exists, a
-    /// leading test). [`Activation::basis_text`] prints it as CLIPS does.
-    pub basis: Vec<u64>,
-    /// The time tags of the basis facts, CE by CE (0 for a `*` slot): LEX and MEA.
+    /// The time tags of the facts of the match, CE by CE (0 for a `*` slot), when the
+    /// strategy needs them (LEX and MEA; else empty). The facts themselves are read from
+    /// the token when printed (`Environment::activation_line`).
     pub fact_timetags: Vec<u64>,
     /// The rule's complexity: the complexity and simplicity strategies.
     pub complexity: u32,
@@ -122,47 +121,52 @@ pub struct NewActivation {
     pub rule: std::sync::Arc<str>,
     pub module: ModuleId,
     pub salience: i64,
-    pub basis: Vec<u64>,
     pub fact_timetags: Vec<u64>,
     pub complexity: u32,
     pub random_id: i32,
 }
 
 impl Activation {
-    /// `0      rule: f-1,f-2`, as `(agenda)` and the activation trace print it.
-    pub fn line(&self) -> String {
-        format!(
-            "{:<7}{}: {}",
-            self.salience,
-            self.rule_name(),
-            self.basis_text()
-        )
-    }
-
-    /// `f-1,f-2,*`, as CLIPS lists the facts of an activation.
-    pub fn basis_text(&self) -> String {
-        basis_text(&self.basis)
-    }
-
     /// The rule's name as CLIPS prints it in traces and listings: without its module.
     pub fn rule_name(&self) -> &str {
         crate::modules::bare_name(&self.rule)
     }
 }
 
-/// The module, then salience (negated), then the strategy's key: ascending order is firing
-/// order within each module's agenda.
-type Key = (ModuleId, i64, Rank, u64);
-
-/// A strategy's ordering key. Every activation of the agenda has the same shape at a time
-/// (depth and breadth one number, complexity, simplicity and random two, lex and mea a list),
-/// so only lex and mea allocate; `Min` sorts before every key (the start of a range).
+/// Where an activation stands: ascending order is firing order, module by module. Most
+/// comparisons end at the first two words; only LEX and MEA fill `recency` (an empty box
+/// allocates nothing).
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
-enum Rank {
-    Min,
-    One(i64),
-    Two(i64, i64),
-    Many(Vec<i64>),
+struct Key {
+    /// The module (high half) and the salience, highest first (low half).
+    group: u64,
+    /// The strategy's order within the salience group: depth and breadth the time tag
+    /// (negated for depth), complexity and simplicity the complexity then the time tag,
+    /// random the drawn number then the time tag.
+    rank: (i64, i64),
+    /// LEX and MEA: the recency of the matched facts.
+    recency: Box<[i64]>,
+    id: u64,
+}
+
+impl Key {
+    /// The group word: salience is clamped to 32 bits (CLIPS allows -10000..10000) and
+    /// flipped, so that the highest comes first.
+    fn group(module: ModuleId, salience: i64) -> u64 {
+        let salience = salience.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+        let highest_first = !((salience as u32) ^ 0x8000_0000);
+        (u64::from(module.0) << 32) | u64::from(highest_first)
+    }
+
+    /// The first key of `module`'s agenda.
+    fn start_of(module: ModuleId) -> Key {
+        Key {
+            group: u64::from(module.0) << 32,
+            rank: (i64::MIN, i64::MIN),
+            recency: Box::default(),
+            id: 0,
+        }
+    }
 }
 
 /// The activations in firing order hold only their ids, so that the ordered tree moves small
@@ -177,6 +181,12 @@ pub struct Agenda {
 }
 
 impl Agenda {
+    /// Whether the strategy orders by the recency of the matched facts (the activations
+    /// then need their facts' time tags).
+    pub fn needs_fact_timetags(strategy: Strategy) -> bool {
+        matches!(strategy, Strategy::Lex | Strategy::Mea)
+    }
+
     fn key(&self, a: &Activation) -> Key {
         let t = a.timetag as i64;
         let lex = |k: &mut Vec<i64>| {
@@ -188,24 +198,29 @@ impl Agenda {
             k.push(-(a.complexity as i64));
             k.push(t);
         };
-        let rank = match self.strategy {
-            Strategy::Depth => Rank::One(-t),
-            Strategy::Breadth => Rank::One(t),
+        let (rank, recency) = match self.strategy {
+            Strategy::Depth => ((-t, 0), Vec::new()),
+            Strategy::Breadth => ((t, 0), Vec::new()),
             Strategy::Lex => {
                 let mut k = Vec::new();
                 lex(&mut k);
-                Rank::Many(k)
+                ((0, 0), k)
             }
             Strategy::Mea => {
                 let mut k = vec![-(a.fact_timetags.first().copied().unwrap_or(0) as i64)];
                 lex(&mut k);
-                Rank::Many(k)
+                ((0, 0), k)
             }
-            Strategy::Complexity => Rank::Two(-(a.complexity as i64), t),
-            Strategy::Simplicity => Rank::Two(a.complexity as i64, t),
-            Strategy::Random => Rank::Two(a.random_id as i64, t),
+            Strategy::Complexity => ((-(a.complexity as i64), t), Vec::new()),
+            Strategy::Simplicity => ((a.complexity as i64, t), Vec::new()),
+            Strategy::Random => ((a.random_id as i64, t), Vec::new()),
         };
-        (a.module, -a.salience, rank, a.id.0)
+        Key {
+            group: Key::group(a.module, a.salience),
+            rank,
+            recency: recency.into_boxed_slice(),
+            id: a.id.0,
+        }
     }
 
     /// Adds an activation; returns its id.
@@ -220,7 +235,6 @@ impl Agenda {
             module: new.module,
             salience: new.salience,
             timetag: self.next_timetag,
-            basis: new.basis,
             fact_timetags: new.fact_timetags,
             complexity: new.complexity,
             random_id: new.random_id,
@@ -263,11 +277,9 @@ impl Agenda {
         &self,
         module: ModuleId,
     ) -> std::collections::btree_map::Range<'_, Key, ActivationId> {
-        let start: Key = (module, i64::MIN, Rank::Min, 0);
+        let start = Key::start_of(module);
         match module.0.checked_add(1) {
-            Some(next) => self
-                .ordered
-                .range(start..(ModuleId(next), i64::MIN, Rank::Min, 0)),
+            Some(next) => self.ordered.range(start..Key::start_of(ModuleId(next))),
             None => self.ordered.range(start..),
         }
     }
@@ -294,9 +306,22 @@ impl Agenda {
         self.strategy
     }
 
-    /// Changes the strategy and re-sorts the activations already there.
-    pub fn set_strategy(&mut self, strategy: Strategy) {
+    /// Changes the strategy and re-sorts the activations already there. A strategy that
+    /// [needs fact time tags](Agenda::needs_fact_timetags) gets them from `timetags` for
+    /// each activation that has none.
+    pub fn set_strategy(
+        &mut self,
+        strategy: Strategy,
+        mut timetags: impl FnMut(&Activation) -> Vec<u64>,
+    ) {
         self.strategy = strategy;
+        if Agenda::needs_fact_timetags(strategy) {
+            for (_, a) in self.by_id.values_mut() {
+                if a.fact_timetags.is_empty() {
+                    a.fact_timetags = timetags(a);
+                }
+            }
+        }
         self.reorder(|_| None);
     }
 

@@ -160,7 +160,7 @@ impl Environment {
                 let line = format!(
                     "FIRE {fired:>4} {}: {}\n",
                     activation.rule_name(),
-                    activation.basis_text()
+                    self.activation_basis_text(&activation)
                 );
                 self.write("wtrace", &line);
             }
@@ -258,7 +258,7 @@ impl Environment {
         match module {
             Some(m) => {
                 for a in self.matcher.agenda.of_module(m) {
-                    text.push_str(&a.line());
+                    text.push_str(&self.activation_line(a));
                     text.push('\n');
                     count += 1;
                 }
@@ -267,7 +267,7 @@ impl Environment {
                 for (id, m) in self.modules.iter() {
                     text.push_str(&format!("{}:\n", m.name));
                     for a in self.matcher.agenda.of_module(id) {
-                        text.push_str(&format!("   {}\n", a.line()));
+                        text.push_str(&format!("   {}\n", self.activation_line(a)));
                         count += 1;
                     }
                 }

@@ -553,7 +553,7 @@ pub fn install_agenda(r: &mut Registry) {
                 .and_then(clipsx_runtime::agenda::Strategy::from_name)
             {
                 Some(s) => {
-                    e.agenda_mut().set_strategy(s);
+                    e.set_strategy(s);
                     Ok(Value::symbol(old.name()))
                 }
                 None => Err(e.type_error(a, 0, "symbol")),

@@ -311,7 +311,7 @@ impl Environment {
         // The conflict-resolution strategy is a setting, not content: it survives (clear).
         let strategy = self.matcher.agenda.strategy();
         self.matcher = crate::rete::Matcher::default();
-        self.matcher.agenda.set_strategy(strategy);
+        self.matcher.agenda.set_strategy(strategy, |_| Vec::new());
         self.templates.clear();
         self.rules.clear();
         self.deffacts.clear();

@@ -2,11 +2,16 @@
 //! support, and the bookkeeping when one fires.
 
 use super::*;
+use crate::agenda::{Activation, Strategy};
 
 impl Environment {
     /// A complete match of rule disjunct `net`: an activation on the agenda.
     pub(super) fn activate(&mut self, net: NetId, token: TokenId) {
-        let (basis, fact_timetags) = self.basis(token);
+        let fact_timetags = if Agenda::needs_fact_timetags(self.matcher.agenda.strategy()) {
+            self.basis(token).1
+        } else {
+            Vec::new()
+        };
         let salience = self.activation_salience(net);
         let n = &self.matcher.nets[net.index()];
         let new = crate::agenda::NewActivation {
@@ -15,7 +20,6 @@ impl Environment {
             rule: Arc::clone(&n.rule),
             module: n.module,
             salience,
-            basis,
             fact_timetags,
             complexity: n.complexity,
             random_id: self.rand.next(),
@@ -25,7 +29,7 @@ impl Environment {
         self.matcher.token_mut(token).activations.push(id);
         if self.watch.activations {
             if let Some(activation) = self.matcher.agenda.get(id) {
-                let line = format!("==> Activation {}\n", activation.line());
+                let line = format!("==> Activation {}\n", self.activation_line(activation));
                 self.write("wtrace", &line);
             }
         }
@@ -50,6 +54,30 @@ impl Environment {
         chain.reverse();
         // chain[0] is the root; chain[depth] has passed the last logical join.
         chain.get(depth).copied()
+    }
+
+    /// `0      rule: f-1,f-2`, as `(agenda)` and the activation trace print an activation.
+    pub fn activation_line(&self, a: &Activation) -> String {
+        format!(
+            "{:<7}{}: {}",
+            a.salience,
+            a.rule_name(),
+            self.activation_basis_text(a)
+        )
+    }
+
+    /// `f-1,f-2,*`, as CLIPS lists the facts of an activation (read from its token, which
+    /// lives as long as the activation, and while the activation is taken away).
+    pub fn activation_basis_text(&self, a: &Activation) -> String {
+        crate::agenda::basis_text(&self.basis(a.token).0)
+    }
+
+    /// Changes the conflict-resolution strategy and re-sorts the agenda; LEX and MEA read
+    /// the time tags of each activation's facts.
+    pub fn set_strategy(&mut self, strategy: Strategy) {
+        let mut agenda = std::mem::take(&mut self.matcher.agenda);
+        agenda.set_strategy(strategy, |a| self.basis(a.token).1);
+        self.matcher.agenda = agenda;
     }
 
     /// An activation left the agenda to fire; its token no longer refers to it.

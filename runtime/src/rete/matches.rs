@@ -92,7 +92,7 @@ impl Environment {
             .agenda
             .iter()
             .filter(|a| nets.contains(&a.net))
-            .map(|a| a.basis_text())
+            .map(|a| self.activation_basis_text(a))
             .collect();
         counts.activations = activations.len() as i64;
         match verbosity {

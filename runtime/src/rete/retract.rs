@@ -229,7 +229,7 @@ impl Environment {
     pub(super) fn deactivate(&mut self, a: ActivationId) {
         if let Some(activation) = self.matcher.agenda.remove(a) {
             if self.watch.activations {
-                let line = format!("<== Activation {}\n", activation.line());
+                let line = format!("<== Activation {}\n", self.activation_line(&activation));
                 self.write("wtrace", &line);
             }
         }

@@ -96,7 +96,7 @@ fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts
 fn agenda(env: &Environment) -> Vec<String> {
     env.agenda()
         .iter()
-        .map(|a| format!("{}: {}", a.rule, a.basis_text()))
+        .map(|a| format!("{}: {}", a.rule, env.activation_basis_text(a)))
         .collect()
 }
 
@@ -177,8 +177,7 @@ fn rules_share_a_common_prefix_and_fire_in_clips_order() {
         vec![p(), q(), Step::Pattern(pattern("s", &[]))],
     );
     assert_eq!(env.matcher.joins.len(), 4, "p and q joins are shared");
-    env.agenda_mut()
-        .set_strategy(crate::agenda::Strategy::Breadth);
+    env.set_strategy(crate::agenda::Strategy::Breadth);
     assert(&mut env, "p", &[1]);
     assert(&mut env, "p", &[2]);
     assert(&mut env, "r", &[]);
