@@ -16,6 +16,13 @@ impl Frame {
         Frame::default()
     }
 
+    /// A frame with room for `n` variables (one allocation for a rule's bindings).
+    pub fn with_capacity(n: usize) -> Frame {
+        Frame {
+            locals: Vec::with_capacity(n),
+        }
+    }
+
     // Inlined where variables are read (the evaluator's hottest lookup).
     #[inline]
     pub fn get(&self, name: &str) -> Option<&Value> {

@@ -588,17 +588,13 @@ impl Environment {
             })
             .collect();
         by_group.sort_by_key(|x| x.0);
-        let groups: Vec<Vec<AlphaId>> = by_group
-            .chunk_by(|x, y| x.0 == y.0)
-            .map(|run| run.iter().map(|&(_, a)| a).collect())
-            .collect();
-        for members in groups {
-            if let [only] = members.as_slice() {
+        for run in by_group.chunk_by(|x, y| x.0 == y.0) {
+            if let [(_, only)] = run {
                 self.alpha_insert(*only, fact, true);
                 continue;
             }
             let mut fed: Vec<(JoinId, MatchId)> = Vec::new();
-            for a in members {
+            for &(_, a) in run {
                 for m in self.alpha_insert(a, fact, false) {
                     for &j in &self.matcher.alphas[a.index()].entries {
                         fed.push((j, m));
@@ -1008,7 +1004,7 @@ impl Environment {
 
     /// A frame with every variable `token`'s chain binds (for tests and the actions).
     pub(crate) fn token_frame(&self, token: TokenId) -> Frame {
-        let mut frame = Frame::new();
+        let mut frame = Frame::with_capacity(8);
         let mut current = Some(token);
         while let Some(id) = current {
             let t = self.matcher.token(id);

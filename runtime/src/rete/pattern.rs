@@ -14,6 +14,21 @@ pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) ->
     if fails_a_constant(pattern, fact) {
         return Vec::new();
     }
+    if pattern.slots.iter().all(|s| !s.multi_slot) {
+        // Single-field slots match one way at most: one list of captures, filled in place.
+        let mut captures = vec![Value::Void; pattern.captures];
+        for slot in &pattern.slots {
+            let Some(value) = fact.fields.get(slot.slot) else {
+                return Vec::new();
+            };
+            if let Some(c) = slot.constraints.first() {
+                if !field_matches(env, pattern, c, value, &mut captures) {
+                    return Vec::new();
+                }
+            }
+        }
+        return vec![captures];
+    }
     let mut results = vec![vec![Value::Void; pattern.captures]];
     for slot in &pattern.slots {
         let Some(value) = fact.fields.get(slot.slot) else {
