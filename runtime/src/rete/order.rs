@@ -3,6 +3,7 @@
 
 use crate::spare::ReleaseSpare;
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 use std::hash::Hash;
 
 /// Sets up to this many slots (holes included) find an item by searching, with no map.
@@ -10,7 +11,9 @@ const SEARCHED_UP_TO: usize = 16;
 
 #[derive(Clone, Debug)]
 pub struct InsertionOrder<T: Copy + Eq + Hash> {
-    slots: Vec<Option<T>>,
+    /// Most sets (an index bucket, a fact's blocks) hold one or two items: those stay
+    /// inline, with no allocation.
+    slots: SmallVec<[Option<T>; 2]>,
     live: usize,
     /// Where each item sits; made only when the set outgrows [`SEARCHED_UP_TO`] slots, since
     /// most sets (a token's children, an index bucket) stay tiny and a map per set would cost
@@ -21,7 +24,7 @@ pub struct InsertionOrder<T: Copy + Eq + Hash> {
 impl<T: Copy + Eq + Hash> Default for InsertionOrder<T> {
     fn default() -> Self {
         InsertionOrder {
-            slots: Vec::new(),
+            slots: SmallVec::new(),
             live: 0,
             position: None,
         }
@@ -72,7 +75,7 @@ impl<T: Copy + Eq + Hash> InsertionOrder<T> {
     }
 
     fn compact(&mut self) {
-        self.slots.retain(Option::is_some);
+        self.slots.retain(|s| s.is_some());
         if self.slots.len() < SEARCHED_UP_TO {
             self.position = None;
         } else if let Some(position) = &mut self.position {
@@ -82,7 +85,9 @@ impl<T: Copy + Eq + Hash> InsertionOrder<T> {
             }
             position.release_spare();
         }
-        self.slots.release_spare();
+        if self.slots.spilled() && self.slots.len() < self.slots.capacity() / 4 {
+            self.slots.shrink_to_fit();
+        }
     }
 
     /// Oldest first.
