@@ -371,7 +371,9 @@ impl Environment {
             // The parent's tokens forget what they counted at `j`.
             let lefts = self.parent_tokens(parent);
             for t in lefts {
-                self.matcher.token_mut(t).counts.retain(|(c, _)| *c != j);
+                if let Some(n) = &mut self.matcher.token_mut(t).negations {
+                    n.counts.retain(|(c, _)| *c != j);
+                }
             }
             self.matcher
                 .children_of(parent)
@@ -478,7 +480,9 @@ impl Environment {
         for c in self.matcher.children(root).collect::<Vec<_>>() {
             self.remove_token(c);
         }
-        self.matcher.token_mut(root).counts.clear();
+        if let Some(n) = &mut self.matcher.token_mut(root).negations {
+            n.counts.clear();
+        }
         self.matcher.dropping = false;
         for prime in self.prime_order() {
             match prime {

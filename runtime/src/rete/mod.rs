@@ -175,18 +175,26 @@ struct Token {
     /// Being removed: out of every list, its slot kept (so that its number is not handed
     /// out again) until its descendants are gone.
     dying: bool,
-    /// At each not, exists or negated-conjunction join below it: how many matches (or
-    /// complete sub-chain matches) satisfy it there.
-    counts: SmallVec<[(JoinId, u32); 1]>,
-    /// The not/exists matches counted for this token, with their join.
-    blocked_by: SmallVec<[(MatchId, JoinId); 1]>,
+    /// What not, exists and negated conjunctions hold about this token, made the first time
+    /// one does (most tokens pass their negations unblocked, or meet none).
+    negations: Option<Box<Negations>>,
     activations: SmallVec<[ActivationId; 1]>,
+    /// The left indexes this token is filed in, with its key there.
+    indexed: SmallVec<[(JoinId, IndexKey); 1]>,
+}
+
+/// A token's part in not, exists and negated conjunctions.
+#[derive(Default)]
+struct Negations {
+    /// At each not, exists or negated-conjunction join below the token: how many matches (or
+    /// complete sub-chain matches) satisfy it there; a join not listed counts none.
+    counts: SmallVec<[(JoinId, u32); 1]>,
+    /// The not/exists matches counted for the token, with their join.
+    blocked_by: SmallVec<[(MatchId, JoinId); 1]>,
     /// A complete match of a negated conjunction's sub-chain blocks (owner, closing join);
     /// when a shared sub-chain closes several, the others are in
     /// [`Matcher::more_counts_for`].
     counts_for: Option<(TokenId, JoinId)>,
-    /// The left indexes this token is filed in, with its key there.
-    indexed: SmallVec<[(JoinId, IndexKey); 1]>,
 }
 
 /// The kinds of [`list`] the matcher keeps: a token among its parent's children, in its
@@ -226,10 +234,8 @@ impl Token {
             in_memory: Link::default(),
             of_match: Link::default(),
             dying: false,
-            counts: SmallVec::new(),
-            blocked_by: SmallVec::new(),
+            negations: None,
             activations: SmallVec::new(),
-            counts_for: None,
             indexed: SmallVec::new(),
         }
     }
@@ -370,13 +376,32 @@ impl Matcher {
     /// How many matches satisfy `token` at the not/exists/conjunction join `j` (0 if none
     /// were counted).
     fn count(&self, token: TokenId, j: JoinId) -> u32 {
-        let counts = &self.token(token).counts;
-        counts.iter().find(|(c, _)| *c == j).map_or(0, |(_, n)| *n)
+        let Some(n) = &self.token(token).negations else {
+            return 0;
+        };
+        n.counts
+            .iter()
+            .find(|(c, _)| *c == j)
+            .map_or(0, |(_, n)| *n)
+    }
+
+    /// Sets the count of `token` at join `j` (a count of 0 needs no record).
+    fn set_count(&mut self, token: TokenId, j: JoinId, n: u32) {
+        if n > 0 || self.token(token).negations.is_some() {
+            *self.count_mut(token, j) = n;
+        }
+    }
+
+    /// `token`'s negation records, made if it had none.
+    fn negations_mut(&mut self, token: TokenId) -> &mut Negations {
+        self.token_mut(token)
+            .negations
+            .get_or_insert_with(Box::default)
     }
 
     /// The count of `token` at join `j`, made 0 if there was none.
     fn count_mut(&mut self, token: TokenId, j: JoinId) -> &mut u32 {
-        let counts = &mut self.token_mut(token).counts;
+        let counts = &mut self.negations_mut(token).counts;
         let at = match counts.iter().position(|(c, _)| *c == j) {
             Some(at) => at,
             None => {
@@ -702,7 +727,7 @@ impl Environment {
         if let Some(record) = self.matcher.matches.get_mut(m.0) {
             record.blocking.push((left, j));
         }
-        self.matcher.token_mut(left).blocked_by.push((m, j));
+        self.matcher.negations_mut(left).blocked_by.push((m, j));
     }
 
     /// Token `left` (which passed `j`'s parent) reaches join `j`.
@@ -728,7 +753,7 @@ impl Environment {
                     }
                 }
                 self.give_back(candidates);
-                *self.matcher.count_mut(left, j) = count;
+                self.matcher.set_count(left, j, count);
                 let passes = match &*kind {
                     JoinKind::Not(_) => count == 0,
                     _ => count > 0,
@@ -854,8 +879,9 @@ impl Environment {
                 .parent
                 .expect("the owner is an ancestor");
         }
-        match self.matcher.token(sub).counts_for {
-            None => self.matcher.token_mut(sub).counts_for = Some((owner, c)),
+        let negations = self.matcher.negations_mut(sub);
+        match negations.counts_for {
+            None => negations.counts_for = Some((owner, c)),
             Some(_) => self
                 .matcher
                 .more_counts_for

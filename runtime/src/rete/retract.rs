@@ -54,8 +54,8 @@ impl Environment {
         if !self.matcher.live(token) {
             return;
         }
-        let t = self.matcher.token_mut(token);
-        t.blocked_by.retain(|b| *b != (m, j));
+        let negations = self.matcher.negations_mut(token);
+        negations.blocked_by.retain(|b| *b != (m, j));
         let count = self.matcher.count_mut(token, j);
         *count = count.saturating_sub(1);
         if *count > 0 {
@@ -86,14 +86,18 @@ impl Environment {
         self.remove_descendants(id);
         // What the rest needs is taken out, and the token dropped where it lies.
         let token = self.matcher.token_mut(id);
-        let (join, counts_for) = (token.join, token.counts_for);
-        let blocked_by = std::mem::take(&mut token.blocked_by);
+        let join = token.join;
+        let negations = token.negations.take();
         let indexed = std::mem::take(&mut token.indexed);
         self.matcher.tokens.free(id.0);
         if join.is_some() {
             self.left_index_remove(id, &indexed);
         }
-        for (m, j) in &blocked_by {
+        let (blocked_by, counts_for) = match &negations {
+            Some(n) => (&n.blocked_by[..], n.counts_for),
+            None => (&[][..], None),
+        };
+        for (m, j) in blocked_by {
             if let Some(record) = self.matcher.matches.get_mut(m.0) {
                 record.blocking.remove((id, *j));
             }

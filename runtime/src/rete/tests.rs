@@ -275,3 +275,9 @@ fn removing_a_rule_prunes_the_joins_only_it_used_and_keeps_the_shared_prefix() {
         3
     );
 }
+
+#[test]
+fn a_token_stays_small() {
+    // Every partial match is one of these; what only negations need is boxed apart.
+    assert!(std::mem::size_of::<super::Token>() <= 120);
+}
