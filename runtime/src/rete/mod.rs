@@ -76,7 +76,8 @@ struct AlphaMatch {
     tokens: List<OfMatch>,
     /// (token, join) pairs whose not/exists join this match satisfies, oldest first. A set,
     /// not a list: a fact can block thousands of tokens, and each leaves on its own.
-    blocking: InsertionOrder<(TokenId, JoinId)>,
+    /// Boxed, made the first time: most matches block nothing.
+    blocking: Option<Box<InsertionOrder<(TokenId, JoinId)>>>,
 }
 
 struct Alpha {
@@ -649,7 +650,7 @@ impl Environment {
                 in_alpha: Link::default(),
                 dying: false,
                 tokens: List::default(),
-                blocking: InsertionOrder::default(),
+                blocking: None,
             };
             let id = MatchId(m.matches.insert(record));
             m.alphas[alpha.index()].matches.push(&mut m.matches, id.0);
@@ -725,7 +726,7 @@ impl Environment {
     /// that retracting either undoes the count.
     fn record_block(&mut self, left: TokenId, j: JoinId, m: MatchId) {
         if let Some(record) = self.matcher.matches.get_mut(m.0) {
-            record.blocking.push((left, j));
+            record.blocking.get_or_insert_default().push((left, j));
         }
         self.matcher.negations_mut(left).blocked_by.push((m, j));
     }

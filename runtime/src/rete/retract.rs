@@ -31,7 +31,7 @@ impl Environment {
                 .matches
                 .get_mut(id.0)
                 .expect("kept while dying");
-            let blocking = std::mem::take(&mut record.blocking);
+            let blocking = record.blocking.take().unwrap_or_default();
             self.matcher.matches.free(id.0);
             // The most recently blocked first, as CLIPS takes them.
             for (token, join) in blocking.iter().rev() {
@@ -99,7 +99,9 @@ impl Environment {
         };
         for (m, j) in blocked_by {
             if let Some(record) = self.matcher.matches.get_mut(m.0) {
-                record.blocking.remove((id, *j));
+                if let Some(blocking) = &mut record.blocking {
+                    blocking.remove((id, *j));
+                }
             }
         }
         if let Some(first) = counts_for {
