@@ -4,7 +4,7 @@ use crate::modules::ModuleId;
 use crate::rete::{NetId, TokenId};
 use crate::spare::ReleaseSpare;
 use rustc_hash::FxHashMap;
-use std::collections::BTreeMap;
+use std::collections::BTreeSet;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ActivationId(pub u64);
@@ -169,13 +169,15 @@ impl Key {
     }
 }
 
-/// The activations in firing order hold only their ids, so that the ordered tree moves small
-/// keys around; the activations themselves live by id.
+/// The activations in firing order are only their keys (which end in their ids), so that
+/// the ordered tree moves small keys around; the activations themselves live by id.
 #[derive(Default)]
 pub struct Agenda {
     strategy: Strategy,
-    ordered: BTreeMap<Key, ActivationId>,
-    by_id: FxHashMap<ActivationId, (Key, Activation)>,
+    ordered: BTreeSet<Key>,
+    /// The activations by id; an activation's key is computed again to take it out of
+    /// `ordered` (only a strategy or salience change alters it, and those re-sort all).
+    by_id: FxHashMap<ActivationId, Activation>,
     next_id: u64,
     next_timetag: u64,
 }
@@ -245,20 +247,19 @@ impl Agenda {
     }
 
     fn insert(&mut self, a: Activation) {
-        let key = self.key(&a);
-        self.ordered.insert(key.clone(), a.id);
-        self.by_id.insert(a.id, (key, a));
+        self.ordered.insert(self.key(&a));
+        self.by_id.insert(a.id, a);
     }
 
     /// The activation `id`, while it is on the agenda.
     pub fn get(&self, id: ActivationId) -> Option<&Activation> {
-        self.by_id.get(&id).map(|(_, a)| a)
+        self.by_id.get(&id)
     }
 
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {
-        let (key, a) = self.by_id.remove(&id)?;
+        let a = self.by_id.remove(&id)?;
         self.by_id.release_spare();
-        self.ordered.remove(&key);
+        self.ordered.remove(&self.key(&a));
         Some(a)
     }
 
@@ -269,14 +270,11 @@ impl Agenda {
 
     /// The activation of `module`'s agenda that fires next, removed from the agenda.
     pub fn pop(&mut self, module: ModuleId) -> Option<Activation> {
-        let id = *self.module_range(module).next()?.1;
+        let id = ActivationId(self.module_range(module).next()?.id);
         self.remove(id)
     }
 
-    fn module_range(
-        &self,
-        module: ModuleId,
-    ) -> std::collections::btree_map::Range<'_, Key, ActivationId> {
+    fn module_range(&self, module: ModuleId) -> std::collections::btree_set::Range<'_, Key> {
         let start = Key::start_of(module);
         match module.0.checked_add(1) {
             Some(next) => self.ordered.range(start..Key::start_of(ModuleId(next))),
@@ -286,12 +284,15 @@ impl Agenda {
 
     /// `module`'s agenda, in firing order.
     pub fn of_module(&self, module: ModuleId) -> impl Iterator<Item = &Activation> {
-        self.module_range(module).map(|(_, id)| &self.by_id[id].1)
+        self.module_range(module)
+            .map(|k| &self.by_id[&ActivationId(k.id)])
     }
 
     /// Every module's agenda, module by module.
     pub fn iter(&self) -> impl Iterator<Item = &Activation> {
-        self.ordered.values().map(|id| &self.by_id[id].1)
+        self.ordered
+            .iter()
+            .map(|k| &self.by_id[&ActivationId(k.id)])
     }
 
     pub fn len(&self) -> usize {
@@ -316,7 +317,7 @@ impl Agenda {
     ) {
         self.strategy = strategy;
         if Agenda::needs_fact_timetags(strategy) {
-            for (_, a) in self.by_id.values_mut() {
+            for a in self.by_id.values_mut() {
                 if a.fact_timetags.is_empty() {
                     a.fact_timetags = timetags(a);
                 }
@@ -327,11 +328,11 @@ impl Agenda {
 
     /// Gives activations a new salience (`Some`) and puts every activation back in order.
     pub fn reorder(&mut self, mut salience: impl FnMut(&Activation) -> Option<i64>) {
-        let order: Vec<ActivationId> = std::mem::take(&mut self.ordered).into_values().collect();
+        let order = std::mem::take(&mut self.ordered);
         let mut by_id = std::mem::take(&mut self.by_id);
-        for id in order {
-            let (_, mut a) = by_id
-                .remove(&id)
+        for key in order {
+            let mut a = by_id
+                .remove(&ActivationId(key.id))
                 .expect("every ordered id has its activation");
             if let Some(s) = salience(&a) {
                 a.salience = s;
