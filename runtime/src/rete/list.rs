@@ -193,20 +193,26 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn keeps_insertion_order_through_unlinks_at_either_end_and_inside() {
+    /// A list of `n` records valued 0, 1, ..., pushed in that order, and their numbers.
+    fn filled(n: u32) -> (Slots<Item>, List<Kind>, Vec<u32>) {
         let mut arena = Slots::default();
-        let mut list: List<Kind> = List::default();
-        let ids: Vec<u32> = (0..6)
-            .map(|v| {
+        let mut list = List::default();
+        let ids = (0..n)
+            .map(|value| {
                 let i = arena.insert(Item {
-                    value: v,
+                    value,
                     ..Item::default()
                 });
                 list.push(&mut arena, i);
                 i
             })
             .collect();
+        (arena, list, ids)
+    }
+
+    #[test]
+    fn keeps_insertion_order_through_unlinks_at_either_end_and_inside() {
+        let (mut arena, mut list, ids) = filled(6);
         assert_eq!(values(&list, &arena), [0, 1, 2, 3, 4, 5]);
         list.unlink(&mut arena, ids[0]);
         list.unlink(&mut arena, ids[5]);
@@ -227,18 +233,7 @@ mod tests {
 
     #[test]
     fn iterating_from_both_ends_meets_in_the_middle() {
-        let mut arena = Slots::default();
-        let mut list: List<Kind> = List::default();
-        let ids: Vec<u32> = (0..5)
-            .map(|v| {
-                let i = arena.insert(Item {
-                    value: v,
-                    ..Item::default()
-                });
-                list.push(&mut arena, i);
-                i
-            })
-            .collect();
+        let (arena, list, ids) = filled(5);
         let mut it = list.iter(&arena);
         assert_eq!(it.next(), Some(ids[0]));
         assert_eq!(it.next_back(), Some(ids[4]));
