@@ -507,6 +507,50 @@ fn train_then_eval_and_run_with_the_trained_policy() {
 }
 
 #[test]
+fn the_console_trains_saves_and_the_saved_policy_plays() {
+    let dir = workspace("rl-console-train", &[]);
+    let bandit = format!("{}/tests/rl/bandit.clp", env!("CARGO_MANIFEST_DIR"));
+    // Piped input: CLIPS's plain console, the same commands as the REPL.
+    let script = format!(
+        "(load \"{bandit}\")\n(rl-train 256 2 3 n-steps 64 batch-size 32 learning-rate 0.003)\n(rl-save-policy \"pol/console\")\n(reset)\n(run 1)\n(rl-predict)\n(exit)\n"
+    );
+    std::fs::create_dir_all(dir.join("pol")).unwrap();
+    let out = clipsx(&[], &dir, &script);
+    let stdout = text(&out.stdout);
+    assert!(out.status.success(), "{stdout}{}", text(&out.stderr));
+    assert!(
+        stdout.contains("[rl-train] 256 decisions, 256 episodes on 2 engines: mean score of the last 100 episodes "),
+        "{stdout}"
+    );
+    assert!(stdout.contains("(PULL-"), "rl-predict answers: {stdout}");
+    for f in ["console.safetensors", "console.json"] {
+        assert!(dir.join("pol").join(f).exists(), "{f}");
+    }
+    // The saved policy is a policy like clipsx train's: its record names the console's
+    // file, and clipsx run follows it.
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("pol/console.json")).unwrap()).unwrap();
+    assert_eq!(json["training"]["steps"], 256, "{json}");
+    assert_eq!(json["training"]["domain"], bandit.as_str(), "{json}");
+    let out = clipsx(
+        &[
+            "run",
+            &bandit,
+            "--selector",
+            "rl",
+            "--policy",
+            "pol/console",
+            "--seed",
+            "2",
+        ],
+        &dir,
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("SELECTED PULL-"));
+}
+
+#[test]
 fn the_shipped_blocksworld_policy_fits_the_domain_and_plays() {
     let dir = workspace("bw-shipped-policy", &[]);
     let policy = format!("{}/policies/blocksworld", env!("CARGO_MANIFEST_DIR"));

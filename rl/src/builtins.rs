@@ -1,6 +1,7 @@
 //! The CLIPS functions of RL goal selection:
 //! `(rl-select-goal [candidates])`, `(rl-reward N)`, `(rl-episode-end)`, `(rl-score)`,
-//! `(rl-spaces)`, `(rl-use-policy FILE [sample])`, `(rl-use-random [seed])`, `(rl-predict)`.
+//! `(rl-spaces)`, `(rl-use-policy FILE [sample])`, `(rl-use-random [seed])`, `(rl-predict)`,
+//! `(rl-train STEPS [ENVS [SEED]] [OPTION VALUE]...)`, `(rl-save-policy FILE)`.
 
 use crate::facts::{fields, number};
 use crate::policy::Policy;
@@ -58,6 +59,20 @@ pub fn install(r: &mut Registry) {
     .doc("makes the RL selector masked uniform random (seeded)");
     r.strict("rl-predict", Arity::exactly(0), rl_predict)
         .doc("what the loaded policy would pick now: (goal-id action probability), or FALSE");
+    r.strict_typed(
+        "rl-train",
+        Arity::at_least(1),
+        ArgTypes::all(Types::NUMBER.or(Types::SYMBOL)),
+        rl_train,
+    )
+    .doc("(rl-train STEPS [ENVS [SEED]] [OPTION VALUE]...): trains a policy with masked PPO on engines loading this environment's files, makes it the RL selector; the mean score of the last 100 training episodes");
+    r.strict_typed(
+        "rl-save-policy",
+        Arity::exactly(1),
+        ArgTypes::all(Types::LEXEME),
+        rl_save_policy,
+    )
+    .doc("writes the RL selector's policy to FILE.safetensors and FILE.json; TRUE");
 }
 
 fn fail(env: &mut Environment, id: ErrorId, function: &str, text: &str) -> clipsx_runtime::Unwind {
@@ -204,4 +219,73 @@ fn rl_predict(env: &mut Environment, _: &Args) -> Eval {
         ])))
     });
     r.map_err(|m| fail(env, ErrorId::CLIPSX_RL_POLICY, "rl-predict", &m))
+}
+
+/// Trains on engines that load what this environment loaded, then follows the policy.
+fn rl_train(env: &mut Environment, args: &Args) -> Eval {
+    let err = |env: &mut Environment, id, m: &str| Err(fail(env, id, "rl-train", m));
+    let mut config = match crate::console::train_config(&args.values) {
+        Ok(c) => c,
+        Err(m) => return err(env, ErrorId::CLIPSX_RL_ARGUMENT, &m),
+    };
+    let factory = match crate::console::sibling_factory(env) {
+        Ok(f) => f,
+        Err(m) => return err(env, ErrorId::CLIPSX_RL_TRAINING, &m),
+    };
+    config.domain = crate::console::domain_name(env);
+    config.interrupt = Some(env.interrupt_handle());
+    // A progress line after each update, at most about ten in all.
+    let per_update = (config.hyper.n_steps * config.envs) as u64;
+    let updates = config.total_steps.div_ceil(per_update.max(1));
+    let every = updates.div_ceil(10).max(1);
+    let total = config.total_steps;
+    let mut n = 0u64;
+    let result = crate::train::train(&config, factory, &mut |p| {
+        n += 1;
+        if n % every == 0 && n < updates {
+            env.write(
+                "t",
+                &format!(
+                    "[rl-train] {} of {total} decisions, {} episodes, mean score {:.3}\n",
+                    p.steps, p.episodes, p.mean_score
+                ),
+            );
+        }
+    });
+    match result {
+        Ok((policy, p)) => {
+            env.write(
+                "t",
+                &format!(
+                    "[rl-train] {} decisions, {} episodes on {} engine{}{}: mean score of the last 100 episodes {:.3}\n",
+                    p.steps,
+                    p.episodes,
+                    config.envs,
+                    if config.envs == 1 { "" } else { "s" },
+                    if p.interrupted { " (interrupted)" } else { "" },
+                    p.mean_score
+                ),
+            );
+            set_selector(env, Box::new(PolicySelector::new(Arc::new(policy))));
+            Ok(Value::Float(p.mean_score))
+        }
+        Err(m) => err(env, ErrorId::CLIPSX_RL_TRAINING, &m),
+    }
+}
+
+/// Writes the active policy (loaded or trained) as FILE.safetensors + FILE.json.
+fn rl_save_policy(env: &mut Environment, args: &Args) -> Eval {
+    let path = args.get(0).lexeme().unwrap_or("").to_string();
+    let Some(policy) = with_state(env, |s, _| s.policy()) else {
+        return Err(fail(
+            env,
+            ErrorId::CLIPSX_RL_POLICY,
+            "rl-save-policy",
+            "there is no policy to save: train one with (rl-train STEPS) or load one with (rl-use-policy FILE)",
+        ));
+    };
+    match policy.save(std::path::Path::new(&path)) {
+        Ok(()) => Ok(Value::boolean(true)),
+        Err(m) => Err(fail(env, ErrorId::CLIPSX_RL_POLICY, "rl-save-policy", &m)),
+    }
 }

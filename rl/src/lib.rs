@@ -9,6 +9,7 @@
 //! ([`eval`]). The folder's README has a table of the modules.
 
 pub mod builtins;
+pub mod console;
 pub mod driver;
 pub mod eval;
 pub mod facts;

@@ -46,6 +46,12 @@ pub struct TrainConfig {
     /// policy also learns what the teacher would do in the states its own mistakes lead
     /// to. 0: pure behaviour cloning.
     pub dagger: f64,
+    /// Write the policy, CSV and learning curve to `out` (at checkpoints and at the end);
+    /// false: only return the policy (`(rl-train)` in a console).
+    pub write_files: bool,
+    /// Stop after the update under way when this is interrupted (the console's Ctrl-C);
+    /// the policy of the last update is returned, `Progress::interrupted` set.
+    pub interrupt: Option<clipsx_runtime::InterruptHandle>,
 }
 
 impl Default for TrainConfig {
@@ -63,6 +69,8 @@ impl Default for TrainConfig {
             init: None,
             imitate: 0,
             dagger: 0.0,
+            write_files: true,
+            interrupt: None,
         }
     }
 }
@@ -77,6 +85,8 @@ pub struct Progress {
     pub steps_per_sec: f64,
     pub seconds: f64,
     pub losses: Losses,
+    /// Training stopped early at the config's interrupt.
+    pub interrupted: bool,
 }
 
 enum ToLearner {
@@ -321,7 +331,7 @@ pub fn train(
     let mut adam = Adam::new(&mut policy, hyper.learning_rate);
     let mut rng = Rng::new(config.seed ^ 0x5eed);
     let csv_path = with_ext(&config.out, "csv");
-    if let Some(dir) = config.out.parent() {
+    if let Some(dir) = config.out.parent().filter(|_| config.write_files) {
         if !dir.as_os_str().is_empty() {
             std::fs::create_dir_all(dir)
                 .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -426,9 +436,14 @@ pub fn train(
         );
         curve.push((p.steps as f64, p.mean_score));
         progress(&p);
-        let done = p.steps >= config.total_steps;
+        p.interrupted = config
+            .interrupt
+            .as_ref()
+            .is_some_and(|i| i.is_interrupted());
+        let done = p.steps >= config.total_steps || p.interrupted;
         policy.training = training_record(config, &p);
-        if done || (config.checkpoint_every > 0 && updates % config.checkpoint_every == 0) {
+        let checkpoint = config.checkpoint_every > 0 && updates % config.checkpoint_every == 0;
+        if config.write_files && (done || checkpoint) {
             if let Err(e) = policy
                 .save(&config.out)
                 .and_then(|_| write_atomic(&csv_path, csv.as_bytes()))

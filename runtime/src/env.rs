@@ -251,6 +251,10 @@ pub struct Environment {
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
+    /// The sources `load`/`load*` (or a host's `load_source`) read at the top level, in
+    /// order, since the last `(clear)`: what [`Environment::loaded_sources`] gives a host
+    /// that makes more engines of the same program (RL training from the console).
+    pub(crate) loaded_sources: Vec<Arc<SourceFile>>,
     /// How many `batch` files are being read, and the files a `(batch ...)` command asked
     /// for while one was: as in CLIPS, they are read after the command that asked.
     pub(crate) batch_depth: usize,
@@ -332,6 +336,7 @@ impl Environment {
             traced_deffunctions: Default::default(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
+            loaded_sources: Vec::new(),
             batch_depth: 0,
             pending_batches: Vec::new(),
             call_depth: 0,
@@ -353,6 +358,38 @@ impl Environment {
             argument_unbound: false,
             reported: Default::default(),
         }
+    }
+
+    /// A new environment with this one's function library (builtins and host functions,
+    /// not its constructs), its settings, conflict-resolution strategy and salience
+    /// evaluation, writing to the process's streams: what a host loads the same program
+    /// into to run it on another thread.
+    pub fn sibling(&self) -> Environment {
+        self.sibling_maker()()
+    }
+
+    /// What makes [`Environment::sibling`]s, on any thread.
+    pub fn sibling_maker(&self) -> impl Fn() -> Environment + Send + Sync + 'static {
+        let functions = self.functions.duplicate();
+        let settings = self.settings;
+        let salience_evaluation = self.salience_evaluation;
+        let strategy = self.matcher.agenda.strategy();
+        move || {
+            let mut env = Environment::new_raw();
+            env.functions = functions.duplicate();
+            env.settings = settings;
+            env.salience_evaluation = salience_evaluation;
+            env.matcher.agenda.set_strategy(strategy);
+            env
+        }
+    }
+
+    /// The sources loaded at the top level (by `load`, `load*`, `-l` or a host's
+    /// [`Environment::load_source`]; not those a loading file requires or loads itself), in
+    /// order, since the last `(clear)`. Loading them into a [`Environment::sibling`] gives
+    /// the same constructs, unless some were typed as commands or came from a `batch` file.
+    pub fn loaded_sources(&self) -> &[Arc<SourceFile>] {
+        &self.loaded_sources
     }
 
     /// This environment's value of type `T`, made with `T::default()` on first use.

@@ -217,6 +217,16 @@ impl Default for Registry {
 }
 
 impl Registry {
+    /// A copy of every function under a new identity (a call's cached index is only ever
+    /// used with the registry that filled it).
+    pub fn duplicate(&self) -> Registry {
+        Registry {
+            functions: self.functions.clone(),
+            by_name: self.by_name.clone(),
+            ..Registry::default()
+        }
+    }
+
     /// Adds (or replaces) a builtin.
     pub fn register(&mut self, builtin: Builtin) -> Registered<'_> {
         let id = match self.by_name.get(builtin.name) {

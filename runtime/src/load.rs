@@ -33,6 +33,9 @@ impl Environment {
     pub fn load_source(&mut self, file: Arc<SourceFile>, progress: bool) -> bool {
         let mut ok = true;
         let mut parser = Parser::new(&file);
+        if self.loading.is_empty() {
+            self.loaded_sources.push(Arc::clone(&file));
+        }
         self.loading.push(Loading {
             file: Arc::clone(&file),
             at: Default::default(),

@@ -65,6 +65,9 @@ impl ErrorId {
     pub const CLIPSX_RL_POLICY: ErrorId = ErrorId::new("CLIPSX", 22);
     /// RL: a bad argument to an rl- function (e.g. a reward that is not finite).
     pub const CLIPSX_RL_ARGUMENT: ErrorId = ErrorId::new("CLIPSX", 23);
+    /// RL: `(rl-train)` cannot train (nothing loaded, not a goal-reasoning domain, a
+    /// training engine failed).
+    pub const CLIPSX_RL_TRAINING: ErrorId = ErrorId::new("CLIPSX", 24);
     /// An assert beyond the host's `max_facts`.
     pub const CLIPSX_FACT_LIMIT: ErrorId = ErrorId::new("CLIPSX", 30);
     /// A run stopped at the host's `max_firings_per_run`.

@@ -320,6 +320,7 @@ impl Environment {
         self.generics.clear();
         self.methods.clear();
         self.modules.clear();
+        self.loaded_sources.clear();
         // CLIPS ends a clear with a reset of the new MAIN's focus, traced.
         self.restart_focus();
     }

@@ -1,0 +1,30 @@
+; (rl-train) in the console: it trains on engines that load the files loaded here (the
+; trainer of clipsx train), makes the policy the RL selector, and (rl-predict) answers with
+; it; then the errors a wrong call gets.
+(rl-train 100)
+(load* ../../../rl/bandit.clp)
+(rl-save-policy "nowhere")
+(rl-train 384 2 3 n-steps 64 batch-size 32 learning-rate 0.003)
+; The hot arm is drawn at the reset; the policy picks it, all but surely.
+(reset)
+(run 1)
+(deffunction show-prediction ()
+  (bind ?p (rl-predict))
+  (printout t (nth$ 1 ?p) " " (nth$ 2 ?p) " " (> (nth$ 3 ?p) 0.9) crlf))
+(show-prediction)
+(do-for-fact ((?f domain-fact)) (eq ?f:name hot) (printout t "hot: " ?f:param-values crlf))
+; The policy plays: a game with it scores 1.
+(reset)
+(run)
+(printout t "score " (rl-score) crlf)
+(rl-train 0)
+(rl-train 100 0)
+(rl-train 100 65)
+(rl-train many)
+(rl-train 100 1 1 n-steps)
+(rl-train 100 1 1 speed 2)
+(rl-train 100 1 1 epochs 0.5)
+(rl-train 100 1 1 learning-rate -1)
+(rl-train 100 1 1 2)
+(clear)
+(rl-train 100)
