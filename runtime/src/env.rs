@@ -1007,4 +1007,34 @@ mod tests {
         table.clear();
         assert!(!table.has_bare_name("g"));
     }
+
+    #[test]
+    fn top_level_loads_are_recorded_and_a_sibling_has_the_functions_only() {
+        use crate::{Environment, Value};
+        use clipsx_lang::Arity;
+        let mut env = Environment::new_raw();
+        env.set_output(Box::new(crate::router::Capture::default()));
+        env.functions_mut()
+            .strict("answer", Arity::exactly(0), |_, _| Ok(Value::Integer(42)));
+        assert!(env.load_str("(deftemplate a (slot x))"));
+        assert!(env.load_str("(deffacts f (a (x 1)))"));
+        let names: Vec<&str> = env.loaded_sources().iter().map(|s| s.text()).collect();
+        assert_eq!(
+            names,
+            ["(deftemplate a (slot x))", "(deffacts f (a (x 1)))"]
+        );
+        let mut sib = env.sibling();
+        sib.set_output(Box::new(crate::router::Capture::default()));
+        assert_eq!(sib.eval_str("(answer)"), Some(Value::Integer(42)));
+        assert!(sib.loaded_sources().is_empty() && sib.templates.lookup("a").is_none());
+        // Loading the recorded sources into it gives the same facts.
+        for s in env.loaded_sources() {
+            assert!(sib.load_source(s.clone(), false));
+        }
+        sib.reset();
+        env.reset();
+        assert_eq!(sib.facts().len(), env.facts().len());
+        env.clear();
+        assert!(env.loaded_sources().is_empty());
+    }
 }
