@@ -300,20 +300,12 @@ pub(crate) struct Pass {
 
 impl Pass {
     pub(crate) fn forward(p: &Policy, b: &Samples) -> Pass {
-        Pass::forward_on(p, b, parallel(p, b.len()))
-    }
-
-    fn forward_on(p: &Policy, b: &Samples, parallel: bool) -> Pass {
         let mut pass = Pass {
             actor: crate::nn::Trace::default(),
             critic: crate::nn::Trace::default(),
         };
-        let (actor, critic) = (&mut pass.actor, &mut pass.critic);
-        both(
-            parallel,
-            || p.actor.forward(&b.obs, b.len(), actor),
-            || p.critic.forward(&b.obs, b.len(), critic),
-        );
+        p.actor.forward(&b.obs, b.len(), &mut pass.actor);
+        p.critic.forward(&b.obs, b.len(), &mut pass.critic);
         pass
     }
 
@@ -328,39 +320,10 @@ impl Pass {
 
     /// The gradients of a loss whose derivatives by the logits and values are given.
     pub(crate) fn backward(&self, p: &Policy, d_logits: &[f32], d_values: &[f32]) -> Grads {
-        self.backward_on(p, d_logits, d_values, parallel(p, self.actor.batch))
-    }
-
-    fn backward_on(&self, p: &Policy, d_logits: &[f32], d_values: &[f32], par: bool) -> Grads {
         let mut grads = Grads::zeros(p);
-        let (actor, critic) = (&mut grads.actor, &mut grads.critic);
-        both(
-            par,
-            || p.actor.backward(&self.actor, d_logits, actor),
-            || p.critic.backward(&self.critic, d_values, critic),
-        );
+        p.actor.backward(&self.actor, d_logits, &mut grads.actor);
+        p.critic.backward(&self.critic, d_values, &mut grads.critic);
         grads
-    }
-}
-
-/// Whether a minibatch is worth a second thread: the actor's and the critic's passes are
-/// independent (each tower's arithmetic is the same, in the same order, on either thread, so
-/// the result is bit for bit the sequential one), and a thread costs some tens of µs.
-fn parallel(p: &Policy, batch: usize) -> bool {
-    let params: usize = p.actor.layers.iter().map(|l| l.params()).sum();
-    batch * params >= 200_000
-}
-
-/// Runs `a` and `b`, on two threads when `parallel`.
-fn both(parallel: bool, a: impl FnOnce() + Send, b: impl FnOnce() + Send) {
-    if parallel {
-        std::thread::scope(|s| {
-            s.spawn(b);
-            a();
-        });
-    } else {
-        a();
-        b();
     }
 }
 
@@ -494,49 +457,6 @@ pub(crate) fn minibatch_epochs(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_towers_on_two_threads_give_the_sequential_numbers_bit_for_bit() {
-        let names = |p: &str, n: usize| (0..n).map(|i| format!("{p}{i}")).collect();
-        let spaces = crate::Spaces::from_names(names("f", 204), names("A", 46));
-        let p = Policy::new(&spaces, &[64, 64], &[64, 64], 7);
-        let mut rng = Rng::new(3);
-        let n = 64;
-        let b = Samples {
-            obs_dim: 204,
-            n_actions: 46,
-            obs: (0..n * 204)
-                .map(|_| (rng.uniform() < 0.4) as u8 as f32)
-                .collect(),
-            masks: vec![true; n * 46],
-            actions: (0..n).map(|i| i % 46).collect(),
-            logp: vec![-3.8; n],
-            advantages: (0..n).map(|_| rng.normal() as f32).collect(),
-            returns: (0..n).map(|_| rng.normal() as f32).collect(),
-        };
-        assert!(parallel(&p, n), "RCLL's minibatch is worth two threads");
-        let d_logits: Vec<f32> = (0..n * 46).map(|_| rng.normal() as f32).collect();
-        let d_values: Vec<f32> = (0..n).map(|_| rng.normal() as f32).collect();
-        let run = |par: bool| {
-            let pass = Pass::forward_on(&p, &b, par);
-            let g = pass.backward_on(&p, &d_logits, &d_values, par);
-            (pass.logits(&p).to_vec(), pass.values(&p).to_vec(), g)
-        };
-        let (l1, v1, g1) = run(false);
-        let (l2, v2, g2) = run(true);
-        let bits = |x: &[f32]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&l1), bits(&l2));
-        assert_eq!(bits(&v1), bits(&v2));
-        for (a, b) in g1
-            .actor
-            .iter()
-            .chain(&g1.critic)
-            .zip(g2.actor.iter().chain(&g2.critic))
-        {
-            assert_eq!(bits(&a.w), bits(&b.w));
-            assert_eq!(bits(&a.b), bits(&b.b));
-        }
-    }
 
     #[test]
     fn gae_stops_at_episode_ends_and_bootstraps_the_last_step() {
