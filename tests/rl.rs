@@ -308,3 +308,37 @@ fn training_starts_from_the_initial_policy_and_refuses_one_that_does_not_fit() {
     let err = train(&config, factory(bandit()), &mut |_| {}).unwrap_err();
     assert!(err.contains("the initial policy does not fit"), "{err}");
 }
+
+#[test]
+fn an_interrupt_stops_training_with_the_last_update_s_policy_and_writes_nothing() {
+    let dir = out_dir("interrupt");
+    let handle = clipsx::runtime::InterruptHandle::default();
+    let mut config = TrainConfig {
+        out: dir.join("bandit"),
+        total_steps: 100_000,
+        envs: 2,
+        seed: 3,
+        write_files: false,
+        interrupt: Some(handle.clone()),
+        ..Default::default()
+    };
+    config.hyper.n_steps = 32;
+    // Interrupted after the second update (as Ctrl-C in the console would be).
+    let mut updates = 0;
+    let (policy, p) = train(&config, factory(bandit()), &mut |_| {
+        updates += 1;
+        if updates == 2 {
+            handle.interrupt();
+        }
+    })
+    .unwrap();
+    assert!(p.interrupted, "{p:?}");
+    assert_eq!((updates, p.steps), (2, 128));
+    assert_eq!(policy.training["steps"], 128);
+    assert!(!dir.exists(), "nothing is written without write_files");
+    // Interrupted before any rollout is complete: the initial policy, no update, promptly.
+    let start = std::time::Instant::now();
+    let (_, p) = train(&config, factory(bandit()), &mut |_| panic!("no update")).unwrap();
+    assert!(p.interrupted && p.steps == 0, "{p:?}");
+    assert!(start.elapsed().as_secs() < 10);
+}

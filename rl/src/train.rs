@@ -17,7 +17,7 @@ use crate::select::{set_selector, with_state, Choice, Selector};
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{channel, Receiver, Sender};
+use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -49,8 +49,9 @@ pub struct TrainConfig {
     /// Write the policy, CSV and learning curve to `out` (at checkpoints and at the end);
     /// false: only return the policy (`(rl-train)` in a console).
     pub write_files: bool,
-    /// Stop after the update under way when this is interrupted (the console's Ctrl-C);
-    /// the policy of the last update is returned, `Progress::interrupted` set.
+    /// Stop when this is interrupted (the console's Ctrl-C): each engine at its next
+    /// decision, the learner within 50 ms or after the update under way; the policy of the
+    /// last update is returned, `Progress::interrupted` set.
     pub interrupt: Option<clipsx_runtime::InterruptHandle>,
 }
 
@@ -126,6 +127,8 @@ struct Collector {
     /// With `teacher`: the share of decisions that play the policy's argmax, not the
     /// teacher's choice (the step records the teacher's choice as its label).
     dagger: f64,
+    /// The config's interrupt: once it stands, the next decision stops the episode.
+    interrupt: Option<clipsx_runtime::InterruptHandle>,
 }
 
 impl Selector for Collector {
@@ -136,6 +139,9 @@ impl Selector for Collector {
         self.policy.check(spaces)
     }
     fn select(&mut self, d: &Decision) -> Result<Choice, String> {
+        if self.interrupt.as_ref().is_some_and(|i| i.is_interrupted()) {
+            self.stop.store(true, Ordering::Relaxed);
+        }
         if self.stop.load(Ordering::Relaxed) {
             return Ok(Choice::Stop);
         }
@@ -265,6 +271,7 @@ fn worker(
         reward_scale: config.hyper.reward_scale,
         teacher: config.imitate > 0,
         dagger: config.dagger,
+        interrupt: config.interrupt.clone(),
     };
     set_selector(&mut env, Box::new(collector));
     let mut seeds = Rng::new(config.seed.wrapping_mul(31).wrapping_add(1000 + k as u64));
@@ -370,18 +377,41 @@ pub fn train(
     let result = loop {
         let mut rollouts = Vec::with_capacity(config.envs);
         let mut failed = None;
+        let interrupted = || {
+            config
+                .interrupt
+                .as_ref()
+                .is_some_and(|i| i.is_interrupted())
+        };
         while rollouts.len() < config.envs {
-            match rx.recv() {
-                Ok(ToLearner::Rollout {
+            // With an interrupt to watch, wait in short steps (a worker that has handed
+            // over its rollout waits for the learner, so its sender never closes).
+            let message = match config.interrupt {
+                None => rx.recv().ok(),
+                Some(_) => loop {
+                    match rx.recv_timeout(std::time::Duration::from_millis(50)) {
+                        Ok(m) => break Some(m),
+                        Err(_) if interrupted() => break None,
+                        Err(RecvTimeoutError::Timeout) => continue,
+                        Err(RecvTimeoutError::Disconnected) => break None,
+                    }
+                },
+            };
+            match message {
+                Some(ToLearner::Rollout {
                     env,
                     rollout,
                     scores,
                 }) => rollouts.push((env, *rollout, scores)),
-                Ok(ToLearner::Failed(e)) => {
+                Some(ToLearner::Failed(e)) => {
                     failed = Some(e);
                     break;
                 }
-                Err(_) => {
+                None if interrupted() => {
+                    p.interrupted = true;
+                    break;
+                }
+                None => {
                     failed = Some("every training thread stopped".to_string());
                     break;
                 }
@@ -389,6 +419,12 @@ pub fn train(
         }
         if let Some(e) = failed {
             break Err(e);
+        }
+        if p.interrupted {
+            // The policy of the last update (or the initial one), as it stands.
+            p.seconds = start.elapsed().as_secs_f64();
+            policy.training = training_record(config, &p);
+            break Ok(());
         }
         // In environment order, whichever finished first: the update and the learning
         // curve (the last 100 scores) are reproducible.
@@ -519,6 +555,7 @@ mod tests {
             reward_scale: 1.0,
             teacher: false,
             dagger: 0.0,
+            interrupt: None,
         };
         (c, rx, wtx)
     }
