@@ -259,12 +259,18 @@ impl Adam {
         let (b1, b2, eps) = (self.beta1, self.beta2, self.eps);
         for (k, (ps, gs)) in param_slices(p).into_iter().zip(g.slices()).enumerate() {
             let (m, v) = (&mut self.m[k], &mut self.v[k]);
-            for i in 0..ps.len() {
-                let gi = gs[i];
-                m[i] = b1 * m[i] + (1.0 - b1) * gi;
-                v[i] = b2 * v[i] + (1.0 - b2) * gi * gi;
-                let denom = v[i].sqrt() / bc2_sqrt + eps;
-                ps[i] -= step_size * m[i] / denom;
+            // Zipped rather than indexed: without bounds checks the loop is vectorised
+            // (the same IEEE operations on each element, so the same numbers).
+            for (((p, &gi), m), v) in ps
+                .iter_mut()
+                .zip(gs.iter())
+                .zip(m.iter_mut())
+                .zip(v.iter_mut())
+            {
+                *m = b1 * *m + (1.0 - b1) * gi;
+                *v = b2 * *v + (1.0 - b2) * gi * gi;
+                let denom = v.sqrt() / bc2_sqrt + eps;
+                *p -= step_size * *m / denom;
             }
         }
     }
