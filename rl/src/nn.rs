@@ -27,6 +27,10 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
             acc[k] += x[k] * y[k];
         }
     }
+    // Hidden from the optimiser: seeing the pairwise sum below, LLVM vectorised the loop
+    // into half-used registers and shuffles (2 instructions per product, 1 without). The
+    // lanes and their order of additions are the same either way.
+    let acc = std::hint::black_box(acc);
     let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
     for (x, y) in ra.iter().zip(rb) {
         s += x * y;
