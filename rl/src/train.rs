@@ -17,7 +17,7 @@ use crate::select::{set_selector, with_state, Choice, Selector};
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{channel, Receiver, Sender};
+use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -46,6 +46,13 @@ pub struct TrainConfig {
     /// policy also learns what the teacher would do in the states its own mistakes lead
     /// to. 0: pure behaviour cloning.
     pub dagger: f64,
+    /// Write the policy, CSV and learning curve to `out` (at checkpoints and at the end);
+    /// false: only return the policy (`(rl-train)` in a console).
+    pub write_files: bool,
+    /// Stop when this is interrupted (the console's Ctrl-C): each engine at its next
+    /// decision, the learner within 50 ms or after the update under way; the policy of the
+    /// last update is returned, `Progress::interrupted` set.
+    pub interrupt: Option<clipsx_runtime::InterruptHandle>,
 }
 
 impl Default for TrainConfig {
@@ -63,6 +70,8 @@ impl Default for TrainConfig {
             init: None,
             imitate: 0,
             dagger: 0.0,
+            write_files: true,
+            interrupt: None,
         }
     }
 }
@@ -77,6 +86,8 @@ pub struct Progress {
     pub steps_per_sec: f64,
     pub seconds: f64,
     pub losses: Losses,
+    /// Training stopped early at the config's interrupt.
+    pub interrupted: bool,
 }
 
 enum ToLearner {
@@ -116,6 +127,8 @@ struct Collector {
     /// With `teacher`: the share of decisions that play the policy's argmax, not the
     /// teacher's choice (the step records the teacher's choice as its label).
     dagger: f64,
+    /// The config's interrupt: once it stands, the next decision stops the episode.
+    interrupt: Option<clipsx_runtime::InterruptHandle>,
 }
 
 impl Selector for Collector {
@@ -126,6 +139,9 @@ impl Selector for Collector {
         self.policy.check(spaces)
     }
     fn select(&mut self, d: &Decision) -> Result<Choice, String> {
+        if self.interrupt.as_ref().is_some_and(|i| i.is_interrupted()) {
+            self.stop.store(true, Ordering::Relaxed);
+        }
         if self.stop.load(Ordering::Relaxed) {
             return Ok(Choice::Stop);
         }
@@ -255,6 +271,7 @@ fn worker(
         reward_scale: config.hyper.reward_scale,
         teacher: config.imitate > 0,
         dagger: config.dagger,
+        interrupt: config.interrupt.clone(),
     };
     set_selector(&mut env, Box::new(collector));
     let mut seeds = Rng::new(config.seed.wrapping_mul(31).wrapping_add(1000 + k as u64));
@@ -321,7 +338,7 @@ pub fn train(
     let mut adam = Adam::new(&mut policy, hyper.learning_rate);
     let mut rng = Rng::new(config.seed ^ 0x5eed);
     let csv_path = with_ext(&config.out, "csv");
-    if let Some(dir) = config.out.parent() {
+    if let Some(dir) = config.out.parent().filter(|_| config.write_files) {
         if !dir.as_os_str().is_empty() {
             std::fs::create_dir_all(dir)
                 .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -360,18 +377,41 @@ pub fn train(
     let result = loop {
         let mut rollouts = Vec::with_capacity(config.envs);
         let mut failed = None;
+        let interrupted = || {
+            config
+                .interrupt
+                .as_ref()
+                .is_some_and(|i| i.is_interrupted())
+        };
         while rollouts.len() < config.envs {
-            match rx.recv() {
-                Ok(ToLearner::Rollout {
+            // With an interrupt to watch, wait in short steps (a worker that has handed
+            // over its rollout waits for the learner, so its sender never closes).
+            let message = match config.interrupt {
+                None => rx.recv().ok(),
+                Some(_) => loop {
+                    match rx.recv_timeout(std::time::Duration::from_millis(50)) {
+                        Ok(m) => break Some(m),
+                        Err(_) if interrupted() => break None,
+                        Err(RecvTimeoutError::Timeout) => continue,
+                        Err(RecvTimeoutError::Disconnected) => break None,
+                    }
+                },
+            };
+            match message {
+                Some(ToLearner::Rollout {
                     env,
                     rollout,
                     scores,
                 }) => rollouts.push((env, *rollout, scores)),
-                Ok(ToLearner::Failed(e)) => {
+                Some(ToLearner::Failed(e)) => {
                     failed = Some(e);
                     break;
                 }
-                Err(_) => {
+                None if interrupted() => {
+                    p.interrupted = true;
+                    break;
+                }
+                None => {
                     failed = Some("every training thread stopped".to_string());
                     break;
                 }
@@ -379,6 +419,12 @@ pub fn train(
         }
         if let Some(e) = failed {
             break Err(e);
+        }
+        if p.interrupted {
+            // The policy of the last update (or the initial one), as it stands.
+            p.seconds = start.elapsed().as_secs_f64();
+            policy.training = training_record(config, &p);
+            break Ok(());
         }
         // In environment order, whichever finished first: the update and the learning
         // curve (the last 100 scores) are reproducible.
@@ -426,9 +472,14 @@ pub fn train(
         );
         curve.push((p.steps as f64, p.mean_score));
         progress(&p);
-        let done = p.steps >= config.total_steps;
+        p.interrupted = config
+            .interrupt
+            .as_ref()
+            .is_some_and(|i| i.is_interrupted());
+        let done = p.steps >= config.total_steps || p.interrupted;
         policy.training = training_record(config, &p);
-        if done || (config.checkpoint_every > 0 && updates % config.checkpoint_every == 0) {
+        let checkpoint = config.checkpoint_every > 0 && updates % config.checkpoint_every == 0;
+        if config.write_files && (done || checkpoint) {
             if let Err(e) = policy
                 .save(&config.out)
                 .and_then(|_| write_atomic(&csv_path, csv.as_bytes()))
@@ -504,6 +555,7 @@ mod tests {
             reward_scale: 1.0,
             teacher: false,
             dagger: 0.0,
+            interrupt: None,
         };
         (c, rx, wtx)
     }

@@ -251,6 +251,10 @@ pub struct Environment {
     /// The defmodules, the current module and the focus stack.
     pub(crate) modules: crate::modules::Modules,
     pub(crate) loading: Vec<Loading>,
+    /// The sources `load`/`load*` (or a host's `load_source`) read at the top level, in
+    /// order, since the last `(clear)`: what [`Environment::loaded_sources`] gives a host
+    /// that makes more engines of the same program (RL training from the console).
+    pub(crate) loaded_sources: Vec<Arc<SourceFile>>,
     /// How many `batch` files are being read, and the files a `(batch ...)` command asked
     /// for while one was: as in CLIPS, they are read after the command that asked.
     pub(crate) batch_depth: usize,
@@ -332,6 +336,7 @@ impl Environment {
             traced_deffunctions: Default::default(),
             modules: crate::modules::Modules::default(),
             loading: Vec::new(),
+            loaded_sources: Vec::new(),
             batch_depth: 0,
             pending_batches: Vec::new(),
             call_depth: 0,
@@ -353,6 +358,38 @@ impl Environment {
             argument_unbound: false,
             reported: Default::default(),
         }
+    }
+
+    /// A new environment with this one's function library (builtins and host functions,
+    /// not its constructs), its settings, conflict-resolution strategy and salience
+    /// evaluation, writing to the process's streams: what a host loads the same program
+    /// into to run it on another thread.
+    pub fn sibling(&self) -> Environment {
+        self.sibling_maker()()
+    }
+
+    /// What makes [`Environment::sibling`]s, on any thread.
+    pub fn sibling_maker(&self) -> impl Fn() -> Environment + Send + Sync + 'static {
+        let functions = self.functions.duplicate();
+        let settings = self.settings;
+        let salience_evaluation = self.salience_evaluation;
+        let strategy = self.matcher.agenda.strategy();
+        move || {
+            let mut env = Environment::new_raw();
+            env.functions = functions.duplicate();
+            env.settings = settings;
+            env.salience_evaluation = salience_evaluation;
+            env.matcher.agenda.set_strategy(strategy);
+            env
+        }
+    }
+
+    /// The sources loaded at the top level (by `load`, `load*`, `-l` or a host's
+    /// [`Environment::load_source`]; not those a loading file requires or loads itself), in
+    /// order, since the last `(clear)`. Loading them into a [`Environment::sibling`] gives
+    /// the same constructs, unless some were typed as commands or came from a `batch` file.
+    pub fn loaded_sources(&self) -> &[Arc<SourceFile>] {
+        &self.loaded_sources
     }
 
     /// This environment's value of type `T`, made with `T::default()` on first use.
@@ -969,5 +1006,35 @@ mod tests {
         assert!(!table.has_bare_name("f"));
         table.clear();
         assert!(!table.has_bare_name("g"));
+    }
+
+    #[test]
+    fn top_level_loads_are_recorded_and_a_sibling_has_the_functions_only() {
+        use crate::{Environment, Value};
+        use clipsx_lang::Arity;
+        let mut env = Environment::new_raw();
+        env.set_output(Box::new(crate::router::Capture::default()));
+        env.functions_mut()
+            .strict("answer", Arity::exactly(0), |_, _| Ok(Value::Integer(42)));
+        assert!(env.load_str("(deftemplate a (slot x))"));
+        assert!(env.load_str("(deffacts f (a (x 1)))"));
+        let names: Vec<&str> = env.loaded_sources().iter().map(|s| s.text()).collect();
+        assert_eq!(
+            names,
+            ["(deftemplate a (slot x))", "(deffacts f (a (x 1)))"]
+        );
+        let mut sib = env.sibling();
+        sib.set_output(Box::new(crate::router::Capture::default()));
+        assert_eq!(sib.eval_str("(answer)"), Some(Value::Integer(42)));
+        assert!(sib.loaded_sources().is_empty() && sib.templates.lookup("a").is_none());
+        // Loading the recorded sources into it gives the same facts.
+        for s in env.loaded_sources() {
+            assert!(sib.load_source(s.clone(), false));
+        }
+        sib.reset();
+        env.reset();
+        assert_eq!(sib.facts().len(), env.facts().len());
+        env.clear();
+        assert!(env.loaded_sources().is_empty());
     }
 }
