@@ -379,7 +379,7 @@ impl Environment {
             env.functions = functions.duplicate();
             env.settings = settings;
             env.salience_evaluation = salience_evaluation;
-            env.matcher.agenda.set_strategy(strategy);
+            env.set_strategy(strategy);
             env
         }
     }
