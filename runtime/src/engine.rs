@@ -48,8 +48,8 @@ impl Environment {
         };
         // Patterns on relations no deftemplate declares imply ordered templates.
         // Relations are matched by template key.
-        for steps in &mut plan {
-            for step in steps {
+        for disjunct in &mut plan {
+            for step in &mut disjunct.steps {
                 if let compile::Step::Pattern(p)
                 | compile::Step::Not(p)
                 | compile::Step::Exists(p) = step
@@ -167,6 +167,16 @@ impl Environment {
             let mut frame = self.token_frame(activation.token);
             self.tms.current = self.logical_support(activation.net, activation.token);
             let net = &self.matcher.nets[net_index(&activation)];
+            if let Some(vars) = &net.vars {
+                // The actions know the variables by the names the rule wrote.
+                let mut written = Frame::new();
+                for (user, planned) in vars {
+                    if let Some(v) = frame.get(planned) {
+                        written.set_shared(user, v.clone());
+                    }
+                }
+                frame = written;
+            }
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             let outer = std::mem::replace(&mut self.in_actions, true);
             self.eval_depth += 1;

@@ -2,19 +2,19 @@
 //! primed from what the network already holds (CLIPS's incremental reset); removing a rule
 //! and the root-token bookkeeping of `(reset)` live here too.
 
-use super::compile::{self, Step};
+use super::compile::{self, Disjunct, Step};
 use super::*;
 
 impl Environment {
     /// Adds a rule's disjuncts to the network, sharing the joins of common prefixes, and
     /// matches the new joins against what the network already holds.
-    pub(crate) fn add_rule_nets(&mut self, head: RuleHead, disjuncts: Vec<Vec<Step>>) {
+    pub(crate) fn add_rule_nets(&mut self, head: RuleHead, disjuncts: Vec<Disjunct>) {
         // As CLIPS's incremental reset: every disjunct is built and primed from the state its
         // shared joins already hold, then one pass over the facts feeds the new pattern nodes.
         let mut all_new_joins = Vec::new();
         let mut all_new_alphas = Vec::new();
         let print_marks = self.printing_compilations();
-        for steps in disjuncts {
+        for Disjunct { steps, vars } in disjuncts {
             let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
             // What `watch compilations` shows: `+j` for each join made, `=j` for each shared
@@ -59,6 +59,7 @@ impl Environment {
                 salience_expr: head.salience_expr.clone(),
                 complexity,
                 actions: Arc::clone(&head.actions),
+                vars,
                 last,
                 removed: false,
             });
@@ -116,7 +117,19 @@ impl Environment {
         while i < range.end {
             let (kind, alpha) = match &steps[i] {
                 Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => {
-                    let key = format!("{:?}", p.alpha);
+                    // A pattern whose memory is hashed for join tests is a node apart from
+                    // the same tests unhashed (below), so it has a memory of its own too.
+                    // (CLIPS hashes it by the variables it unifies with earlier patterns.)
+                    let unified: Vec<_> = p
+                        .joins
+                        .iter()
+                        .filter(|j| matches!(j, compile::JoinTest::Equal { negated: false, .. }))
+                        .collect();
+                    let hashed = match unified.is_empty() {
+                        true => String::new(),
+                        false => format!(" |{unified:?}"),
+                    };
+                    let key = format!("{:?}{hashed}", p.alpha);
                     let a = match self.matcher.alpha_by_pattern.get(&key) {
                         Some(&a) => a,
                         None => {
@@ -127,10 +140,7 @@ impl Environment {
                             if group.len() == 1 {
                                 group.push(" (nothing tested)".to_string());
                             }
-                            if !p.joins.is_empty() {
-                                let last = group.last_mut().expect("a segment");
-                                last.push_str(&format!(" |{:?}", p.joins));
-                            }
+                            group.last_mut().expect("a segment").push_str(&hashed);
                             let a = self.matcher.new_alpha(key, &p.alpha, group);
                             new_alphas.push(a);
                             a

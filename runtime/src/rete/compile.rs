@@ -3,7 +3,9 @@
 //! (this fact alone) and the join level (tests against variables of earlier patterns).
 
 use clipsx_lang::ast::*;
-use std::collections::HashSet;
+use std::cell::Cell;
+use std::collections::HashMap;
+use std::rc::Rc;
 
 /// One test of a field's value made at the alpha level.
 #[derive(Clone, Debug, PartialEq)]
@@ -172,11 +174,17 @@ pub struct Unsupported(pub &'static str);
 /// The slots (name, multislot?) of the deftemplate `relation`; `None` for an ordered relation.
 pub type SlotLookup<'a> = dyn Fn(&str) -> Option<Vec<(String, bool)>> + 'a;
 
+/// One disjunct's plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Disjunct {
+    pub steps: Vec<Step>,
+    /// The rule's variables (as written) and the names the plan gives them (see [`Bound`]);
+    /// `None` when the plan keeps the written names.
+    pub vars: Option<Vec<(VarName, VarName)>>,
+}
+
 /// Splits the LHS into disjuncts (one per combination of `or` alternatives) and plans each.
-pub fn plan(
-    conditions: &[CondElem],
-    slots: &SlotLookup<'_>,
-) -> Result<Vec<Vec<Step>>, Unsupported> {
+pub fn plan(conditions: &[CondElem], slots: &SlotLookup<'_>) -> Result<Vec<Disjunct>, Unsupported> {
     // Most rules have nothing to rewrite; they are not copied.
     let rewritten: Vec<CondElem>;
     let conditions = if conditions.iter().any(|ce| needs_rewrite(ce, false)) {
@@ -188,12 +196,152 @@ pub fn plan(
     disjuncts(conditions)
         .into_iter()
         .map(|ces| {
-            let mut bound = HashSet::new();
-            let mut steps = Vec::new();
-            plan_ces(&ces, &mut bound, false, slots, &mut steps)?;
-            Ok(steps)
+            // Named by position, so that rules writing the same tests with other variable
+            // names share pattern nodes and joins, as in CLIPS; an LHS expression the
+            // renaming cannot reach keeps the written names (and shares only with itself).
+            for canonical in [true, false] {
+                let mut bound = Bound::new(canonical);
+                let mut steps = Vec::new();
+                plan_ces(&ces, &mut bound, false, slots, &mut steps)?;
+                if bound.failed.get() {
+                    continue;
+                }
+                let vars = canonical.then(|| {
+                    let mut vars: Vec<(VarName, VarName)> = bound
+                        .names
+                        .iter()
+                        .map(|(user, planned)| (VarName::from(user.as_str()), planned.clone()))
+                        .collect();
+                    vars.sort();
+                    vars
+                });
+                return Ok(Disjunct { steps, vars });
+            }
+            unreachable!("the written names always plan")
         })
         .collect()
+}
+
+/// The variables bound by earlier steps, by their written name, with the name the plan
+/// gives each. With `canonical`, a variable is named after where it is first bound (step,
+/// field): CLIPS compares tests by the positions their variables refer to, never by name, so
+/// `(a ?x)` and `(a ?)` are one pattern and one join. Without, the written name is kept.
+#[derive(Clone)]
+struct Bound {
+    names: HashMap<String, VarName>,
+    canonical: bool,
+    /// An expression held a variable inside a form the renaming does not enter.
+    failed: Rc<Cell<bool>>,
+}
+
+impl Bound {
+    fn new(canonical: bool) -> Bound {
+        Bound {
+            names: HashMap::new(),
+            canonical,
+            failed: Rc::new(Cell::new(false)),
+        }
+    }
+
+    fn contains(&self, name: &str) -> bool {
+        self.names.contains_key(name)
+    }
+
+    fn insert(&mut self, user: &str, planned: String) {
+        let planned = if self.canonical {
+            planned
+        } else {
+            user.to_string()
+        };
+        self.names
+            .insert(user.to_string(), VarName::from(planned.as_str()));
+    }
+
+    /// The planned name of an earlier variable (its written name if it has none).
+    fn name(&self, user: &str) -> String {
+        self.names
+            .get(user)
+            .map_or_else(|| user.to_string(), |n| n.to_string())
+    }
+
+    /// `e` with its variables named as planned: `local` names this pattern's own (written
+    /// name, planned name), the others are earlier ones.
+    fn rename(&self, e: &Expr, local: &[(String, String)]) -> Expr {
+        if !self.canonical {
+            return e.clone();
+        }
+        let planned = |v: &str| {
+            local
+                .iter()
+                .find(|(n, _)| n == v)
+                .map(|(_, p)| p.clone())
+                .or_else(|| self.names.get(v).map(|n| n.to_string()))
+        };
+        let kind = match &e.kind {
+            ExprKind::Variable(v) => ExprKind::Variable(planned(v).unwrap_or_else(|| v.clone())),
+            ExprKind::MultiVariable(v) => {
+                ExprKind::MultiVariable(planned(v).unwrap_or_else(|| v.clone()))
+            }
+            ExprKind::Call(c) => ExprKind::Call(Call {
+                name: c.name.clone(),
+                args: c.args.iter().map(|a| self.rename(a, local)).collect(),
+                builtin: c.builtin,
+                resolved: Default::default(),
+            }),
+            ExprKind::Literal(_) | ExprKind::Global(_) | ExprKind::MultiGlobal(_) => e.kind.clone(),
+            _ => {
+                let mut reached = false;
+                clipsx_lang::parser::visit(e, &mut |x| {
+                    if let ExprKind::Variable(v) | ExprKind::MultiVariable(v) = &x.kind {
+                        reached |= planned(v).is_some();
+                    }
+                });
+                if reached {
+                    self.failed.set(true);
+                }
+                e.kind.clone()
+            }
+        };
+        Expr { kind, span: e.span }
+    }
+
+    /// A constraint term with its variables named as planned.
+    fn rename_term(&self, t: &Term, local: &[(String, String)]) -> Term {
+        let mut t = t.clone();
+        t.kind = match &t.kind {
+            TermKind::Variable(v) | TermKind::MultiVariable(v) if self.canonical => {
+                let name = local
+                    .iter()
+                    .find(|(n, _)| n == v)
+                    .map(|(_, p)| p.clone())
+                    .unwrap_or_else(|| self.name(v));
+                match &t.kind {
+                    TermKind::Variable(_) => TermKind::Variable(name),
+                    _ => TermKind::MultiVariable(name),
+                }
+            }
+            TermKind::Predicate(e) => TermKind::Predicate(self.rename(e, local)),
+            TermKind::ReturnValue(e) => TermKind::ReturnValue(self.rename(e, local)),
+            other => other.clone(),
+        };
+        t
+    }
+}
+
+/// The planned name of capture `capture` of the pattern at step `step` (the token's view).
+fn field_name(step: usize, capture: usize) -> String {
+    format!(" {step}:{capture}")
+}
+
+/// The planned name of the fact address of the pattern at step `step`.
+fn address_name(step: usize) -> String {
+    format!(" {step}:f")
+}
+
+/// The planned name of capture `capture` of a pattern, as the pattern's own tests see it
+/// (the same wherever the pattern stands, so identical patterns share one alpha memory).
+fn local_name(capture: usize) -> String {
+    format!(" {capture}")
 }
 
 /// Whether [`without_negated_ors`] changes `ce`: an `or` under a `not`, `exists` or
@@ -322,7 +470,7 @@ fn disjuncts(ces: &[CondElem]) -> Vec<Vec<CondElem>> {
 
 fn plan_ces(
     ces: &[CondElem],
-    bound: &mut HashSet<String>,
+    bound: &mut Bound,
     logical: bool,
     slots: &SlotLookup<'_>,
     steps: &mut Vec<Step>,
@@ -330,23 +478,27 @@ fn plan_ces(
     for ce in ces {
         match &ce.kind {
             CondElemKind::Pattern(p) => {
-                steps.push(Step::Pattern(plan_pattern(p, bound, logical, slots)))
+                let step = steps.len();
+                steps.push(Step::Pattern(plan_pattern(p, step, bound, logical, slots)))
             }
             CondElemKind::Logical(inner) => plan_ces(inner, bound, true, slots, steps)?,
             CondElemKind::And(inner) => plan_ces(inner, bound, logical, slots, steps)?,
-            CondElemKind::Test(e) => match steps.last_mut() {
-                // A test after a pattern becomes part of that pattern's join, as in CLIPS;
-                // after a not or exists, that join's secondary test.
-                Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e.clone())),
-                Some(Step::Not(p) | Step::Exists(p)) => p.secondary.push(e.clone()),
-                _ => steps.push(Step::Test(e.clone())),
-            },
+            CondElemKind::Test(e) => {
+                let e = bound.rename(e, &[]);
+                match steps.last_mut() {
+                    // A test after a pattern becomes part of that pattern's join, as in
+                    // CLIPS; after a not or exists, that join's secondary test.
+                    Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e)),
+                    Some(Step::Not(p) | Step::Exists(p)) => p.secondary.push(e),
+                    _ => steps.push(Step::Test(e)),
+                }
+            }
             // A not or exists of tests alone is one test, as in CLIPS: it adds no partial
             // match of its own (no `*` in an activation's basis).
             CondElemKind::Not(_) | CondElemKind::Exists(_) | CondElemKind::Forall(_)
                 if tests_only(ce).is_some() =>
             {
-                let e = tests_only(ce).expect("checked");
+                let e = bound.rename(&tests_only(ce).expect("checked"), &[]);
                 match steps.last_mut() {
                     Some(Step::Pattern(p)) => p.joins.push(JoinTest::Expr(e)),
                     Some(Step::Not(p) | Step::Exists(p)) => p.secondary.push(e),
@@ -356,7 +508,8 @@ fn plan_ces(
             CondElemKind::Not(inner) => match &inner.kind {
                 CondElemKind::Pattern(p) => {
                     let mut local = bound.clone();
-                    steps.push(Step::Not(plan_pattern(p, &mut local, logical, slots)));
+                    let step = steps.len();
+                    steps.push(Step::Not(plan_pattern(p, step, &mut local, logical, slots)));
                 }
                 _ => {
                     let mut local = bound.clone();
@@ -371,7 +524,10 @@ fn plan_ces(
                     ..
                 }] => {
                     let mut local = bound.clone();
-                    steps.push(Step::Exists(plan_pattern(p, &mut local, logical, slots)));
+                    let step = steps.len();
+                    steps.push(Step::Exists(plan_pattern(
+                        p, step, &mut local, logical, slots,
+                    )));
                 }
                 _ => {
                     // One join over the conjunction, as CLIPS's exists of several CEs.
@@ -538,7 +694,7 @@ fn conjunction(
 /// Variables a pattern can see while it is matched.
 struct PatternCx<'b> {
     /// Bound by earlier steps.
-    outer: &'b HashSet<String>,
+    outer: &'b Bound,
     /// Bound by this pattern so far: name and capture.
     local: Vec<(String, usize)>,
     captures: usize,
@@ -565,7 +721,12 @@ impl PatternCx<'_> {
 
     fn field(&mut self, c: &Constraint) -> FieldConstraint {
         let capture = self.captures;
-        self.captures += 1;
+        self.field_at(c, capture)
+    }
+
+    /// [`Self::field`], recording the value at `capture`.
+    fn field_at(&mut self, c: &Constraint, capture: usize) -> FieldConstraint {
+        self.captures = self.captures.max(capture + 1);
         let multi = c
             .alternatives
             .iter()
@@ -594,7 +755,7 @@ impl PatternCx<'_> {
             } else if self.outer.contains(&var) {
                 self.joins.push(JoinTest::Equal {
                     capture,
-                    var,
+                    var: self.outer.name(&var),
                     negated: false,
                 });
             } else {
@@ -615,7 +776,7 @@ impl PatternCx<'_> {
                     if let TermKind::Variable(v) | TermKind::MultiVariable(v) = &t.kind {
                         self.joins.push(JoinTest::Equal {
                             capture,
-                            var: v.clone(),
+                            var: self.outer.name(v),
                             negated: t.negated,
                         });
                     }
@@ -633,6 +794,16 @@ impl PatternCx<'_> {
             .flatten()
             .any(|t| self.term_needs_join(t))
         {
+            // The join sees this pattern's captures by their alpha-level names.
+            let local = self.planned_locals(local_name);
+            let alternatives = alternatives
+                .iter()
+                .map(|alt| {
+                    alt.iter()
+                        .map(|t| self.outer.rename_term(t, &local))
+                        .collect()
+                })
+                .collect();
             self.joins.push(JoinTest::Field {
                 capture,
                 multi,
@@ -645,10 +816,19 @@ impl PatternCx<'_> {
                 capture,
             };
         }
-        let alternatives = alternatives
+        let mut alternatives: Vec<Vec<FieldTest>> = alternatives
             .iter()
-            .map(|alt| alt.iter().map(|t| self.alpha_test(t)).collect())
+            .map(|alt| {
+                alt.iter()
+                    .map(|t| self.alpha_test(t))
+                    .filter(|t| *t != FieldTest::Any)
+                    .collect()
+            })
             .collect();
+        // `?` tests nothing, as a variable that only binds (one pattern node in CLIPS).
+        if alternatives.iter().any(|alt| alt.is_empty()) {
+            alternatives.clear();
+        }
         FieldConstraint {
             multi,
             require,
@@ -676,9 +856,65 @@ impl PatternCx<'_> {
                 // A variable neither bound before nor in binding position matches anything.
                 None => FieldTest::Any,
             },
-            TermKind::Predicate(e) => FieldTest::Predicate(e.clone(), t.negated),
-            TermKind::ReturnValue(e) => FieldTest::ReturnValue(e.clone(), t.negated),
+            TermKind::Predicate(e) => FieldTest::Predicate(self.alpha_expr(e), t.negated),
+            TermKind::ReturnValue(e) => FieldTest::ReturnValue(self.alpha_expr(e), t.negated),
         }
+    }
+
+    /// This pattern's variables so far, with the names `planned` gives their captures.
+    fn planned_locals(&self, planned: impl Fn(usize) -> String) -> Vec<(String, String)> {
+        self.local
+            .iter()
+            .map(|(n, c)| (n.clone(), planned(*c)))
+            .collect()
+    }
+
+    /// An alpha-level expression (this pattern's variables only), named as planned.
+    fn alpha_expr(&self, e: &Expr) -> Expr {
+        self.outer.rename(e, &self.planned_locals(local_name))
+    }
+}
+
+/// Whether slot constraint `s` only binds a variable (or is `?`): one field, one term, a
+/// variable no other slot of the pattern (`others`) names, so that where it is matched
+/// makes no difference.
+fn binds_only(s: &SlotPattern, others: &[(usize, bool, &SlotPattern)]) -> bool {
+    let [c] = s.constraints.as_slice() else {
+        return false;
+    };
+    let [alt] = c.alternatives.as_slice() else {
+        return false;
+    };
+    let [t] = alt.as_slice() else {
+        return false;
+    };
+    if t.negated {
+        return false;
+    }
+    match &t.kind {
+        TermKind::Wildcard => true,
+        TermKind::Variable(v) => !others.iter().any(|(_, _, b)| {
+            b.constraints
+                .iter()
+                .flat_map(|c| c.alternatives.iter().flatten())
+                .any(|t| {
+                    let mut named = false;
+                    match &t.kind {
+                        TermKind::Variable(x) | TermKind::MultiVariable(x) => named = x == v,
+                        TermKind::Predicate(e) | TermKind::ReturnValue(e) => {
+                            clipsx_lang::parser::visit(e, &mut |x| {
+                                if let ExprKind::Variable(x) | ExprKind::MultiVariable(x) = &x.kind
+                                {
+                                    named |= x == v;
+                                }
+                            })
+                        }
+                        _ => {}
+                    }
+                    named
+                })
+        }),
+        _ => false,
     }
 }
 
@@ -686,7 +922,8 @@ impl PatternCx<'_> {
 /// pattern's.
 fn plan_pattern(
     p: &Pattern,
-    bound: &mut HashSet<String>,
+    step: usize,
+    bound: &mut Bound,
     logical: bool,
     slots: &SlotLookup<'_>,
 ) -> PatternStep {
@@ -713,20 +950,109 @@ fn plan_pattern(
             constraints,
         });
     } else {
-        for item in &p.items {
-            if let PatternItem::Slot(s) = item {
-                let known = template_slots.as_deref().unwrap_or(&[]);
-                let (slot, multi_slot) = known
+        let known = template_slots.as_deref().unwrap_or(&[]);
+        let written: Vec<(usize, bool, &SlotPattern)> = p
+            .items
+            .iter()
+            .filter_map(|item| match item {
+                PatternItem::Slot(s) => {
+                    let (slot, multi_slot) = known
+                        .iter()
+                        .position(|(n, _)| *n == s.name.text)
+                        .map_or((0, true), |i| (i, known[i].1));
+                    Some((slot, multi_slot, s))
+                }
+                _ => None,
+            })
+            .collect();
+        // Planned names: the slots that test nothing (a single-field slot that only binds a
+        // variable, or is not named at all) come after the tested ones, in slot order, since
+        // they make no CLIPS pattern node: `(p (s ?x) (u ?y))`, `(p (u ?b) (s ?a))` and
+        // `(p (s ?x))` are one pattern. The slots are still matched in written order.
+        let free: Vec<bool> = written
+            .iter()
+            .enumerate()
+            .map(|(k, (_, multi_slot, s))| {
+                let others: Vec<_> = written
                     .iter()
-                    .position(|(n, _)| *n == s.name.text)
-                    .map_or((0, true), |i| (i, known[i].1));
-                let constraints = s.constraints.iter().map(|c| cx.field(c)).collect();
-                matches.push(SlotMatch {
-                    slot,
-                    multi_slot,
-                    constraints,
-                });
+                    .enumerate()
+                    .filter(|(j, _)| *j != k)
+                    .map(|(_, w)| *w)
+                    .collect();
+                bound.canonical && !multi_slot && binds_only(s, &others)
+            })
+            .collect();
+        // The canonical order: the tested slots as written, then the free ones (`Some`:
+        // written; `None`: a slot not named) by slot.
+        let mut order: Vec<(usize, Option<usize>)> = (0..written.len())
+            .filter(|&k| !free[k])
+            .map(|k| (written[k].0, Some(k)))
+            .collect();
+        let mut frees: Vec<(usize, Option<usize>)> = (0..written.len())
+            .filter(|&k| free[k])
+            .map(|k| (written[k].0, Some(k)))
+            .collect();
+        if bound.canonical {
+            for (slot, (_, multi)) in known.iter().enumerate() {
+                if !*multi && !written.iter().any(|w| w.0 == slot) {
+                    frees.push((slot, None));
+                }
             }
+        }
+        frees.sort();
+        order.extend(frees);
+        // Captures are numbered in that order.
+        let mut first_capture = vec![0; written.len()];
+        let mut missing_capture = Vec::new();
+        let mut next = 0;
+        for &(slot, k) in &order {
+            match k {
+                Some(k) => {
+                    first_capture[k] = next;
+                    next += written[k].2.constraints.len();
+                }
+                None => {
+                    missing_capture.push((slot, next));
+                    next += 1;
+                }
+            }
+        }
+        let mut planned: Vec<Option<SlotMatch>> = written
+            .iter()
+            .zip(&first_capture)
+            .map(|((slot, multi_slot, s), &first)| {
+                let constraints = s
+                    .constraints
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| cx.field_at(c, first + i))
+                    .collect();
+                Some(SlotMatch {
+                    slot: *slot,
+                    multi_slot: *multi_slot,
+                    constraints,
+                })
+            })
+            .collect();
+        cx.captures = next;
+        for (slot, k) in order {
+            let planned = match k {
+                Some(k) => planned[k].take(),
+                None => missing_capture
+                    .iter()
+                    .find(|(s, _)| *s == slot)
+                    .map(|&(_, capture)| SlotMatch {
+                        slot,
+                        multi_slot: false,
+                        constraints: vec![FieldConstraint {
+                            multi: false,
+                            require: Vec::new(),
+                            alternatives: Vec::new(),
+                            capture,
+                        }],
+                    }),
+            };
+            matches.extend(planned);
         }
     }
     let PatternCx {
@@ -735,22 +1061,43 @@ fn plan_pattern(
         joins,
         ..
     } = cx;
-    for (name, _) in &local {
-        bound.insert(name.clone());
+    for (name, c) in &local {
+        bound.insert(name, field_name(step, *c));
     }
     if let Some(b) = &p.binding {
-        bound.insert(b.text.clone());
+        bound.insert(&b.text, address_name(step));
     }
+    // Planned names: every capture is named, bound or not, so that patterns differing
+    // only in which fields they name are the same (see `Bound`).
+    let (locals, binds, address) = if bound.canonical {
+        let named = |name: &dyn Fn(usize) -> String| -> Vec<(VarName, usize)> {
+            (0..captures)
+                .map(|c| (VarName::from(name(c).as_str()), c))
+                .collect()
+        };
+        let address = VarName::from(address_name(step).as_str());
+        (
+            named(&local_name),
+            named(&|c| field_name(step, c)),
+            Some(address),
+        )
+    } else {
+        (
+            shared_names(&local),
+            shared_names(&local),
+            p.binding.as_ref().map(|b| VarName::from(b.text.as_str())),
+        )
+    };
     PatternStep {
         alpha: AlphaPattern {
             relation: p.relation.text.clone(),
             slots: matches,
             captures,
-            locals: shared_names(&local),
+            locals,
         },
         joins,
-        address: p.binding.as_ref().map(|b| VarName::from(b.text.as_str())),
-        binds: shared_names(&local),
+        address,
+        binds,
         logical,
         secondary: Vec::new(),
     }

@@ -188,6 +188,9 @@ pub struct Net {
     pub salience_expr: Option<Arc<Expr>>,
     pub complexity: u32,
     pub actions: Arc<Vec<Expr>>,
+    /// The rule's variables as written, with the names the plan gave them (`None`: the
+    /// written ones): the actions see the written names.
+    pub vars: Option<Vec<(compile::VarName, compile::VarName)>>,
     /// The join the terminal hangs from (`None`: the root).
     last: Option<JoinId>,
     removed: bool,

@@ -83,7 +83,7 @@ fn rule(env: &mut Environment, name: &str, steps: Vec<Step>) {
         auto_focus: false,
         actions: Arc::new(Vec::new()),
     };
-    env.add_rule_nets(head, vec![steps]);
+    env.add_rule_nets(head, vec![Disjunct { steps, vars: None }]);
 }
 
 fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts::FactId {

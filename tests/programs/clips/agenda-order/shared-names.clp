@@ -1,0 +1,22 @@
+; Joins are shared by what they test, not by the names of their variables: B shares A's
+; joins (so each left match goes to B, then A), C and D share E's first join although they
+; name other fields, and F's template pattern shares G's though it names fewer slots.
+(deftemplate p (slot s) (slot u) (multislot m))
+(set-strategy breadth)
+(defrule A (a ?x ?) (b ?x) =>)
+(defrule B (a ?y ?) (b ?y) =>)
+(defrule E (a ? ?) (c) =>)
+(defrule C (a ?k ?) =>)
+(defrule D (a ? ?k) =>)
+(defrule G (p (s ?s) (u ?u)) (q ?s) =>)
+(defrule F (p (s ?v)) =>)
+(defrule H (p (u ?w) (s ?z)) (q ?z) =>)
+(assert (a 1 1) (a 1 2) (a 2 2) (c))
+(assert (b 1))
+(assert (q 1))
+(assert (p (s 1) (u 2)))
+(agenda)
+(run)
+(defrule show (p (s ?a) (u ?b)) (q ?a) => (printout t "show " ?a " " ?b crlf))
+(defrule show2 (p (s ?x) (u ?y)) (q ?x) => (printout t "show2 " ?x " " ?y crlf))
+(run)
