@@ -295,7 +295,9 @@ impl Environment {
         }
     }
 
-    /// Activates again every complete match of `rule` that has no activation (`refresh`).
+    /// Activates again every complete match of `rule` that has no activation (`refresh`),
+    /// disjunct by disjunct, newest match first (CLIPS walks its terminal memory, where each
+    /// match went in at the head).
     pub(crate) fn reactivate(&mut self, rule: &str) {
         for i in 0..self.matcher.nets.len() {
             let n = &self.matcher.nets[i];
@@ -304,7 +306,7 @@ impl Environment {
             }
             let net = NetId(i as u32);
             let tokens: Vec<TokenId> = match n.last {
-                Some(l) => self.matcher.joins[l.index()].memory.iter().collect(),
+                Some(l) => self.matcher.joins[l.index()].memory.iter().rev().collect(),
                 None => vec![self.matcher.root],
             };
             for t in tokens {
