@@ -14,6 +14,7 @@ impl Environment {
         let mut all_new_joins = Vec::new();
         let mut all_new_alphas = Vec::new();
         let print_marks = self.printing_compilations();
+        let first_net = self.matcher.nets.len();
         for Disjunct { steps, vars } in disjuncts {
             let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
@@ -66,7 +67,7 @@ impl Environment {
             self.matcher
                 .children_of(last)
                 .insert(0, Child::Terminal(net));
-            self.prime_new(net, &new_joins);
+            self.prime_new(net, &new_joins, &all_new_joins, first_net);
             all_new_joins.extend(new_joins);
             all_new_alphas.extend(new_alphas);
         }
@@ -215,7 +216,6 @@ impl Environment {
                 self.matcher.joins[join.index()].opens_group = true;
             }
             if new {
-                self.fill_left_index(join);
                 new_joins.push(join);
                 share = false;
             }
@@ -228,10 +228,18 @@ impl Environment {
     /// Matches a new net: new joins are driven from their parents' tokens, and the terminal
     /// from the tokens of the join it hangs from. As CLIPS's incremental reset walks a rule's
     /// joins from the last, the newest join goes first: a negated conjunction's closing join
-    /// before its sub-chain (so it passes, then is blocked, as in CLIPS).
-    pub(super) fn prime_new(&mut self, net: NetId, new_joins: &[JoinId]) {
+    /// before its sub-chain (so it passes, then is blocked, as in CLIPS). `earlier` holds the
+    /// joins, and `first_net` the first net, that the same definition made before this one.
+    pub(super) fn prime_new(
+        &mut self,
+        net: NetId,
+        new_joins: &[JoinId],
+        earlier: &[JoinId],
+        first_net: usize,
+    ) {
         let last = self.matcher.nets[net.index()].last;
         let terminal_on_old_join = last.is_none_or(|l| !new_joins.contains(&l));
+        let made = |j: JoinId| new_joins.contains(&j) || earlier.contains(&j);
         for &j in new_joins.iter().rev() {
             let parent = self.matcher.joins[j.index()].parent;
             if parent.is_some_and(|p| new_joins.contains(&p)) {
@@ -252,42 +260,114 @@ impl Environment {
                     }
                 }
             }
-            for token in self.parent_tokens(parent) {
-                self.left_activate(j, token);
+            let Some(p) = parent else {
+                self.left_activate(j, self.matcher.root);
+                continue;
+            };
+            let tokens = self.copy_order(p, Child::Join(j), &made, first_net);
+            self.give_left_memory(j, !tokens.is_empty());
+            for token in tokens {
+                if self.matcher.live(token) {
+                    // Filed as CLIPS puts each copy at the head of the join's memory, so
+                    // the join's later walks (newest first) meet them in reverse.
+                    self.file_in_left_index(j, token);
+                    self.left_activate(j, token);
+                }
             }
         }
         if terminal_on_old_join {
-            // Copied from the shared join's memory, newest first.
             let tokens: Vec<TokenId> = match last {
-                Some(l) => self.matcher.joins[l.index()].memory.iter().rev().collect(),
+                Some(l) => self.copy_order(l, Child::Terminal(net), &made, first_net),
                 None => vec![self.matcher.root],
             };
             for t in tokens {
-                self.activate(net, t);
+                if self.matcher.live(t) {
+                    self.activate(net, t);
+                }
             }
         }
     }
 
-    /// Files the tokens a new join's parent already holds in the join's left index, oldest
-    /// first, as if each had just passed the parent.
-    fn fill_left_index(&mut self, j: JoinId) {
-        let Some(parent) = self.matcher.joins[j.index()].parent else {
-            return;
-        };
-        let tokens: Vec<TokenId> = self.matcher.joins[parent.index()].memory.iter().collect();
-        for token in tokens {
-            self.file_in_left_index(j, token);
+    /// The order in which CLIPS's incremental reset copies `parent`'s partial matches to a
+    /// new successor `this`: from the left memory of the first older successor (newest
+    /// first), which a hashed memory holds bucket by bucket ([`clips_bucket_order`]); `made`
+    /// tells the joins, and `first_net` the nets, of the rule being defined.
+    fn copy_order(
+        &self,
+        parent: JoinId,
+        this: Child,
+        made: &dyn Fn(JoinId) -> bool,
+        first_net: usize,
+    ) -> Vec<TokenId> {
+        let join = &self.matcher.joins[parent.index()];
+        let oldest_first: Vec<TokenId> = join.memory.iter().collect();
+        let sibling = join.children.iter().copied().find(|&c| {
+            c != this
+                && match c {
+                    Child::Join(x) | Child::Closes(x) => !made(x),
+                    Child::Terminal(n) => n.index() < first_net,
+                }
+        });
+        match sibling {
+            Some(Child::Join(s)) => {
+                let sibling = &self.matcher.joins[s.index()];
+                let hashed = sibling.index.as_ref().is_some_and(|ix| !ix.vars.is_empty());
+                if hashed {
+                    let sources = sibling.index_sources.clone();
+                    return clips_bucket_order(&oldest_first, |t| self.clips_hash(t, &sources));
+                }
+                // A sibling primed itself keeps its own order (one bucket, see
+                // `give_left_memory`).
+                let own = sibling
+                    .left_index
+                    .as_ref()
+                    .and_then(|ix| ix.bucket(self.token_key(self.matcher.root, &[])?));
+                match own {
+                    Some(bucket) => bucket.iter().rev().collect(),
+                    None => oldest_first.into_iter().rev().collect(),
+                }
+            }
+            // A join from the right appends to its right memory: oldest first.
+            Some(Child::Closes(_)) => oldest_first,
+            _ => oldest_first.into_iter().rev().collect(),
         }
     }
 
-    /// The tokens a join's parent holds, newest first (the root for a first join).
-    pub(super) fn parent_tokens(&self, parent: Option<JoinId>) -> Vec<TokenId> {
-        let mut tokens = Vec::new();
-        self.extend_with_parent_tokens(parent, &mut tokens);
-        tokens
+    /// A primed positive, not or exists join gets a left index of its own (one bucket when
+    /// it has no equality tests), so that its left memory keeps CLIPS's order for it.
+    fn give_left_memory(&mut self, j: JoinId, needed: bool) {
+        let join = &self.matcher.joins[j.index()];
+        if !needed || join.left_index.is_some() || join.alpha.is_none() {
+            return;
+        }
+        let Some(alpha) = join.alpha else { return };
+        let join = &mut self.matcher.joins[j.index()];
+        join.index = Some(index::StepIndex::unkeyed());
+        join.left_index = Some(index::LeftIndex::default());
+        let existing: Vec<MatchId> = self.matcher.alphas[alpha.index()].matches.iter().collect();
+        for m in existing {
+            self.matcher.index_insert(j, m);
+        }
     }
 
-    /// [`Self::parent_tokens`], appended to a list the caller reuses.
+    /// CLIPS's hash of a partial match for a join's left memory: the values of the earlier
+    /// variables its equality tests read (`sources`), the last one first, each weighed by a
+    /// power of 509 (wrapping).
+    fn clips_hash(&self, token: TokenId, sources: &[Option<VarSource>]) -> u64 {
+        let mut hash = 0u64;
+        let mut multiplier = 1u64;
+        for &source in sources.iter().rev() {
+            let bucket = self
+                .with_binding(token, source, clips_value_bucket)
+                .unwrap_or(0);
+            hash = hash.wrapping_add(bucket.wrapping_mul(multiplier));
+            multiplier = multiplier.wrapping_mul(509);
+        }
+        hash
+    }
+
+    /// The tokens a join's parent holds, newest first (the root for a first join), appended
+    /// to a list the caller reuses.
     pub(super) fn extend_with_parent_tokens(&self, parent: Option<JoinId>, out: &mut Vec<TokenId>) {
         match parent {
             Some(p) => out.extend(self.matcher.joins[p.index()].memory.iter().rev()),
@@ -526,4 +606,45 @@ enum Prime {
     NoPattern,
     /// A leading `test`, `not` or `not (and ...)`.
     Join(JoinId),
+}
+
+/// The order of `oldest_first` (partial matches in the order they came) in a CLIPS hashed
+/// beta memory, walked bucket by bucket from 0, each bucket from its head: 17 buckets, each
+/// match put at the head of bucket `hash % size`, and the table grown eleven-fold (keeping
+/// each bucket's order, old buckets in turn) when it holds more than eleven per bucket.
+fn clips_bucket_order(oldest_first: &[TokenId], hash: impl Fn(TokenId) -> u64) -> Vec<TokenId> {
+    use std::collections::VecDeque;
+    let mut size = 17usize;
+    let mut buckets: Vec<VecDeque<(u64, TokenId)>> = vec![VecDeque::new(); size];
+    for (count, &t) in oldest_first.iter().enumerate() {
+        let h = hash(t);
+        buckets[(h % size as u64) as usize].push_front((h, t));
+        if count + 1 > size * 11 {
+            let grown = size * 11;
+            let mut regrouped: Vec<VecDeque<(u64, TokenId)>> = vec![VecDeque::new(); grown];
+            for &(h, t) in buckets.iter().flatten() {
+                regrouped[(h % grown as u64) as usize].push_back((h, t));
+            }
+            buckets = regrouped;
+            size = grown;
+        }
+    }
+    buckets.into_iter().flatten().map(|(_, t)| t).collect()
+}
+
+/// CLIPS's hash bucket of one value (symbol.c's tables): an integer's absolute value, a
+/// float's bytes or a lexeme's characters folded by 127 (each byte a signed char), modulo
+/// the table's size; multifields and addresses add nothing reproducible (0).
+fn clips_value_bucket(value: &Value) -> u64 {
+    let fold = |bytes: &[u8]| {
+        bytes.iter().fold(0u64, |tally, &b| {
+            tally.wrapping_mul(127).wrapping_add(b as i8 as i64 as u64)
+        })
+    };
+    match value {
+        Value::Integer(n) => n.unsigned_abs() % 8191,
+        Value::Float(f) => fold(&f.to_ne_bytes()) % 8191,
+        Value::Symbol(s) | Value::String(s) | Value::InstanceName(s) => fold(s.as_bytes()) % 63559,
+        _ => 0,
+    }
 }

@@ -78,6 +78,16 @@ impl StepIndex {
         })
     }
 
+    /// An index on no values: every match in one bucket, in memory order. It gives a join
+    /// the left index (a left memory of its own order) that a hashed join has.
+    pub(super) fn unkeyed() -> StepIndex {
+        StepIndex {
+            captures: Vec::new(),
+            vars: Vec::new(),
+            by_key: FxHashMap::default(),
+        }
+    }
+
     /// The key of a match with these captures.
     pub(super) fn key_of(&self, captures: &[Value]) -> IndexKey {
         let mut h = KeyHasher::new();
