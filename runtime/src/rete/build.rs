@@ -114,6 +114,7 @@ impl Environment {
         new_alphas: &mut Vec<AlphaId>,
         marks: &mut String,
     ) -> (Option<JoinId>, bool) {
+        let logical_span = compile::logical_joins(steps);
         let mut i = range.start;
         while i < range.end {
             let (kind, alpha) = match &steps[i] {
@@ -209,7 +210,20 @@ impl Environment {
                 }
                 Step::NotAllEnd { .. } => unreachable!("consumed with its opening"),
             };
-            let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
+            // CLIPS's logical join: the one right after the rule's logical CEs.
+            let logical = range.start == 0
+                && logical_span > 0
+                && compile::chain_depth(&steps[..i]) == logical_span;
+            let reused = share
+                .then(|| self.shareable(parent, &kind, alpha, logical))
+                .flatten();
+            let (join, new) = match reused {
+                Some(j) => (j, false),
+                None => self.matcher.join_for(parent, kind, alpha, false, None),
+            };
+            if new && logical {
+                self.matcher.logical_joins.insert(join);
+            }
             marks.push_str(if new { "+j" } else { "=j" });
             if i == range.start && matches!(steps[i], Step::Test(_)) && parent.is_some() {
                 // Only a negated conjunction's sub-chain starts a range below the root.
@@ -223,6 +237,53 @@ impl Environment {
             i += 1;
         }
         (parent, share)
+    }
+
+    /// The join under `parent` that a new rule's join `kind` on `alpha` reuses, as CLIPS
+    /// chooses it: the first successor that is the same join, whether or not its patterns
+    /// are inside `logical`. Only the join right after a rule's logical CEs (CLIPS's logical
+    /// join, `logical`) is particular: it reuses a join that is not one only while that
+    /// join's memories are empty (a first join on a pattern has none).
+    fn shareable(
+        &self,
+        parent: Option<JoinId>,
+        kind: &JoinKind,
+        alpha: Option<AlphaId>,
+        logical: bool,
+    ) -> Option<JoinId> {
+        if matches!(kind, JoinKind::NotAll { .. }) {
+            return None;
+        }
+        let children = match parent {
+            Some(p) => &self.matcher.joins[p.index()].children,
+            None => &self.matcher.root_children,
+        };
+        let memories_empty = match (parent, kind) {
+            (None, JoinKind::Positive(_)) => true,
+            (None, _) => false,
+            (Some(p), _) => self.matcher.joins[p.index()].memory.is_empty(),
+        };
+        let same = |old: &JoinKind| match (old, kind) {
+            _ if old == kind => true,
+            (JoinKind::Positive(a), JoinKind::Positive(b))
+            | (JoinKind::Not(a), JoinKind::Not(b))
+            | (JoinKind::Exists(a), JoinKind::Exists(b))
+                if a.logical != b.logical =>
+            {
+                let mut a = a.clone();
+                a.logical = b.logical;
+                a == *b
+            }
+            _ => false,
+        };
+        children.iter().find_map(|c| match *c {
+            Child::Join(j) => {
+                let join = &self.matcher.joins[j.index()];
+                let allowed = !logical || memories_empty || self.matcher.logical_joins.contains(&j);
+                (join.alpha == alpha && allowed && same(&join.kind)).then_some(j)
+            }
+            _ => None,
+        })
     }
 
     /// Matches a new net: new joins are driven from their parents' tokens, and the terminal

@@ -328,12 +328,35 @@ impl Bound {
     }
 }
 
-/// The planned name of capture `capture` of the pattern at step `step` (the token's view).
+/// How many joins a partial match passes before the next step's: its place in the chain of
+/// tokens. A closed negated conjunction counts as its closing join; the steps of an open one
+/// continue from where it opened, as its sub-chain hangs from the same join.
+pub fn chain_depth(steps: &[Step]) -> usize {
+    let mut depth = 0;
+    let mut i = 0;
+    while i < steps.len() {
+        match &steps[i] {
+            Step::NotAllBegin { end, .. } if *end > i => {
+                depth += 1;
+                i = end + 1;
+            }
+            Step::NotAllBegin { .. } | Step::NotAllEnd { .. } => i += 1,
+            _ => {
+                depth += 1;
+                i += 1;
+            }
+        }
+    }
+    depth
+}
+
+/// The planned name of capture `capture` of the pattern whose join is at depth `step` of
+/// the chain (see [`chain_depth`]): the token's view, the same for every rule sharing it.
 fn field_name(step: usize, capture: usize) -> String {
     format!(" {step}:{capture}")
 }
 
-/// The planned name of the fact address of the pattern at step `step`.
+/// The planned name of the fact address of the pattern at depth `step`.
 fn address_name(step: usize) -> String {
     format!(" {step}:f")
 }
@@ -478,7 +501,7 @@ fn plan_ces(
     for ce in ces {
         match &ce.kind {
             CondElemKind::Pattern(p) => {
-                let step = steps.len();
+                let step = chain_depth(steps);
                 steps.push(Step::Pattern(plan_pattern(p, step, bound, logical, slots)))
             }
             CondElemKind::Logical(inner) => plan_ces(inner, bound, true, slots, steps)?,
@@ -508,7 +531,7 @@ fn plan_ces(
             CondElemKind::Not(inner) => match &inner.kind {
                 CondElemKind::Pattern(p) => {
                     let mut local = bound.clone();
-                    let step = steps.len();
+                    let step = chain_depth(steps);
                     steps.push(Step::Not(plan_pattern(p, step, &mut local, logical, slots)));
                 }
                 _ => {
@@ -524,7 +547,7 @@ fn plan_ces(
                     ..
                 }] => {
                     let mut local = bound.clone();
-                    let step = steps.len();
+                    let step = chain_depth(steps);
                     steps.push(Step::Exists(plan_pattern(
                         p, step, &mut local, logical, slots,
                     )));
@@ -686,6 +709,18 @@ fn conjunction(
     steps.push(Step::NotAllBegin { end: 0, exists });
     inner(steps)?;
     let end = steps.len();
+    if end == begin + 2 && matches!(steps[begin + 1], Step::Pattern(_)) {
+        // A conjunction of one pattern (and the tests CLIPS attaches to it) is that pattern
+        // negated, as CLIPS reads it: one not (or exists) join, no sub-chain.
+        if let Some(Step::Pattern(p)) = steps.pop() {
+            steps.pop();
+            steps.push(match exists {
+                false => Step::Not(p),
+                true => Step::Exists(p),
+            });
+        }
+        return Ok(());
+    }
     steps.push(Step::NotAllEnd { begin });
     steps[begin] = Step::NotAllBegin { end, exists };
     Ok(())

@@ -236,6 +236,9 @@ pub struct Matcher {
     /// token's `counts_for`: a sub-chain shared by several conjunctions (rare, so kept out of
     /// every token).
     more_counts_for: FxHashMap<TokenId, Vec<(TokenId, JoinId)>>,
+    /// The joins made as CLIPS's logical join of a rule (the one right after its logical
+    /// CEs), which decides what they may share (see `build.rs`).
+    logical_joins: rustc_hash::FxHashSet<JoinId>,
 }
 
 impl Default for Matcher {
@@ -271,6 +274,7 @@ impl Default for Matcher {
             spare_matches: Vec::new(),
             spare_tokens: Vec::new(),
             more_counts_for: FxHashMap::default(),
+            logical_joins: Default::default(),
         }
     }
 }

@@ -1,0 +1,20 @@
+; A join of a negated conjunction's sub-chain is shared with a later rule's join like any
+; other (same parent, same tests), a (not (and P)) of one pattern is (not P), and a join
+; inside logical reuses an outer one while that one's memories are empty.
+(set-strategy breadth)
+(defrule xz (a ?) (forall (b ?x) (c ?x)) =>)
+(defrule et (a ?x) (exists (b ?y)) (test (> ?x 0)) =>)
+(defrule lg (logical (a ?x)) (b ?) =>)
+(defrule n1 (a ?x) (not (and (b ?x) (test (> ?x 5)))) =>)
+(defrule n2 (a ?x) (not (b ?x&:(> ?x 5))) =>)
+(assert (a 1))
+(assert (b 1))
+(agenda)
+(defrule m (k ?x) (j ?) =>)
+(assert (k 1) (j 1))
+(defrule lm (logical (k ?x) (j ?)) =>)
+(defrule le (logical (k ?x)) (j ?) =>)
+(assert (j 2))
+(agenda)
+(assert (k 2))
+(agenda)
