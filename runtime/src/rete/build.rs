@@ -306,10 +306,15 @@ impl Environment {
             if parent.is_some_and(|p| new_joins.contains(&p)) {
                 continue;
             }
-            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. }) {
-                // A sub-chain shared with an older rule already holds its complete matches:
-                // they count for the new closing join before it sees its parent's tokens
-                // (CLIPS primes such a join from its right memory).
+            if parent.is_none()
+                && matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. })
+            {
+                // A leading conjunction whose sub-chain an older rule shares: its complete
+                // matches count for the new closing join before the root reaches it (CLIPS
+                // primes such a join from its right memory). Under an older join, CLIPS
+                // primes the closing join from the left only: the sub-chain's existing
+                // matches never count for it (only those made later do), so a not passes
+                // and an exists fails for them.
                 let end = self.matcher.sub_chain_end(j);
                 if let Some(end) = end.filter(|e| !new_joins.contains(e)) {
                     let complete: Vec<TokenId> =

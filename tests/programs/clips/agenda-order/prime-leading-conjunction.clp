@@ -1,0 +1,16 @@
+; Leading negated and exists conjunctions defined over existing facts share the sub-chain
+; of an older one and count its complete matches (primed from its right memory).
+(set-strategy breadth)
+(assert (b 1) (c 1) (b 2))
+(defrule N1 (not (and (b ?x) (c ?x))) =>)
+(defrule E1 (exists (b ?x) (c ?x)) =>)
+(defrule N2 (not (and (b ?x) (c ?x) (d))) =>)
+(defrule E2 (exists (b ?x) (c ?x) (d)) =>)
+(defrule N3 (not (and (b ?x) (c ?))) =>)
+(defrule T1 (test (> 2 1)) (not (and (b ?x) (c ?x))) =>)
+(defrule P1 (b ?x) (not (and (c ?x) (b ?))) =>)
+(agenda)
+(assert (d))
+(agenda)
+(reset)
+(agenda)
