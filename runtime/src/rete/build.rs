@@ -131,9 +131,12 @@ impl Environment {
                         true => String::new(),
                         false => format!(" |{unified:?}"),
                     };
-                    let key = format!("{:?}{hashed}", p.alpha);
+                    let key = format!("{}{hashed}", p.alpha.tests_key());
                     let a = match self.matcher.alpha_by_pattern.get(&key) {
-                        Some(&a) => a,
+                        Some(&a) => {
+                            self.widen_alpha(a, &p.alpha);
+                            a
+                        }
                         None => {
                             // The CLIPS pattern node's path: a pattern that tests nothing has
                             // a node of its own at the top; one whose memory is hashed for
@@ -218,7 +221,10 @@ impl Environment {
                 .then(|| self.shareable(parent, &kind, alpha, logical))
                 .flatten();
             let (join, new) = match reused {
-                Some(j) => (j, false),
+                Some(j) => {
+                    self.bind_also(j, &kind);
+                    (j, false)
+                }
                 None => self.matcher.join_for(parent, kind, alpha, false, None),
             };
             if new && logical {
@@ -267,13 +273,7 @@ impl Environment {
             _ if old == kind => true,
             (JoinKind::Positive(a), JoinKind::Positive(b))
             | (JoinKind::Not(a), JoinKind::Not(b))
-            | (JoinKind::Exists(a), JoinKind::Exists(b))
-                if a.logical != b.logical =>
-            {
-                let mut a = a.clone();
-                a.logical = b.logical;
-                a == *b
-            }
+            | (JoinKind::Exists(a), JoinKind::Exists(b)) => a.same_join(b),
             _ => false,
         };
         children.iter().find_map(|c| match *c {
@@ -284,6 +284,68 @@ impl Environment {
             }
             _ => None,
         })
+    }
+
+    /// A pattern shares alpha memory `a`, whose matches may not capture every slot the
+    /// pattern names without testing: the memory captures those too from now on, and its
+    /// matches so far get them from their facts (free slots have fixed captures, so nothing
+    /// already captured moves).
+    fn widen_alpha(&mut self, a: AlphaId, wanted: &compile::AlphaPattern) {
+        let have = Arc::clone(&self.matcher.alphas[a.index()].pattern);
+        let missing: Vec<compile::SlotMatch> = wanted
+            .slots
+            .iter()
+            .filter(|s| wanted.is_free(s) && !have.slots.iter().any(|h| h.slot == s.slot))
+            .cloned()
+            .collect();
+        if missing.is_empty() {
+            return;
+        }
+        let mut widened = (*have).clone();
+        widened.slots.extend(missing.iter().cloned());
+        let first_free = widened
+            .slots
+            .iter()
+            .position(|s| have.is_free(s))
+            .unwrap_or(widened.slots.len());
+        widened.slots[first_free..].sort_by_key(|s| s.slot);
+        self.matcher.alphas[a.index()].pattern = Arc::new(widened);
+        let matches: Vec<MatchId> = self.matcher.alphas[a.index()].matches.iter().collect();
+        for m in matches {
+            let Some(record) = self.matcher.matches.get(m.0) else {
+                continue;
+            };
+            let Some(fact) = self.facts.get(record.fact) else {
+                continue;
+            };
+            let mut captures = record.captures.to_vec();
+            for s in &missing {
+                if let (Some(c), Some(v)) = (s.constraints.first(), fact.fields.get(s.slot)) {
+                    if let Some(slot) = captures.get_mut(c.capture) {
+                        *slot = v.clone();
+                    }
+                }
+            }
+            if let Some(record) = self.matcher.matches.get_mut(m.0) {
+                record.captures = captures.into();
+            }
+        }
+    }
+
+    /// A rule reuses join `j` for its step `kind`: the join binds that step's variables too
+    /// (planned names are the same for every rule sharing the join, so they never clash).
+    fn bind_also(&mut self, j: JoinId, kind: &JoinKind) {
+        let merged = match (&*self.matcher.joins[j.index()].kind, kind) {
+            (JoinKind::Positive(a), JoinKind::Positive(b)) => {
+                JoinKind::Positive(a.with_names_of(b))
+            }
+            (JoinKind::Not(a), JoinKind::Not(b)) => JoinKind::Not(a.with_names_of(b)),
+            (JoinKind::Exists(a), JoinKind::Exists(b)) => JoinKind::Exists(a.with_names_of(b)),
+            _ => return,
+        };
+        if merged != *self.matcher.joins[j.index()].kind {
+            self.matcher.joins[j.index()].kind = Arc::new(merged);
+        }
     }
 
     /// Matches a new net: new joins are driven from their parents' tokens, and the terminal

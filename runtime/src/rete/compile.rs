@@ -105,6 +105,10 @@ pub struct AlphaPattern {
     /// Names of this pattern's own variables and where they are captured, for alpha-level
     /// predicates.
     pub locals: Vec<(VarName, usize)>,
+    /// Captures from here on are template slots that test nothing, slot `s` at
+    /// `free_from + s` (see `plan_pattern`); an alpha memory shared by patterns naming
+    /// different ones captures them all.
+    pub free_from: usize,
 }
 
 /// A test made when a match joins the partial match before it.
@@ -140,6 +144,64 @@ pub struct PatternStep {
     /// join's secondary test: the join passes a partial match only if they hold for it
     /// (they do not count in the rule's complexity).
     pub secondary: Vec<Expr>,
+}
+
+impl AlphaPattern {
+    /// The pattern with the names of its variables left out: what decides which facts it
+    /// matches and what it captures (the key of its alpha memory).
+    pub fn tests_key(&self) -> String {
+        let mut tests = self.clone();
+        tests.locals.clear();
+        tests.slots.retain(|s| !self.is_free(s));
+        format!("{tests:?}")
+    }
+
+    /// Whether `slot` is one of the slots that test nothing, captured at `free_from + s`.
+    pub fn is_free(&self, slot: &SlotMatch) -> bool {
+        slot.constraints
+            .first()
+            .is_some_and(|c| c.capture >= self.free_from)
+    }
+}
+
+impl PatternStep {
+    /// Whether a join made for `self` serves `other` too: the same tests (of the alpha
+    /// pattern and against earlier variables), whatever variables each binds for later;
+    /// with planned names, two such steps bind different fields under different names.
+    pub fn same_join(&self, other: &PatternStep) -> bool {
+        // Written names (a plan that kept them) may mean different fields in two rules.
+        let planned = |s: &PatternStep| {
+            s.binds.iter().all(|(n, _)| n.starts_with(' '))
+                && s.address.as_ref().is_none_or(|a| a.starts_with(' '))
+        };
+        if !planned(self) || !planned(other) {
+            let mut same = self.clone();
+            same.logical = other.logical;
+            return same == *other;
+        }
+        self.alpha.tests_key() == other.alpha.tests_key()
+            && self.joins == other.joins
+            && self.secondary == other.secondary
+    }
+
+    /// `self` also binding what `other` binds (a join shared by both).
+    pub fn with_names_of(&self, other: &PatternStep) -> PatternStep {
+        let mut merged = self.clone();
+        for b in &other.binds {
+            if !merged.binds.contains(b) {
+                merged.binds.push(b.clone());
+            }
+        }
+        for l in &other.alpha.locals {
+            if !merged.alpha.locals.contains(l) {
+                merged.alpha.locals.push(l.clone());
+            }
+        }
+        if merged.address.is_none() {
+            merged.address = other.address.clone();
+        }
+        merged
+    }
 }
 
 /// One step of a rule's plan, in the order the rule's CEs are written.
@@ -969,6 +1031,7 @@ fn plan_pattern(
         joins: Vec::new(),
     };
     let mut matches = Vec::new();
+    let mut free_from = usize::MAX;
     let template_slots = slots(&p.relation.text);
     if template_slots.is_none() {
         let constraints = p
@@ -1017,41 +1080,22 @@ fn plan_pattern(
                 bound.canonical && !multi_slot && binds_only(s, &others)
             })
             .collect();
-        // The canonical order: the tested slots as written, then the free ones (`Some`:
-        // written; `None`: a slot not named) by slot.
-        let mut order: Vec<(usize, Option<usize>)> = (0..written.len())
-            .filter(|&k| !free[k])
-            .map(|k| (written[k].0, Some(k)))
-            .collect();
-        let mut frees: Vec<(usize, Option<usize>)> = (0..written.len())
-            .filter(|&k| free[k])
-            .map(|k| (written[k].0, Some(k)))
-            .collect();
-        if bound.canonical {
-            for (slot, (_, multi)) in known.iter().enumerate() {
-                if !*multi && !written.iter().any(|w| w.0 == slot) {
-                    frees.push((slot, None));
-                }
-            }
-        }
-        frees.sort();
-        order.extend(frees);
-        // Captures are numbered in that order.
+        // The tested slots as written, numbered from 0, then the free ones in slot order,
+        // slot `s` captured at `tested + s` whether or not the pattern names it.
+        let mut order: Vec<usize> = (0..written.len()).filter(|&k| !free[k]).collect();
         let mut first_capture = vec![0; written.len()];
-        let mut missing_capture = Vec::new();
         let mut next = 0;
-        for &(slot, k) in &order {
-            match k {
-                Some(k) => {
-                    first_capture[k] = next;
-                    next += written[k].2.constraints.len();
-                }
-                None => {
-                    missing_capture.push((slot, next));
-                    next += 1;
-                }
-            }
+        for &k in &order {
+            first_capture[k] = next;
+            next += written[k].2.constraints.len();
         }
+        let tested = next;
+        let mut frees: Vec<usize> = (0..written.len()).filter(|&k| free[k]).collect();
+        frees.sort_by_key(|&k| written[k].0);
+        for &k in &frees {
+            first_capture[k] = tested + written[k].0;
+        }
+        order.extend(frees);
         let mut planned: Vec<Option<SlotMatch>> = written
             .iter()
             .zip(&first_capture)
@@ -1069,26 +1113,11 @@ fn plan_pattern(
                 })
             })
             .collect();
-        cx.captures = next;
-        for (slot, k) in order {
-            let planned = match k {
-                Some(k) => planned[k].take(),
-                None => missing_capture
-                    .iter()
-                    .find(|(s, _)| *s == slot)
-                    .map(|&(_, capture)| SlotMatch {
-                        slot,
-                        multi_slot: false,
-                        constraints: vec![FieldConstraint {
-                            multi: false,
-                            require: Vec::new(),
-                            alternatives: Vec::new(),
-                            capture,
-                        }],
-                    }),
-            };
-            matches.extend(planned);
+        if bound.canonical {
+            cx.captures = tested + known.len();
+            free_from = tested;
         }
+        matches.extend(order.iter().filter_map(|&k| planned[k].take()));
     }
     let PatternCx {
         local,
@@ -1102,19 +1131,21 @@ fn plan_pattern(
     if let Some(b) = &p.binding {
         bound.insert(&b.text, address_name(step));
     }
-    // Planned names: every capture is named, bound or not, so that patterns differing
-    // only in which fields they name are the same (see `Bound`).
+    // Planned names: only the variables the pattern binds are named (two patterns that
+    // name different fields are still one join: see `PatternStep::same_join`).
     let (locals, binds, address) = if bound.canonical {
         let named = |name: &dyn Fn(usize) -> String| -> Vec<(VarName, usize)> {
-            (0..captures)
-                .map(|c| (VarName::from(name(c).as_str()), c))
+            local
+                .iter()
+                .map(|(_, c)| (VarName::from(name(*c).as_str()), *c))
                 .collect()
         };
-        let address = VarName::from(address_name(step).as_str());
         (
             named(&local_name),
             named(&|c| field_name(step, c)),
-            Some(address),
+            p.binding
+                .as_ref()
+                .map(|_| VarName::from(address_name(step).as_str())),
         )
     } else {
         (
@@ -1129,6 +1160,7 @@ fn plan_pattern(
             slots: matches,
             captures,
             locals,
+            free_from: free_from.min(captures),
         },
         joins,
         address,

@@ -19,6 +19,16 @@ pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) ->
         let Some(value) = fact.fields.get(slot.slot) else {
             return Vec::new();
         };
+        if !slot.multi_slot {
+            // One field: each way of matching so far either goes on or stops, in place.
+            if let Some(c) = slot.constraints.first() {
+                results.retain_mut(|captures| field_matches(env, pattern, c, value, captures));
+            }
+            if results.is_empty() {
+                break;
+            }
+            continue;
+        }
         let mut next = Vec::new();
         for captures in results {
             match_slot(env, pattern, slot, value, captures, &mut next);

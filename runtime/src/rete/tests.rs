@@ -53,6 +53,7 @@ fn pattern(relation: &str, fields: &[F]) -> PatternStep {
             }],
             captures: fields.len(),
             locals: binds.clone(),
+            free_from: fields.len(),
         },
         joins,
         address: None,
