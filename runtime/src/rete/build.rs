@@ -2,7 +2,7 @@
 //! primed from what the network already holds (CLIPS's incremental reset); removing a rule
 //! and the root-token bookkeeping of `(reset)` live here too.
 
-use super::compile::{self, Disjunct, Step};
+use super::compile::{self, Disjunct, JoinTest, Step};
 use super::*;
 
 impl Environment {
@@ -437,27 +437,73 @@ impl Environment {
                 }
         });
         match sibling {
-            Some(Child::Join(s)) => {
-                let sibling = &self.matcher.joins[s.index()];
-                let hashed = sibling.index.as_ref().is_some_and(|ix| !ix.vars.is_empty());
-                if hashed {
-                    let sources = sibling.index_sources.clone();
-                    return clips_bucket_order(&oldest_first, |t| self.clips_hash(t, &sources));
-                }
-                // A sibling primed itself keeps its own order (one bucket, see
-                // `give_left_memory`).
-                let own = sibling
-                    .left_index
-                    .as_ref()
-                    .and_then(|ix| ix.bucket(self.token_key(self.matcher.root, &[])?));
-                match own {
-                    Some(bucket) => bucket.iter().rev().collect(),
-                    None => oldest_first.into_iter().rev().collect(),
-                }
-            }
+            Some(Child::Join(s)) => self.left_memory_walk(s),
             // A join from the right appends to its right memory: oldest first.
             Some(Child::Closes(_)) => oldest_first,
             _ => oldest_first.into_iter().rev().collect(),
+        }
+    }
+
+    /// The complete matches of the sub-chain that closing join `close` closes, in the order
+    /// CLIPS walks its right memory: oldest first, bucket by bucket when the sub-chain
+    /// unifies variables bound before it (CLIPS hashes the memory on them).
+    pub(super) fn right_memory_walk(&self, close: JoinId) -> Vec<TokenId> {
+        let Some(end) = self.matcher.sub_chain_end(close) else {
+            return Vec::new();
+        };
+        let oldest_first: Vec<TokenId> = self.matcher.joins[end.index()].memory.iter().collect();
+        // The sub-chain's joins, from its end up to the closing join's parent.
+        let level = self.matcher.joins[close.index()].parent;
+        let mut sub = Vec::new();
+        let mut current = Some(end);
+        while let Some(j) = current.filter(|j| Some(*j) != level) {
+            sub.push(j);
+            current = self.matcher.joins[j.index()].parent;
+        }
+        sub.reverse();
+        let mut sources = Vec::new();
+        for &j in &sub {
+            let join = &self.matcher.joins[j.index()];
+            let (JoinKind::Positive(p) | JoinKind::Not(p) | JoinKind::Exists(p)) = &*join.kind
+            else {
+                continue;
+            };
+            for (k, test) in p.joins.iter().enumerate() {
+                let source = join.sources.get(k).copied().flatten();
+                if let (JoinTest::Equal { negated: false, .. }, Some(source)) = (test, source) {
+                    if !sub.contains(&source.join) {
+                        sources.push(Some(source));
+                    }
+                }
+            }
+        }
+        if sources.is_empty() {
+            return oldest_first;
+        }
+        clips_buckets(&oldest_first, |t| self.clips_hash(t, &sources), false)
+    }
+
+    /// The partial matches of join `j`'s left memory (its parent's tokens) in the order
+    /// CLIPS walks that memory from its head: newest first, or bucket by bucket when `j`
+    /// hashes it ([`clips_bucket_order`]), or in `j`'s own order when it was primed.
+    pub(super) fn left_memory_walk(&self, j: JoinId) -> Vec<TokenId> {
+        let join = &self.matcher.joins[j.index()];
+        let oldest_first: Vec<TokenId> = match join.parent {
+            Some(p) => self.matcher.joins[p.index()].memory.iter().collect(),
+            None => vec![self.matcher.root],
+        };
+        if join.index.as_ref().is_some_and(|ix| !ix.vars.is_empty()) {
+            let sources = join.index_sources.clone();
+            return clips_bucket_order(&oldest_first, |t| self.clips_hash(t, &sources));
+        }
+        // A join primed itself keeps its own order (one bucket, see `give_left_memory`).
+        let own = join
+            .left_index
+            .as_ref()
+            .and_then(|ix| ix.bucket(self.token_key(self.matcher.root, &[])?));
+        match own {
+            Some(bucket) => bucket.iter().rev().collect(),
+            None => oldest_first.into_iter().rev().collect(),
         }
     }
 
@@ -741,12 +787,26 @@ enum Prime {
 /// match put at the head of bucket `hash % size`, and the table grown eleven-fold (keeping
 /// each bucket's order, old buckets in turn) when it holds more than eleven per bucket.
 fn clips_bucket_order(oldest_first: &[TokenId], hash: impl Fn(TokenId) -> u64) -> Vec<TokenId> {
+    clips_buckets(oldest_first, hash, true)
+}
+
+/// [`clips_bucket_order`] for a memory that puts each match at the tail of its bucket
+/// (`at_head` false: a join's right memory) or at its head.
+fn clips_buckets(
+    oldest_first: &[TokenId],
+    hash: impl Fn(TokenId) -> u64,
+    at_head: bool,
+) -> Vec<TokenId> {
     use std::collections::VecDeque;
     let mut size = 17usize;
     let mut buckets: Vec<VecDeque<(u64, TokenId)>> = vec![VecDeque::new(); size];
     for (count, &t) in oldest_first.iter().enumerate() {
         let h = hash(t);
-        buckets[(h % size as u64) as usize].push_front((h, t));
+        let bucket = &mut buckets[(h % size as u64) as usize];
+        match at_head {
+            true => bucket.push_front((h, t)),
+            false => bucket.push_back((h, t)),
+        }
         if count + 1 > size * 11 {
             let grown = size * 11;
             let mut regrouped: Vec<VecDeque<(u64, TokenId)>> = vec![VecDeque::new(); grown];

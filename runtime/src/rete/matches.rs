@@ -169,12 +169,20 @@ impl Environment {
             if infos.len() == 1 {
                 continue;
             }
-            // Newest first, as CLIPS lists a beta memory (it hashes memories of equality
-            // joins, and lists those bucket by bucket: an order not reproduced here).
-            let matches = join
-                .memory
-                .iter()
-                .rev()
+            // CLIPS lists the memory of the rule's next join (its left memory: newest first,
+            // bucket by bucket when that join hashes it; a conjunction's right memory:
+            // oldest first; the terminal's: newest first).
+            let position = joins.iter().position(|x| *x == j);
+            let next = position.and_then(|k| joins.get(k + 1)).copied();
+            let tokens: Vec<TokenId> = match next {
+                Some(n) if self.matcher.joins[n.index()].parent == Some(j) => {
+                    self.left_memory_walk(n)
+                }
+                Some(n) => self.right_memory_walk(n),
+                None => join.memory.iter().rev().collect(),
+            };
+            let matches = tokens
+                .into_iter()
                 .map(|t| crate::agenda::basis_text(&self.basis(t).0))
                 .collect();
             partial.push(Section::Join {
