@@ -75,24 +75,48 @@ impl Environment {
     }
 
     /// The facts pass of an incremental reset: each fact, oldest first, is matched against
-    /// the new alpha memories, and the matches are sent into the new joins only.
+    /// the new alpha memories, and the matches are sent into the new joins only. As in
+    /// CLIPS, a fact walks the pattern tree through the new nodes and their ancestors, so an
+    /// older pattern whose node is an ancestor of a new one stores the fact once more
+    /// (without sending it on: its joins are old), and its joins meet the fact twice later.
     pub(super) fn facts_pass(&mut self, new_alphas: &[AlphaId], new_joins: &[JoinId]) {
         if new_alphas.is_empty() {
             return;
         }
-        // Newest pattern node first, as CLIPS walks them.
-        let mut newest_first = new_alphas.to_vec();
-        newest_first.sort_by(|x, y| y.cmp(x));
+        let m = &self.matcher;
+        let ancestors = (0..m.alphas.len()).map(|i| AlphaId(i as u32)).filter(|a| {
+            !new_alphas.contains(a)
+                && new_alphas.iter().any(|n| {
+                    let (x, y) = (&m.alphas[a.index()], &m.alphas[n.index()]);
+                    x.pattern.relation == y.pattern.relation
+                        && m.pattern_tree.is_ancestor(x.group, y.group)
+                })
+        });
+        let mut walked: Vec<(AlphaId, bool)> = ancestors.map(|a| (a, false)).collect();
+        walked.extend(new_alphas.iter().map(|&a| (a, true)));
+        // In the order of CLIPS's walk of the tree (a node before its children, newer
+        // siblings first); the alphas of one node newest first.
+        let mut ranked: Vec<(usize, AlphaId, bool)> = walked
+            .into_iter()
+            .map(|(a, new)| {
+                let group = self.matcher.alphas[a.index()].group;
+                (self.matcher.pattern_tree.rank(group), a, new)
+            })
+            .collect();
+        ranked.sort_by(|x, y| x.0.cmp(&y.0).then(y.1.cmp(&x.1)));
         let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
         for fact in facts {
             let relation = &self.templates.get(fact.template).key;
-            let alphas: Vec<AlphaId> = newest_first
+            let alphas: Vec<(AlphaId, bool)> = ranked
                 .iter()
-                .copied()
-                .filter(|a| self.matcher.alphas[a.index()].pattern.relation == *relation)
+                .filter(|(_, a, _)| self.matcher.alphas[a.index()].pattern.relation == *relation)
+                .map(|&(_, a, new)| (a, new))
                 .collect();
-            for alpha in alphas {
+            for (alpha, new) in alphas {
                 for m in self.alpha_insert(alpha, &fact, false) {
+                    if !new {
+                        continue;
+                    }
                     let entries = self.matcher.alphas[alpha.index()].entries.clone();
                     for j in entries.into_iter().filter(|j| new_joins.contains(j)) {
                         self.right_activate(j, m);

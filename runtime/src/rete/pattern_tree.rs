@@ -35,6 +35,12 @@ impl PatternTree {
         self.ranks[group]
     }
 
+    /// Whether group `a`'s node is an ancestor of group `b`'s (its path a proper prefix).
+    pub(crate) fn is_ancestor(&self, a: usize, b: usize) -> bool {
+        let (pa, pb) = (&self.paths[a], &self.paths[b]);
+        pa.len() < pb.len() && pb.starts_with(pa)
+    }
+
     fn rerank(&mut self) {
         // A node was made with the first group through it: the oldest group below it.
         let mut made: FxHashMap<&[String], usize> = FxHashMap::default();
