@@ -63,6 +63,7 @@ impl Environment {
                 vars,
                 last,
                 removed: false,
+                primed: Vec::new(),
             });
             self.matcher
                 .children_of(last)
@@ -432,10 +433,13 @@ impl Environment {
                 Some(l) => self.copy_order(l, Child::Terminal(net), &made, first_net),
                 None => vec![self.matcher.root],
             };
-            for t in tokens {
+            for &t in &tokens {
                 if self.matcher.live(t) {
                     self.activate(net, t);
                 }
+            }
+            if last.is_some() {
+                self.matcher.nets[net.index()].primed = tokens;
             }
         }
     }
@@ -464,8 +468,32 @@ impl Environment {
             Some(Child::Join(s)) => self.left_memory_walk(s),
             // A join from the right appends to its right memory: oldest first.
             Some(Child::Closes(_)) => oldest_first,
-            _ => oldest_first.into_iter().rev().collect(),
+            Some(Child::Terminal(n)) => self.terminal_walk(n),
+            None => oldest_first.into_iter().rev().collect(),
         }
+    }
+
+    /// A net's complete matches in the order CLIPS walks its terminal's memory from the
+    /// head: newest first, except that the matches a primed terminal was given come last,
+    /// in the reverse of the order they were copied (each went to the head in turn).
+    pub(super) fn terminal_walk(&self, net: NetId) -> Vec<TokenId> {
+        let n = &self.matcher.nets[net.index()];
+        let Some(last) = n.last else {
+            return vec![self.matcher.root];
+        };
+        let memory = self.matcher.joins[last.index()].memory.iter().rev();
+        if n.primed.is_empty() {
+            return memory.collect();
+        }
+        let primed: rustc_hash::FxHashSet<TokenId> = n.primed.iter().copied().collect();
+        let mut walk: Vec<TokenId> = memory.filter(|t| !primed.contains(t)).collect();
+        walk.extend(n.primed.iter().rev().copied().filter(|&t| {
+            self.matcher
+                .tokens
+                .get(t.0)
+                .is_some_and(|token| token.join == Some(last))
+        }));
+        walk
     }
 
     /// The complete matches of the sub-chain that closing join `close` closes, in the order
@@ -583,10 +611,13 @@ impl Environment {
                 continue;
             }
             let net = NetId(i as u32);
-            let tokens: Vec<TokenId> = match n.last {
-                Some(l) => self.matcher.joins[l.index()].memory.iter().rev().collect(),
-                None => vec![self.matcher.root],
-            };
+            if n.last
+                .is_some_and(|l| self.matcher.joins[l.index()].memory.is_empty())
+            {
+                // Nothing left of what it was primed with.
+                self.matcher.nets[i].primed = Vec::new();
+            }
+            let tokens = self.terminal_walk(net);
             for t in tokens {
                 let active = self.matcher.token(t).activations.iter().any(|a| {
                     self.matcher

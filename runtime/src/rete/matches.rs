@@ -179,7 +179,7 @@ impl Environment {
                     self.left_memory_walk(n)
                 }
                 Some(n) => self.right_memory_walk(n),
-                None => join.memory.iter().rev().collect(),
+                None => self.terminal_walk(net),
             };
             let matches = tokens
                 .into_iter()

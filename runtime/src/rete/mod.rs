@@ -194,6 +194,9 @@ pub struct Net {
     /// The join the terminal hangs from (`None`: the root).
     last: Option<JoinId>,
     removed: bool,
+    /// The complete matches the terminal was primed with, in the order they were copied
+    /// (CLIPS's terminal holds them reversed, after the later ones: see `terminal_walk`).
+    primed: Vec<TokenId>,
 }
 
 /// What a rule's disjuncts share: everything but their conditions.
