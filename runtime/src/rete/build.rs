@@ -81,7 +81,7 @@ impl Environment {
     /// older pattern whose node is an ancestor of a new one stores the fact once more
     /// (without sending it on: its joins are old), and its joins meet the fact twice later.
     pub(super) fn facts_pass(&mut self, new_alphas: &[AlphaId], new_joins: &[JoinId]) {
-        if new_alphas.is_empty() {
+        if new_alphas.is_empty() || self.facts.iter().next().is_none() {
             return;
         }
         let m = &self.matcher;
