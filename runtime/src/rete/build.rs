@@ -2,19 +2,20 @@
 //! primed from what the network already holds (CLIPS's incremental reset); removing a rule
 //! and the root-token bookkeeping of `(reset)` live here too.
 
-use super::compile::{self, Step};
+use super::compile::{self, Disjunct, JoinTest, Step};
 use super::*;
 
 impl Environment {
     /// Adds a rule's disjuncts to the network, sharing the joins of common prefixes, and
     /// matches the new joins against what the network already holds.
-    pub(crate) fn add_rule_nets(&mut self, head: RuleHead, disjuncts: Vec<Vec<Step>>) {
+    pub(crate) fn add_rule_nets(&mut self, head: RuleHead, disjuncts: Vec<Disjunct>) {
         // As CLIPS's incremental reset: every disjunct is built and primed from the state its
         // shared joins already hold, then one pass over the facts feeds the new pattern nodes.
         let mut all_new_joins = Vec::new();
         let mut all_new_alphas = Vec::new();
         let print_marks = self.printing_compilations();
-        for steps in disjuncts {
+        let first_net = self.matcher.nets.len();
+        for Disjunct { steps, vars } in disjuncts {
             let mut new_joins = Vec::new();
             let mut new_alphas = Vec::new();
             // What `watch compilations` shows: `+j` for each join made, `=j` for each shared
@@ -59,13 +60,15 @@ impl Environment {
                 salience_expr: head.salience_expr.clone(),
                 complexity,
                 actions: Arc::clone(&head.actions),
+                vars,
                 last,
                 removed: false,
+                primed: Vec::new(),
             });
             self.matcher
                 .children_of(last)
                 .insert(0, Child::Terminal(net));
-            self.prime_new(net, &new_joins);
+            self.prime_new(net, &new_joins, &all_new_joins, first_net);
             all_new_joins.extend(new_joins);
             all_new_alphas.extend(new_alphas);
         }
@@ -73,24 +76,48 @@ impl Environment {
     }
 
     /// The facts pass of an incremental reset: each fact, oldest first, is matched against
-    /// the new alpha memories, and the matches are sent into the new joins only.
+    /// the new alpha memories, and the matches are sent into the new joins only. As in
+    /// CLIPS, a fact walks the pattern tree through the new nodes and their ancestors, so an
+    /// older pattern whose node is an ancestor of a new one stores the fact once more
+    /// (without sending it on: its joins are old), and its joins meet the fact twice later.
     pub(super) fn facts_pass(&mut self, new_alphas: &[AlphaId], new_joins: &[JoinId]) {
-        if new_alphas.is_empty() {
+        if new_alphas.is_empty() || self.facts.iter().next().is_none() {
             return;
         }
-        // Newest pattern node first, as CLIPS walks them.
-        let mut newest_first = new_alphas.to_vec();
-        newest_first.sort_by(|x, y| y.cmp(x));
+        let m = &self.matcher;
+        let ancestors = (0..m.alphas.len()).map(|i| AlphaId(i as u32)).filter(|a| {
+            !new_alphas.contains(a)
+                && new_alphas.iter().any(|n| {
+                    let (x, y) = (&m.alphas[a.index()], &m.alphas[n.index()]);
+                    x.pattern.relation == y.pattern.relation
+                        && m.pattern_tree.is_ancestor(x.group, y.group)
+                })
+        });
+        let mut walked: Vec<(AlphaId, bool)> = ancestors.map(|a| (a, false)).collect();
+        walked.extend(new_alphas.iter().map(|&a| (a, true)));
+        // In the order of CLIPS's walk of the tree (a node before its children, newer
+        // siblings first); the alphas of one node newest first.
+        let mut ranked: Vec<(usize, AlphaId, bool)> = walked
+            .into_iter()
+            .map(|(a, new)| {
+                let group = self.matcher.alphas[a.index()].group;
+                (self.matcher.pattern_tree.rank(group), a, new)
+            })
+            .collect();
+        ranked.sort_by(|x, y| x.0.cmp(&y.0).then(y.1.cmp(&x.1)));
         let facts: Vec<Arc<Fact>> = self.facts.iter().cloned().collect();
         for fact in facts {
             let relation = &self.templates.get(fact.template).key;
-            let alphas: Vec<AlphaId> = newest_first
+            let alphas: Vec<(AlphaId, bool)> = ranked
                 .iter()
-                .copied()
-                .filter(|a| self.matcher.alphas[a.index()].pattern.relation == *relation)
+                .filter(|(_, a, _)| self.matcher.alphas[a.index()].pattern.relation == *relation)
+                .map(|&(_, a, new)| (a, new))
                 .collect();
-            for alpha in alphas {
+            for (alpha, new) in alphas {
                 for m in self.alpha_insert(alpha, &fact, false) {
+                    if !new {
+                        continue;
+                    }
                     let entries = self.matcher.alphas[alpha.index()].entries.clone();
                     for j in entries.into_iter().filter(|j| new_joins.contains(j)) {
                         self.right_activate(j, m);
@@ -112,13 +139,29 @@ impl Environment {
         new_alphas: &mut Vec<AlphaId>,
         marks: &mut String,
     ) -> (Option<JoinId>, bool) {
+        let logical_span = compile::logical_joins(steps);
         let mut i = range.start;
         while i < range.end {
             let (kind, alpha) = match &steps[i] {
                 Step::Pattern(p) | Step::Not(p) | Step::Exists(p) => {
-                    let key = format!("{:?}", p.alpha);
+                    // A pattern whose memory is hashed for join tests is a node apart from
+                    // the same tests unhashed (below), so it has a memory of its own too.
+                    // (CLIPS hashes it by the variables it unifies with earlier patterns.)
+                    let unified: Vec<_> = p
+                        .joins
+                        .iter()
+                        .filter(|j| matches!(j, compile::JoinTest::Equal { negated: false, .. }))
+                        .collect();
+                    let hashed = match unified.is_empty() {
+                        true => String::new(),
+                        false => format!(" |{unified:?}"),
+                    };
+                    let key = format!("{}{hashed}", p.alpha.tests_key());
                     let a = match self.matcher.alpha_by_pattern.get(&key) {
-                        Some(&a) => a,
+                        Some(&a) => {
+                            self.widen_alpha(a, &p.alpha);
+                            a
+                        }
                         None => {
                             // The CLIPS pattern node's path: a pattern that tests nothing has
                             // a node of its own at the top; one whose memory is hashed for
@@ -127,10 +170,7 @@ impl Environment {
                             if group.len() == 1 {
                                 group.push(" (nothing tested)".to_string());
                             }
-                            if !p.joins.is_empty() {
-                                let last = group.last_mut().expect("a segment");
-                                last.push_str(&format!(" |{:?}", p.joins));
-                            }
+                            group.last_mut().expect("a segment").push_str(&hashed);
                             let a = self.matcher.new_alpha(key, &p.alpha, group);
                             new_alphas.push(a);
                             a
@@ -198,14 +238,29 @@ impl Environment {
                 }
                 Step::NotAllEnd { .. } => unreachable!("consumed with its opening"),
             };
-            let (join, new) = self.matcher.join_for(parent, kind, alpha, share, None);
+            // CLIPS's logical join: the one right after the rule's logical CEs.
+            let logical = range.start == 0
+                && logical_span > 0
+                && compile::chain_depth(&steps[..i]) == logical_span;
+            let reused = share
+                .then(|| self.shareable(parent, &kind, alpha, logical))
+                .flatten();
+            let (join, new) = match reused {
+                Some(j) => {
+                    self.bind_also(j, &kind);
+                    (j, false)
+                }
+                None => self.matcher.join_for(parent, kind, alpha, false, None),
+            };
+            if new && logical {
+                self.matcher.logical_joins.insert(join);
+            }
             marks.push_str(if new { "+j" } else { "=j" });
             if i == range.start && matches!(steps[i], Step::Test(_)) && parent.is_some() {
                 // Only a negated conjunction's sub-chain starts a range below the root.
                 self.matcher.joins[join.index()].opens_group = true;
             }
             if new {
-                self.fill_left_index(join);
                 new_joins.push(join);
                 share = false;
             }
@@ -215,22 +270,138 @@ impl Environment {
         (parent, share)
     }
 
+    /// The join under `parent` that a new rule's join `kind` on `alpha` reuses, as CLIPS
+    /// chooses it: the first successor that is the same join, whether or not its patterns
+    /// are inside `logical`. Only the join right after a rule's logical CEs (CLIPS's logical
+    /// join, `logical`) is particular: it reuses a join that is not one only while that
+    /// join's memories are empty (a first join on a pattern has none).
+    fn shareable(
+        &self,
+        parent: Option<JoinId>,
+        kind: &JoinKind,
+        alpha: Option<AlphaId>,
+        logical: bool,
+    ) -> Option<JoinId> {
+        if matches!(kind, JoinKind::NotAll { .. }) {
+            return None;
+        }
+        let children = match parent {
+            Some(p) => &self.matcher.joins[p.index()].children,
+            None => &self.matcher.root_children,
+        };
+        let memories_empty = match (parent, kind) {
+            (None, JoinKind::Positive(_)) => true,
+            (None, _) => false,
+            (Some(p), _) => self.matcher.joins[p.index()].memory.is_empty(),
+        };
+        let same = |old: &JoinKind| match (old, kind) {
+            _ if old == kind => true,
+            (JoinKind::Positive(a), JoinKind::Positive(b))
+            | (JoinKind::Not(a), JoinKind::Not(b))
+            | (JoinKind::Exists(a), JoinKind::Exists(b)) => a.same_join(b),
+            _ => false,
+        };
+        children.iter().find_map(|c| match *c {
+            Child::Join(j) => {
+                let join = &self.matcher.joins[j.index()];
+                let allowed = !logical || memories_empty || self.matcher.logical_joins.contains(&j);
+                (join.alpha == alpha && allowed && same(&join.kind)).then_some(j)
+            }
+            _ => None,
+        })
+    }
+
+    /// A pattern shares alpha memory `a`, whose matches may not capture every slot the
+    /// pattern names without testing: the memory captures those too from now on, and its
+    /// matches so far get them from their facts (free slots have fixed captures, so nothing
+    /// already captured moves).
+    fn widen_alpha(&mut self, a: AlphaId, wanted: &compile::AlphaPattern) {
+        let have = Arc::clone(&self.matcher.alphas[a.index()].pattern);
+        let missing: Vec<compile::SlotMatch> = wanted
+            .slots
+            .iter()
+            .filter(|s| wanted.is_free(s) && !have.slots.iter().any(|h| h.slot == s.slot))
+            .cloned()
+            .collect();
+        if missing.is_empty() {
+            return;
+        }
+        let mut widened = (*have).clone();
+        widened.slots.extend(missing.iter().cloned());
+        let first_free = widened
+            .slots
+            .iter()
+            .position(|s| have.is_free(s))
+            .unwrap_or(widened.slots.len());
+        widened.slots[first_free..].sort_by_key(|s| s.slot);
+        self.matcher.alphas[a.index()].pattern = Arc::new(widened);
+        let matches: Vec<MatchId> = self.matcher.alpha_matches(a).collect();
+        for m in matches {
+            let Some(record) = self.matcher.matches.get(m.0) else {
+                continue;
+            };
+            let Some(fact) = self.facts.get(record.fact) else {
+                continue;
+            };
+            let mut captures = record.captures.to_vec();
+            for s in &missing {
+                if let (Some(c), Some(v)) = (s.constraints.first(), fact.fields.get(s.slot)) {
+                    if let Some(slot) = captures.get_mut(c.capture) {
+                        *slot = v.clone();
+                    }
+                }
+            }
+            if let Some(record) = self.matcher.matches.get_mut(m.0) {
+                record.captures = captures.into();
+            }
+        }
+    }
+
+    /// A rule reuses join `j` for its step `kind`: the join binds that step's variables too
+    /// (planned names are the same for every rule sharing the join, so they never clash).
+    fn bind_also(&mut self, j: JoinId, kind: &JoinKind) {
+        let merged = match (&*self.matcher.joins[j.index()].kind, kind) {
+            (JoinKind::Positive(a), JoinKind::Positive(b)) => {
+                JoinKind::Positive(a.with_names_of(b))
+            }
+            (JoinKind::Not(a), JoinKind::Not(b)) => JoinKind::Not(a.with_names_of(b)),
+            (JoinKind::Exists(a), JoinKind::Exists(b)) => JoinKind::Exists(a.with_names_of(b)),
+            _ => return,
+        };
+        if merged != *self.matcher.joins[j.index()].kind {
+            self.matcher.joins[j.index()].kind = Arc::new(merged);
+        }
+    }
+
     /// Matches a new net: new joins are driven from their parents' tokens, and the terminal
     /// from the tokens of the join it hangs from. As CLIPS's incremental reset walks a rule's
     /// joins from the last, the newest join goes first: a negated conjunction's closing join
-    /// before its sub-chain (so it passes, then is blocked, as in CLIPS).
-    pub(super) fn prime_new(&mut self, net: NetId, new_joins: &[JoinId]) {
+    /// before its sub-chain (so it passes, then is blocked, as in CLIPS). `earlier` holds the
+    /// joins, and `first_net` the first net, that the same definition made before this one.
+    pub(super) fn prime_new(
+        &mut self,
+        net: NetId,
+        new_joins: &[JoinId],
+        earlier: &[JoinId],
+        first_net: usize,
+    ) {
         let last = self.matcher.nets[net.index()].last;
         let terminal_on_old_join = last.is_none_or(|l| !new_joins.contains(&l));
+        let made = |j: JoinId| new_joins.contains(&j) || earlier.contains(&j);
         for &j in new_joins.iter().rev() {
             let parent = self.matcher.joins[j.index()].parent;
             if parent.is_some_and(|p| new_joins.contains(&p)) {
                 continue;
             }
-            if matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. }) {
-                // A sub-chain shared with an older rule already holds its complete matches:
-                // they count for the new closing join before it sees its parent's tokens
-                // (CLIPS primes such a join from its right memory).
+            if parent.is_none()
+                && matches!(*self.matcher.joins[j.index()].kind, JoinKind::NotAll { .. })
+            {
+                // A leading conjunction whose sub-chain an older rule shares: its complete
+                // matches count for the new closing join before the root reaches it (CLIPS
+                // primes such a join from its right memory). Under an older join, CLIPS
+                // primes the closing join from the left only: the sub-chain's existing
+                // matches never count for it (only those made later do), so a not passes
+                // and an exists fails for them.
                 let end = self.matcher.sub_chain_end(j);
                 if let Some(end) = end.filter(|e| !new_joins.contains(e)) {
                     let complete: Vec<TokenId> = self.matcher.memory(end).collect();
@@ -241,42 +412,187 @@ impl Environment {
                     }
                 }
             }
-            for token in self.parent_tokens(parent) {
-                self.left_activate(j, token);
+            let Some(p) = parent else {
+                self.left_activate(j, self.matcher.root);
+                continue;
+            };
+            let tokens = self.copy_order(p, Child::Join(j), &made, first_net);
+            self.give_left_memory(j, !tokens.is_empty());
+            for token in tokens {
+                if self.matcher.live(token) {
+                    // Filed as CLIPS puts each copy at the head of the join's memory, so
+                    // the join's later walks (newest first) meet them in reverse.
+                    self.file_in_left_index(j, token);
+                    self.left_activate(j, token);
+                }
             }
         }
         if terminal_on_old_join {
-            // Copied from the shared join's memory, newest first.
             let tokens: Vec<TokenId> = match last {
-                Some(l) => self.matcher.memory(l).rev().collect(),
+                Some(l) => self.copy_order(l, Child::Terminal(net), &made, first_net),
                 None => vec![self.matcher.root],
             };
-            for t in tokens {
-                self.activate(net, t);
+            for &t in &tokens {
+                if self.matcher.live(t) {
+                    self.activate(net, t);
+                }
+            }
+            if last.is_some() {
+                self.matcher.nets[net.index()].primed = tokens;
             }
         }
     }
 
-    /// Files the tokens a new join's parent already holds in the join's left index, oldest
-    /// first, as if each had just passed the parent.
-    fn fill_left_index(&mut self, j: JoinId) {
-        let Some(parent) = self.matcher.joins[j.index()].parent else {
-            return;
-        };
-        let tokens: Vec<TokenId> = self.matcher.memory(parent).collect();
-        for token in tokens {
-            self.file_in_left_index(j, token);
+    /// The order in which CLIPS's incremental reset copies `parent`'s partial matches to a
+    /// new successor `this`: from the left memory of the first older successor (newest
+    /// first), which a hashed memory holds bucket by bucket ([`clips_bucket_order`]); `made`
+    /// tells the joins, and `first_net` the nets, of the rule being defined.
+    fn copy_order(
+        &self,
+        parent: JoinId,
+        this: Child,
+        made: &dyn Fn(JoinId) -> bool,
+        first_net: usize,
+    ) -> Vec<TokenId> {
+        let join = &self.matcher.joins[parent.index()];
+        let oldest_first: Vec<TokenId> = self.matcher.memory(parent).collect();
+        let sibling = join.children.iter().copied().find(|&c| {
+            c != this
+                && match c {
+                    Child::Join(x) | Child::Closes(x) => !made(x),
+                    Child::Terminal(n) => n.index() < first_net,
+                }
+        });
+        match sibling {
+            Some(Child::Join(s)) => self.left_memory_walk(s),
+            // A join from the right appends to its right memory: oldest first.
+            Some(Child::Closes(_)) => oldest_first,
+            Some(Child::Terminal(n)) => self.terminal_walk(n),
+            None => oldest_first.into_iter().rev().collect(),
         }
     }
 
-    /// The tokens a join's parent holds, newest first (the root for a first join).
-    pub(super) fn parent_tokens(&self, parent: Option<JoinId>) -> Vec<TokenId> {
-        let mut tokens = Vec::new();
-        self.extend_with_parent_tokens(parent, &mut tokens);
-        tokens
+    /// A net's complete matches in the order CLIPS walks its terminal's memory from the
+    /// head: newest first, except that the matches a primed terminal was given come last,
+    /// in the reverse of the order they were copied (each went to the head in turn).
+    pub(super) fn terminal_walk(&self, net: NetId) -> Vec<TokenId> {
+        let n = &self.matcher.nets[net.index()];
+        let Some(last) = n.last else {
+            return vec![self.matcher.root];
+        };
+        let memory = self.matcher.memory(last).rev();
+        if n.primed.is_empty() {
+            return memory.collect();
+        }
+        let primed: rustc_hash::FxHashSet<TokenId> = n.primed.iter().copied().collect();
+        let mut walk: Vec<TokenId> = memory.filter(|t| !primed.contains(t)).collect();
+        walk.extend(n.primed.iter().rev().copied().filter(|&t| {
+            self.matcher
+                .tokens
+                .get(t.0)
+                .is_some_and(|token| token.join == Some(last))
+        }));
+        walk
     }
 
-    /// [`Self::parent_tokens`], appended to a list the caller reuses.
+    /// The complete matches of the sub-chain that closing join `close` closes, in the order
+    /// CLIPS walks its right memory: oldest first, bucket by bucket when the sub-chain
+    /// unifies variables bound before it (CLIPS hashes the memory on them).
+    pub(super) fn right_memory_walk(&self, close: JoinId) -> Vec<TokenId> {
+        let Some(end) = self.matcher.sub_chain_end(close) else {
+            return Vec::new();
+        };
+        let oldest_first: Vec<TokenId> = self.matcher.memory(end).collect();
+        // The sub-chain's joins, from its end up to the closing join's parent.
+        let level = self.matcher.joins[close.index()].parent;
+        let mut sub = Vec::new();
+        let mut current = Some(end);
+        while let Some(j) = current.filter(|j| Some(*j) != level) {
+            sub.push(j);
+            current = self.matcher.joins[j.index()].parent;
+        }
+        sub.reverse();
+        let mut sources = Vec::new();
+        for &j in &sub {
+            let join = &self.matcher.joins[j.index()];
+            let (JoinKind::Positive(p) | JoinKind::Not(p) | JoinKind::Exists(p)) = &*join.kind
+            else {
+                continue;
+            };
+            for (k, test) in p.joins.iter().enumerate() {
+                let source = join.sources.get(k).copied().flatten();
+                if let (JoinTest::Equal { negated: false, .. }, Some(source)) = (test, source) {
+                    if !sub.contains(&source.join) {
+                        sources.push(Some(source));
+                    }
+                }
+            }
+        }
+        if sources.is_empty() {
+            return oldest_first;
+        }
+        clips_buckets(&oldest_first, |t| self.clips_hash(t, &sources), false)
+    }
+
+    /// The partial matches of join `j`'s left memory (its parent's tokens) in the order
+    /// CLIPS walks that memory from its head: newest first, or bucket by bucket when `j`
+    /// hashes it ([`clips_bucket_order`]), or in `j`'s own order when it was primed.
+    pub(super) fn left_memory_walk(&self, j: JoinId) -> Vec<TokenId> {
+        let join = &self.matcher.joins[j.index()];
+        let oldest_first: Vec<TokenId> = match join.parent {
+            Some(p) => self.matcher.memory(p).collect(),
+            None => vec![self.matcher.root],
+        };
+        if join.index.as_ref().is_some_and(|ix| !ix.vars.is_empty()) {
+            let sources = join.index_sources.clone();
+            return clips_bucket_order(&oldest_first, |t| self.clips_hash(t, &sources));
+        }
+        // A join primed itself keeps its own order (one bucket, see `give_left_memory`).
+        let own = join
+            .left_index
+            .as_ref()
+            .and_then(|ix| ix.bucket(self.token_key(self.matcher.root, &[])?));
+        match own {
+            Some(bucket) => bucket.iter().rev().collect(),
+            None => oldest_first.into_iter().rev().collect(),
+        }
+    }
+
+    /// A primed positive, not or exists join gets a left index of its own (one bucket when
+    /// it has no equality tests), so that its left memory keeps CLIPS's order for it.
+    fn give_left_memory(&mut self, j: JoinId, needed: bool) {
+        let join = &self.matcher.joins[j.index()];
+        if !needed || join.left_index.is_some() || join.alpha.is_none() {
+            return;
+        }
+        let Some(alpha) = join.alpha else { return };
+        let join = &mut self.matcher.joins[j.index()];
+        join.index = Some(index::StepIndex::unkeyed());
+        join.left_index = Some(index::LeftIndex::default());
+        let existing: Vec<MatchId> = self.matcher.alpha_matches(alpha).collect();
+        for m in existing {
+            self.matcher.index_insert(j, m);
+        }
+    }
+
+    /// CLIPS's hash of a partial match for a join's left memory: the values of the earlier
+    /// variables its equality tests read (`sources`), the last one first, each weighed by a
+    /// power of 509 (wrapping).
+    fn clips_hash(&self, token: TokenId, sources: &[Option<VarSource>]) -> u64 {
+        let mut hash = 0u64;
+        let mut multiplier = 1u64;
+        for &source in sources.iter().rev() {
+            let bucket = self
+                .with_binding(token, source, clips_value_bucket)
+                .unwrap_or(0);
+            hash = hash.wrapping_add(bucket.wrapping_mul(multiplier));
+            multiplier = multiplier.wrapping_mul(509);
+        }
+        hash
+    }
+
+    /// The tokens a join's parent holds, newest first (the root for a first join), appended
+    /// to a list the caller reuses.
     pub(super) fn extend_with_parent_tokens(&self, parent: Option<JoinId>, out: &mut Vec<TokenId>) {
         match parent {
             Some(p) => out.extend(self.matcher.memory(p).rev()),
@@ -284,7 +600,9 @@ impl Environment {
         }
     }
 
-    /// Activates again every complete match of `rule` that has no activation (`refresh`).
+    /// Activates again every complete match of `rule` that has no activation (`refresh`),
+    /// disjunct by disjunct, newest match first (CLIPS walks its terminal memory, where each
+    /// match went in at the head).
     pub(crate) fn reactivate(&mut self, rule: &str) {
         for i in 0..self.matcher.nets.len() {
             let n = &self.matcher.nets[i];
@@ -292,10 +610,13 @@ impl Environment {
                 continue;
             }
             let net = NetId(i as u32);
-            let tokens: Vec<TokenId> = match n.last {
-                Some(l) => self.matcher.memory(l).collect(),
-                None => vec![self.matcher.root],
-            };
+            if n.last
+                .is_some_and(|l| self.matcher.joins[l.index()].memory.is_empty())
+            {
+                // Nothing left of what it was primed with.
+                self.matcher.nets[i].primed = Vec::new();
+            }
+            let tokens = self.terminal_walk(net);
             for t in tokens {
                 let active = self.matcher.token(t).activations.iter().any(|a| {
                     self.matcher
@@ -369,7 +690,8 @@ impl Environment {
             self.matcher.dropping = false;
             let parent = self.matcher.joins[j.index()].parent;
             // The parent's tokens forget what they counted at `j`.
-            let lefts = self.parent_tokens(parent);
+            let mut lefts = Vec::new();
+            self.extend_with_parent_tokens(parent, &mut lefts);
             for t in lefts {
                 if let Some(n) = &mut self.matcher.token_mut(t).negations {
                     n.counts.retain(|(c, _)| *c != j);
@@ -517,4 +839,59 @@ enum Prime {
     NoPattern,
     /// A leading `test`, `not` or `not (and ...)`.
     Join(JoinId),
+}
+
+/// The order of `oldest_first` (partial matches in the order they came) in a CLIPS hashed
+/// beta memory, walked bucket by bucket from 0, each bucket from its head: 17 buckets, each
+/// match put at the head of bucket `hash % size`, and the table grown eleven-fold (keeping
+/// each bucket's order, old buckets in turn) when it holds more than eleven per bucket.
+fn clips_bucket_order(oldest_first: &[TokenId], hash: impl Fn(TokenId) -> u64) -> Vec<TokenId> {
+    clips_buckets(oldest_first, hash, true)
+}
+
+/// [`clips_bucket_order`] for a memory that puts each match at the tail of its bucket
+/// (`at_head` false: a join's right memory) or at its head.
+fn clips_buckets(
+    oldest_first: &[TokenId],
+    hash: impl Fn(TokenId) -> u64,
+    at_head: bool,
+) -> Vec<TokenId> {
+    use std::collections::VecDeque;
+    let mut size = 17usize;
+    let mut buckets: Vec<VecDeque<(u64, TokenId)>> = vec![VecDeque::new(); size];
+    for (count, &t) in oldest_first.iter().enumerate() {
+        let h = hash(t);
+        let bucket = &mut buckets[(h % size as u64) as usize];
+        match at_head {
+            true => bucket.push_front((h, t)),
+            false => bucket.push_back((h, t)),
+        }
+        if count + 1 > size * 11 {
+            let grown = size * 11;
+            let mut regrouped: Vec<VecDeque<(u64, TokenId)>> = vec![VecDeque::new(); grown];
+            for &(h, t) in buckets.iter().flatten() {
+                regrouped[(h % grown as u64) as usize].push_back((h, t));
+            }
+            buckets = regrouped;
+            size = grown;
+        }
+    }
+    buckets.into_iter().flatten().map(|(_, t)| t).collect()
+}
+
+/// CLIPS's hash bucket of one value (symbol.c's tables): an integer's absolute value, a
+/// float's bytes or a lexeme's characters folded by 127 (each byte a signed char), modulo
+/// the table's size; multifields and addresses add nothing reproducible (0).
+fn clips_value_bucket(value: &Value) -> u64 {
+    let fold = |bytes: &[u8]| {
+        bytes.iter().fold(0u64, |tally, &b| {
+            tally.wrapping_mul(127).wrapping_add(b as i8 as i64 as u64)
+        })
+    };
+    match value {
+        Value::Integer(n) => n.unsigned_abs() % 8191,
+        Value::Float(f) => fold(&f.to_ne_bytes()) % 8191,
+        Value::Symbol(s) | Value::String(s) | Value::InstanceName(s) => fold(s.as_bytes()) % 63559,
+        _ => 0,
+    }
 }

@@ -257,9 +257,15 @@ pub struct Net {
     pub salience_expr: Option<Arc<Expr>>,
     pub complexity: u32,
     pub actions: Arc<Vec<Expr>>,
+    /// The rule's variables as written, with the names the plan gave them (`None`: the
+    /// written ones): the actions see the written names.
+    pub vars: Option<Vec<(compile::VarName, compile::VarName)>>,
     /// The join the terminal hangs from (`None`: the root).
     last: Option<JoinId>,
     removed: bool,
+    /// The complete matches the terminal was primed with, in the order they were copied
+    /// (CLIPS's terminal holds them reversed, after the later ones: see `terminal_walk`).
+    primed: Vec<TokenId>,
 }
 
 /// What a rule's disjuncts share: everything but their conditions.
@@ -302,6 +308,9 @@ pub struct Matcher {
     /// token's `counts_for`: a sub-chain shared by several conjunctions (rare, so kept out of
     /// every token).
     more_counts_for: FxHashMap<TokenId, Vec<(TokenId, JoinId)>>,
+    /// The joins made as CLIPS's logical join of a rule (the one right after its logical
+    /// CEs), which decides what they may share (see `build.rs`).
+    logical_joins: rustc_hash::FxHashSet<JoinId>,
 }
 
 impl Default for Matcher {
@@ -328,6 +337,7 @@ impl Default for Matcher {
             spare_matches: Vec::new(),
             spare_tokens: Vec::new(),
             more_counts_for: FxHashMap::default(),
+            logical_joins: Default::default(),
         }
     }
 }
