@@ -168,14 +168,11 @@ impl Environment {
             self.tms.current = self.logical_support(activation.net, activation.token);
             let net = &self.matcher.nets[net_index(&activation)];
             if let Some(vars) = &net.vars {
-                // The actions know the variables by the names the rule wrote.
-                let mut written = Frame::new();
+                // The actions know the variables by the names the rule wrote (a planned
+                // name left over starts with a space, which no written name can).
                 for (user, planned) in vars {
-                    if let Some(v) = frame.get(planned) {
-                        written.set_shared(user, v.clone());
-                    }
+                    frame.rename(planned, user);
                 }
-                frame = written;
             }
             let actions: Arc<Vec<Expr>> = Arc::clone(&net.actions);
             let outer = std::mem::replace(&mut self.in_actions, true);

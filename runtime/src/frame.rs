@@ -58,6 +58,19 @@ impl Frame {
         }
     }
 
+    /// Gives the binding named `from` the name `to` (a rule's planned variable names become
+    /// the ones it wrote, for its actions); nothing when `from` is unbound.
+    pub fn rename(&mut self, from: &str, to: &Arc<str>) {
+        if let Some(slot) = self
+            .locals
+            .iter_mut()
+            .rev()
+            .find(|(n, _)| same_name(n, from))
+        {
+            slot.0 = Arc::clone(to);
+        }
+    }
+
     /// Removes a binding (a loop variable going out of scope).
     pub(crate) fn unset(&mut self, name: &str) {
         if let Some(i) = self.locals.iter().rposition(|(n, _)| same_name(n, name)) {
@@ -66,12 +79,13 @@ impl Frame {
     }
 }
 
-/// Whether two names are the same. Names are short and most pairs differ in their first
-/// byte, which is compared before the rest (a call of `memcmp` per pair otherwise).
+/// Whether two names are the same. Names are short and most pairs differ in their first or
+/// last byte (a rule's planned names, ` 3:1`, share their first), which are compared before
+/// the rest (a call of `memcmp` per pair otherwise).
 #[inline]
 fn same_name(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
-    a.len() == b.len() && a.first() == b.first() && a == b
+    a.len() == b.len() && a.first() == b.first() && a.last() == b.last() && a == b
 }
 
 #[cfg(test)]
@@ -109,5 +123,20 @@ mod tests {
         frame.unset("ab");
         assert_eq!(frame.get("ab"), None);
         assert_eq!(frame.get("ac"), Some(&Value::Integer(3)));
+    }
+
+    #[test]
+    fn a_renamed_binding_answers_to_its_new_name_only() {
+        let mut frame = Frame::new();
+        frame.set(" 1:0", Value::Integer(1));
+        frame.set(" 1:1", Value::Integer(2));
+        frame.set(" 2:1", Value::Integer(3));
+        let seat: Arc<str> = Arc::from("seat");
+        frame.rename(" 1:1", &seat);
+        frame.rename(" 9:9", &seat); // unbound: nothing changes
+        assert_eq!(frame.get("seat"), Some(&Value::Integer(2)));
+        assert_eq!(frame.get(" 1:1"), None);
+        assert_eq!(frame.get(" 1:0"), Some(&Value::Integer(1)));
+        assert_eq!(frame.get(" 2:1"), Some(&Value::Integer(3)));
     }
 }

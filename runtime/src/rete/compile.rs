@@ -156,6 +156,19 @@ impl AlphaPattern {
         format!("{tests:?}")
     }
 
+    /// Whether `other` makes the same tests and captures (what [`AlphaPattern::tests_key`]
+    /// says, compared in place: rules are shared by this test on every definition).
+    pub fn same_tests(&self, other: &AlphaPattern) -> bool {
+        self.relation == other.relation
+            && self.captures == other.captures
+            && self.free_from == other.free_from
+            && self
+                .slots
+                .iter()
+                .filter(|s| !self.is_free(s))
+                .eq(other.slots.iter().filter(|s| !other.is_free(s)))
+    }
+
     /// Whether `slot` is one of the slots that test nothing, captured at `free_from + s`.
     pub fn is_free(&self, slot: &SlotMatch) -> bool {
         slot.constraints
@@ -179,7 +192,7 @@ impl PatternStep {
             same.logical = other.logical;
             return same == *other;
         }
-        self.alpha.tests_key() == other.alpha.tests_key()
+        self.alpha.same_tests(&other.alpha)
             && self.joins == other.joins
             && self.secondary == other.secondary
     }
