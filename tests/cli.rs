@@ -484,18 +484,23 @@ fn train_then_eval_and_run_with_the_trained_policy() {
     assert!(table.contains("\ncentral        5 "), "{table}");
 
     // run --selector rl follows the policy through the library's selection hook.
+    assert_bandit_follows(&dir, &bandit, "pol/bandit.json");
+}
+
+/// `clipsx run` of the bandit domain with `policy` (seed 2) succeeds and selects a pull.
+fn assert_bandit_follows(dir: &std::path::Path, bandit: &str, policy: &str) {
     let out = clipsx(
         &[
             "run",
-            &bandit,
+            bandit,
             "--selector",
             "rl",
             "--policy",
-            "pol/bandit.json",
+            policy,
             "--seed",
             "2",
         ],
-        &dir,
+        dir,
         "",
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -532,22 +537,7 @@ fn the_console_trains_saves_and_the_saved_policy_plays() {
         serde_json::from_slice(&std::fs::read(dir.join("pol/console.json")).unwrap()).unwrap();
     assert_eq!(json["training"]["steps"], 256, "{json}");
     assert_eq!(json["training"]["domain"], bandit.as_str(), "{json}");
-    let out = clipsx(
-        &[
-            "run",
-            &bandit,
-            "--selector",
-            "rl",
-            "--policy",
-            "pol/console",
-            "--seed",
-            "2",
-        ],
-        &dir,
-        "",
-    );
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    assert!(text(&out.stdout).contains("SELECTED PULL-"));
+    assert_bandit_follows(&dir, &bandit, "pol/console");
 }
 
 #[test]
