@@ -658,3 +658,24 @@ fn watch_statistics_reports_each_run() {
         "{stdout}"
     );
 }
+
+#[test]
+fn plot_draws_a_training_csv_and_names_what_is_wrong_with_a_bad_one() {
+    let csv = "steps,episodes,mean_score\n512,600,3.1\n1024,1200,4.2\n";
+    let dir = workspace(
+        "plot-csv",
+        &[("run.csv", csv), ("bad.csv", "steps,episodes\n1,2\n")],
+    );
+    let out = clipsx(&["plot", "run.csv"], &dir, "");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), "wrote run.png\n");
+    let png = std::fs::read(dir.join("run.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let out = clipsx(&["plot", "bad.csv", "--out", "bad.png"], &dir, "");
+    assert!(!out.status.success());
+    assert_eq!(
+        text(&out.stderr),
+        "clipsx plot: bad.csv: no column 'mean_score' in the header\n"
+    );
+    assert!(!dir.join("bad.png").exists());
+}

@@ -202,9 +202,59 @@ pub fn learning_curve(
     crate::policy::write_atomic(path, &bytes)
 }
 
+/// The learning curve a training run's CSV (`NAME.csv`, as `clipsx train` writes it) holds:
+/// (decisions, mean score) per row, read by the `steps` and `mean_score` columns.
+pub fn curve_from_csv(text: &str) -> Result<Vec<(f64, f64)>, String> {
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or("the file is empty")?
+        .split(',')
+        .map(str::trim)
+        .collect();
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or(format!("no column '{name}' in the header"))
+    };
+    let (steps, score) = (column("steps")?, column("mean_score")?);
+    lines
+        .enumerate()
+        .map(|(i, line)| {
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            let number = |k: usize| -> Result<f64, String> {
+                fields
+                    .get(k)
+                    .and_then(|f| f.parse::<f64>().ok())
+                    .ok_or(format!("row {}: no number in column {}", i + 2, k + 1))
+            };
+            Ok((number(steps)?, number(score)?))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn reads_the_curve_of_a_training_csv_by_its_column_names() {
+        let csv = "episodes,steps,mean_score\n3,100,1.5\n7,200,2.25\n";
+        assert_eq!(
+            curve_from_csv(csv).unwrap(),
+            vec![(100.0, 1.5), (200.0, 2.25)]
+        );
+        assert_eq!(
+            curve_from_csv("steps,score\n1,2\n").unwrap_err(),
+            "no column 'mean_score' in the header"
+        );
+        assert_eq!(
+            curve_from_csv("steps,mean_score\n1,x\n").unwrap_err(),
+            "row 2: no number in column 2"
+        );
+        assert!(curve_from_csv("").is_err());
+    }
 
     #[test]
     fn writes_a_png_with_the_curve_drawn() {

@@ -129,6 +129,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Draw the learning curve of a training run (the CSV `train` writes) as a PNG.
+    Plot {
+        /// The run's CSV (policies/NAME.csv).
+        csv: String,
+        /// Where to write the PNG [default: the CSV's path with .png].
+        #[arg(long, value_name = "FILE")]
+        out: Option<String>,
+    },
     /// Read the files and report every syntax error with its location.
     Check {
         /// Load the files in order into one environment and report what `load` reports
@@ -165,6 +173,7 @@ fn main() -> ExitCode {
             },
         ),
         Some(Command::Spaces { files }) => rl::spaces(&files),
+        Some(Command::Plot { csv, out }) => rl::plot(&csv, out.as_deref()),
         Some(Command::Train {
             files,
             out,

@@ -76,6 +76,28 @@ fn factory(files: &[String]) -> Arc<clipsx_rl::driver::Factory> {
     })
 }
 
+/// `clipsx plot CSV [--out PNG]`: a training run's learning curve as a PNG.
+pub fn plot(csv: &str, out: Option<&str>) -> ExitCode {
+    let png = match out {
+        Some(o) => std::path::PathBuf::from(o),
+        None => std::path::Path::new(csv).with_extension("png"),
+    };
+    let drawn = std::fs::read_to_string(csv)
+        .map_err(|e| e.to_string())
+        .and_then(|text| clipsx_rl::plot::curve_from_csv(&text))
+        .and_then(|curve| clipsx_rl::plot::learning_curve(&curve, None, &png));
+    match drawn {
+        Ok(()) => {
+            println!("wrote {}", png.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("clipsx plot: {csv}: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
 pub fn train(files: &[String], config: clipsx_rl::train::TrainConfig) -> ExitCode {
     use std::io::Write;
     let total = config.total_steps;
