@@ -423,6 +423,7 @@ impl Environment {
                     // Filed as CLIPS puts each copy at the head of the join's memory, so
                     // the join's later walks (newest first) meet them in reverse.
                     self.file_in_left_index(j, token);
+                    self.matcher.copied_late(token, Child::Join(j));
                     self.left_activate(j, token);
                 }
             }
@@ -434,6 +435,9 @@ impl Environment {
             };
             for &t in &tokens {
                 if self.matcher.live(t) {
+                    if last.is_some() {
+                        self.matcher.copied_late(t, Child::Terminal(net));
+                    }
                     self.activate(net, t);
                 }
             }

@@ -309,6 +309,11 @@ pub struct Matcher {
     /// token's `counts_for`: a sub-chain shared by several conjunctions (rare, so kept out of
     /// every token).
     more_counts_for: FxHashMap<TokenId, Vec<(TokenId, JoinId)>>,
+    /// The successors a token was copied to after it was made, oldest copy first: a rule
+    /// defined later primed them from it (CLIPS's incremental reset), so those copies are
+    /// newer than the ones made with the token, and CLIPS deletes them first. Only tokens
+    /// below the root (whose children are never removed together) are recorded.
+    late_copies: FxHashMap<TokenId, SmallVec<[Child; 2]>>,
     /// The joins made as CLIPS's logical join of a rule (the one right after its logical
     /// CEs), which decides what they may share (see `build.rs`).
     logical_joins: rustc_hash::FxHashSet<JoinId>,
@@ -338,6 +343,7 @@ impl Default for Matcher {
             spare_matches: Vec::new(),
             spare_tokens: Vec::new(),
             more_counts_for: FxHashMap::default(),
+            late_copies: FxHashMap::default(),
             logical_joins: Default::default(),
         }
     }
@@ -422,6 +428,11 @@ impl Matcher {
             }
         };
         &mut counts[at].1
+    }
+
+    /// Token `token` (not the root) was just copied to the new successor `to` of its join.
+    fn copied_late(&mut self, token: TokenId, to: Child) {
+        self.late_copies.entry(token).or_default().push(to);
     }
 
     /// The last join of the sub-chain that the closing join `close` closes.

@@ -161,14 +161,20 @@ impl Environment {
         }
     }
 
-    /// Removes what was made from `token` (already out of the arena) the way CLIPS deletes
-    /// the partial matches made from one: CLIPS makes one copy of a partial match per
-    /// successor of its join, in successor order (newest successor first), and deletes them
-    /// newest first, so here the oldest successor goes first; at a successor join, the
-    /// newest child token first, each with what was made from it. Without child tokens,
-    /// only the activations show, and their ids give the order of their making exactly
-    /// (also for a rule added after the token).
+    /// Removes what was made from `token` (out of its lists) the way CLIPS deletes the
+    /// partial matches made from one: CLIPS makes one copy of a partial match per successor
+    /// of its join, in successor order (newest successor first), and deletes them newest
+    /// first, so here the oldest successor goes first, after the successors a later rule's
+    /// incremental reset copied the token to (newer copies, newest first; see
+    /// [`Matcher::late_copies`]); at a successor join, the newest child token first, each
+    /// with what was made from it. Without child tokens, only the activations show, and
+    /// their ids give the order of their making exactly (also for a rule added after the
+    /// token).
     pub(super) fn remove_descendants(&mut self, id: TokenId) {
+        let late = match self.matcher.late_copies.is_empty() {
+            true => None,
+            false => self.matcher.late_copies.remove(&id),
+        };
         // A dying token's activations are only read here.
         let token = self.matcher.token_mut(id);
         let activations = std::mem::take(&mut token.activations);
@@ -200,11 +206,21 @@ impl Environment {
         // others, which may reuse the ids of tokens already removed, so each id is visited
         // once.
         let mut plan: Vec<Made> = Vec::with_capacity(children.len() + activations.len());
-        for k in (0..successors).rev() {
-            let child = match join {
+        let late = late.unwrap_or_default();
+        let in_order: Vec<Child> = (0..successors)
+            .rev()
+            .map(|k| match join {
                 Some(j) => self.matcher.joins[j.index()].children[k],
                 None => self.matcher.root_children[k],
-            };
+            })
+            .collect();
+        let order = late
+            .iter()
+            .rev()
+            .copied()
+            .filter(|c| in_order.contains(c))
+            .chain(in_order.iter().copied().filter(|c| !late.contains(c)));
+        for child in order {
             match child {
                 Child::Terminal(net) => plan.extend(
                     activations
