@@ -320,7 +320,8 @@ impl Environment {
         self.generics.clear();
         self.methods.clear();
         self.modules.clear();
-        self.loaded_sources.clear();
+        // Given back whole: (clear) returns memory to where it started (mem-used).
+        self.loaded_sources = Vec::new();
         // CLIPS ends a clear with a reset of the new MAIN's focus, traced.
         self.restart_focus();
     }
