@@ -173,7 +173,11 @@ impl Environment {
     pub(super) fn remove_descendants(&mut self, id: TokenId) {
         let late = match self.matcher.late_copies.is_empty() {
             true => None,
-            false => self.matcher.late_copies.remove(&id),
+            false => {
+                let late = self.matcher.late_copies.remove(&id);
+                self.matcher.late_copies.release_spare();
+                late
+            }
         };
         // A dying token's activations are only read here.
         let token = self.matcher.token_mut(id);
