@@ -2,7 +2,7 @@
 //! variables, the pattern's own predicates, and every way multifield constraints can split a
 //! sequence of fields.
 
-use super::compile::{AlphaPattern, FieldConstraint, FieldTest, SlotMatch};
+use super::compile::{AlphaPattern, FieldConstraint, FieldTest};
 use crate::env::Environment;
 use crate::eval::{literal_value, Frame};
 use crate::facts::Fact;
@@ -13,21 +13,6 @@ use crate::value::{Multifield, Value};
 pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) -> Vec<Vec<Value>> {
     if fails_a_constant(pattern, fact) {
         return Vec::new();
-    }
-    if pattern.slots.iter().all(|s| !s.multi_slot) {
-        // Single-field slots match one way at most: one list of captures, filled in place.
-        let mut captures = vec![Value::Void; pattern.captures];
-        for slot in &pattern.slots {
-            let Some(value) = fact.fields.get(slot.slot) else {
-                return Vec::new();
-            };
-            if let Some(c) = slot.constraints.first() {
-                if !field_matches(env, pattern, c, value, &mut captures) {
-                    return Vec::new();
-                }
-            }
-        }
-        return vec![captures];
     }
     let mut results = vec![vec![Value::Void; pattern.captures]];
     for slot in &pattern.slots {
@@ -44,9 +29,14 @@ pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) ->
             }
             continue;
         }
+        // A multislot: every way of splitting its fields.
+        let fields: &[Value] = match value {
+            Value::Multifield(m) => m.as_slice(),
+            other => std::slice::from_ref(other),
+        };
         let mut next = Vec::new();
         for captures in results {
-            match_slot(env, pattern, slot, value, captures, &mut next);
+            sequence(env, pattern, &slot.constraints, fields, captures, &mut next);
         }
         results = next;
         if results.is_empty() {
@@ -86,31 +76,6 @@ fn fails_a_constant(pattern: &AlphaPattern, fact: &Fact) -> bool {
         }
     }
     false
-}
-
-fn match_slot(
-    env: &mut Environment,
-    pattern: &AlphaPattern,
-    slot: &SlotMatch,
-    value: &Value,
-    captures: Vec<Value>,
-    out: &mut Vec<Vec<Value>>,
-) {
-    if !slot.multi_slot {
-        let mut captures = captures;
-        if let Some(c) = slot.constraints.first() {
-            if !field_matches(env, pattern, c, value, &mut captures) {
-                return;
-            }
-        }
-        out.push(captures);
-        return;
-    }
-    let fields: &[Value] = match value {
-        Value::Multifield(m) => m.as_slice(),
-        other => std::slice::from_ref(other),
-    };
-    sequence(env, pattern, &slot.constraints, fields, captures, out);
 }
 
 /// Matches `constraints` against exactly the whole of `fields`.
