@@ -43,7 +43,7 @@ impl Environment {
     /// Removes `parent`'s tokens at join `j` (a not that became blocked, an exists or a
     /// negated conjunction whose state changed).
     pub(super) fn remove_child_at(&mut self, parent: TokenId, j: JoinId) {
-        let children: Vec<TokenId> = self.matcher.tokens_at(parent, j).collect();
+        let children: SmallVec<[TokenId; 8]> = self.matcher.tokens_at(parent, j).collect();
         for c in children {
             self.remove_token(c);
         }
@@ -196,7 +196,7 @@ impl Environment {
             return;
         }
         // Each removal unlinks the child, so the children are listed before any goes.
-        let children: Vec<TokenId> = self.matcher.children(id).collect();
+        let children: SmallVec<[TokenId; 8]> = self.matcher.children(id).collect();
         if successors <= 1 {
             for &t in children.iter().rev() {
                 self.remove_token(t);
@@ -211,7 +211,7 @@ impl Environment {
         // once.
         let mut plan: Vec<Made> = Vec::with_capacity(children.len() + activations.len());
         let late = late.unwrap_or_default();
-        let in_order: Vec<Child> = (0..successors)
+        let in_order: SmallVec<[Child; 4]> = (0..successors)
             .rev()
             .map(|k| match join {
                 Some(j) => self.matcher.joins[j.index()].children[k],
