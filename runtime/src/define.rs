@@ -38,7 +38,8 @@ impl Environment {
                 } else {
                     self.traced_deffunctions.remove(&key);
                 }
-                self.deffunctions.define(&key, f, pretty);
+                self.deffunctions
+                    .define(&key, crate::procedure::Procedure::new(f), pretty);
             }
             ConstructKind::Defglobal(g) => {
                 if let Some(module) = g.module.as_ref().and_then(|m| self.modules.id(&m.text)) {

@@ -4,9 +4,10 @@
 use crate::facts::{FactStore, Templates};
 use crate::function::{Args, Registry};
 use crate::modules::Portable;
+use crate::procedure::Procedure;
 use crate::router::{Output, Router, StdStreams};
 use crate::value::Value;
-use clipsx_lang::ast::{Deffacts, Deffunction, Defrule, Expr};
+use clipsx_lang::ast::{Deffacts, Defrule, Expr};
 use clipsx_lang::diagnostic::{render_clips, ClipsLocation, Diagnostic, ErrorId};
 use clipsx_lang::parser::{SlotShape, TemplateShape};
 use clipsx_lang::{Arity, ParseEnv, SourceFile, Span};
@@ -37,6 +38,9 @@ pub struct ByName<T> {
     /// How many items have each name without its `MOD::` part: lets a caller rule a name out
     /// in every module with one lookup.
     bare: HashMap<String, usize>,
+    /// Grows whenever a name comes or goes (not when an item is replaced in place): what
+    /// a remembered index is valid for.
+    generation: u64,
 }
 
 impl<T> Default for ByName<T> {
@@ -45,6 +49,7 @@ impl<T> Default for ByName<T> {
             items: Vec::new(),
             index: HashMap::default(),
             bare: HashMap::default(),
+            generation: 0,
         }
     }
 }
@@ -55,6 +60,7 @@ impl<T> ByName<T> {
         match self.index.get(name) {
             Some(&i) => self.items[i] = item,
             None => {
+                self.generation += 1;
                 self.index.insert(name.to_string(), self.items.len());
                 *self
                     .bare
@@ -71,6 +77,21 @@ impl<T> ByName<T> {
 
     pub fn get_mut(&mut self, name: &str) -> Option<&mut T> {
         self.index.get(name).map(|&i| &mut self.items[i])
+    }
+
+    /// Where `name` stands in definition order (valid until [`ByName::generation`] grows).
+    pub fn position(&self, name: &str) -> Option<usize> {
+        self.index.get(name).copied()
+    }
+
+    /// The item at a [`ByName::position`].
+    pub fn at(&self, position: usize) -> Option<&T> {
+        self.items.get(position)
+    }
+
+    /// A count that grows whenever an item is added or removed.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     pub fn iter(&self) -> impl Iterator<Item = &T> {
@@ -95,6 +116,7 @@ impl<T> ByName<T> {
         let Some(i) = self.index.remove(name) else {
             return false;
         };
+        self.generation += 1;
         self.items.remove(i);
         let bare = crate::modules::bare_name(name);
         if let Some(n) = self.bare.get_mut(bare) {
@@ -112,6 +134,7 @@ impl<T> ByName<T> {
     }
 
     pub fn clear(&mut self) {
+        self.generation += 1;
         self.items.clear();
         self.index.clear();
         self.bare.clear();
@@ -158,7 +181,7 @@ impl ByName<Global> {
 pub(crate) enum Running {
     /// A rule's actions (the message names nothing).
     Actions,
-    Deffunction(Arc<clipsx_lang::ast::Deffunction>),
+    Deffunction(Arc<crate::procedure::Procedure>),
     /// A generic function's method, with the message's text.
     Method(String),
 }
@@ -209,7 +232,9 @@ pub(crate) struct Loading {
 pub struct Environment {
     pub(crate) router: Router,
     pub(crate) functions: Registry,
-    pub(crate) deffunctions: Table<Deffunction>,
+    pub(crate) deffunctions: Table<Procedure>,
+    /// Validates what calls remember of the deffunction their name means.
+    pub(crate) calls: crate::procedure::CallCache,
     pub(crate) templates: Templates,
     pub(crate) facts: FactStore,
     pub(crate) matcher: crate::rete::Matcher,
@@ -312,6 +337,7 @@ impl Environment {
             router: Router::new(Box::new(StdStreams)),
             functions: Registry::default(),
             deffunctions: Table::default(),
+            calls: Default::default(),
             templates: Templates::default(),
             facts: FactStore::new(),
             matcher: crate::rete::Matcher::default(),
@@ -532,7 +558,7 @@ impl Environment {
         &self.deffacts
     }
 
-    pub fn deffunctions(&self) -> &Table<Deffunction> {
+    pub fn deffunctions(&self) -> &Table<Procedure> {
         &self.deffunctions
     }
 

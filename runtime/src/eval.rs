@@ -4,6 +4,7 @@
 
 use crate::env::Environment;
 use crate::function::{Args, FunctionId, Implementation};
+use crate::procedure::Procedure;
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
 use clipsx_lang::diagnostic::ErrorId;
@@ -133,15 +134,19 @@ impl Environment {
             };
         }
         // Most calls are of builtins: one lookup rules out a procedure of that name in any
-        // module before the module-aware resolution runs.
-        let procedure = !call.builtin
-            && (self.deffunctions.has_bare_name(name) || self.generics.has_bare_name(name));
-        let deffunction = match procedure {
-            false => None,
-            true => self
-                .deffunction_key(name)
-                .and_then(|k| self.deffunctions.get(&k))
-                .map(|d| Arc::clone(&d.def)),
+        // module before the module-aware resolution runs. A call that meant a deffunction
+        // remembers which, until the deffunctions or modules change.
+        let cached = match call.builtin {
+            true => None,
+            false => self.cached_deffunction(call),
+        };
+        let procedure = cached.is_some()
+            || (!call.builtin
+                && (self.deffunctions.has_bare_name(name) || self.generics.has_bare_name(name)));
+        let deffunction = match (cached, procedure) {
+            (Some(def), _) => Some(def),
+            (None, false) => None,
+            (None, true) => self.resolve_deffunction(call),
         };
         // As in CLIPS, a procedure's arguments are evaluated one level deeper (watch traces
         // show the depth).
@@ -188,6 +193,30 @@ impl Environment {
             self.error_value = chosen.or_else(|| self.functions.get(id).on_error.value());
         }
         result
+    }
+
+    /// The deffunction `call` remembered it means, if that still holds.
+    fn cached_deffunction(&mut self, call: &Call) -> Option<Arc<Procedure>> {
+        let generation = self.procedure_generation();
+        let module = self.modules.current.index();
+        let position = self.calls.lookup(&call.resolved, generation, module)?;
+        self.deffunctions.at(position).map(|d| Arc::clone(&d.def))
+    }
+
+    /// The deffunction `call`'s name means in the current module, remembered in the call.
+    fn resolve_deffunction(&mut self, call: &Call) -> Option<Arc<Procedure>> {
+        let key = self.deffunction_key(&call.name.text)?;
+        let position = self.deffunctions.position(&key)?;
+        let generation = self.procedure_generation();
+        let module = self.modules.current.index();
+        self.calls
+            .store(&call.resolved, generation, module, position);
+        self.deffunctions.at(position).map(|d| Arc::clone(&d.def))
+    }
+
+    /// Grows whenever what a deffunction name resolves to may have changed.
+    fn procedure_generation(&self) -> u64 {
+        self.deffunctions.generation() + self.modules.generation()
     }
 
     /// A deffunction or generic function that fails has FALSE for its value.
@@ -330,12 +359,31 @@ impl Environment {
         kind: &str,
         name: &str,
     ) -> Eval<Vec<Value>> {
-        let mut values = Vec::with_capacity(args.len());
+        let mut values = self.arg_vecs.take(args.len());
+        let evaluated = self.procedure_args_into(args, frame, kind, name, &mut values);
+        match evaluated {
+            Ok(()) => Ok(values),
+            Err(e) => {
+                self.arg_vecs.give(values);
+                Err(e)
+            }
+        }
+    }
+
+    /// [`Environment::procedure_args`] into `values`.
+    fn procedure_args_into(
+        &mut self,
+        args: &[Expr],
+        frame: &mut Frame,
+        kind: &str,
+        name: &str,
+        values: &mut Vec<Value>,
+    ) -> Eval<()> {
         for arg in args {
             let start = values.len();
             let one = std::slice::from_ref(arg);
-            let failed = match self.eval_args_into(one, frame, false, &mut values) {
-                Ok(_) if values[start..].contains(&Value::Void) => {
+            let failed = match self.eval_args_into(one, frame, false, values) {
+                Ok(_) if values[start..].iter().any(|v| matches!(v, Value::Void)) => {
                     let message = format!(
                         "Functions without a return value are illegal as {kind} arguments."
                     );
@@ -356,7 +404,7 @@ impl Environment {
                 ));
             }
         }
-        Ok(values)
+        Ok(())
     }
 
     /// The arity check of a call whose arguments were spliced (the reader could not count
@@ -459,7 +507,7 @@ impl Environment {
     pub fn call_deffunction(
         &mut self,
         name: &str,
-        def: &Arc<Deffunction>,
+        def: &Arc<Procedure>,
         values: Vec<Value>,
     ) -> Eval {
         let max_depth = self.limits.max_call_depth;
@@ -474,26 +522,31 @@ impl Environment {
                 .deffunction_key(name)
                 .is_some_and(|k| self.traced_deffunctions.contains(k.as_ref()));
         let arguments = if traced { values.clone() } else { Vec::new() };
-        let mut frame = Frame::new();
-        let mut values = values.into_iter();
+        let mut frame = Frame::with_capacity(def.params.len() + usize::from(def.rest.is_some()));
+        let mut values = values;
+        let mut given = values.drain(..);
         for param in &def.params {
-            frame.set(&param.text, values.next().unwrap_or(Value::Void));
+            frame.bind_distinct(param, given.next().unwrap_or(Value::Void));
         }
         if let Some(rest) = &def.rest {
             // Multifield arguments are spliced into the wildcard: multifields do not nest.
             let mut fields = Vec::new();
-            for v in values {
+            for v in given {
                 match v {
                     Value::Multifield(m) => fields.extend(m.as_slice().iter().cloned()),
                     other => fields.push(other),
                 }
             }
-            frame.set(&rest.text, Value::Multifield(Multifield::new(fields)));
+            frame.bind_distinct(rest, Value::Multifield(Multifield::new(fields)));
+        } else {
+            drop(given);
         }
-        let bare = crate::modules::bare_name(name);
+        // The emptied vector serves a later call's arguments.
+        self.arg_vecs.give(values);
         self.call_depth += 1;
         self.eval_depth += 1;
         if traced {
+            let bare = crate::modules::bare_name(name);
             self.trace_call(&format!("DFN >> {bare} "), &arguments);
         }
         self.unbound_context
@@ -501,6 +554,7 @@ impl Environment {
         let result = self.eval_actions(&def.body, &mut frame);
         self.unbound_context.pop();
         if traced {
+            let bare = crate::modules::bare_name(name);
             self.trace_call(&format!("DFN << {bare} "), &arguments);
         }
         self.eval_depth -= 1;

@@ -58,6 +58,13 @@ impl Frame {
         }
     }
 
+    /// Binds a name the frame does not hold yet (a deffunction's parameters, which the
+    /// reader keeps distinct), without looking for it first.
+    pub fn bind_distinct(&mut self, name: &Arc<str>, value: Value) {
+        debug_assert!(self.get(name).is_none(), "{name} is bound already");
+        self.locals.push((Arc::clone(name), value));
+    }
+
     /// Gives the binding named `from` the name `to` (a rule's planned variable names become
     /// the ones it wrote, for its actions); nothing when `from` is unbound.
     pub fn rename(&mut self, from: &str, to: &Arc<str>) {

@@ -25,6 +25,7 @@ pub mod limits;
 pub mod load;
 pub mod memory;
 pub mod modules;
+pub mod procedure;
 mod query;
 pub mod random;
 pub mod references;

@@ -91,6 +91,9 @@ pub struct Modules {
     pub current: ModuleId,
     /// Bottom first; the last entry is the focus, whose agenda fires.
     focus: Vec<ModuleId>,
+    /// Grows whenever a module is defined or the modules are cleared: what a name resolved
+    /// through the modules' imports is valid for.
+    generation: u64,
 }
 
 impl Default for Modules {
@@ -103,6 +106,7 @@ impl Default for Modules {
             }],
             current: ModuleId::MAIN,
             focus: vec![ModuleId::MAIN],
+            generation: 0,
         }
     }
 }
@@ -132,6 +136,11 @@ impl Modules {
         self.name(self.current)
     }
 
+    /// A count that grows whenever a module is defined or the modules are cleared.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
     /// Every module, in definition order (MAIN first).
     pub fn iter(&self) -> impl Iterator<Item = (ModuleId, &Module)> {
         self.list
@@ -148,6 +157,7 @@ impl Modules {
             def: Some(Arc::new(def)),
             pretty,
         };
+        self.generation += 1;
         let id = match self.id(&name) {
             Some(id) => {
                 self.list[id.index()] = module;
@@ -164,7 +174,9 @@ impl Modules {
 
     /// `(clear)`: only MAIN, as at start.
     pub fn clear(&mut self) {
+        let generation = self.generation + 1;
         *self = Modules::default();
+        self.generation = generation;
     }
 
     /// The key a construct called `name` in `module` is filed under.
