@@ -151,18 +151,21 @@ impl Environment {
                         .joins
                         .iter()
                         .filter(|j| matches!(j, compile::JoinTest::Equal { negated: false, .. }))
+                        .cloned()
                         .collect();
-                    let hashed = match unified.is_empty() {
-                        true => String::new(),
-                        false => format!(" |{unified:?}"),
-                    };
-                    let key = format!("{}{hashed}", p.alpha.tests_key());
-                    let a = match self.matcher.alpha_by_pattern.get(&key) {
-                        Some(&a) => {
+                    let a = match self.matcher.find_alpha(&p.alpha, &unified) {
+                        Some(a) => {
                             self.widen_alpha(a, &p.alpha);
                             a
                         }
                         None => {
+                            let hashed = match unified.is_empty() {
+                                true => String::new(),
+                                false => {
+                                    let shown: Vec<_> = unified.iter().collect();
+                                    format!(" |{shown:?}")
+                                }
+                            };
                             // The CLIPS pattern node's path: a pattern that tests nothing has
                             // a node of its own at the top; one whose memory is hashed for
                             // join tests is a node apart from the same tests unhashed.
@@ -171,7 +174,7 @@ impl Environment {
                                 group.push(" (nothing tested)".to_string());
                             }
                             group.last_mut().expect("a segment").push_str(&hashed);
-                            let a = self.matcher.new_alpha(key, &p.alpha, group);
+                            let a = self.matcher.new_alpha(&p.alpha, unified, group);
                             new_alphas.push(a);
                             a
                         }

@@ -149,17 +149,38 @@ pub struct PatternStep {
 }
 
 impl AlphaPattern {
-    /// The pattern with the names of its variables left out: what decides which facts it
-    /// matches and what it captures (the key of its alpha memory).
-    pub fn tests_key(&self) -> String {
-        let mut tests = self.clone();
-        tests.locals.clear();
-        tests.slots.retain(|s| !self.is_free(s));
-        format!("{tests:?}")
+    /// A hash of what [`AlphaPattern::same_tests`] compares. It is coarse (predicates count
+    /// by kind only): patterns with the same tests hash alike, and a finder confirms a hit
+    /// with `same_tests`.
+    pub fn tests_hash(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = rustc_hash::FxHasher::default();
+        self.relation.hash(&mut h);
+        (self.captures, self.free_from).hash(&mut h);
+        for s in self.slots.iter().filter(|s| !self.is_free(s)) {
+            (s.slot, s.multi_slot, s.constraints.len()).hash(&mut h);
+            for c in &s.constraints {
+                (c.multi, c.capture, c.require.len(), c.alternatives.len()).hash(&mut h);
+                let alternatives = c.alternatives.iter().flatten();
+                for test in c.require.iter().chain(alternatives) {
+                    std::mem::discriminant(test).hash(&mut h);
+                    match test {
+                        FieldTest::Constant(literal, negated) => {
+                            hash_literal(literal, &mut h);
+                            negated.hash(&mut h);
+                        }
+                        FieldTest::SameAs(capture, negated) => (capture, negated).hash(&mut h),
+                        FieldTest::Any | FieldTest::Predicate(..) | FieldTest::ReturnValue(..) => {}
+                    }
+                }
+            }
+        }
+        h.finish()
     }
 
-    /// Whether `other` makes the same tests and captures (what [`AlphaPattern::tests_key`]
-    /// says, compared in place: rules are shared by this test on every definition).
+    /// Whether `other` makes the same tests and captures: the names of the variables left
+    /// out, what decides which facts a pattern matches and what it captures (patterns that
+    /// agree share an alpha memory).
     pub fn same_tests(&self, other: &AlphaPattern) -> bool {
         self.relation == other.relation
             && self.captures == other.captures
@@ -176,6 +197,17 @@ impl AlphaPattern {
         slot.constraints
             .first()
             .is_some_and(|c| c.capture >= self.free_from)
+    }
+}
+
+/// Hashes a constant as its `Debug` form tells it apart (a float by its bits).
+fn hash_literal(literal: &Literal, h: &mut impl std::hash::Hasher) {
+    use std::hash::Hash;
+    std::mem::discriminant(literal).hash(h);
+    match literal {
+        Literal::Symbol(t) | Literal::String(t) | Literal::InstanceName(t) => t.hash(h),
+        Literal::Integer(i) => i.hash(h),
+        Literal::Float(f) => f.to_bits().hash(h),
     }
 }
 

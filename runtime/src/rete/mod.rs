@@ -279,9 +279,20 @@ pub(crate) struct RuleHead {
     pub actions: Arc<Vec<Expr>>,
 }
 
+/// What a pattern must agree with to share an alpha memory: the tests the memory was made
+/// for (before widening) and the equality tests its matches are hashed by (CLIPS hashes a
+/// pattern node's memory by the variables it unifies with earlier patterns, so the same
+/// tests hashed differently are another node).
+struct AlphaKey {
+    tests: AlphaPattern,
+    unified: Vec<JoinTest>,
+    alpha: AlphaId,
+}
+
 pub struct Matcher {
     alphas: Vec<Alpha>,
-    alpha_by_pattern: FxHashMap<String, AlphaId>,
+    /// Alpha memories by [`AlphaPattern::tests_hash`] and their equality tests.
+    alpha_by_pattern: FxHashMap<u64, Vec<AlphaKey>>,
     alphas_by_relation: FxHashMap<String, alpha_index::RelationAlphas>,
     /// Pattern-node groups by signature, numbered in creation order.
     groups: FxHashMap<String, usize>,
@@ -462,10 +473,38 @@ impl Matcher {
         self.matches.get(id.0).expect("live match")
     }
 
-    /// A new alpha memory for `pattern` (its `Debug` form `key`; identical patterns share
-    /// one, found by that key). `group` is the path of the CLIPS pattern node it stands for
-    /// (see [`pattern_tree`]).
-    fn new_alpha(&mut self, key: String, pattern: &AlphaPattern, group: Vec<String>) -> AlphaId {
+    /// The key hash of a pattern with these equality join tests.
+    fn alpha_key_hash(pattern: &AlphaPattern, unified: &[JoinTest]) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = rustc_hash::FxHasher::default();
+        pattern.tests_hash().hash(&mut h);
+        for test in unified {
+            if let JoinTest::Equal { capture, var, .. } = test {
+                (capture, var).hash(&mut h);
+            }
+        }
+        h.finish()
+    }
+
+    /// The alpha memory of a pattern with the same tests and equality join tests.
+    fn find_alpha(&self, pattern: &AlphaPattern, unified: &[JoinTest]) -> Option<AlphaId> {
+        let hash = Self::alpha_key_hash(pattern, unified);
+        self.alpha_by_pattern
+            .get(&hash)?
+            .iter()
+            .find(|k| k.tests.same_tests(pattern) && k.unified == unified)
+            .map(|k| k.alpha)
+    }
+
+    /// A new alpha memory for `pattern` (whose memory is hashed by the equality join tests
+    /// `unified`; identical patterns share one, see [`Matcher::find_alpha`]). `group` is
+    /// the path of the CLIPS pattern node it stands for (see [`pattern_tree`]).
+    fn new_alpha(
+        &mut self,
+        pattern: &AlphaPattern,
+        unified: Vec<JoinTest>,
+        group: Vec<String>,
+    ) -> AlphaId {
         let id = AlphaId(self.alphas.len() as u32);
         let next_group = self.groups.len();
         let signature = group.concat();
@@ -483,7 +522,15 @@ impl Matcher {
             matches: List::default(),
             entries: Vec::new(),
         });
-        self.alpha_by_pattern.insert(key, id);
+        let hash = Self::alpha_key_hash(pattern, &unified);
+        self.alpha_by_pattern
+            .entry(hash)
+            .or_default()
+            .push(AlphaKey {
+                tests: pattern.clone(),
+                unified,
+                alpha: id,
+            });
         self.alphas_by_relation
             .entry(pattern.relation.clone())
             .or_default()
