@@ -20,7 +20,7 @@ use clipsx_lang::ast::{
 };
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Span;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 const ALL_TYPES: u16 = 0xff;
 const NUMBERS: u16 = type_bits::INTEGER | type_bits::FLOAT;
@@ -41,7 +41,7 @@ impl Domain {
     fn any() -> Domain {
         Domain {
             types: ALL_TYPES,
-            allowed: HashMap::new(),
+            allowed: HashMap::default(),
             range: (None, None),
             cardinality: (0, None),
         }
@@ -136,7 +136,7 @@ impl Domain {
     /// What either domain allows (`|`); a side nothing can match adds nothing.
     fn union(&self, other: &Domain) -> Domain {
         let (mine, theirs) = (self.possible_types(), other.possible_types());
-        let mut allowed = HashMap::new();
+        let mut allowed = HashMap::default();
         for bit in TYPE_BITS {
             let side = |d: &Domain, possible: u16| -> Option<Option<Vec<Value>>> {
                 (possible & bit != 0).then(|| d.allowed.get(&bit).cloned())
@@ -260,7 +260,7 @@ impl Environment {
             env: self,
             number: 0,
         };
-        let mut vars = Vars::new();
+        let mut vars = Vars::default();
         let message = analysis
             .ces(lhs, &mut vars)
             .or_else(|| analysis.actions(actions, &vars))?;
@@ -560,7 +560,7 @@ impl Analysis<'_> {
     /// types that binding gives, which the builtins it is passed to must take
     /// (`[RULECSTR3]`).
     fn actions(&self, actions: &[Expr], lhs: &Vars) -> Option<Found> {
-        let mut binds: HashMap<String, Vec<Expr>> = HashMap::new();
+        let mut binds: HashMap<String, Vec<Expr>> = HashMap::default();
         let mut loops: Vec<String> = Vec::new();
         for a in actions {
             clipsx_lang::parser::visit(a, &mut |e| match &e.kind {

@@ -7,7 +7,7 @@
 use crate::ast::*;
 use crate::diagnostic::{Diagnostic, ErrorId};
 use crate::source::Span;
-use std::collections::HashSet;
+use rustc_hash::FxHashSet as HashSet;
 
 /// Where an unbound variable was met.
 struct Found {
@@ -22,7 +22,7 @@ struct Found {
 /// rule ends (CLIPS reports once the rule is read).
 pub(super) fn unbound_in_lhs(ces: &[CondElem], at: Span) -> Option<Diagnostic> {
     let mut walk = Walk { number: 0 };
-    let found = walk.ces(ces, &mut HashSet::new())?;
+    let found = walk.ces(ces, &mut HashSet::default())?;
     let message = match found.expression {
         Some(e) => format!(
             "Variable ?{} found in the expression {e}\nwas referenced in {} before being defined.",
@@ -229,8 +229,8 @@ impl Walk {
 /// `[ANALYSIS3]` for the first variable the patterns of `ces` use both as `?x` and as `$?x`
 /// (a fact-address variable is a single-field one).
 pub(super) fn mixed_variable(ces: &[CondElem], at: Span) -> Option<Diagnostic> {
-    let mut single = HashSet::new();
-    let mut multi = HashSet::new();
+    let mut single = HashSet::default();
+    let mut multi = HashSet::default();
     let name = first_mixed(ces, &mut single, &mut multi)?;
     Some(Diagnostic::error(
         Some(ErrorId::new("ANALYSIS", 3)),
@@ -359,7 +359,7 @@ pub(super) fn invalid_modify_slot(
 ) -> Option<Diagnostic> {
     let mut addresses = Vec::new();
     address_patterns(ces, &mut addresses);
-    let mut rebound = HashSet::new();
+    let mut rebound = HashSet::default();
     for e in actions {
         super::special::visit(e, &mut |e| {
             if let ExprKind::Bind(b) = &e.kind {

@@ -152,7 +152,7 @@ impl<'s> Parser<'s> {
             return Err(self.syntax_error("defrule", actions.end, "an action or `)`"));
         }
         check_logical_placement(&lhs.conditions, actions.end.span)?;
-        let mut known = std::collections::HashSet::new();
+        let mut known = rustc_hash::FxHashSet::default();
         super::scope::lhs_bindings(&lhs.conditions, &mut known);
         super::scope::check_actions(&actions.exprs, &known, "RHS of defrule", env)?;
         let at = actions.end.span;

@@ -105,7 +105,7 @@ impl<'s> Parser<'s> {
         // reader, decides whether some method takes its arguments.
         self.defining = Some((name.name.clone(), Arity::ANY));
         self.pp.newline();
-        let mut known: std::collections::HashSet<String> = params
+        let mut known: rustc_hash::FxHashSet<String> = params
             .iter()
             .chain(rest.iter())
             .map(|p| p.name.text.clone())

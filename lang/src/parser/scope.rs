@@ -6,7 +6,7 @@ use super::ParseEnv;
 use crate::ast::*;
 use crate::diagnostic::{Diagnostic, ErrorId};
 use crate::source::Span;
-use std::collections::HashSet;
+use rustc_hash::FxHashSet as HashSet;
 
 /// The first variable of `body` that nothing defines, with where it is used.
 pub(super) fn undefined_variable(body: &[Expr], known: &HashSet<String>) -> Option<(String, Span)> {

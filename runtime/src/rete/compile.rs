@@ -5,8 +5,8 @@
 mod pattern;
 use clipsx_lang::ast::*;
 use pattern::plan_pattern;
+use rustc_hash::FxHashMap as HashMap;
 use std::cell::Cell;
-use std::collections::HashMap;
 use std::rc::Rc;
 
 /// One test of a field's value made at the alpha level.
@@ -346,7 +346,7 @@ struct Bound {
 impl Bound {
     fn new(canonical: bool) -> Bound {
         Bound {
-            names: HashMap::new(),
+            names: HashMap::default(),
             canonical,
             failed: Rc::new(Cell::new(false)),
         }
