@@ -584,8 +584,21 @@ fn disjuncts(ces: &[CondElem]) -> Vec<Vec<CondElem>> {
                     }]
                 })
                 .collect(),
-            _ => vec![vec![ce.clone()]],
+            _ => {
+                for prefix in &mut out {
+                    prefix.push(ce.clone());
+                }
+                continue;
+            }
         };
+        if let [only] = options.as_slice() {
+            // No alternatives here (most CEs): every disjunct grows in place, instead of
+            // being copied whole for each CE of the rule.
+            for prefix in &mut out {
+                prefix.extend(only.iter().cloned());
+            }
+            continue;
+        }
         out = out
             .into_iter()
             .flat_map(|prefix| {
