@@ -8,7 +8,63 @@
 //! glibc's and the speed stays.
 
 #[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+static ALLOCATOR: Mimalloc = Mimalloc;
+
+/// mimalloc as the global allocator. The `mimalloc` crate's allocator asks for every block
+/// through mimalloc's aligned entry points, which test the alignment before they reach the
+/// free list; almost every Rust block needs no more than the 8 bytes that every mimalloc
+/// block has (its sizes are multiples of the word), so those go through `mi_malloc` and
+/// `mi_realloc` straight away (an allocation is 5-7% of an RCLL game's instructions).
+struct Mimalloc;
+
+/// The alignment every mimalloc block has, whatever its size.
+const WORD_ALIGNED: usize = std::mem::size_of::<usize>();
+
+// SAFETY: every block comes from mimalloc with at least the layout's alignment (checked
+// against WORD_ALIGNED, or asked of the aligned entry points), and goes back to it.
+unsafe impl std::alloc::GlobalAlloc for Mimalloc {
+    #[inline]
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        // SAFETY: mimalloc's allocation functions accept any size and power-of-two alignment.
+        unsafe {
+            match layout.align() <= WORD_ALIGNED {
+                true => libmimalloc_sys::mi_malloc(layout.size()).cast(),
+                false => libmimalloc_sys::mi_malloc_aligned(layout.size(), layout.align()).cast(),
+            }
+        }
+    }
+
+    #[inline]
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        // SAFETY: as for `alloc`.
+        unsafe {
+            match layout.align() <= WORD_ALIGNED {
+                true => libmimalloc_sys::mi_zalloc(layout.size()).cast(),
+                false => libmimalloc_sys::mi_zalloc_aligned(layout.size(), layout.align()).cast(),
+            }
+        }
+    }
+
+    #[inline]
+    unsafe fn dealloc(&self, ptr: *mut u8, _layout: std::alloc::Layout) {
+        // SAFETY: `ptr` came from this allocator, so from mimalloc.
+        unsafe { libmimalloc_sys::mi_free(ptr.cast()) }
+    }
+
+    #[inline]
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        // SAFETY: `ptr` came from this allocator with `layout`; mimalloc keeps the block's
+        // alignment when it grows or moves it through the matching entry point.
+        unsafe {
+            match layout.align() <= WORD_ALIGNED {
+                true => libmimalloc_sys::mi_realloc(ptr.cast(), new_size).cast(),
+                false => {
+                    libmimalloc_sys::mi_realloc_aligned(ptr.cast(), new_size, layout.align()).cast()
+                }
+            }
+        }
+    }
+}
 
 /// mimalloc 3's option numbers (`mi_option_e` in the bundled `mimalloc.h` of
 /// libmimalloc-sys 0.1.49, whose version Cargo.lock pins; the crate names only some).
