@@ -468,12 +468,12 @@ impl Analysis<'_> {
         if let Some(v) = variable {
             vars.insert(v, result);
         }
-        let text = place.text();
+        // The place's text is made only where a predicate may need it for a message.
         c.alternatives
             .iter()
             .flatten()
             .find_map(|term| match &term.kind {
-                TermKind::Predicate(e) => self.predicate(e, vars, &text, "\n"),
+                TermKind::Predicate(e) => self.predicate(e, vars, &place.text(), "\n"),
                 _ => None,
             })
     }

@@ -18,6 +18,27 @@ struct Found {
     place: String,
 }
 
+/// Where a variable is used, as a message names it. The text is made only for a message:
+/// the walk visits every field of every rule.
+#[derive(Clone, Copy)]
+enum Place<'a> {
+    /// A `test` CE.
+    Ce(usize),
+    /// A field of an ordered pattern (1-based).
+    Field(usize, usize),
+    Slot(usize, &'a str),
+}
+
+impl Place<'_> {
+    fn text(self) -> String {
+        match self {
+            Place::Ce(ce) => format!("CE #{ce}"),
+            Place::Field(ce, field) => format!("CE #{ce} field #{field}"),
+            Place::Slot(ce, slot) => format!("CE #{ce} slot '{slot}'"),
+        }
+    }
+}
+
 /// `[ANALYSIS4]` for the first variable of `ces` used before it is bound; `at` is where the
 /// rule ends (CLIPS reports once the rule is read).
 pub(super) fn unbound_in_lhs(ces: &[CondElem], at: Span) -> Option<Diagnostic> {
@@ -134,8 +155,7 @@ impl Walk {
             }
             CondElemKind::Test(e) => {
                 self.number += 1;
-                let place = format!("CE #{}", self.number);
-                in_expression(e, bound, place)
+                in_expression(e, bound, Place::Ce(self.number))
             }
             CondElemKind::And(list) | CondElemKind::Logical(list) => self.ces(list, bound),
             CondElemKind::Not(inner) => self.ce(inner, &mut bound.clone()),
@@ -165,17 +185,16 @@ impl Walk {
     fn pattern(&mut self, p: &Pattern, bound: &mut HashSet<String>) -> Option<Found> {
         for (i, item) in p.items.iter().enumerate() {
             let (constraints, place) = match item {
-                PatternItem::Field(c) => (
-                    std::slice::from_ref(c),
-                    format!("CE #{} field #{}", self.number, i + 1),
-                ),
+                PatternItem::Field(c) => {
+                    (std::slice::from_ref(c), Place::Field(self.number, i + 1))
+                }
                 PatternItem::Slot(s) => (
                     s.constraints.as_slice(),
-                    format!("CE #{} slot '{}'", self.number, s.name.text),
+                    Place::Slot(self.number, &s.name.text),
                 ),
             };
             for constraint in constraints {
-                if let Some(found) = self.constraint(constraint, bound, &place) {
+                if let Some(found) = self.constraint(constraint, bound, place) {
                     return Some(found);
                 }
             }
@@ -192,7 +211,7 @@ impl Walk {
         &mut self,
         c: &Constraint,
         bound: &mut HashSet<String>,
-        place: &str,
+        place: Place<'_>,
     ) -> Option<Found> {
         let binder = match c.alternatives.as_slice() {
             [only] => only.first(),
@@ -210,12 +229,12 @@ impl Walk {
                         return Some(Found {
                             variable: v.clone(),
                             expression: None,
-                            place: place.to_string(),
+                            place: place.text(),
                         });
                     }
                 }
                 TermKind::Predicate(e) | TermKind::ReturnValue(e) => {
-                    if let Some(found) = in_expression(e, bound, place.to_string()) {
+                    if let Some(found) = in_expression(e, bound, place) {
                         return Some(found);
                     }
                 }
@@ -296,12 +315,12 @@ fn mixed_in_pattern(
 
 /// The first variable of `e` (left to right, depth first) not in `bound`, with the call
 /// that holds it.
-fn in_expression(e: &Expr, bound: &HashSet<String>, place: String) -> Option<Found> {
+fn in_expression(e: &Expr, bound: &HashSet<String>, place: Place<'_>) -> Option<Found> {
     let (variable, holder) = first_unbound(e, None, bound)?;
     Some(Found {
         variable,
         expression: Some(expression_text(holder)),
-        place,
+        place: place.text(),
     })
 }
 
