@@ -462,18 +462,39 @@ pub fn chain_depth(steps: &[Step]) -> usize {
 /// The planned name of capture `capture` of the pattern whose join is at depth `step` of
 /// the chain (see [`chain_depth`]): the token's view, the same for every rule sharing it.
 fn field_name(step: usize, capture: usize) -> String {
-    format!(" {step}:{capture}")
+    let mut name = String::with_capacity(8);
+    name.push(' ');
+    push_decimal(&mut name, step);
+    name.push(':');
+    push_decimal(&mut name, capture);
+    name
 }
 
 /// The planned name of the fact address of the pattern at depth `step`.
 fn address_name(step: usize) -> String {
-    format!(" {step}:f")
+    let mut name = String::with_capacity(8);
+    name.push(' ');
+    push_decimal(&mut name, step);
+    name.push_str(":f");
+    name
+}
+
+/// Appends `n` in decimal. (The planned names are made for every variable of every rule;
+/// `format!` took a tenth of loading 10,000 rules.)
+fn push_decimal(out: &mut String, n: usize) {
+    if n >= 10 {
+        push_decimal(out, n / 10);
+    }
+    out.push(char::from(b'0' + (n % 10) as u8));
 }
 
 /// The planned name of capture `capture` of a pattern, as the pattern's own tests see it
 /// (the same wherever the pattern stands, so identical patterns share one alpha memory).
 fn local_name(capture: usize) -> String {
-    format!(" {capture}")
+    let mut name = String::with_capacity(4);
+    name.push(' ');
+    push_decimal(&mut name, capture);
+    name
 }
 
 /// Whether [`without_negated_ors`] changes `ce`: an `or` under a `not`, `exists` or
@@ -851,3 +872,18 @@ fn conjunction(
 /// A variable's name as the matcher keeps it: shared, so that building a frame of the
 /// variables a token binds copies no text.
 pub type VarName = std::sync::Arc<str>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn planned_names_spell_their_numbers() {
+        assert_eq!(field_name(0, 0), " 0:0");
+        assert_eq!(field_name(12, 305), " 12:305");
+        assert_eq!(address_name(9), " 9:f");
+        assert_eq!(address_name(10), " 10:f");
+        assert_eq!(local_name(7), " 7");
+        assert_eq!(local_name(1_000_000), " 1000000");
+    }
+}
