@@ -270,8 +270,21 @@ impl Agenda {
 
     /// The activation of `module`'s agenda that fires next, removed from the agenda.
     pub fn pop(&mut self, module: ModuleId) -> Option<Activation> {
-        let id = ActivationId(self.module_range(module).next()?.id);
-        self.remove(id)
+        // Mostly the module's agenda comes first (always when MAIN is the only module):
+        // one walk down the tree takes its first key out.
+        let first = self.ordered.first()?;
+        let key = if first.group >> 32 == u64::from(module.0) {
+            self.ordered.pop_first().expect("the tree has a first key")
+        } else {
+            let key = self.module_range(module).next()?.clone();
+            self.ordered.take(&key).expect("the key is in the tree")
+        };
+        let a = self
+            .by_id
+            .remove(&ActivationId(key.id))
+            .expect("every ordered id has its activation");
+        self.by_id.release_spare();
+        Some(a)
     }
 
     fn module_range(&self, module: ModuleId) -> std::collections::btree_set::Range<'_, Key> {
