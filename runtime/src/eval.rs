@@ -837,9 +837,15 @@ impl Environment {
 
     /// Sets a defined global; false if there is none of that name.
     pub fn set_global(&mut self, name: &str, value: Value) -> bool {
-        // The key borrows from `name`, not from the environment: no copy needed.
-        let Some(key) = self.global_key(name) else {
-            return false;
+        // The key borrows from `name`, not from the environment: no copy needed. With MAIN
+        // alone every global is filed under its bare name (as `Environment::global` reads).
+        let key = match self.modules.only_main() {
+            true if crate::modules::is_qualified(name) => return false,
+            true => std::borrow::Cow::Borrowed(name),
+            false => match self.global_key(name) {
+                Some(key) => key,
+                None => return false,
+            },
         };
         match self.globals.get_mut(&key) {
             Some(g) => {
