@@ -63,7 +63,7 @@ impl Environment {
             let record = AlphaMatch {
                 fact: fact.id,
                 timetag: fact.timetag,
-                captures: captures.into(),
+                captures,
                 alpha,
                 in_alpha: Link::default(),
                 dying: false,
@@ -475,7 +475,7 @@ impl Environment {
 /// Whether `value` satisfies one constraint term, with the variables of `frame`.
 fn term_matches(env: &mut Environment, term: &Term, value: &Value, frame: &mut Frame) -> bool {
     let ok = match &term.kind {
-        TermKind::Literal(l) => crate::eval::literal_value(l).same(value),
+        TermKind::Literal(l) => pattern::literal_same(l, value),
         TermKind::Wildcard | TermKind::MultiWildcard => true,
         TermKind::Variable(v) | TermKind::MultiVariable(v) => {
             frame.get(v).is_none_or(|b| b.same(value))

@@ -4,20 +4,131 @@
 
 use super::compile::{AlphaPattern, FieldConstraint, FieldTest};
 use crate::env::Environment;
-use crate::eval::{literal_value, Frame};
+use crate::eval::Frame;
 use crate::facts::Fact;
 use crate::value::{Multifield, Value};
+use clipsx_lang::ast::Literal;
+use smallvec::{smallvec, SmallVec};
+use std::sync::Arc;
+
+/// The matches of one fact against one pattern: almost always none or one.
+pub type Matches = SmallVec<[Arc<[Value]>; 1]>;
 
 /// Every match of `fact` against `pattern`: the captured value of each field constraint, in
 /// the order CLIPS finds them (longer multifield prefixes first).
-pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) -> Vec<Vec<Value>> {
+///
+/// Most patterns can match a fact in one way only (every slot is a single field, a lone
+/// `$?x` taking a whole multislot, or single fields filling one), so those slots are matched
+/// into one capture list in place; only a slot that can split its fields in several ways
+/// goes through [`sequence`], which makes a list per way.
+pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) -> Matches {
     if fails_a_constant(pattern, fact) {
-        return Vec::new();
+        return Matches::new();
     }
-    let mut results = vec![vec![Value::Void; pattern.captures]];
+    let mut captures = vec![Value::Void; pattern.captures];
+    match match_in_place(env, pattern, fact, &mut captures) {
+        Some(true) => smallvec![captures.into()],
+        Some(false) => Matches::new(),
+        None => several_ways(env, pattern, fact, captures),
+    }
+}
+
+/// Matches the pattern's slots into `captures` as long as each can match in one way only:
+/// whether they matched, or `None` at the first slot that can split its fields in several
+/// ways (`captures` then holds what the slots before it captured).
+fn match_in_place(
+    env: &mut Environment,
+    pattern: &AlphaPattern,
+    fact: &Fact,
+    captures: &mut Vec<Value>,
+) -> Option<bool> {
     for slot in &pattern.slots {
         let Some(value) = fact.fields.get(slot.slot) else {
-            return Vec::new();
+            return Some(false);
+        };
+        let matched = if !slot.multi_slot {
+            match slot.constraints.first() {
+                Some(c) => field_matches(env, pattern, c, value, captures),
+                None => true,
+            }
+        } else {
+            match one_way(&slot.constraints) {
+                Some(OneWay::Whole(c)) => {
+                    let whole = match value {
+                        Value::Multifield(_) => value.clone(),
+                        other => Value::Multifield(Multifield::new(vec![other.clone()])),
+                    };
+                    field_matches(env, pattern, c, &whole, captures)
+                }
+                Some(OneWay::Singles) => singles(env, pattern, &slot.constraints, value, captures),
+                None => return None,
+            }
+        };
+        if !matched {
+            return Some(false);
+        }
+    }
+    Some(true)
+}
+
+/// How a multislot's constraints can match its fields when there is only one way.
+enum OneWay<'p> {
+    /// One multifield constraint takes every field.
+    Whole(&'p FieldConstraint),
+    /// Single-field constraints only: one per field.
+    Singles,
+}
+
+fn one_way(constraints: &[FieldConstraint]) -> Option<OneWay<'_>> {
+    match constraints {
+        [c] if c.multi => Some(OneWay::Whole(c)),
+        _ if constraints.iter().all(|c| !c.multi) => Some(OneWay::Singles),
+        _ => None,
+    }
+}
+
+/// Single-field constraints against a multislot's fields, one each, as [`sequence`] would
+/// match them: in order, stopping at the first that fails or finds no field left.
+fn singles(
+    env: &mut Environment,
+    pattern: &AlphaPattern,
+    constraints: &[FieldConstraint],
+    value: &Value,
+    captures: &mut [Value],
+) -> bool {
+    let fields: &[Value] = match value {
+        Value::Multifield(m) => m.as_slice(),
+        other => std::slice::from_ref(other),
+    };
+    let mut fields = fields.iter();
+    for c in constraints {
+        let Some(field) = fields.next() else {
+            return false;
+        };
+        if !field_matches(env, pattern, c, field, captures) {
+            return false;
+        }
+    }
+    fields.next().is_none()
+}
+
+/// The matches of the pattern's slots from the first one whose fields can split in several
+/// ways, given what the slots before it captured.
+fn several_ways(
+    env: &mut Environment,
+    pattern: &AlphaPattern,
+    fact: &Fact,
+    captures: Vec<Value>,
+) -> Matches {
+    let from = pattern
+        .slots
+        .iter()
+        .position(|s| s.multi_slot && one_way(&s.constraints).is_none())
+        .expect("a slot that splits in several ways");
+    let mut results = vec![captures];
+    for slot in &pattern.slots[from..] {
+        let Some(value) = fact.fields.get(slot.slot) else {
+            return Matches::new();
         };
         if !slot.multi_slot {
             // One field: each way of matching so far either goes on or stops, in place.
@@ -43,7 +154,7 @@ pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) ->
             break;
         }
     }
-    results
+    results.into_iter().map(Arc::from).collect()
 }
 
 /// Whether one of the pattern's leading constant tests fails on `fact`, found without
@@ -66,7 +177,7 @@ fn fails_a_constant(pattern: &AlphaPattern, fact: &Fact) -> bool {
         for t in c.require.iter().chain(alternative) {
             match t {
                 FieldTest::Constant(lit, negated) => {
-                    if literal_value(lit).same(value) == *negated {
+                    if literal_same(lit, value) == *negated {
                         return true;
                     }
                 }
@@ -76,6 +187,20 @@ fn fails_a_constant(pattern: &AlphaPattern, fact: &Fact) -> bool {
         }
     }
     false
+}
+
+/// Whether `value` is the constant `lit` (as [`Value::same`] compares them), without making a
+/// value of the constant: that would count a reference to its name up and down again for
+/// every test of every fact.
+pub(super) fn literal_same(lit: &Literal, value: &Value) -> bool {
+    match (lit, value) {
+        (Literal::Symbol(a), Value::Symbol(b))
+        | (Literal::String(a), Value::String(b))
+        | (Literal::InstanceName(a), Value::InstanceName(b)) => Arc::ptr_eq(a, b) || a == b,
+        (Literal::Integer(a), Value::Integer(b)) => a == b,
+        (Literal::Float(a), Value::Float(b)) => a.to_bits() == b.to_bits(),
+        _ => false,
+    }
 }
 
 /// Matches `constraints` against exactly the whole of `fields`.
@@ -152,7 +277,7 @@ fn test(
 ) -> bool {
     match t {
         FieldTest::Any => true,
-        FieldTest::Constant(lit, negated) => literal_value(lit).same(value) != *negated,
+        FieldTest::Constant(lit, negated) => literal_same(lit, value) != *negated,
         FieldTest::SameAs(c, negated) => captures[*c].same(value) != *negated,
         FieldTest::Predicate(expr, negated) => {
             let mut frame = local_frame(pattern, captures);
