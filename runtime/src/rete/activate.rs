@@ -55,9 +55,9 @@ impl Environment {
         alpha: AlphaId,
         fact: &Fact,
         propagate: bool,
-    ) -> Vec<MatchId> {
+    ) -> SmallVec<[MatchId; 1]> {
         let pattern = Arc::clone(&self.matcher.alphas[alpha.index()].pattern);
-        let mut created = Vec::new();
+        let mut created = SmallVec::new();
         for captures in pattern::match_fact(self, &pattern, fact) {
             let m = &mut self.matcher;
             let record = AlphaMatch {
@@ -69,17 +69,20 @@ impl Environment {
                 dying: false,
                 tokens: List::default(),
                 blocking: None,
+                filed: SmallVec::new(),
             };
             let id = MatchId(m.matches.insert(record));
             m.alphas[alpha.index()].matches.push(&mut m.matches, id.0);
             m.matches_by_fact.entry(fact.id).or_default().push(id);
-            let entries = m.alphas[alpha.index()].entries.clone();
-            let captures = Arc::clone(&m.matches.get(id.0).expect("just made").captures);
-            m.index_all(&entries, id, &captures, true);
+            m.file_match(alpha, id);
             created.push(id);
             if propagate {
-                for j in entries {
+                // Matching never changes an alpha memory's entries, so they are read by
+                // position, not copied.
+                let mut k = 0;
+                while let Some(&j) = self.matcher.alphas[alpha.index()].entries.get(k) {
                     self.right_activate(j, id);
+                    k += 1;
                 }
             }
         }
@@ -93,11 +96,10 @@ impl Environment {
         let mut lefts = self.matcher.spare_tokens.pop().unwrap_or_default();
         match &self.matcher.joins[j.index()].left_index {
             Some(left_index) => {
-                let step = self.matcher.joins[j.index()]
-                    .index
-                    .as_ref()
+                let key = self
+                    .matcher
+                    .filed_key(j, m)
                     .expect("a left index goes with an equality index");
-                let key = step.key_of(&self.matcher.alpha_match(m).captures);
                 if let Some(set) = left_index.bucket(key) {
                     lefts.extend(set.iter().rev());
                 }

@@ -9,12 +9,14 @@
 
 use super::compile::{JoinTest, PatternStep};
 use super::order::InsertionOrder;
-use super::{JoinId, MatchId, Matcher, TokenId, VarSource};
+use super::{AlphaId, JoinId, MatchId, Matcher, TokenId, VarSource};
 use crate::env::Environment;
 use crate::spare::ReleaseSpare;
 use crate::value::Value;
 use rustc_hash::{FxHashMap, FxHasher};
+use smallvec::SmallVec;
 use std::hash::Hasher;
+use std::sync::Arc;
 
 /// The hash of the values an equality index files an item under.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -126,7 +128,8 @@ fn unfile<T: Copy + Eq + std::hash::Hash>(
 }
 
 impl Matcher {
-    /// Files alpha match `m` in join `join`'s equality index, if it has one.
+    /// Files alpha match `m` in join `join`'s equality index, if it has one (a join made
+    /// after the match was).
     pub(super) fn index_insert(&mut self, join: JoinId, m: MatchId) {
         let (Some(ix), Some(record)) = (&self.joins[join.index()].index, self.matches.get(m.0))
         else {
@@ -136,38 +139,58 @@ impl Matcher {
         if let Some(ix) = self.joins[join.index()].index.as_mut() {
             ix.by_key.entry(key).or_default().push(m);
         }
+        if let Some(record) = self.matches.get_mut(m.0) {
+            record.filed.push((join, key));
+        }
     }
 
-    /// Files (`insert`) or unfiles alpha match `m`, with these captures, in the equality
-    /// index of every join of `entries`. Joins fed by one alpha memory mostly index the
-    /// same captures, so a key is hashed again only when the captures differ.
-    pub(super) fn index_all(
-        &mut self,
-        entries: &[JoinId],
-        m: MatchId,
-        captures: &[Value],
-        insert: bool,
-    ) {
-        let mut last: Option<(JoinId, IndexKey)> = None;
+    /// Files a new alpha match in the equality index of every join its alpha memory feeds,
+    /// and records where, so that meeting those joins' left indexes and leaving them hash
+    /// nothing again. Joins fed by one alpha memory mostly index the same captures, so a key
+    /// is hashed again only when the captures differ.
+    pub(super) fn file_match(&mut self, alpha: AlphaId, m: MatchId) {
+        let captures = Arc::clone(&self.matches.get(m.0).expect("live match").captures);
+        let mut filed: SmallVec<[(JoinId, IndexKey); 2]> = SmallVec::new();
+        let entries = &self.alphas[alpha.index()].entries;
         for &j in entries {
-            let key = {
-                let Some(ix) = &self.joins[j.index()].index else {
-                    continue;
-                };
-                let same_as_last = last.and_then(|(prev, key)| {
-                    let prev = self.joins[prev.index()].index.as_ref()?;
-                    (prev.captures == ix.captures).then_some(key)
-                });
-                same_as_last.unwrap_or_else(|| ix.key_of(captures))
+            let Some(ix) = self.joins[j.index()].index.as_ref() else {
+                continue;
             };
+            let same_as_last = filed.last().and_then(|&(prev, key)| {
+                let prev = self.joins[prev.index()].index.as_ref()?;
+                (prev.captures == ix.captures).then_some(key)
+            });
+            let key = same_as_last.unwrap_or_else(|| ix.key_of(&captures));
             let ix = self.joins[j.index()].index.as_mut().expect("checked above");
-            if insert {
-                ix.by_key.entry(key).or_default().push(m);
-            } else {
+            ix.by_key.entry(key).or_default().push(m);
+            filed.push((j, key));
+        }
+        self.matches.get_mut(m.0).expect("live match").filed = filed;
+    }
+
+    /// Takes alpha match `m` out of every equality index it was filed in (a pruned join has
+    /// none left).
+    pub(super) fn unfile_match(&mut self, m: MatchId) {
+        let record = self.matches.get_mut(m.0).expect("live match");
+        for (j, key) in std::mem::take(&mut record.filed) {
+            if let Some(ix) = self.joins[j.index()].index.as_mut() {
                 unfile(&mut ix.by_key, key, m);
             }
-            last = Some((j, key));
         }
+    }
+
+    /// The key alpha match `m` was filed under in join `j`'s equality index.
+    pub(super) fn filed_key(&self, j: JoinId, m: MatchId) -> Option<IndexKey> {
+        let record = self.alpha_match(m);
+        let filed = record
+            .filed
+            .iter()
+            .find(|(c, _)| *c == j)
+            .map(|&(_, key)| key);
+        filed.or_else(|| {
+            let ix = self.joins[j.index()].index.as_ref()?;
+            Some(ix.key_of(&record.captures))
+        })
     }
 }
 

@@ -79,6 +79,8 @@ struct AlphaMatch {
     /// not a list: a fact can block thousands of tokens, and each leaves on its own.
     /// Boxed, made the first time: most matches block nothing.
     blocking: Option<Box<InsertionOrder<(TokenId, JoinId)>>>,
+    /// The equality indexes of joins this match is filed in, with its key there.
+    filed: SmallVec<[(JoinId, IndexKey); 2]>,
 }
 
 struct Alpha {

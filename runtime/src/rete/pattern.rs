@@ -40,7 +40,7 @@ fn match_in_place(
     env: &mut Environment,
     pattern: &AlphaPattern,
     fact: &Fact,
-    captures: &mut Vec<Value>,
+    captures: &mut [Value],
 ) -> Option<bool> {
     for slot in &pattern.slots {
         let Some(value) = fact.fields.get(slot.slot) else {

@@ -17,12 +17,11 @@ impl Environment {
             let m = &mut self.matcher;
             let record = m.matches.get_mut(id.0).expect("live match");
             record.dying = true;
-            let (a, captures) = (record.alpha, Arc::clone(&record.captures));
+            let a = record.alpha;
             m.alphas[a.index()].matches.unlink(&mut m.matches, id.0);
-            let entries = m.alphas[a.index()].entries.clone();
-            m.index_all(&entries, id, &captures, false);
+            m.unfile_match(id);
             // Newest first, as CLIPS walks the partial matches made from an alpha match.
-            let tokens: Vec<TokenId> = m.tokens_of_match(id).rev().collect();
+            let tokens: SmallVec<[TokenId; 8]> = m.tokens_of_match(id).rev().collect();
             for token in tokens {
                 self.remove_token(token);
             }
