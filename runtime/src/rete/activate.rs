@@ -3,6 +3,7 @@
 //! conjunctions counting what satisfies them, and the join tests that read earlier
 //! variables in place.
 
+use super::alpha_index::Candidate;
 use super::*;
 
 impl Environment {
@@ -16,26 +17,37 @@ impl Environment {
             return;
         };
         let alphas = &matcher.alphas;
-        let candidates = of_relation.candidates(fact, |a| Arc::clone(&alphas[a.index()].pattern));
-        // Pattern nodes in the order CLIPS's walk of the pattern tree reaches them; a node's
-        // alphas in the order they were made.
-        let mut by_group: Vec<(usize, AlphaId)> = candidates
-            .into_iter()
-            .map(|a| {
-                let group = self.matcher.alphas[a.index()].group;
-                (self.matcher.pattern_tree.rank(group), a)
-            })
-            .collect();
-        by_group.sort_by_key(|x| x.0);
-        for run in by_group.chunk_by(|x, y| x.0 == y.0) {
-            if let [(_, only)] = run {
-                self.alpha_insert(*only, fact, true);
+        let tree = &mut matcher.pattern_tree;
+        let candidates = of_relation.candidates(
+            fact,
+            |a| Arc::clone(&alphas[a.index()].pattern),
+            |a| tree.rank(alphas[a.index()].group),
+        );
+        // The matches of memories that others share, made by the first of them reached.
+        let mut made: SmallVec<[(AlphaId, pattern::Matches); 4]> = SmallVec::new();
+        let mut matches_of = |env: &mut Self, c: Candidate| {
+            if let Some((_, m)) = made.iter().find(|(a, _)| *a == c.same_as) {
+                return m.clone();
+            }
+            let pattern = Arc::clone(&env.matcher.alphas[c.alpha.index()].pattern);
+            let m = pattern::match_fact(env, &pattern, fact);
+            if c.shared {
+                made.push((c.same_as, m.clone()));
+            }
+            m
+        };
+        // A pattern node's alphas feed their entry joins together.
+        for run in candidates.chunk_by(|x, y| x.node == y.node) {
+            if let [only] = run {
+                let matches = matches_of(self, *only);
+                self.alpha_insert(only.alpha, fact, matches, true);
                 continue;
             }
             let mut fed: Vec<(JoinId, MatchId)> = Vec::new();
-            for &(_, a) in run {
-                for m in self.alpha_insert(a, fact, false) {
-                    for &j in &self.matcher.alphas[a.index()].entries {
+            for &c in run {
+                let matches = matches_of(self, c);
+                for m in self.alpha_insert(c.alpha, fact, matches, false) {
+                    for &j in &self.matcher.alphas[c.alpha.index()].entries {
                         fed.push((j, m));
                     }
                 }
@@ -48,17 +60,17 @@ impl Environment {
         }
     }
 
-    /// Adds `fact`'s matches to an alpha memory; with `propagate`, sends each into the
-    /// memory's entry joins. Returns the new matches.
+    /// Adds `fact`'s `matches` (its captures) to an alpha memory; with `propagate`, sends
+    /// each into the memory's entry joins. Returns the new matches.
     pub(super) fn alpha_insert(
         &mut self,
         alpha: AlphaId,
         fact: &Fact,
+        matches: pattern::Matches,
         propagate: bool,
     ) -> SmallVec<[MatchId; 1]> {
-        let pattern = Arc::clone(&self.matcher.alphas[alpha.index()].pattern);
         let mut created = SmallVec::new();
-        for captures in pattern::match_fact(self, &pattern, fact) {
+        for captures in matches {
             let m = &mut self.matcher;
             let record = AlphaMatch {
                 fact: fact.id,

@@ -9,13 +9,19 @@
 //! network shares such tests in a discrimination tree; this is the same pruning, one level
 //! deep.) Skipping a pattern is safe because it could not match: the candidates are tried in
 //! the same order as the whole list would be.
+//!
+//! Alpha memories whose patterns make the same tests stay apart when CLIPS would reach them
+//! from different pattern nodes (their order matters), yet they match a fact alike: the
+//! index also names, for each candidate, the first memory with the same pure pattern (no
+//! predicate, whose evaluations a program could count), so the fact is matched once per
+//! such set and its captures are shared.
 
 use super::compile::{AlphaPattern, FieldTest};
 use super::AlphaId;
 use crate::eval::literal_value;
 use crate::facts::Fact;
 use crate::value::{Value, ValueKey};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 /// The alpha memories of one relation.
 #[derive(Default)]
@@ -26,13 +32,35 @@ pub(super) struct RelationAlphas {
     index: Option<ConstantIndex>,
 }
 
+/// A pattern `fact` may match: its alpha memory, where its pattern node stands in CLIPS's
+/// walk of the pattern tree, and the memory whose match of the fact it shares (itself when
+/// it shares with none).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Candidate {
+    /// The node's rank when the index was built. Ranks of other relations' nodes may have
+    /// come between since, but the order of this relation's nodes only changes with a new
+    /// pattern of its own, which rebuilds the index.
+    pub(super) node: u32,
+    pub(super) alpha: AlphaId,
+    pub(super) same_as: AlphaId,
+    /// Some other memory shares this one's matches.
+    pub(super) shared: bool,
+}
+
+impl Candidate {
+    /// The order candidates are tried in: by pattern node, a node's memories oldest first.
+    fn order(&self) -> (u32, AlphaId) {
+        (self.node, self.alpha)
+    }
+}
+
 struct ConstantIndex {
     /// The slot the index files patterns by (`None`: too few patterns test one slot).
     slot: Option<usize>,
     /// Patterns by the constant they require in `slot`, each list oldest first.
-    by_constant: FxHashMap<ValueKey, Vec<AlphaId>>,
-    /// Patterns that require no constant in `slot`, oldest first.
-    rest: Vec<AlphaId>,
+    by_constant: FxHashMap<ValueKey, Vec<Candidate>>,
+    /// Patterns that require no constant in `slot`, oldest first (every one without a slot).
+    rest: Vec<Candidate>,
 }
 
 /// The constant a fact's field `slot` must equal for `pattern` to match it, if there is one:
@@ -64,32 +92,50 @@ impl RelationAlphas {
         self.index = None;
     }
 
-    /// The patterns `fact` may match, oldest first.
+    /// One of the relation's patterns changed (it captures more).
+    pub(super) fn changed(&mut self) {
+        self.index = None;
+    }
+
+    /// The patterns `fact` may match, in the order CLIPS's walk of the pattern tree reaches
+    /// their nodes (`rank_of`), a node's memories oldest first.
     pub(super) fn candidates(
         &mut self,
         fact: &Fact,
         pattern_of: impl Fn(AlphaId) -> std::sync::Arc<AlphaPattern>,
-    ) -> Vec<AlphaId> {
+        rank_of: impl FnMut(AlphaId) -> usize,
+    ) -> Vec<Candidate> {
         let all = &self.all;
         let index = self
             .index
-            .get_or_insert_with(|| ConstantIndex::build(all, pattern_of));
+            .get_or_insert_with(|| ConstantIndex::build(all, pattern_of, rank_of));
         let Some(slot) = index.slot else {
-            return self.all.clone();
+            return index.rest.clone();
         };
         let filed = fact
             .fields
             .get(slot)
             .and_then(|v| index.by_constant.get(&ValueKey(v.clone())))
             .map_or(&[][..], Vec::as_slice);
-        merge_ascending(filed, &index.rest)
+        merge_in_order(filed, &index.rest)
     }
+}
+
+/// Whether matching a fact against `pattern` can have no effect but its result.
+fn is_pure(pattern: &AlphaPattern) -> bool {
+    pattern.slots.iter().flat_map(|s| &s.constraints).all(|c| {
+        c.require
+            .iter()
+            .chain(c.alternatives.iter().flatten())
+            .all(|t| !matches!(t, FieldTest::Predicate(..) | FieldTest::ReturnValue(..)))
+    })
 }
 
 impl ConstantIndex {
     fn build(
         all: &[AlphaId],
         pattern_of: impl Fn(AlphaId) -> std::sync::Arc<AlphaPattern>,
+        mut rank_of: impl FnMut(AlphaId) -> usize,
     ) -> ConstantIndex {
         let patterns: Vec<_> = all.iter().map(|&a| (a, pattern_of(a))).collect();
         let mut tested: FxHashMap<usize, usize> = FxHashMap::default();
@@ -107,12 +153,40 @@ impl ConstantIndex {
             .filter(|&(_, n)| n >= 2)
             .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
             .map(|(s, _)| s);
-        let mut by_constant: FxHashMap<ValueKey, Vec<AlphaId>> = FxHashMap::default();
+        let mut same_as = FxHashMap::default();
+        let mut shared = FxHashSet::default();
+        for (k, (a, p)) in patterns.iter().enumerate() {
+            if !is_pure(p) {
+                continue;
+            }
+            if let Some((first, _)) = patterns[..k].iter().find(|(_, q)| **q == **p) {
+                let first = same_as.get(first).copied().unwrap_or(*first);
+                same_as.insert(*a, first);
+                shared.insert(first);
+            }
+        }
+        let mut by_constant: FxHashMap<ValueKey, Vec<Candidate>> = FxHashMap::default();
         let mut rest = Vec::new();
-        for (a, p) in patterns {
-            match slot.and_then(|s| required_constant(&p, s)) {
-                Some(value) => by_constant.entry(ValueKey(value)).or_default().push(a),
-                None => rest.push(a),
+        let mut in_order: Vec<(Candidate, &AlphaPattern)> = patterns
+            .iter()
+            .map(|(a, p)| {
+                let candidate = Candidate {
+                    node: rank_of(*a) as u32,
+                    alpha: *a,
+                    same_as: same_as.get(a).copied().unwrap_or(*a),
+                    shared: shared.contains(a) || same_as.contains_key(a),
+                };
+                (candidate, &**p)
+            })
+            .collect();
+        in_order.sort_by_key(|(c, _)| c.order());
+        for (candidate, p) in in_order {
+            match slot.and_then(|s| required_constant(p, s)) {
+                Some(value) => by_constant
+                    .entry(ValueKey(value))
+                    .or_default()
+                    .push(candidate),
+                None => rest.push(candidate),
             }
         }
         ConstantIndex {
@@ -123,12 +197,12 @@ impl ConstantIndex {
     }
 }
 
-/// Two ascending lists of distinct ids merged into one ascending list.
-fn merge_ascending(a: &[AlphaId], b: &[AlphaId]) -> Vec<AlphaId> {
+/// Two lists of distinct candidates, each in order, merged into one in order.
+fn merge_in_order(a: &[Candidate], b: &[Candidate]) -> Vec<Candidate> {
     let mut out = Vec::with_capacity(a.len() + b.len());
     let (mut i, mut j) = (0, 0);
     while i < a.len() && j < b.len() {
-        if a[i] < b[j] {
+        if a[i].order() < b[j].order() {
             out.push(a[i]);
             i += 1;
         } else {
@@ -146,12 +220,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn merging_keeps_ascending_order() {
-        let ids = |v: &[u32]| v.iter().map(|&i| AlphaId(i)).collect::<Vec<_>>();
+    fn merging_keeps_the_order() {
+        let ids = |v: &[u32]| {
+            v.iter()
+                .map(|&i| Candidate {
+                    node: i / 2,
+                    alpha: AlphaId(i),
+                    same_as: AlphaId(i),
+                    shared: false,
+                })
+                .collect::<Vec<_>>()
+        };
+        let alphas = |v: Vec<Candidate>| v.iter().map(|c| c.alpha.0).collect::<Vec<_>>();
         assert_eq!(
-            merge_ascending(&ids(&[1, 4, 9]), &ids(&[0, 2, 5, 10])),
-            ids(&[0, 1, 2, 4, 5, 9, 10])
+            alphas(merge_in_order(&ids(&[1, 4, 9]), &ids(&[0, 2, 5, 10]))),
+            vec![0, 1, 2, 4, 5, 9, 10]
         );
-        assert_eq!(merge_ascending(&[], &ids(&[3])), ids(&[3]));
+        assert_eq!(alphas(merge_in_order(&[], &ids(&[3]))), vec![3]);
     }
 }

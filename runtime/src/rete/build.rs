@@ -114,7 +114,9 @@ impl Environment {
                 .map(|&(_, a, new)| (a, new))
                 .collect();
             for (alpha, new) in alphas {
-                for m in self.alpha_insert(alpha, &fact, false) {
+                let pattern = Arc::clone(&self.matcher.alphas[alpha.index()].pattern);
+                let matches = pattern::match_fact(self, &pattern, &fact);
+                for m in self.alpha_insert(alpha, &fact, matches, false) {
                     if !new {
                         continue;
                     }
@@ -334,6 +336,9 @@ impl Environment {
             .position(|s| have.is_free(s))
             .unwrap_or(widened.slots.len());
         widened.slots[first_free..].sort_by_key(|s| s.slot);
+        if let Some(of_relation) = self.matcher.alphas_by_relation.get_mut(&widened.relation) {
+            of_relation.changed();
+        }
         self.matcher.alphas[a.index()].pattern = Arc::new(widened);
         let matches: Vec<MatchId> = self.matcher.alpha_matches(a).collect();
         for m in matches {
