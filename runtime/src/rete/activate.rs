@@ -6,6 +6,9 @@
 use super::alpha_index::Candidate;
 use super::*;
 
+/// The matches a fact's list has room for when its first is made.
+const FACT_MATCHES_ROOM: usize = 8;
+
 impl Environment {
     /// Matches a new fact against the alpha memories of its relation. As in CLIPS's pattern
     /// network, newer pattern nodes come first; the alphas of one node (same tests) feed
@@ -85,7 +88,11 @@ impl Environment {
             };
             let id = MatchId(m.matches.insert(record));
             m.alphas[alpha.index()].matches.push(&mut m.matches, id.0);
-            m.matches_by_fact.entry(fact.id).or_default().push(id);
+            // Room for the several matches a fact usually has (one growth instead of two).
+            m.matches_by_fact
+                .entry(fact.id)
+                .or_insert_with(|| Vec::with_capacity(FACT_MATCHES_ROOM))
+                .push(id);
             m.file_match(alpha, id);
             created.push(id);
             if propagate {
