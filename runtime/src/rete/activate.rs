@@ -3,7 +3,11 @@
 //! conjunctions counting what satisfies them, and the join tests that read earlier
 //! variables in place.
 
+use super::alpha_index::Candidate;
 use super::*;
+
+/// The matches a fact's list has room for when its first is made.
+const FACT_MATCHES_ROOM: usize = 8;
 
 impl Environment {
     /// Matches a new fact against the alpha memories of its relation. As in CLIPS's pattern
@@ -16,26 +20,37 @@ impl Environment {
             return;
         };
         let alphas = &matcher.alphas;
-        let candidates = of_relation.candidates(fact, |a| Arc::clone(&alphas[a.index()].pattern));
-        // Pattern nodes in the order CLIPS's walk of the pattern tree reaches them; a node's
-        // alphas in the order they were made.
-        let mut by_group: Vec<(usize, AlphaId)> = candidates
-            .into_iter()
-            .map(|a| {
-                let group = self.matcher.alphas[a.index()].group;
-                (self.matcher.pattern_tree.rank(group), a)
-            })
-            .collect();
-        by_group.sort_by_key(|x| x.0);
-        for run in by_group.chunk_by(|x, y| x.0 == y.0) {
-            if let [(_, only)] = run {
-                self.alpha_insert(*only, fact, true);
+        let tree = &mut matcher.pattern_tree;
+        let candidates = of_relation.candidates(
+            fact,
+            |a| Arc::clone(&alphas[a.index()].pattern),
+            |a| tree.rank(alphas[a.index()].group),
+        );
+        // The matches of memories that others share, made by the first of them reached.
+        let mut made: SmallVec<[(AlphaId, pattern::Matches); 4]> = SmallVec::new();
+        let mut matches_of = |env: &mut Self, c: Candidate| {
+            if let Some((_, m)) = made.iter().find(|(a, _)| *a == c.same_as) {
+                return m.clone();
+            }
+            let pattern = Arc::clone(&env.matcher.alphas[c.alpha.index()].pattern);
+            let m = pattern::match_fact(env, &pattern, fact);
+            if c.shared {
+                made.push((c.same_as, m.clone()));
+            }
+            m
+        };
+        // A pattern node's alphas feed their entry joins together.
+        for run in candidates.chunk_by(|x, y| x.node == y.node) {
+            if let [only] = run {
+                let matches = matches_of(self, *only);
+                self.alpha_insert(only.alpha, fact, matches, true);
                 continue;
             }
             let mut fed: Vec<(JoinId, MatchId)> = Vec::new();
-            for &(_, a) in run {
-                for m in self.alpha_insert(a, fact, false) {
-                    for &j in &self.matcher.alphas[a.index()].entries {
+            for &c in run {
+                let matches = matches_of(self, c);
+                for m in self.alpha_insert(c.alpha, fact, matches, false) {
+                    for &j in &self.matcher.alphas[c.alpha.index()].entries {
                         fed.push((j, m));
                     }
                 }
@@ -48,38 +63,45 @@ impl Environment {
         }
     }
 
-    /// Adds `fact`'s matches to an alpha memory; with `propagate`, sends each into the
-    /// memory's entry joins. Returns the new matches.
+    /// Adds `fact`'s `matches` (its captures) to an alpha memory; with `propagate`, sends
+    /// each into the memory's entry joins. Returns the new matches.
     pub(super) fn alpha_insert(
         &mut self,
         alpha: AlphaId,
         fact: &Fact,
+        matches: pattern::Matches,
         propagate: bool,
-    ) -> Vec<MatchId> {
-        let pattern = Arc::clone(&self.matcher.alphas[alpha.index()].pattern);
-        let mut created = Vec::new();
-        for captures in pattern::match_fact(self, &pattern, fact) {
+    ) -> SmallVec<[MatchId; 1]> {
+        let mut created = SmallVec::new();
+        for captures in matches {
             let m = &mut self.matcher;
             let record = AlphaMatch {
                 fact: fact.id,
                 timetag: fact.timetag,
-                captures: captures.into(),
+                captures,
                 alpha,
                 in_alpha: Link::default(),
                 dying: false,
                 tokens: List::default(),
                 blocking: None,
+                filed: SmallVec::new(),
             };
             let id = MatchId(m.matches.insert(record));
             m.alphas[alpha.index()].matches.push(&mut m.matches, id.0);
-            m.matches_by_fact.entry(fact.id).or_default().push(id);
-            let entries = m.alphas[alpha.index()].entries.clone();
-            let captures = Arc::clone(&m.matches.get(id.0).expect("just made").captures);
-            m.index_all(&entries, id, &captures, true);
+            // Room for the several matches a fact usually has (one growth instead of two).
+            m.matches_by_fact
+                .entry(fact.id)
+                .or_insert_with(|| Vec::with_capacity(FACT_MATCHES_ROOM))
+                .push(id);
+            m.file_match(alpha, id);
             created.push(id);
             if propagate {
-                for j in entries {
+                // Matching never changes an alpha memory's entries, so they are read by
+                // position, not copied.
+                let mut k = 0;
+                while let Some(&j) = self.matcher.alphas[alpha.index()].entries.get(k) {
                     self.right_activate(j, id);
+                    k += 1;
                 }
             }
         }
@@ -93,11 +115,10 @@ impl Environment {
         let mut lefts = self.matcher.spare_tokens.pop().unwrap_or_default();
         match &self.matcher.joins[j.index()].left_index {
             Some(left_index) => {
-                let step = self.matcher.joins[j.index()]
-                    .index
-                    .as_ref()
+                let key = self
+                    .matcher
+                    .filed_key(j, m)
                     .expect("a left index goes with an equality index");
-                let key = step.key_of(&self.matcher.alpha_match(m).captures);
                 if let Some(set) = left_index.bucket(key) {
                     lefts.extend(set.iter().rev());
                 }
@@ -475,7 +496,7 @@ impl Environment {
 /// Whether `value` satisfies one constraint term, with the variables of `frame`.
 fn term_matches(env: &mut Environment, term: &Term, value: &Value, frame: &mut Frame) -> bool {
     let ok = match &term.kind {
-        TermKind::Literal(l) => crate::eval::literal_value(l).same(value),
+        TermKind::Literal(l) => pattern::literal_same(l, value),
         TermKind::Wildcard | TermKind::MultiWildcard => true,
         TermKind::Variable(v) | TermKind::MultiVariable(v) => {
             frame.get(v).is_none_or(|b| b.same(value))
