@@ -38,6 +38,34 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     s
 }
 
+/// [`dot`] of `w` with four vectors at once: `w` is loaded once for the four. Each result
+/// is computed exactly as `dot` computes it (the same lanes, the same order of additions),
+/// so a batch gives the numbers one sample at a time gives.
+#[inline]
+fn dot4(w: &[f32], x: [&[f32]; 4]) -> [f32; 4] {
+    let mut acc = [[0.0f32; 8]; 4];
+    let full = w.len() / 8 * 8;
+    for c in (0..full).step_by(8) {
+        let wc = &w[c..c + 8];
+        for (acc, x) in acc.iter_mut().zip(x) {
+            let xc = &x[c..c + 8];
+            for k in 0..8 {
+                acc[k] += wc[k] * xc[k];
+            }
+        }
+    }
+    let acc = std::hint::black_box(acc);
+    let mut out = [0.0f32; 4];
+    for ((out, a), x) in out.iter_mut().zip(acc).zip(x) {
+        let mut s = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+        for (wi, xi) in w[full..].iter().zip(&x[full..]) {
+            s += wi * xi;
+        }
+        *out = s;
+    }
+    out
+}
+
 #[inline]
 fn axpy(y: &mut [f32], a: f32, x: &[f32]) {
     for (y, x) in y.iter_mut().zip(x) {
@@ -165,12 +193,23 @@ impl Mlp {
             let out = &mut after[0];
             out.clear();
             out.resize(batch * l.n_out, 0.0);
-            for s in 0..batch {
-                let y = &mut out[s * l.n_out..(s + 1) * l.n_out];
-                l.forward(&input[s * l.n_in..(s + 1) * l.n_in], y);
-                if k < last {
-                    y.iter_mut().for_each(|v| *v = v.tanh());
+            let row = |s: usize| &input[s * l.n_in..(s + 1) * l.n_in];
+            // Four samples at a time share each weight row's loads; the rest one by one.
+            let blocked = batch / 4 * 4;
+            for s in (0..blocked).step_by(4) {
+                let x = [row(s), row(s + 1), row(s + 2), row(s + 3)];
+                for o in 0..l.n_out {
+                    let d = dot4(&l.w[o * l.n_in..(o + 1) * l.n_in], x);
+                    for (j, d) in d.into_iter().enumerate() {
+                        out[(s + j) * l.n_out + o] = l.b[o] + d;
+                    }
                 }
+            }
+            for s in blocked..batch {
+                l.forward(row(s), &mut out[s * l.n_out..(s + 1) * l.n_out]);
+            }
+            if k < last {
+                out.iter_mut().for_each(|v| *v = v.tanh());
             }
         }
     }
@@ -266,6 +305,53 @@ pub fn argmax_masked(logits: &[f32], mask: &[bool]) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn four_dots_at_once_give_the_bits_of_one_at_a_time() {
+        let mut rng = Rng::new(7);
+        for len in [0, 1, 7, 8, 9, 36, 64, 67] {
+            let w: Vec<f32> = (0..len).map(|_| rng.normal() as f32).collect();
+            let xs: Vec<Vec<f32>> = (0..4)
+                .map(|_| (0..len).map(|_| rng.normal() as f32).collect())
+                .collect();
+            let four = dot4(&w, [&xs[0], &xs[1], &xs[2], &xs[3]]);
+            for (j, x) in xs.iter().enumerate() {
+                assert_eq!(
+                    four[j].to_bits(),
+                    dot(&w, x).to_bits(),
+                    "length {len}, vector {j}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_batch_forward_gives_the_bits_of_single_samples() {
+        let mut rng = Rng::new(3);
+        let mut layer = |n_in: usize, n_out: usize| Linear {
+            n_in,
+            n_out,
+            w: (0..n_in * n_out)
+                .map(|_| rng.normal() as f32 * 0.3)
+                .collect(),
+            b: (0..n_out).map(|_| rng.normal() as f32 * 0.1).collect(),
+        };
+        let mlp = Mlp {
+            layers: vec![layer(13, 9), layer(9, 5)],
+        };
+        for batch in [1, 3, 4, 6, 9] {
+            let x: Vec<f32> = (0..batch * 13).map(|_| rng.normal() as f32).collect();
+            let mut t = Trace::default();
+            mlp.forward(&x, batch, &mut t);
+            let mut scratch = [Vec::new(), Vec::new()];
+            for s in 0..batch {
+                let one = mlp.forward_one(&x[s * 13..(s + 1) * 13], &mut scratch);
+                let row = &mlp.output(&t)[s * 5..(s + 1) * 5];
+                let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(row), bits(&one), "batch {batch}, sample {s}");
+            }
+        }
+    }
 
     #[test]
     fn orthogonal_rows_are_orthonormal_times_gain() {
