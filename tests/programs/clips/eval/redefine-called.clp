@@ -1,0 +1,17 @@
+; A deffunction redefined while another one calls it: the caller runs the new body,
+; from the console and from a rule's actions; after (clear) a new one of the name is called.
+(deffunction f (?x) (* ?x 2))
+(deffunction g (?x) (+ (f ?x) 1))
+(printout t (g 5) crlf)
+(deffunction f (?x) (* ?x 10))
+(printout t (g 5) crlf)
+(defrule r (n ?v) => (printout t "rule " (g ?v) crlf))
+(assert (n 3))
+(run)
+(deffunction f (?x) (* ?x ?x))
+(assert (n 4))
+(run)
+(clear)
+(deffunction f (?x) (str-cat "after clear " ?x))
+(deffunction g (?x) (f ?x))
+(printout t (g 7) crlf)
