@@ -163,10 +163,7 @@ impl Environment {
                         None => {
                             let hashed = match unified.is_empty() {
                                 true => String::new(),
-                                false => {
-                                    let shown: Vec<_> = unified.iter().collect();
-                                    format!(" |{shown:?}")
-                                }
+                                false => format!(" |{unified:?}"),
                             };
                             // The CLIPS pattern node's path: a pattern that tests nothing has
                             // a node of its own at the top; one whose memory is hashed for

@@ -166,7 +166,7 @@ impl AlphaPattern {
                     std::mem::discriminant(test).hash(&mut h);
                     match test {
                         FieldTest::Constant(literal, negated) => {
-                            hash_literal(literal, &mut h);
+                            crate::eval::literal_value(literal).hash_into(&mut h);
                             negated.hash(&mut h);
                         }
                         FieldTest::SameAs(capture, negated) => (capture, negated).hash(&mut h),
@@ -197,17 +197,6 @@ impl AlphaPattern {
         slot.constraints
             .first()
             .is_some_and(|c| c.capture >= self.free_from)
-    }
-}
-
-/// Hashes a constant as its `Debug` form tells it apart (a float by its bits).
-fn hash_literal(literal: &Literal, h: &mut impl std::hash::Hasher) {
-    use std::hash::Hash;
-    std::mem::discriminant(literal).hash(h);
-    match literal {
-        Literal::Symbol(t) | Literal::String(t) | Literal::InstanceName(t) => t.hash(h),
-        Literal::Integer(i) => i.hash(h),
-        Literal::Float(f) => f.to_bits().hash(h),
     }
 }
 
