@@ -527,15 +527,18 @@ impl Environment {
     }
 
     pub fn global(&self, name: &str) -> Option<&Value> {
-        if self.modules.only_main() {
-            // Every global is MAIN's, filed under its bare name: one lookup.
-            if crate::modules::is_qualified(name) {
-                return None;
-            }
-            return self.globals.get(name).map(|g| &g.value);
-        }
-        let key = self.global_key(name)?;
+        let key = self.global_filing(name)?;
         self.globals.get(&key).map(|g| &g.value)
+    }
+
+    /// The key the global written `name` would be filed under, for a lookup that follows.
+    /// With MAIN alone every global is filed under its bare name, so no module resolution
+    /// runs (a read or write of a global is then one lookup).
+    pub(crate) fn global_filing<'n>(&self, name: &'n str) -> Option<Cow<'n, str>> {
+        match self.modules.only_main() {
+            true => (!crate::modules::is_qualified(name)).then_some(Cow::Borrowed(name)),
+            false => self.global_key(name),
+        }
     }
 
     pub fn templates(&self) -> &Templates {

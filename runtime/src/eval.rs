@@ -133,20 +133,10 @@ impl Environment {
                 None => Ok(Value::Void),
             };
         }
-        // Most calls are of builtins: one lookup rules out a procedure of that name in any
-        // module before the module-aware resolution runs. A call that meant a deffunction
-        // remembers which, until the deffunctions or modules change.
-        let cached = match call.builtin {
+        // Most calls are of builtins, which the reader bound to theirs.
+        let deffunction = match call.builtin {
             true => None,
-            false => self.cached_deffunction(call),
-        };
-        let procedure = cached.is_some()
-            || (!call.builtin
-                && (self.deffunctions.has_bare_name(name) || self.generics.has_bare_name(name)));
-        let deffunction = match (cached, procedure) {
-            (Some(def), _) => Some(def),
-            (None, false) => None,
-            (None, true) => self.resolve_deffunction(call),
+            false => self.deffunction_of(call),
         };
         // As in CLIPS, a procedure's arguments are evaluated one level deeper (watch traces
         // show the depth).
@@ -167,7 +157,7 @@ impl Environment {
             let result = self.call_deffunction(name, &def, values);
             return self.procedure_failed(result);
         }
-        let generic = match procedure {
+        let generic = match !call.builtin && self.generics.has_bare_name(name) {
             true => self.generic_to_call(name),
             false => None,
         };
@@ -195,22 +185,25 @@ impl Environment {
         result
     }
 
-    /// The deffunction `call` remembered it means, if that still holds.
-    fn cached_deffunction(&mut self, call: &Call) -> Option<Arc<Procedure>> {
+    /// The deffunction `call`'s name means in the current module. A call remembers it until
+    /// the deffunctions or modules change; otherwise one lookup rules out a deffunction of
+    /// that name in any module before the module-aware resolution runs.
+    fn deffunction_of(&mut self, call: &Call) -> Option<Arc<Procedure>> {
         let generation = self.procedure_generation();
         let module = self.modules.current.index();
-        let position = self.calls.lookup(&call.resolved, generation, module)?;
-        self.deffunctions.at(position).map(|d| Arc::clone(&d.def))
-    }
-
-    /// The deffunction `call`'s name means in the current module, remembered in the call.
-    fn resolve_deffunction(&mut self, call: &Call) -> Option<Arc<Procedure>> {
-        let key = self.deffunction_key(&call.name.text)?;
-        let position = self.deffunctions.position(&key)?;
-        let generation = self.procedure_generation();
-        let module = self.modules.current.index();
-        self.calls
-            .store(&call.resolved, generation, module, position);
+        let position = match self.calls.lookup(&call.resolved, generation, module) {
+            Some(position) => position,
+            None => {
+                let name = call.name.text.as_str();
+                if !self.deffunctions.has_bare_name(name) {
+                    return None;
+                }
+                let position = self.deffunctions.position(&self.deffunction_key(name)?)?;
+                self.calls
+                    .store(&call.resolved, generation, module, position);
+                position
+            }
+        };
         self.deffunctions.at(position).map(|d| Arc::clone(&d.def))
     }
 
@@ -531,16 +524,15 @@ impl Environment {
         if let Some(rest) = &def.rest {
             // Multifield arguments are spliced into the wildcard: multifields do not nest.
             let mut fields = Vec::new();
-            for v in given {
+            for v in given.by_ref() {
                 match v {
                     Value::Multifield(m) => fields.extend(m.as_slice().iter().cloned()),
                     other => fields.push(other),
                 }
             }
             frame.bind_distinct(rest, Value::Multifield(Multifield::new(fields)));
-        } else {
-            drop(given);
         }
+        drop(given);
         // The emptied vector serves a later call's arguments.
         self.arg_vecs.give(values);
         self.call_depth += 1;
@@ -837,15 +829,9 @@ impl Environment {
 
     /// Sets a defined global; false if there is none of that name.
     pub fn set_global(&mut self, name: &str, value: Value) -> bool {
-        // The key borrows from `name`, not from the environment: no copy needed. With MAIN
-        // alone every global is filed under its bare name (as `Environment::global` reads).
-        let key = match self.modules.only_main() {
-            true if crate::modules::is_qualified(name) => return false,
-            true => std::borrow::Cow::Borrowed(name),
-            false => match self.global_key(name) {
-                Some(key) => key,
-                None => return false,
-            },
+        // The key borrows from `name`, not from the environment: no copy needed.
+        let Some(key) = self.global_filing(name) else {
+            return false;
         };
         match self.globals.get_mut(&key) {
             Some(g) => {
