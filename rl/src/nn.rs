@@ -31,11 +31,18 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     // into half-used registers and shuffles (2 instructions per product, 1 without). The
     // lanes and their order of additions are the same either way.
     let acc = std::hint::black_box(acc);
-    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    let mut s = sum_lanes(acc);
     for (x, y) in ra.iter().zip(rb) {
         s += x * y;
     }
     s
+}
+
+/// The eight lanes of a dot product's accumulator, added pairwise (the order both [`dot`]
+/// and [`dot4`] keep).
+#[inline]
+fn sum_lanes(a: [f32; 8]) -> f32 {
+    ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]))
 }
 
 /// [`dot`] of `w` with four vectors at once: `w` is loaded once for the four. Each result
@@ -57,7 +64,7 @@ fn dot4(w: &[f32], x: [&[f32]; 4]) -> [f32; 4] {
     let acc = std::hint::black_box(acc);
     let mut out = [0.0f32; 4];
     for ((out, a), x) in out.iter_mut().zip(acc).zip(x) {
-        let mut s = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+        let mut s = sum_lanes(a);
         for (wi, xi) in w[full..].iter().zip(&x[full..]) {
             s += wi * xi;
         }

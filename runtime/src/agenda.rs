@@ -257,9 +257,15 @@ impl Agenda {
     }
 
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {
+        let a = self.take(id)?;
+        self.ordered.remove(&self.key(&a));
+        Some(a)
+    }
+
+    /// Takes activation `id` from the activations by id (its key is the caller's to drop).
+    fn take(&mut self, id: ActivationId) -> Option<Activation> {
         let a = self.by_id.remove(&id)?;
         self.by_id.release_spare();
-        self.ordered.remove(&self.key(&a));
         Some(a)
     }
 
@@ -279,12 +285,8 @@ impl Agenda {
             let key = self.module_range(module).next()?.clone();
             self.ordered.take(&key).expect("the key is in the tree")
         };
-        let a = self
-            .by_id
-            .remove(&ActivationId(key.id))
-            .expect("every ordered id has its activation");
-        self.by_id.release_spare();
-        Some(a)
+        let a = self.take(ActivationId(key.id));
+        Some(a.expect("every ordered id has its activation"))
     }
 
     fn module_range(&self, module: ModuleId) -> std::collections::btree_set::Range<'_, Key> {

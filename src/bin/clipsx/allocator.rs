@@ -27,10 +27,11 @@ unsafe impl std::alloc::GlobalAlloc for Mimalloc {
     unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
         // SAFETY: mimalloc's allocation functions accept any size and power-of-two alignment.
         unsafe {
-            match layout.align() <= WORD_ALIGNED {
-                true => libmimalloc_sys::mi_malloc(layout.size()).cast(),
-                false => libmimalloc_sys::mi_malloc_aligned(layout.size(), layout.align()).cast(),
-            }
+            allocate(
+                layout,
+                libmimalloc_sys::mi_malloc,
+                libmimalloc_sys::mi_malloc_aligned,
+            )
         }
     }
 
@@ -38,10 +39,11 @@ unsafe impl std::alloc::GlobalAlloc for Mimalloc {
     unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
         // SAFETY: as for `alloc`.
         unsafe {
-            match layout.align() <= WORD_ALIGNED {
-                true => libmimalloc_sys::mi_zalloc(layout.size()).cast(),
-                false => libmimalloc_sys::mi_zalloc_aligned(layout.size(), layout.align()).cast(),
-            }
+            allocate(
+                layout,
+                libmimalloc_sys::mi_zalloc,
+                libmimalloc_sys::mi_zalloc_aligned,
+            )
         }
     }
 
@@ -62,6 +64,27 @@ unsafe impl std::alloc::GlobalAlloc for Mimalloc {
                     libmimalloc_sys::mi_realloc_aligned(ptr.cast(), new_size, layout.align()).cast()
                 }
             }
+        }
+    }
+}
+
+/// A block for `layout` from `plain` (size only) when a word's alignment is enough, else from
+/// `aligned` (size, alignment).
+///
+/// # Safety
+/// Both must be mimalloc allocation functions of that shape.
+#[inline]
+unsafe fn allocate(
+    layout: std::alloc::Layout,
+    plain: unsafe extern "C" fn(usize) -> *mut std::ffi::c_void,
+    aligned: unsafe extern "C" fn(usize, usize) -> *mut std::ffi::c_void,
+) -> *mut u8 {
+    // SAFETY: the caller passes mimalloc's functions, which take any size and any
+    // power-of-two alignment (a layout's alignment is one).
+    unsafe {
+        match layout.align() <= WORD_ALIGNED {
+            true => plain(layout.size()).cast(),
+            false => aligned(layout.size(), layout.align()).cast(),
         }
     }
 }
