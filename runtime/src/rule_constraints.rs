@@ -233,9 +233,10 @@ struct Place {
 
 impl Place {
     fn text(&self) -> String {
+        use clipsx_lang::parser::Place as At;
         match &self.slot {
-            Ok(slot) => format!("CE #{} slot '{slot}'", self.ce),
-            Err(field) => format!("CE #{} field #{field}", self.ce),
+            Ok(slot) => At::Slot(self.ce, slot).text(),
+            Err(field) => At::Field(self.ce, *field).text(),
         }
     }
 }
@@ -284,7 +285,7 @@ impl Analysis<'_> {
             }
             CondElemKind::Test(e) => {
                 self.number += 1;
-                let place = format!("CE #{}", self.number);
+                let place = clipsx_lang::parser::Place::Ce(self.number).text();
                 self.predicate(e, vars, &place, "\n")
             }
             CondElemKind::And(list) | CondElemKind::Logical(list) => self.ces(list, vars),

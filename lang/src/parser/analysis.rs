@@ -18,10 +18,11 @@ struct Found {
     place: String,
 }
 
-/// Where a variable is used, as a message names it. The text is made only for a message:
-/// the walk visits every field of every rule.
+/// Where in a rule's LHS something is, as CLIPS's messages name it (`CE #2`, `CE #1 field
+/// #3`, `CE #1 slot 'z'`). The text is made only for a message: the analyses visit every
+/// field of every rule.
 #[derive(Clone, Copy)]
-enum Place<'a> {
+pub enum Place<'a> {
     /// A `test` CE.
     Ce(usize),
     /// A field of an ordered pattern (1-based).
@@ -30,7 +31,7 @@ enum Place<'a> {
 }
 
 impl Place<'_> {
-    fn text(self) -> String {
+    pub fn text(self) -> String {
         match self {
             Place::Ce(ce) => format!("CE #{ce}"),
             Place::Field(ce, field) => format!("CE #{ce} field #{field}"),

@@ -24,7 +24,7 @@ mod method;
 mod scope;
 mod slot_check;
 mod special;
-pub use analysis::expression_text;
+pub use analysis::{expression_text, Place};
 pub use special::visit;
 mod template;
 
