@@ -13,7 +13,7 @@ impl Environment {
     /// Matches a new fact against the alpha memories of its relation. As in CLIPS's pattern
     /// network, newer pattern nodes come first; the alphas of one node (same tests) feed
     /// their entry joins together, newest join first.
-    pub(crate) fn match_assert(&mut self, fact: &Fact) {
+    pub(crate) fn match_assert(&mut self, fact: &Arc<Fact>) {
         let relation = &self.templates.get(fact.template).key;
         let matcher = &mut self.matcher;
         let Some(of_relation) = matcher.alphas_by_relation.get_mut(relation) else {
@@ -68,7 +68,7 @@ impl Environment {
     pub(super) fn alpha_insert(
         &mut self,
         alpha: AlphaId,
-        fact: &Fact,
+        fact: &Arc<Fact>,
         matches: pattern::Matches,
         propagate: bool,
     ) -> SmallVec<[MatchId; 1]> {
@@ -77,7 +77,7 @@ impl Environment {
             let m = &mut self.matcher;
             let record = AlphaMatch {
                 fact: fact.id,
-                timetag: fact.timetag,
+                source: Arc::clone(fact),
                 captures,
                 alpha,
                 in_alpha: Link::default(),
@@ -372,10 +372,13 @@ impl Environment {
         if p.joins.is_empty() {
             return true;
         }
-        // Equality tests compare in place; the captures are shared (an atomic count) only
-        // for the tests that evaluate expressions.
-        let shared = |env: &Self| Arc::clone(&env.matcher.alpha_match(m).captures);
-        let mut captures: Option<Arc<[Value]>> = None;
+        // Equality tests compare in place; the captures and the fact are shared (an atomic
+        // count each) only for the tests that evaluate expressions.
+        let shared = |env: &Self| {
+            let record = env.matcher.alpha_match(m);
+            (Arc::clone(&record.captures), Arc::clone(&record.source))
+        };
+        let mut captures: Option<(Arc<[Value]>, Arc<Fact>)> = None;
         let mut frame: Option<Frame> = None;
         for (k, test) in p.joins.iter().enumerate() {
             match test {
@@ -387,7 +390,7 @@ impl Environment {
                         .get(k)
                         .copied()
                         .flatten();
-                    let value = &self.matcher.alpha_match(m).captures[*capture];
+                    let value = self.matcher.alpha_match(m).capture(*capture);
                     let same = self
                         .with_binding(token, source, |v| v.same(value))
                         .unwrap_or(false);
@@ -400,16 +403,16 @@ impl Environment {
                     alternatives,
                     ..
                 } => {
-                    let captures = &*captures.get_or_insert_with(|| shared(self));
+                    let (values, fact) = &*captures.get_or_insert_with(|| shared(self));
                     if frame.is_none() {
                         let mut f = self.token_frame(token);
                         for (name, c) in &p.alpha.locals {
-                            f.set_shared(name, captures[*c].clone());
+                            f.set_shared(name, captured(values, fact, *c).clone());
                         }
                         frame = Some(f);
                     }
                     let frame = frame.as_mut().expect("just made");
-                    let value = &captures[*capture];
+                    let value = captured(values, fact, *capture);
                     let ok = alternatives.iter().any(|alt| {
                         alt.iter()
                             .all(|term| term_matches(self, term, value, frame))
@@ -419,12 +422,12 @@ impl Environment {
                     }
                 }
                 JoinTest::Expr(expr) => {
-                    let captures = &*captures.get_or_insert_with(|| shared(self));
+                    let (values, fact) = &*captures.get_or_insert_with(|| shared(self));
                     // The test sees every variable of the token and of this pattern.
                     let mut f = self.token_frame(token);
                     for (name, c) in p.alpha.locals.iter().chain(&p.binds) {
                         if f.get(name).is_none() {
-                            f.set_shared(name, captures[*c].clone());
+                            f.set_shared(name, captured(values, fact, *c).clone());
                         }
                     }
                     if let Some(a) = &p.address {
@@ -459,7 +462,7 @@ impl Environment {
             if t.join == Some(source.join) {
                 let record = self.matcher.alpha_match(t.matched?);
                 return Some(match source.capture {
-                    Some(c) => f(&record.captures[c]),
+                    Some(c) => f(record.capture(c)),
                     None => f(&Value::Fact(record.fact)),
                 });
             }
@@ -480,7 +483,7 @@ impl Environment {
                     // Walking up, an earlier pattern's binding replaces a later one's: the
                     // first binding of a variable is the one that counts.
                     for (name, c) in &p.binds {
-                        frame.set_shared(name, record.captures[*c].clone());
+                        frame.set_shared(name, record.capture(*c).clone());
                     }
                     if let Some(a) = &p.address {
                         frame.set_shared(a, Value::Fact(record.fact));

@@ -101,7 +101,7 @@ impl Environment {
                     (JoinKind::Positive(_), Some(m)) => {
                         let record = self.matcher.alpha_match(m);
                         parts.push(record.fact.0);
-                        tags.push(record.timetag);
+                        tags.push(record.source.timetag);
                     }
                     (JoinKind::Not(_) | JoinKind::Exists(_) | JoinKind::NotAll { .. }, _) => {
                         parts.push(0);

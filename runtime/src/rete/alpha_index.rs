@@ -92,11 +92,6 @@ impl RelationAlphas {
         self.index = None;
     }
 
-    /// One of the relation's patterns changed (it captures more).
-    pub(super) fn changed(&mut self) {
-        self.index = None;
-    }
-
     /// The patterns `fact` may match, in the order CLIPS's walk of the pattern tree reaches
     /// their nodes (`rank_of`), a node's memories oldest first.
     pub(super) fn candidates(

@@ -155,11 +155,10 @@ impl Environment {
                         .filter(|j| matches!(j, compile::JoinTest::Equal { negated: false, .. }))
                         .cloned()
                         .collect();
+                    // A match reads the free slots a pattern names from its fact, so a
+                    // memory serves patterns naming different ones as it is.
                     let a = match self.matcher.find_alpha(&p.alpha, &unified) {
-                        Some(a) => {
-                            self.widen_alpha(a, &p.alpha);
-                            a
-                        }
+                        Some(a) => a,
                         None => {
                             let hashed = match unified.is_empty() {
                                 true => String::new(),
@@ -311,55 +310,6 @@ impl Environment {
             }
             _ => None,
         })
-    }
-
-    /// A pattern shares alpha memory `a`, whose matches may not capture every slot the
-    /// pattern names without testing: the memory captures those too from now on, and its
-    /// matches so far get them from their facts (free slots have fixed captures, so nothing
-    /// already captured moves).
-    fn widen_alpha(&mut self, a: AlphaId, wanted: &compile::AlphaPattern) {
-        let have = Arc::clone(&self.matcher.alphas[a.index()].pattern);
-        let missing: Vec<compile::SlotMatch> = wanted
-            .slots
-            .iter()
-            .filter(|s| wanted.is_free(s) && !have.slots.iter().any(|h| h.slot == s.slot))
-            .cloned()
-            .collect();
-        if missing.is_empty() {
-            return;
-        }
-        let mut widened = (*have).clone();
-        widened.slots.extend(missing.iter().cloned());
-        let first_free = widened
-            .slots
-            .iter()
-            .position(|s| have.is_free(s))
-            .unwrap_or(widened.slots.len());
-        widened.slots[first_free..].sort_by_key(|s| s.slot);
-        if let Some(of_relation) = self.matcher.alphas_by_relation.get_mut(&widened.relation) {
-            of_relation.changed();
-        }
-        self.matcher.alphas[a.index()].pattern = Arc::new(widened);
-        let matches: Vec<MatchId> = self.matcher.alpha_matches(a).collect();
-        for m in matches {
-            let Some(record) = self.matcher.matches.get(m.0) else {
-                continue;
-            };
-            let Some(fact) = self.facts.get(record.fact) else {
-                continue;
-            };
-            let mut captures = record.captures.to_vec();
-            for s in &missing {
-                if let (Some(c), Some(v)) = (s.constraints.first(), fact.fields.get(s.slot)) {
-                    if let Some(slot) = captures.get_mut(c.capture) {
-                        *slot = v.clone();
-                    }
-                }
-            }
-            if let Some(record) = self.matcher.matches.get_mut(m.0) {
-                record.captures = captures.into();
-            }
-        }
     }
 
     /// A rule reuses join `j` for its step `kind`: the join binds that step's variables too

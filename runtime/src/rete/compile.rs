@@ -102,14 +102,16 @@ impl AlphaPattern {
 pub struct AlphaPattern {
     pub relation: String,
     pub slots: Vec<SlotMatch>,
-    /// How many values one match records.
+    /// How many capture positions the pattern numbers; a match records the first
+    /// `free_from` of them and reads the rest from its fact.
     pub captures: usize,
     /// Names of this pattern's own variables and where they are captured, for alpha-level
     /// predicates.
     pub locals: Vec<(VarName, usize)>,
     /// Captures from here on are template slots that test nothing, slot `s` at
-    /// `free_from + s` (see `plan_pattern`); an alpha memory shared by patterns naming
-    /// different ones captures them all.
+    /// `free_from + s` (see `plan_pattern`), so that patterns naming different ones share
+    /// an alpha memory. They are not copied into a match: [`super::AlphaMatch::capture`]
+    /// reads slot `s` of the match's fact.
     pub free_from: usize,
 }
 

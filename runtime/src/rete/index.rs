@@ -9,14 +9,13 @@
 
 use super::compile::{JoinTest, PatternStep};
 use super::order::InsertionOrder;
-use super::{AlphaId, JoinId, MatchId, Matcher, TokenId, VarSource};
+use super::{AlphaId, AlphaMatch, JoinId, MatchId, Matcher, TokenId, VarSource};
 use crate::env::Environment;
 use crate::spare::ReleaseSpare;
 use crate::value::Value;
 use rustc_hash::{FxHashMap, FxHasher};
 use smallvec::SmallVec;
 use std::hash::Hasher;
-use std::sync::Arc;
 
 /// The hash of the values an equality index files an item under.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -90,11 +89,11 @@ impl StepIndex {
         }
     }
 
-    /// The key of a match with these captures.
-    pub(super) fn key_of(&self, captures: &[Value]) -> IndexKey {
+    /// The key of alpha match `record`.
+    pub(super) fn key_of(&self, record: &AlphaMatch) -> IndexKey {
         let mut h = KeyHasher::new();
         for &c in &self.captures {
-            h.add(&captures[c]);
+            h.add(record.capture(c));
         }
         h.key()
     }
@@ -135,7 +134,7 @@ impl Matcher {
         else {
             return;
         };
-        let key = ix.key_of(&record.captures);
+        let key = ix.key_of(record);
         if let Some(ix) = self.joins[join.index()].index.as_mut() {
             ix.by_key.entry(key).or_default().push(m);
         }
@@ -149,7 +148,7 @@ impl Matcher {
     /// nothing again. Joins fed by one alpha memory mostly index the same captures, so a key
     /// is hashed again only when the captures differ.
     pub(super) fn file_match(&mut self, alpha: AlphaId, m: MatchId) {
-        let captures = Arc::clone(&self.matches.get(m.0).expect("live match").captures);
+        let record = self.matches.get(m.0).expect("live match");
         let mut filed: SmallVec<[(JoinId, IndexKey); 2]> = SmallVec::new();
         let entries = &self.alphas[alpha.index()].entries;
         for &j in entries {
@@ -160,10 +159,12 @@ impl Matcher {
                 let prev = self.joins[prev.index()].index.as_ref()?;
                 (prev.captures == ix.captures).then_some(key)
             });
-            let key = same_as_last.unwrap_or_else(|| ix.key_of(&captures));
-            let ix = self.joins[j.index()].index.as_mut().expect("checked above");
-            ix.by_key.entry(key).or_default().push(m);
+            let key = same_as_last.unwrap_or_else(|| ix.key_of(record));
             filed.push((j, key));
+        }
+        for &(j, key) in &filed {
+            let ix = self.joins[j.index()].index.as_mut().expect("filed above");
+            ix.by_key.entry(key).or_default().push(m);
         }
         self.matches.get_mut(m.0).expect("live match").filed = filed;
     }
@@ -189,7 +190,7 @@ impl Matcher {
             .map(|&(_, key)| key);
         filed.or_else(|| {
             let ix = self.joins[j.index()].index.as_ref()?;
-            Some(ix.key_of(&record.captures))
+            Some(ix.key_of(record))
         })
     }
 }

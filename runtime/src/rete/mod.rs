@@ -65,8 +65,11 @@ const SPARE_LIST_ROOM: usize = 4096;
 /// One match of a fact against an alpha pattern.
 struct AlphaMatch {
     fact: FactId,
-    /// The fact's time tag when it matched (a modified fact matches anew).
-    timetag: u64,
+    /// The fact as it matched (a modified fact matches anew, as another `Fact`): its free
+    /// slots are this match's captures from [`AlphaPattern::free_from`] on, and its time
+    /// tag the match's.
+    source: Arc<Fact>,
+    /// The values of the slots the pattern tests, in capture order.
     captures: Arc<[Value]>,
     alpha: AlphaId,
     /// Its place in its alpha memory.
@@ -81,6 +84,25 @@ struct AlphaMatch {
     blocking: Option<Box<InsertionOrder<(TokenId, JoinId)>>>,
     /// The equality indexes of joins this match is filed in, with its key there.
     filed: SmallVec<[(JoinId, IndexKey); 2]>,
+}
+
+impl AlphaMatch {
+    /// The value at capture `c` (see [`captured`]).
+    #[inline]
+    fn capture(&self, c: usize) -> &Value {
+        captured(&self.captures, &self.source, c)
+    }
+}
+
+/// The value at capture `c` of a match that recorded `values` from `fact`: a tested slot's,
+/// recorded when the fact matched, or a free slot's, read from the fact (free slot `s` is
+/// capture `free_from + s`, and a match records exactly `free_from` values).
+#[inline]
+fn captured<'a>(values: &'a [Value], fact: &'a Fact, c: usize) -> &'a Value {
+    match values.get(c) {
+        Some(v) => v,
+        None => &fact.fields[c - values.len()],
+    }
 }
 
 struct Alpha {

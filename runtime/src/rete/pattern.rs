@@ -25,7 +25,8 @@ pub fn match_fact(env: &mut Environment, pattern: &AlphaPattern, fact: &Fact) ->
     if fails_a_constant(pattern, fact) {
         return Matches::new();
     }
-    let mut captures = vec![Value::Void; pattern.captures];
+    // Free slots (which test nothing) are not copied: a match reads them from its fact.
+    let mut captures = vec![Value::Void; pattern.free_from];
     match match_in_place(env, pattern, fact, &mut captures) {
         Some(true) => smallvec![captures.into()],
         Some(false) => Matches::new(),
@@ -43,6 +44,9 @@ fn match_in_place(
     captures: &mut [Value],
 ) -> Option<bool> {
     for slot in &pattern.slots {
+        if pattern.is_free(slot) {
+            continue;
+        }
         let Some(value) = fact.fields.get(slot.slot) else {
             return Some(false);
         };
@@ -127,6 +131,9 @@ fn several_ways(
         .expect("a slot that splits in several ways");
     let mut results = vec![captures];
     for slot in &pattern.slots[from..] {
+        if pattern.is_free(slot) {
+            continue;
+        }
         let Some(value) = fact.fields.get(slot.slot) else {
             return Matches::new();
         };
@@ -301,9 +308,11 @@ fn test(
 /// A frame with the pattern's own variables captured so far.
 fn local_frame(pattern: &AlphaPattern, captures: &[Value]) -> Frame {
     let mut frame = Frame::new();
+    // The pattern's predicates name none of its free slots' variables (those would not be
+    // free), which are not captured.
     for (name, c) in &pattern.locals {
-        if captures[*c] != Value::Void {
-            frame.set_shared(name, captures[*c].clone());
+        if let Some(v) = captures.get(*c).filter(|v| **v != Value::Void) {
+            frame.set_shared(name, v.clone());
         }
     }
     frame
