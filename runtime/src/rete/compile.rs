@@ -110,8 +110,8 @@ pub struct AlphaPattern {
     pub locals: Vec<(VarName, usize)>,
     /// Captures from here on are template slots that test nothing, slot `s` at
     /// `free_from + s` (see `plan_pattern`), so that patterns naming different ones share
-    /// an alpha memory. They are not copied into a match: [`super::AlphaMatch::capture`]
-    /// reads slot `s` of the match's fact.
+    /// an alpha memory. They are not among `slots` (there is nothing to test) and not copied
+    /// into a match: [`super::AlphaMatch::capture`] reads slot `s` of the match's fact.
     pub free_from: usize,
 }
 
@@ -159,7 +159,7 @@ impl AlphaPattern {
         let mut h = rustc_hash::FxHasher::default();
         self.relation.hash(&mut h);
         (self.captures, self.free_from).hash(&mut h);
-        for s in self.slots.iter().filter(|s| !self.is_free(s)) {
+        for s in &self.slots {
             (s.slot, s.multi_slot, s.constraints.len()).hash(&mut h);
             for c in &s.constraints {
                 (c.multi, c.capture, c.require.len(), c.alternatives.len()).hash(&mut h);
@@ -187,18 +187,7 @@ impl AlphaPattern {
         self.relation == other.relation
             && self.captures == other.captures
             && self.free_from == other.free_from
-            && self
-                .slots
-                .iter()
-                .filter(|s| !self.is_free(s))
-                .eq(other.slots.iter().filter(|s| !other.is_free(s)))
-    }
-
-    /// Whether `slot` is one of the slots that test nothing, captured at `free_from + s`.
-    pub fn is_free(&self, slot: &SlotMatch) -> bool {
-        slot.constraints
-            .first()
-            .is_some_and(|c| c.capture >= self.free_from)
+            && self.slots == other.slots
     }
 }
 

@@ -44,9 +44,6 @@ fn match_in_place(
     captures: &mut [Value],
 ) -> Option<bool> {
     for slot in &pattern.slots {
-        if pattern.is_free(slot) {
-            continue;
-        }
         let Some(value) = fact.fields.get(slot.slot) else {
             return Some(false);
         };
@@ -131,9 +128,6 @@ fn several_ways(
         .expect("a slot that splits in several ways");
     let mut results = vec![captures];
     for slot in &pattern.slots[from..] {
-        if pattern.is_free(slot) {
-            continue;
-        }
         let Some(value) = fact.fields.get(slot.slot) else {
             return Matches::new();
         };

@@ -299,7 +299,7 @@ pub(super) fn plan_pattern(
             .collect();
         // The tested slots as written, numbered from 0, then the free ones in slot order,
         // slot `s` captured at `tested + s` whether or not the pattern names it.
-        let mut order: Vec<usize> = (0..written.len()).filter(|&k| !free[k]).collect();
+        let order: Vec<usize> = (0..written.len()).filter(|&k| !free[k]).collect();
         let mut first_capture = vec![0; written.len()];
         let mut next = 0;
         for &k in &order {
@@ -312,7 +312,6 @@ pub(super) fn plan_pattern(
         for &k in &frees {
             first_capture[k] = tested + written[k].0;
         }
-        order.extend(frees);
         let mut planned: Vec<Option<SlotMatch>> = written
             .iter()
             .zip(&first_capture)
@@ -334,6 +333,8 @@ pub(super) fn plan_pattern(
             cx.captures = tested + known.len();
             free_from = tested;
         }
+        // A free slot tests nothing, and a match reads its value from the fact: it has no
+        // place among the slots matched.
         matches.extend(order.iter().filter_map(|&k| planned[k].take()));
     }
     let PatternCx {
