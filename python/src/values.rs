@@ -34,10 +34,10 @@ pub fn to_python<'py>(
         Value::Void => py.None().into_bound(py),
         Value::Integer(i) => i.into_pyobject(py)?.into_any(),
         Value::Float(f) => PyFloat::new(py, *f).into_any(),
-        Value::String(s) => PyString::new(py, s.as_ref()).into_any(),
-        Value::Symbol(s) => class(py, &SYMBOL, "Symbol")?.call1((s.as_ref(),))?,
+        Value::String(s) => PyString::new(py, s.as_str()).into_any(),
+        Value::Symbol(s) => class(py, &SYMBOL, "Symbol")?.call1((s.as_str(),))?,
         Value::InstanceName(s) => {
-            class(py, &INSTANCE_NAME, "InstanceName")?.call1((s.as_ref(),))?
+            class(py, &INSTANCE_NAME, "InstanceName")?.call1((s.as_str(),))?
         }
         Value::Multifield(m) => {
             let items: PyResult<Vec<Bound<'py, PyAny>>> =

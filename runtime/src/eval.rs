@@ -883,11 +883,11 @@ fn arity_phrase(arity: clipsx_lang::Arity, count: usize) -> String {
 
 pub fn literal_value(lit: &Literal) -> Value {
     match lit {
-        Literal::Symbol(s) => Value::Symbol(std::sync::Arc::clone(s)),
-        Literal::String(s) => Value::String(std::sync::Arc::clone(s)),
+        Literal::Symbol(s) => Value::Symbol(s.clone()),
+        Literal::String(s) => Value::String(s.clone()),
         Literal::Integer(i) => Value::Integer(*i),
         Literal::Float(f) => Value::Float(*f),
-        Literal::InstanceName(s) => Value::InstanceName(std::sync::Arc::clone(s)),
+        Literal::InstanceName(s) => Value::InstanceName(s.clone()),
     }
 }
 

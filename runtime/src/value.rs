@@ -7,7 +7,7 @@ use std::fmt;
 use std::sync::Arc;
 
 /// Text shared between values without copying.
-pub type Atom = Arc<str>;
+pub type Atom = clipsx_lang::ast::Text;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
@@ -33,11 +33,13 @@ pub enum Value {
 
 /// An immutable sequence of single-field values.
 #[derive(Clone, Debug, PartialEq, Default)]
-pub struct Multifield(Arc<[Value]>);
+/// The values are behind one thin pointer (a value holding a multifield is two words), and
+/// making one moves the vector in without copying its values.
+pub struct Multifield(Arc<Vec<Value>>);
 
 impl Multifield {
     pub fn new(values: Vec<Value>) -> Multifield {
-        Multifield(values.into())
+        Multifield(Arc::new(values))
     }
 
     pub fn as_slice(&self) -> &[Value] {
@@ -63,22 +65,13 @@ impl Value {
     }
 
     pub fn boolean(b: bool) -> Value {
-        // Every test and predicate answers one of these two: share their text (per thread,
-        // so environments on other threads never touch the same count).
-        thread_local! {
-            static TRUE: Atom = Atom::from("TRUE");
-            static FALSE: Atom = Atom::from("FALSE");
-        }
-        let (atom, text) = if b {
-            (&TRUE, "TRUE")
+        // Every test and predicate answers one of these two: static text, which no clone or
+        // drop counts.
+        Value::Symbol(if b {
+            arcstr::literal!("TRUE")
         } else {
-            (&FALSE, "FALSE")
-        };
-        // (While the thread's locals are being destroyed, a fresh copy.)
-        Value::Symbol(
-            atom.try_with(Arc::clone)
-                .unwrap_or_else(|_| Atom::from(text)),
-        )
+            arcstr::literal!("FALSE")
+        })
     }
 
     /// CLIPS truth: everything but the symbol FALSE is true.

@@ -3,7 +3,6 @@
 //! and the fact-set and instance-set query functions).
 
 use crate::source::Span;
-use std::sync::Arc;
 
 /// A name as written, with where it was written. Two names are equal when their texts are,
 /// wherever they were written.
@@ -21,17 +20,21 @@ impl PartialEq for Name {
 
 /// A constant as CLIPS reads it. SYMBOL, STRING and INSTANCE-NAME stay distinct.
 #[derive(Clone, Debug, PartialEq)]
-/// Text is shared (`Arc<str>`): evaluating a literal hands out the same text every time
+/// Text is shared ([`Text`]): evaluating a literal hands out the same text every time
 /// instead of copying it, and equal values then compare by pointer first.
 pub enum Literal {
-    Symbol(Arc<str>),
+    Symbol(Text),
     /// The string's contents, escapes already decoded.
-    String(Arc<str>),
+    String(Text),
     Integer(i64),
     Float(f64),
     /// The instance name without its brackets.
-    InstanceName(Arc<str>),
+    InstanceName(Text),
 }
+
+/// Shared, immutable text: one pointer wide (its length lives with the text), so that a
+/// value holding it is two words, not three.
+pub type Text = arcstr::ArcStr;
 
 /// An expression and where it was read. Equality and the `Debug` form are the code's alone,
 /// not where it stands: the matcher shares the tests of two rules when they are the same

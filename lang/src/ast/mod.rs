@@ -15,6 +15,9 @@ pub use pattern::*;
 use crate::source::Span;
 
 /// One top-level form of a batch file or console command.
+// The reader hands out one item at a time and its caller consumes it at once: boxing the
+// larger variant would cost an allocation per construct and save nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
     Construct(Construct),

@@ -6,7 +6,7 @@ use super::compile::{AlphaPattern, FieldConstraint, FieldTest};
 use crate::env::Environment;
 use crate::eval::Frame;
 use crate::facts::Fact;
-use crate::value::{Multifield, Value};
+use crate::value::{Atom, Multifield, Value};
 use clipsx_lang::ast::Literal;
 use smallvec::{smallvec, SmallVec};
 use std::sync::Arc;
@@ -197,7 +197,7 @@ pub(super) fn literal_same(lit: &Literal, value: &Value) -> bool {
     match (lit, value) {
         (Literal::Symbol(a), Value::Symbol(b))
         | (Literal::String(a), Value::String(b))
-        | (Literal::InstanceName(a), Value::InstanceName(b)) => Arc::ptr_eq(a, b) || a == b,
+        | (Literal::InstanceName(a), Value::InstanceName(b)) => Atom::ptr_eq(a, b) || a == b,
         (Literal::Integer(a), Value::Integer(b)) => a == b,
         (Literal::Float(a), Value::Float(b)) => a.to_bits() == b.to_bits(),
         _ => false,
