@@ -241,6 +241,13 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_value_is_two_words() {
+        // Facts, captures, argument vectors and frames are vectors of values: a third more
+        // room per value if text or multifields went back to fat pointers.
+        assert_eq!(std::mem::size_of::<Value>(), 2 * std::mem::size_of::<usize>());
+    }
+
+    #[test]
     fn printout_and_print_forms_differ_for_strings() {
         let mf = Value::Multifield(Multifield::new(vec![
             Value::symbol("a"),
