@@ -576,22 +576,28 @@ impl Environment {
     /// The key of the template a relation name written in the current module means: the
     /// visible deftemplate (own or imported), else the current module's own (implied) one.
     pub fn template_key(&self, written: &str) -> String {
+        self.template_key_of(written).into_owned()
+    }
+
+    /// [`Environment::template_key`], borrowing `written` when it is the key (a relation
+    /// of MAIN, as every fact a rule asserts there names): no allocation per fact.
+    pub fn template_key_of<'n>(&self, written: &'n str) -> Cow<'n, str> {
         let exists = |k: &str| self.templates.lookup(k).is_some();
         if let Some(key) = self
             .modules
             .resolve(Portable::Deftemplate, written, &exists)
         {
-            return key.into_owned();
+            return key;
         }
         match self.modules.split(written) {
-            Some((module, name)) => self.modules.key(module, name).into_owned(),
-            None => written.to_string(),
+            Some((module, name)) => self.modules.key(module, name),
+            None => Cow::Borrowed(written),
         }
     }
 
     /// The template a relation name written in the current module means, if it exists.
     pub fn find_template(&self, written: &str) -> Option<crate::facts::TemplateId> {
-        self.templates.lookup(&self.template_key(written))
+        self.templates.lookup(&self.template_key_of(written))
     }
 
     /// The key of the deffunction a name written in the current module means: its own or an

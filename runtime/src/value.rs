@@ -244,7 +244,10 @@ mod tests {
     fn a_value_is_two_words() {
         // Facts, captures, argument vectors and frames are vectors of values: a third more
         // room per value if text or multifields went back to fat pointers.
-        assert_eq!(std::mem::size_of::<Value>(), 2 * std::mem::size_of::<usize>());
+        assert_eq!(
+            std::mem::size_of::<Value>(),
+            2 * std::mem::size_of::<usize>()
+        );
     }
 
     #[test]

@@ -10,6 +10,7 @@ use crate::modules::{ModuleId, Portable};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::{Call, DefaultValue, Deftemplate, Expr, ExprKind, SlotAttributeKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
+use smallvec::SmallVec;
 use std::sync::Arc;
 
 impl Environment {
@@ -361,7 +362,7 @@ impl Environment {
                 "A fact must be written as (relation ...).",
             ));
         };
-        let relation = self.template_key(&call.name.text);
+        let relation = self.template_key_of(&call.name.text);
         match self.templates.lookup(&relation) {
             Some(id) if !self.templates.get(id).implied => {
                 let fields = self.template_fields(id, call, frame, failed)?;
@@ -391,7 +392,9 @@ impl Environment {
         mut failed: Option<&mut bool>,
     ) -> Eval<Vec<Value>> {
         let slot_count = self.templates.get(id).slots.len();
-        let mut fields: Vec<Option<Value>> = vec![None; slot_count];
+        // On the stack for templates of up to 24 slots (most): a fact form allocates only
+        // its fields.
+        let mut fields: SmallVec<[Option<Value>; 24]> = smallvec::smallvec![None; slot_count];
         for arg in &call.args {
             let ExprKind::Call(slot) = &arg.kind else {
                 continue;
@@ -412,6 +415,21 @@ impl Environment {
             // not evaluate the later ones).
             if multi && failed.as_deref().copied().unwrap_or(false) {
                 continue;
+            }
+            // A single-field slot given one expression (the usual case) takes its value
+            // as it is: no argument vector.
+            if let (false, [only]) = (multi, slot.args.as_slice()) {
+                if !matches!(&only.kind, ExprKind::Call(c) if c.is_expansion()) {
+                    let value = match (self.eval(only, frame), failed.as_deref_mut()) {
+                        (Err(Unwind::Error), Some(flag)) => {
+                            *flag = true;
+                            self.error_value.take().unwrap_or(Value::boolean(false))
+                        }
+                        (result, _) => self.single_slot_value(id, index, result?)?,
+                    };
+                    fields[index] = Some(value);
+                    continue;
+                }
             }
             let values = match (self.eval_args(&slot.args, frame), failed.as_deref_mut()) {
                 (Err(Unwind::Error), Some(flag)) => {
@@ -453,16 +471,28 @@ impl Environment {
         if multi {
             return Ok(Value::Multifield(Multifield::new(flatten(values))));
         }
-        let single: Vec<Value> = values;
-        if single.len() == 1 && !matches!(single[0], Value::Multifield(_)) {
-            return Ok(single.into_iter().next().expect("one value"));
+        match <[Value; 1]>::try_from(values) {
+            Ok([value]) => self.single_slot_value(id, index, value),
+            Err(_) => Err(self.multifield_in_single_slot(id, index)),
         }
+    }
+
+    /// The value of single-field slot `index` given one value: a multifield is CLIPS's
+    /// `[TMPLTFUN1]`.
+    fn single_slot_value(&mut self, id: TemplateId, index: usize, value: Value) -> Eval<Value> {
+        match value {
+            Value::Multifield(_) => Err(self.multifield_in_single_slot(id, index)),
+            value => Ok(value),
+        }
+    }
+
+    fn multifield_in_single_slot(&mut self, id: TemplateId, index: usize) -> Unwind {
         let template = self.templates.get(id);
         let message = format!(
             "Attempted to assert a multifield value into the single field slot '{}' of deftemplate '{}'.",
             template.slots[index].name, template.name
         );
-        Err(self.error(ErrorId::new("TMPLTFUN", 1), message))
+        self.error(ErrorId::new("TMPLTFUN", 1), message)
     }
 
     fn slot_default(&mut self, id: TemplateId, index: usize, frame: &mut Frame) -> Eval<Value> {
