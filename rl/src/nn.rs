@@ -16,8 +16,28 @@ pub struct Linear {
     pub b: Vec<f32>,
 }
 
-/// The dot product, eight lanes at a time (so the compiler vectorises it).
+/// Whether the kernels may run their AVX2 build (std caches the CPUID answer: one load).
+///
+/// The binary is built for baseline x86-64 (SSE2), so that it runs anywhere; the hot
+/// loops ([`Linear::forward_batch`], [`Linear::backward_batch`]) are compiled a second
+/// time with AVX2 enabled and chosen at run time. Both builds are the same Rust code,
+/// and Rust never fuses a multiply and an add (FMA is not enabled either), so the AVX2
+/// build performs the same IEEE operations in the same order, only eight lanes to a
+/// register instead of four: the bits are the same on every CPU.
 #[inline]
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The dot product, eight lanes at a time (so the compiler vectorises it).
+#[inline(always)]
 pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     let mut acc = [0.0f32; 8];
     let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
@@ -40,7 +60,7 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
 
 /// The eight lanes of a dot product's accumulator, added pairwise (the order both [`dot`]
 /// and [`dot4`] keep).
-#[inline]
+#[inline(always)]
 fn sum_lanes(a: [f32; 8]) -> f32 {
     ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]))
 }
@@ -48,14 +68,15 @@ fn sum_lanes(a: [f32; 8]) -> f32 {
 /// [`dot`] of `w` with four vectors at once: `w` is loaded once for the four. Each result
 /// is computed exactly as `dot` computes it (the same lanes, the same order of additions),
 /// so a batch gives the numbers one sample at a time gives.
-#[inline]
+#[inline(always)]
 fn dot4(w: &[f32], x: [&[f32]; 4]) -> [f32; 4] {
     let mut acc = [[0.0f32; 8]; 4];
     let full = w.len() / 8 * 8;
-    for c in (0..full).step_by(8) {
-        let wc = &w[c..c + 8];
-        for (acc, x) in acc.iter_mut().zip(x) {
-            let xc = &x[c..c + 8];
+    // Chunks zipped rather than indexed: no bounds checks in the loop.
+    let [x0, x1, x2, x3] = x.map(|x| x.chunks_exact(8));
+    let chunks = w.chunks_exact(8).zip(x0).zip(x1).zip(x2).zip(x3);
+    for ((((wc, x0), x1), x2), x3) in chunks {
+        for (acc, xc) in acc.iter_mut().zip([x0, x1, x2, x3]) {
             for k in 0..8 {
                 acc[k] += wc[k] * xc[k];
             }
@@ -73,7 +94,7 @@ fn dot4(w: &[f32], x: [&[f32]; 4]) -> [f32; 4] {
     out
 }
 
-#[inline]
+#[inline(always)]
 fn axpy(y: &mut [f32], a: f32, x: &[f32]) {
     for (y, x) in y.iter_mut().zip(x) {
         *y += a * x;
@@ -99,8 +120,109 @@ impl Linear {
 
     /// `y = W x + b` for one input.
     pub fn forward(&self, x: &[f32], y: &mut [f32]) {
-        for o in 0..self.n_out {
-            y[o] = self.b[o] + dot(&self.w[o * self.n_in..(o + 1) * self.n_in], x);
+        self.forward_batch(x, 1, y);
+    }
+
+    /// `y = W x + b` for each of `batch` inputs (rows of `x`, rows of `y`), in the AVX2
+    /// build when the CPU has it (see [`avx2`]).
+    pub fn forward_batch(&self, x: &[f32], batch: usize, y: &mut [f32]) {
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            #[target_feature(enable = "avx2")]
+            unsafe fn build(l: &Linear, x: &[f32], batch: usize, y: &mut [f32]) {
+                l.forward_batch_portable(x, batch, y)
+            }
+            // SAFETY: the CPU has AVX2.
+            return unsafe { build(self, x, batch, y) };
+        }
+        self.forward_batch_portable(x, batch, y)
+    }
+
+    /// [`Linear::forward_batch`]'s body. Four samples at a time share each weight row's
+    /// loads ([`dot4`]); the rest go one by one ([`dot`]), with the same bits.
+    #[inline(always)]
+    fn forward_batch_portable(&self, x: &[f32], batch: usize, y: &mut [f32]) {
+        let (n_in, n_out) = (self.n_in, self.n_out);
+        let row = |s: usize| &x[s * n_in..(s + 1) * n_in];
+        let w = |o: usize| &self.w[o * n_in..(o + 1) * n_in];
+        let blocked = batch / 4 * 4;
+        for s in (0..blocked).step_by(4) {
+            let x = [row(s), row(s + 1), row(s + 2), row(s + 3)];
+            for o in 0..n_out {
+                let d = dot4(w(o), x);
+                for (j, d) in d.into_iter().enumerate() {
+                    y[(s + j) * n_out + o] = self.b[o] + d;
+                }
+            }
+        }
+        for s in blocked..batch {
+            let (x, y) = (row(s), &mut y[s * n_out..(s + 1) * n_out]);
+            for (o, y) in y.iter_mut().enumerate() {
+                *y = self.b[o] + dot(w(o), x);
+            }
+        }
+    }
+
+    /// Adds the gradient of `batch` samples into `grad` (`x`: the inputs, `g`: d loss / d
+    /// output, both rows per sample) and, if `gin` is given, d loss / d input into it; in the
+    /// AVX2 build when the CPU has it (see [`avx2`]).
+    pub fn backward_batch(
+        &self,
+        x: &[f32],
+        g: &[f32],
+        batch: usize,
+        grad: &mut Linear,
+        gin: Option<&mut [f32]>,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            #[target_feature(enable = "avx2")]
+            unsafe fn build(
+                l: &Linear,
+                x: &[f32],
+                g: &[f32],
+                batch: usize,
+                grad: &mut Linear,
+                gin: Option<&mut [f32]>,
+            ) {
+                l.backward_batch_portable(x, g, batch, grad, gin)
+            }
+            // SAFETY: the CPU has AVX2.
+            return unsafe { build(self, x, g, batch, grad, gin) };
+        }
+        self.backward_batch_portable(x, g, batch, grad, gin)
+    }
+
+    /// [`Linear::backward_batch`]'s body: sample after sample, each weight row's gradient
+    /// gets `g[o] x` and the input's gradient `g[o] W[o]`. A zero `g[o]` (an illegal
+    /// action's logit) adds nothing and is skipped.
+    #[inline(always)]
+    fn backward_batch_portable(
+        &self,
+        x: &[f32],
+        g: &[f32],
+        batch: usize,
+        grad: &mut Linear,
+        mut gin: Option<&mut [f32]>,
+    ) {
+        let (n_in, n_out) = (self.n_in, self.n_out);
+        for s in 0..batch {
+            let gs = &g[s * n_out..(s + 1) * n_out];
+            let xs = &x[s * n_in..(s + 1) * n_in];
+            for (o, &go) in gs.iter().enumerate() {
+                if go == 0.0 {
+                    continue;
+                }
+                grad.b[o] += go;
+                axpy(&mut grad.w[o * n_in..(o + 1) * n_in], go, xs);
+                if let Some(gin) = gin.as_deref_mut() {
+                    axpy(
+                        &mut gin[s * n_in..(s + 1) * n_in],
+                        go,
+                        &self.w[o * n_in..(o + 1) * n_in],
+                    );
+                }
+            }
         }
     }
 
@@ -200,21 +322,7 @@ impl Mlp {
             let out = &mut after[0];
             out.clear();
             out.resize(batch * l.n_out, 0.0);
-            let row = |s: usize| &input[s * l.n_in..(s + 1) * l.n_in];
-            // Four samples at a time share each weight row's loads; the rest one by one.
-            let blocked = batch / 4 * 4;
-            for s in (0..blocked).step_by(4) {
-                let x = [row(s), row(s + 1), row(s + 2), row(s + 3)];
-                for o in 0..l.n_out {
-                    let d = dot4(&l.w[o * l.n_in..(o + 1) * l.n_in], x);
-                    for (j, d) in d.into_iter().enumerate() {
-                        out[(s + j) * l.n_out + o] = l.b[o] + d;
-                    }
-                }
-            }
-            for s in blocked..batch {
-                l.forward(row(s), &mut out[s * l.n_out..(s + 1) * l.n_out]);
-            }
+            l.forward_batch(input, batch, out);
             if k < last {
                 out.iter_mut().for_each(|v| *v = v.tanh());
             }
@@ -236,23 +344,10 @@ impl Mlp {
             let input = &t.acts[k];
             let gl = &mut grads[k];
             gin.clear();
-            gin.resize(t.batch * l.n_in, 0.0);
-            for s in 0..t.batch {
-                let gs = &g[s * l.n_out..(s + 1) * l.n_out];
-                let xs = &input[s * l.n_in..(s + 1) * l.n_in];
-                let gi = &mut gin[s * l.n_in..(s + 1) * l.n_in];
-                for o in 0..l.n_out {
-                    let go = gs[o];
-                    if go == 0.0 {
-                        continue;
-                    }
-                    gl.b[o] += go;
-                    axpy(&mut gl.w[o * l.n_in..(o + 1) * l.n_in], go, xs);
-                    if k > 0 {
-                        axpy(gi, go, &l.w[o * l.n_in..(o + 1) * l.n_in]);
-                    }
-                }
+            if k > 0 {
+                gin.resize(t.batch * l.n_in, 0.0);
             }
+            l.backward_batch(input, &g, t.batch, gl, (k > 0).then_some(&mut gin[..]));
             if k > 0 {
                 // Through the Tanh that produced this layer's input: d/dz = 1 - tanh².
                 for (gi, a) in gin.iter_mut().zip(input) {
@@ -360,6 +455,46 @@ mod tests {
         }
     }
 
+    /// The kernels as dispatched (the AVX2 build on a CPU that has it) against their
+    /// portable build: the same bits, over lengths that leave remainders.
+    #[test]
+    fn the_dispatched_kernels_give_the_bits_of_the_portable_ones() {
+        let mut rng = Rng::new(11);
+        let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        for (n_in, n_out) in [(1, 1), (7, 5), (9, 3), (13, 9), (36, 64), (67, 46)] {
+            let l = Linear {
+                n_in,
+                n_out,
+                w: (0..n_in * n_out).map(|_| rng.normal() as f32).collect(),
+                b: (0..n_out).map(|_| rng.normal() as f32).collect(),
+            };
+            for batch in [1, 3, 4, 6, 9] {
+                let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
+                let (mut y, mut want) = (vec![0.0; batch * n_out], vec![0.0; batch * n_out]);
+                l.forward_batch(&x, batch, &mut y);
+                l.forward_batch_portable(&x, batch, &mut want);
+                assert_eq!(
+                    bits(&y),
+                    bits(&want),
+                    "forward {n_in}x{n_out}, batch {batch}"
+                );
+
+                // Some zeros in g, as illegal actions' logits give.
+                let g: Vec<f32> = (0..batch * n_out)
+                    .map(|i| if i % 3 == 1 { 0.0 } else { rng.normal() as f32 })
+                    .collect();
+                let (mut grad, mut want) = (Linear::zeros(n_in, n_out), Linear::zeros(n_in, n_out));
+                let (mut gin, mut want_gin) = (vec![0.0; batch * n_in], vec![0.0; batch * n_in]);
+                l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
+                l.backward_batch_portable(&x, &g, batch, &mut want, Some(&mut want_gin));
+                let what = format!("backward {n_in}x{n_out}, batch {batch}");
+                assert_eq!(bits(&grad.w), bits(&want.w), "{what}: w");
+                assert_eq!(bits(&grad.b), bits(&want.b), "{what}: b");
+                assert_eq!(bits(&gin), bits(&want_gin), "{what}: input");
+            }
+        }
+    }
+
     #[test]
     fn orthogonal_rows_are_orthonormal_times_gain() {
         let mut rng = Rng::new(1);
@@ -421,14 +556,14 @@ mod tests {
         let d_out = [2.0, 2.0 * o[1], -1.0, 3.0];
         let mut grads = mlp.zeros_like();
         mlp.backward(&t, &d_out, &mut grads);
-        for k in 0..2 {
-            for i in 0..mlp.layers[k].w.len() {
+        for (k, grad) in grads.iter().enumerate() {
+            for (i, g) in grad.w.iter().enumerate() {
                 let mut p = mlp.clone();
                 p.layers[k].w[i] += 1e-3;
                 let mut m = mlp.clone();
                 m.layers[k].w[i] -= 1e-3;
                 let fd = (loss(&p) - loss(&m)) / 2e-3;
-                assert!((fd - grads[k].w[i] as f64).abs() < 1e-2, "layer {k} w{i}");
+                assert!((fd - *g as f64).abs() < 1e-2, "layer {k} w{i}");
             }
         }
     }
