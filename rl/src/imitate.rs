@@ -41,7 +41,7 @@ pub fn evaluate(p: &Policy, b: &Samples, hyper: &Hyper) -> (Losses, Grads) {
         for k in 0..na {
             if mask[k] {
                 let onehot = if k == a { 1.0 } else { 0.0 };
-                d[k] = (m.logp[k].exp() - onehot) / nf;
+                d[k] = (m.prob[k] - onehot) / nf;
             }
         }
         let err = values[i] - b.returns[i];

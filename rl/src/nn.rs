@@ -370,27 +370,48 @@ impl Mlp {
 pub struct Masked {
     /// log-probabilities (masked actions get the log-probability of `MASK_FILL`, ≈ -1e8).
     pub logp: Vec<f32>,
+    /// `logp[k].exp()` for every k (the entropy needs them, and so do the gradients).
+    pub prob: Vec<f32>,
     pub entropy: f32,
 }
 
 /// log-softmax of `where(mask, logits, -1e8)` and the entropy over legal actions.
+///
+/// Every masked action has the same logit, `MASK_FILL`, so the exponentials that depend only
+/// on it are taken once for the row rather than once per masked action: the same numbers,
+/// summed in the same order, for a fraction of the calls to `exp`.
 pub fn masked(logits: &[f32], mask: &[bool]) -> Masked {
-    let ml: Vec<f32> = logits
+    let ml = logits
         .iter()
         .zip(mask)
-        .map(|(l, m)| if *m { *l } else { MASK_FILL })
-        .collect();
-    let max = ml.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-    let sum: f32 = ml.iter().map(|l| (l - max).exp()).sum();
+        .map(|(l, m)| if *m { *l } else { MASK_FILL });
+    let max = ml.clone().fold(f32::NEG_INFINITY, f32::max);
+    let fill_exp = (MASK_FILL - max).exp();
+    let sum: f32 = ml
+        .clone()
+        .zip(mask)
+        .map(|(l, m)| if *m { (l - max).exp() } else { fill_exp })
+        .sum();
     let lse = max + sum.ln();
-    let logp: Vec<f32> = ml.iter().map(|l| l - lse).collect();
+    let logp: Vec<f32> = ml.map(|l| l - lse).collect();
+    let fill_prob = (MASK_FILL - lse).exp();
+    let prob: Vec<f32> = logp
+        .iter()
+        .zip(mask)
+        .map(|(lp, m)| if *m { lp.exp() } else { fill_prob })
+        .collect();
     let entropy = -logp
         .iter()
+        .zip(&prob)
         .zip(mask)
         .filter(|(_, m)| **m)
-        .map(|(lp, _)| lp.exp() * lp)
+        .map(|((lp, p), _)| p * lp)
         .sum::<f32>();
-    Masked { logp, entropy }
+    Masked {
+        logp,
+        prob,
+        entropy,
+    }
 }
 
 /// The legal action with the highest logit (the first among equals); None if none is legal.
@@ -531,6 +552,39 @@ mod tests {
             Some(2)
         );
         assert_eq!(argmax_masked(&[1.0], &[false]), None);
+    }
+
+    /// [`masked`] against the formula it shortens (an `exp` per action): the same bits.
+    #[test]
+    fn masked_gives_the_bits_of_one_exp_per_action() {
+        let mut rng = Rng::new(9);
+        for n in [1, 2, 5, 46, 80] {
+            for legal in [0.0, 0.2, 0.7, 1.0] {
+                let logits: Vec<f32> = (0..n).map(|_| 3.0 * rng.normal() as f32).collect();
+                let mask: Vec<bool> = (0..n).map(|_| rng.uniform() < legal).collect();
+                let ml: Vec<f32> = logits
+                    .iter()
+                    .zip(&mask)
+                    .map(|(l, m)| if *m { *l } else { MASK_FILL })
+                    .collect();
+                let max = ml.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
+                let sum: f32 = ml.iter().map(|l| (l - max).exp()).sum();
+                let lse = max + sum.ln();
+                let logp: Vec<f32> = ml.iter().map(|l| l - lse).collect();
+                let entropy = -logp
+                    .iter()
+                    .zip(&mask)
+                    .filter(|(_, m)| **m)
+                    .map(|(lp, _)| lp.exp() * lp)
+                    .sum::<f32>();
+                let m = masked(&logits, &mask);
+                let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+                let exp: Vec<f32> = logp.iter().map(|lp| lp.exp()).collect();
+                assert_eq!(bits(&m.logp), bits(&logp), "{n} actions, {legal} legal");
+                assert_eq!(bits(&m.prob), bits(&exp), "{n} actions, {legal} legal");
+                assert_eq!(m.entropy.to_bits(), entropy.to_bits());
+            }
+        }
     }
 
     /// The backward pass against finite differences.

@@ -87,7 +87,7 @@ impl Policy {
         let m = masked(&logits, mask);
         Some(Prediction {
             action,
-            probability: m.logp[action].exp(),
+            probability: m.prob[action],
         })
     }
 

@@ -390,7 +390,7 @@ pub fn evaluate(p: &Policy, b: &Samples, hyper: &Hyper) -> Evaluated {
             if !mask[k] {
                 continue;
             }
-            let pk = m.logp[k].exp();
+            let pk = m.prob[k];
             let onehot = if k == a { 1.0 } else { 0.0 };
             row[k] = d_lp * (onehot - pk) + d_h * (-pk * (m.logp[k] + m.entropy));
         }
