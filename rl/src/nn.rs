@@ -20,10 +20,11 @@ pub struct Linear {
 ///
 /// The binary is built for baseline x86-64 (SSE2), so that it runs anywhere; the hot
 /// loops ([`Linear::forward_batch`], [`Linear::backward_batch`]) are compiled a second
-/// time with AVX2 enabled and chosen at run time. Both builds are the same Rust code,
-/// and Rust never fuses a multiply and an add (FMA is not enabled either), so the AVX2
-/// build performs the same IEEE operations in the same order, only eight lanes to a
-/// register instead of four: the bits are the same on every CPU.
+/// time with AVX2 enabled and chosen at run time. Both builds are the same Rust code
+/// (but for [`dot4_avx2`], written with intrinsics in place of [`dot4`]), and Rust never
+/// fuses a multiply and an add (FMA is not enabled either), so the AVX2 build performs the
+/// same IEEE operations in the same order, only eight lanes to a register instead of
+/// four: the bits are the same on every CPU.
 #[inline]
 fn avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -94,6 +95,54 @@ fn dot4(w: &[f32], x: [&[f32]; 4]) -> [f32; 4] {
     out
 }
 
+/// [`dot4`] in AVX2 intrinsics (no FMA): the same lanes and order of additions, so the
+/// same bits. The compiler vectorises [`dot4`]'s loop well but not what follows it, which
+/// runs once per weight row and four samples: the sums of the accumulators' lanes take ten
+/// instructions here for the four, against about forty, and the elements past the last
+/// chunk are added for the four samples at once.
+///
+/// # Safety
+///
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn dot4_avx2(w: &[f32], x: [&[f32]; 4]) -> [f32; 4] {
+    use std::arch::x86_64::*;
+    let n = w.len();
+    let full = n / 8 * 8;
+    let x = [&x[0][..n], &x[1][..n], &x[2][..n], &x[3][..n]];
+    let mut acc = [_mm256_setzero_ps(); 4];
+    for c in (0..full).step_by(8) {
+        // SAFETY: c + 8 <= full <= n, the length of w and of each x.
+        let wc = unsafe { _mm256_loadu_ps(w.as_ptr().add(c)) };
+        for (acc, x) in acc.iter_mut().zip(x) {
+            let xc = unsafe { _mm256_loadu_ps(x.as_ptr().add(c)) };
+            *acc = _mm256_add_ps(*acc, _mm256_mul_ps(wc, xc));
+        }
+    }
+    // sum_lanes of each accumulator a: t = [a0+a4, a1+a5, a2+a6, a3+a7] (accumulators 0 and
+    // 1 in the halves of one register, 2 and 3 in another), then (t0+t1) + (t2+t3) by two
+    // horizontal adds, which leave the four sums in the order 0, 2 | 1, 3.
+    let halves = |a, b| {
+        let lo = _mm256_permute2f128_ps::<0x20>(a, b);
+        let hi = _mm256_permute2f128_ps::<0x31>(a, b);
+        _mm256_add_ps(lo, hi)
+    };
+    let h = _mm256_hadd_ps(halves(acc[0], acc[1]), halves(acc[2], acc[3]));
+    let h = _mm256_hadd_ps(h, h);
+    let mut sums = _mm_unpacklo_ps(_mm256_castps256_ps128(h), _mm256_extractf128_ps::<1>(h));
+    // The elements past the last chunk, one after another (as dot), the four samples side
+    // by side.
+    for i in full..n {
+        let xi = _mm_setr_ps(x[0][i], x[1][i], x[2][i], x[3][i]);
+        sums = _mm_add_ps(sums, _mm_mul_ps(_mm_set1_ps(w[i]), xi));
+    }
+    let mut out = [0.0f32; 4];
+    // SAFETY: out has room for four.
+    unsafe { _mm_storeu_ps(out.as_mut_ptr(), sums) };
+    out
+}
+
 #[inline(always)]
 fn axpy(y: &mut [f32], a: f32, x: &[f32]) {
     for (y, x) in y.iter_mut().zip(x) {
@@ -130,18 +179,26 @@ impl Linear {
         if avx2() {
             #[target_feature(enable = "avx2")]
             unsafe fn build(l: &Linear, x: &[f32], batch: usize, y: &mut [f32]) {
-                l.forward_batch_portable(x, batch, y)
+                // SAFETY (of dot4_avx2): this build runs only on a CPU with AVX2.
+                l.forward_rows(x, batch, y, |w, x| unsafe { dot4_avx2(w, x) })
             }
             // SAFETY: the CPU has AVX2.
             return unsafe { build(self, x, batch, y) };
         }
-        self.forward_batch_portable(x, batch, y)
+        self.forward_rows(x, batch, y, dot4)
     }
 
     /// [`Linear::forward_batch`]'s body. Four samples at a time share each weight row's
-    /// loads ([`dot4`]); the rest go one by one ([`dot`]), with the same bits.
+    /// loads (`dot4`: [`dot4`] or [`dot4_avx2`], which give the same bits); the rest go one
+    /// by one ([`dot`]), with the same bits again.
     #[inline(always)]
-    fn forward_batch_portable(&self, x: &[f32], batch: usize, y: &mut [f32]) {
+    fn forward_rows(
+        &self,
+        x: &[f32],
+        batch: usize,
+        y: &mut [f32],
+        dot4: impl Fn(&[f32], [&[f32]; 4]) -> [f32; 4],
+    ) {
         let (n_in, n_out) = (self.n_in, self.n_out);
         let row = |s: usize| &x[s * n_in..(s + 1) * n_in];
         let w = |o: usize| &self.w[o * n_in..(o + 1) * n_in];
@@ -437,7 +494,15 @@ mod tests {
             let xs: Vec<Vec<f32>> = (0..4)
                 .map(|_| (0..len).map(|_| rng.normal() as f32).collect())
                 .collect();
-            let four = dot4(&w, [&xs[0], &xs[1], &xs[2], &xs[3]]);
+            let xs4 = [&xs[0][..], &xs[1], &xs[2], &xs[3]];
+            let four = dot4(&w, xs4);
+            #[cfg(target_arch = "x86_64")]
+            if avx2() {
+                // SAFETY: the CPU has AVX2.
+                let simd = unsafe { dot4_avx2(&w, xs4) };
+                let bits = |v: [f32; 4]| v.map(f32::to_bits);
+                assert_eq!(bits(simd), bits(four), "length {len}: AVX2");
+            }
             for (j, x) in xs.iter().enumerate() {
                 assert_eq!(
                     four[j].to_bits(),
@@ -493,7 +558,7 @@ mod tests {
                 let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
                 let (mut y, mut want) = (vec![0.0; batch * n_out], vec![0.0; batch * n_out]);
                 l.forward_batch(&x, batch, &mut y);
-                l.forward_batch_portable(&x, batch, &mut want);
+                l.forward_rows(&x, batch, &mut want, dot4);
                 assert_eq!(
                     bits(&y),
                     bits(&want),
