@@ -250,8 +250,10 @@ impl Linear {
         self.backward_batch_portable(x, g, batch, grad, gin)
     }
 
-    /// [`Linear::backward_batch`]'s body: sample after sample, each weight row's gradient
-    /// gets `g[o] x` and the input's gradient `g[o] W[o]`. A zero `g[o]` (an illegal
+    /// [`Linear::backward_batch`]'s body: each weight row `W[o]` gets `g[s][o] x_s` sample
+    /// after sample, and each sample's input gradient gets `g[s][o] W[o]` output after
+    /// output, one [`axpy`] each. (The two loops run apart: each sum keeps its order, and
+    /// iterating over whole rows needs no bounds checks.) A zero `g[s][o]` (an illegal
     /// action's logit) adds nothing and is skipped.
     #[inline(always)]
     fn backward_batch_portable(
@@ -260,24 +262,36 @@ impl Linear {
         g: &[f32],
         batch: usize,
         grad: &mut Linear,
-        mut gin: Option<&mut [f32]>,
+        gin: Option<&mut [f32]>,
     ) {
         let (n_in, n_out) = (self.n_in, self.n_out);
-        for s in 0..batch {
-            let gs = &g[s * n_out..(s + 1) * n_out];
-            let xs = &x[s * n_in..(s + 1) * n_in];
-            for (o, &go) in gs.iter().enumerate() {
-                if go == 0.0 {
-                    continue;
+        let (x, g) = (&x[..batch * n_in], &g[..batch * n_out]);
+        if n_in == 0 || n_out == 0 {
+            // No weights (and no chunks of no elements): only the bias has a gradient.
+            for (o, b) in grad.b.iter_mut().enumerate() {
+                for gs in g.chunks_exact(n_out) {
+                    if gs[o] != 0.0 {
+                        *b += gs[o];
+                    }
                 }
-                grad.b[o] += go;
-                axpy(&mut grad.w[o * n_in..(o + 1) * n_in], go, xs);
-                if let Some(gin) = gin.as_deref_mut() {
-                    axpy(
-                        &mut gin[s * n_in..(s + 1) * n_in],
-                        go,
-                        &self.w[o * n_in..(o + 1) * n_in],
-                    );
+            }
+            return;
+        }
+        for (xs, gs) in x.chunks_exact(n_in).zip(g.chunks_exact(n_out)) {
+            let rows = grad.w.chunks_exact_mut(n_in).zip(&mut grad.b).zip(gs);
+            for ((w, b), &go) in rows {
+                if go != 0.0 {
+                    *b += go;
+                    axpy(w, go, xs);
+                }
+            }
+        }
+        if let Some(gin) = gin {
+            for (gi, gs) in gin.chunks_exact_mut(n_in).zip(g.chunks_exact(n_out)) {
+                for (w, &go) in self.w.chunks_exact(n_in).zip(gs) {
+                    if go != 0.0 {
+                        axpy(gi, go, w);
+                    }
                 }
             }
         }
@@ -574,6 +588,49 @@ mod tests {
                 l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
                 l.backward_batch_portable(&x, &g, batch, &mut want, Some(&mut want_gin));
                 let what = format!("backward {n_in}x{n_out}, batch {batch}");
+                assert_eq!(bits(&grad.w), bits(&want.w), "{what}: w");
+                assert_eq!(bits(&grad.b), bits(&want.b), "{what}: b");
+                assert_eq!(bits(&gin), bits(&want_gin), "{what}: input");
+            }
+        }
+    }
+
+    /// The backward pass against the plain loop it reorders (sample after sample, output
+    /// after output, one `axpy` each): the same bits.
+    #[test]
+    fn the_backward_pass_gives_the_bits_of_one_axpy_at_a_time() {
+        let mut rng = Rng::new(5);
+        let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        for (n_in, n_out) in [(0, 3), (3, 0), (1, 1), (7, 5), (13, 9), (36, 64), (67, 46)] {
+            let l = Linear {
+                n_in,
+                n_out,
+                w: (0..n_in * n_out).map(|_| rng.normal() as f32).collect(),
+                b: vec![0.0; n_out],
+            };
+            for batch in [1, 3, 4, 6, 9] {
+                let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
+                let g: Vec<f32> = (0..batch * n_out)
+                    .map(|i| if i % 3 == 1 { 0.0 } else { rng.normal() as f32 })
+                    .collect();
+                let mut grad = Linear::zeros(n_in, n_out);
+                let mut gin = vec![0.0; batch * n_in];
+                l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
+                let mut want = Linear::zeros(n_in, n_out);
+                let mut want_gin = vec![0.0; batch * n_in];
+                for s in 0..batch {
+                    for o in 0..n_out {
+                        let go = g[s * n_out + o];
+                        if go == 0.0 {
+                            continue;
+                        }
+                        want.b[o] += go;
+                        let (xs, wo) = (&x[s * n_in..][..n_in], &l.w[o * n_in..][..n_in]);
+                        axpy(&mut want.w[o * n_in..][..n_in], go, xs);
+                        axpy(&mut want_gin[s * n_in..][..n_in], go, wo);
+                    }
+                }
+                let what = format!("{n_in}x{n_out}, batch {batch}");
                 assert_eq!(bits(&grad.w), bits(&want.w), "{what}: w");
                 assert_eq!(bits(&grad.b), bits(&want.b), "{what}: b");
                 assert_eq!(bits(&gin), bits(&want_gin), "{what}: input");
