@@ -19,14 +19,14 @@ pub struct Linear {
 /// Whether the kernels may run their AVX2 build (std caches the CPUID answer: one load).
 ///
 /// The binary is built for baseline x86-64 (SSE2), so that it runs anywhere; the hot
-/// loops ([`Linear::forward_batch`], [`Linear::backward_batch`]) are compiled a second
-/// time with AVX2 enabled and chosen at run time. Both builds are the same Rust code
+/// loops ([`Linear::forward_batch`], [`Linear::backward_batch`], and Adam's step in
+/// ppo.rs) are compiled a second time with AVX2 enabled and chosen at run time. Both builds are the same Rust code
 /// (but for [`dot4_avx2`], written with intrinsics in place of [`dot4`]), and Rust never
 /// fuses a multiply and an add (FMA is not enabled either), so the AVX2 build performs the
 /// same IEEE operations in the same order, only eight lanes to a register instead of
 /// four: the bits are the same on every CPU.
 #[inline]
-fn avx2() -> bool {
+pub(crate) fn avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2")

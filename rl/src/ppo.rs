@@ -256,22 +256,72 @@ impl Adam {
         let bc2 = 1.0 - self.beta2.powi(self.t);
         let step_size = self.lr / bc1;
         let bc2_sqrt = bc2.sqrt();
-        let (b1, b2, eps) = (self.beta1, self.beta2, self.eps);
+        let c = AdamStep {
+            b1: self.beta1,
+            b2: self.beta2,
+            eps: self.eps,
+            step_size,
+            bc2_sqrt,
+        };
         for (k, (ps, gs)) in param_slices(p).into_iter().zip(g.slices()).enumerate() {
-            let (m, v) = (&mut self.m[k], &mut self.v[k]);
-            // Zipped rather than indexed: without bounds checks the loop is vectorised
-            // (the same IEEE operations on each element, so the same numbers).
-            for (((p, &gi), m), v) in ps
-                .iter_mut()
-                .zip(gs.iter())
-                .zip(m.iter_mut())
-                .zip(v.iter_mut())
-            {
-                *m = b1 * *m + (1.0 - b1) * gi;
-                *v = b2 * *v + (1.0 - b2) * gi * gi;
-                let denom = v.sqrt() / bc2_sqrt + eps;
-                *p -= step_size * *m / denom;
+            c.apply(ps, gs, &mut self.m[k], &mut self.v[k]);
+        }
+    }
+}
+
+/// The constants of one [`Adam::step`].
+struct AdamStep {
+    b1: f32,
+    b2: f32,
+    eps: f32,
+    step_size: f32,
+    bc2_sqrt: f32,
+}
+
+impl AdamStep {
+    /// The step for the parameters `ps` with gradients `gs` and moments `m`, `v`; in the
+    /// AVX2 build when the CPU has it (elementwise, so the same numbers: see
+    /// [`crate::nn::avx2`]).
+    fn apply(&self, ps: &mut [f32], gs: &[f32], m: &mut [f32], v: &mut [f32]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::nn::avx2() {
+            #[target_feature(enable = "avx2")]
+            unsafe fn build(
+                c: &AdamStep,
+                ps: &mut [f32],
+                gs: &[f32],
+                m: &mut [f32],
+                v: &mut [f32],
+            ) {
+                c.apply_portable(ps, gs, m, v)
             }
+            // SAFETY: the CPU has AVX2.
+            return unsafe { build(self, ps, gs, m, v) };
+        }
+        self.apply_portable(ps, gs, m, v)
+    }
+
+    #[inline(always)]
+    fn apply_portable(&self, ps: &mut [f32], gs: &[f32], m: &mut [f32], v: &mut [f32]) {
+        let AdamStep {
+            b1,
+            b2,
+            eps,
+            step_size,
+            bc2_sqrt,
+        } = *self;
+        // Zipped rather than indexed: without bounds checks the loop is vectorised (the
+        // same IEEE operations on each element, so the same numbers).
+        for (((p, &gi), m), v) in ps
+            .iter_mut()
+            .zip(gs.iter())
+            .zip(m.iter_mut())
+            .zip(v.iter_mut())
+        {
+            *m = b1 * *m + (1.0 - b1) * gi;
+            *v = b2 * *v + (1.0 - b2) * gi * gi;
+            let denom = v.sqrt() / bc2_sqrt + eps;
+            *p -= step_size * *m / denom;
         }
     }
 }
@@ -463,6 +513,35 @@ pub(crate) fn minibatch_epochs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Adam's step as dispatched (the AVX2 build on a CPU that has it) against its portable
+    /// build: the same bits, over lengths that leave remainders.
+    #[test]
+    fn the_dispatched_adam_step_gives_the_bits_of_the_portable_one() {
+        let mut rng = Rng::new(4);
+        let c = AdamStep {
+            b1: 0.9,
+            b2: 0.999,
+            eps: 1e-5,
+            step_size: 3e-4 / 0.1,
+            bc2_sqrt: 0.05,
+        };
+        for len in [1, 7, 8, 9, 31, 64, 67] {
+            let mut r = |scale: f64| -> Vec<f32> {
+                (0..len).map(|_| (rng.normal() * scale) as f32).collect()
+            };
+            let (p, g, m, v) = (r(1.0), r(0.1), r(0.01), r(0.001));
+            let v: Vec<f32> = v.iter().map(|x| x.abs()).collect();
+            let (mut p1, mut m1, mut v1) = (p.clone(), m.clone(), v.clone());
+            let (mut p2, mut m2, mut v2) = (p, m, v);
+            c.apply(&mut p1, &g, &mut m1, &mut v1);
+            c.apply_portable(&mut p2, &g, &mut m2, &mut v2);
+            let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&p1), bits(&p2), "length {len}: parameters");
+            assert_eq!(bits(&m1), bits(&m2), "length {len}: first moments");
+            assert_eq!(bits(&v1), bits(&v2), "length {len}: second moments");
+        }
+    }
 
     #[test]
     fn gae_stops_at_episode_ends_and_bootstraps_the_last_step() {
