@@ -18,23 +18,18 @@ pub struct Linear {
 
 /// Whether the kernels may run their AVX2 build (std caches the CPUID answer: one load).
 ///
-/// The binary is built for baseline x86-64 (SSE2), so that it runs anywhere; the hot
-/// loops ([`Linear::forward_batch`], [`Linear::backward_batch`], and Adam's step in
-/// ppo.rs) are compiled a second time with AVX2 enabled and chosen at run time. Both builds are the same Rust code
-/// (but for [`dot4_avx2`], written with intrinsics in place of [`dot4`]), and Rust never
-/// fuses a multiply and an add (FMA is not enabled either), so the AVX2 build performs the
-/// same IEEE operations in the same order, only eight lanes to a register instead of
-/// four: the bits are the same on every CPU.
+/// The binary is built for baseline x86-64 (SSE2), so that it runs anywhere; the hot loops
+/// ([`Linear::forward_batch`], [`Linear::backward_batch`], and Adam's step in ppo.rs) are
+/// compiled a second time with AVX2 enabled and chosen at run time (on other
+/// architectures there is only the portable build). Both builds are the same Rust code (but
+/// for [`dot4_avx2`], written with intrinsics in place of [`dot4`]), and Rust never fuses a
+/// multiply and an add (FMA is not enabled either), so the AVX2 build performs the same
+/// IEEE operations in the same order, only eight lanes to a register instead of four: the
+/// bits are the same on every CPU.
+#[cfg(target_arch = "x86_64")]
 #[inline]
 pub(crate) fn avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    std::arch::is_x86_feature_detected!("avx2")
 }
 
 /// The dot product, eight lanes at a time (so the compiler vectorises it).
@@ -173,7 +168,7 @@ impl Linear {
     }
 
     /// `y = W x + b` for each of `batch` inputs (rows of `x`, rows of `y`), in the AVX2
-    /// build when the CPU has it (see [`avx2`]).
+    /// build when the CPU has it (see `avx2` in this module).
     pub fn forward_batch(&self, x: &[f32], batch: usize, y: &mut [f32]) {
         #[cfg(target_arch = "x86_64")]
         if avx2() {
@@ -222,7 +217,7 @@ impl Linear {
 
     /// Adds the gradient of `batch` samples into `grad` (`x`: the inputs, `g`: d loss / d
     /// output, both rows per sample) and, if `gin` is given, d loss / d input into it; in the
-    /// AVX2 build when the CPU has it (see [`avx2`]).
+    /// AVX2 build when the CPU has it (see `avx2` in this module).
     pub fn backward_batch(
         &self,
         x: &[f32],
