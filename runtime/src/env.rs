@@ -852,6 +852,15 @@ impl ParseEnv for EnvView<'_> {
             })
     }
 
+    fn returns_no_single_field(&self, name: &str) -> bool {
+        use crate::function::Types;
+        self.binds_to_builtin(name)
+            && self.env.functions.lookup(name).is_some_and(|id| {
+                let returns = self.env.functions.get(id).returns;
+                returns.within(Types::MULTIFIELD.or(Types::VOID))
+            })
+    }
+
     fn binds_to_builtin(&self, name: &str) -> bool {
         self.env.functions.lookup(name).is_some()
             && self.env.visible_deffunction(name).is_none()

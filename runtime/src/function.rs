@@ -60,6 +60,11 @@ impl Types {
         self.0 & other.0 != 0
     }
 
+    /// Whether every type of `self` is one of `set`'s.
+    pub fn within(self, set: Types) -> bool {
+        self.0 & !set.0 == 0
+    }
+
     /// The type of a value, as a one-element set.
     pub fn of(value: &Value) -> Types {
         match value {

@@ -37,7 +37,8 @@ pub fn install(r: &mut Registry) {
             .collect();
         Ok(Value::Multifield(Multifield::new(names)))
     })
-    .doc("the focus stack as a multifield, top first");
+    .doc("the focus stack as a multifield, top first")
+    .returns(Types::MULTIFIELD);
     r.strict("list-focus-stack", Arity::exactly(0), |e, _| {
         let modules = e.modules();
         let text: String = modules
@@ -47,12 +48,14 @@ pub fn install(r: &mut Registry) {
         e.write("stdout", &text);
         Ok(Value::Void)
     })
-    .doc("prints the focus stack, top first");
+    .doc("prints the focus stack, top first")
+    .returns(Types::VOID);
     r.strict("clear-focus-stack", Arity::exactly(0), |e, _| {
         e.clear_focus_stack();
         Ok(Value::Void)
     })
-    .doc("empties the focus stack");
+    .doc("empties the focus stack")
+    .returns(Types::VOID);
     r.strict("get-current-module", Arity::exactly(0), |e, _| {
         Ok(Value::symbol(e.modules().current_name()))
     })

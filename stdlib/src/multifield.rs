@@ -99,7 +99,8 @@ pub fn install(r: &mut Registry) {
         replace,
     )
     .doc("a multifield with an index range replaced by values")
-    .on_error(OnError::EmptyMultifield);
+    .on_error(OnError::EmptyMultifield)
+    .returns(Types::MULTIFIELD);
     r.strict_typed("first$", Arity::exactly(1), ArgTypes::all(MF), first)
         .doc("a multifield of the first field (empty for an empty multifield)")
         .on_error(OnError::EmptyMultifield)

@@ -368,9 +368,33 @@ pub fn expression_text(e: &Expr) -> String {
     }
 }
 
+/// Whether `value`, an expression given a single-field slot, can never be a single field:
+/// a call of a builtin that returns a multifield or nothing, a `find-all-facts` (CLIPS's
+/// `[TMPLTDEF2]` when the fact form is read; `expand$` and deffunctions are left to the
+/// run). [`Parser::template_fact`](super::Parser) also refuses a `$?x` variable, which a
+/// rule's `modify` and `duplicate` take (CLIPS checks those after binding the rule's
+/// variables).
+pub(super) fn never_single_field(value: &Expr, env: &dyn super::ParseEnv) -> bool {
+    match &value.kind {
+        ExprKind::Call(c) => env.returns_no_single_field(&c.name.text),
+        ExprKind::Query(q) => matches!(q.kind, QueryKind::FindAllFacts),
+        _ => false,
+    }
+}
+
+/// CLIPS's `[TMPLTDEF2]` for single-field slot `slot`.
+pub(super) fn single_field_slot(slot: &str, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        Some(ErrorId::new("TMPLTDEF", 2)),
+        format!("The single field slot '{slot}' can only contain a single field value."),
+        span,
+    )
+}
+
 /// `[TMPLTDEF1]` for a slot that a `modify` or `duplicate` of the rule's actions names on a
-/// fact-address variable of a deftemplate pattern, when the deftemplate has no such slot
-/// (not when the actions rebind the variable).
+/// fact-address variable of a deftemplate pattern, when the deftemplate has no such slot,
+/// and `[TMPLTDEF2]` when it gives a single-field slot no value, several, or one that is
+/// never a single field (not when the actions rebind the variable).
 pub(super) fn invalid_modify_slot(
     ces: &[CondElem],
     actions: &[Expr],
@@ -411,17 +435,41 @@ pub(super) fn invalid_modify_slot(
                 return;
             };
             for arg in &call.args[1..] {
-                if let ExprKind::Call(slot) = &arg.kind {
-                    if !slots.iter().any(|s| s.name == slot.name.text) {
-                        found = Some((slot.name.text.clone(), relation.clone()));
-                        return;
-                    }
+                let ExprKind::Call(slot) = &arg.kind else {
+                    continue;
+                };
+                let Some(shape) = slots.iter().find(|s| s.name == slot.name.text) else {
+                    found = Some(super::errors::invalid_slot(&slot.name.text, relation, at));
+                    return;
+                };
+                // `=(f ...)` is one value: its mark is no value of its own.
+                let values: Vec<&Expr> = slot
+                    .args
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, a)| {
+                        let mark =
+                            matches!(&a.kind, ExprKind::Literal(Literal::Symbol(s)) if &**s == "=");
+                        let call_next = slot
+                            .args
+                            .get(i + 1)
+                            .is_some_and(|n| matches!(n.kind, ExprKind::Call(_)));
+                        !(mark && call_next)
+                    })
+                    .map(|(_, a)| a)
+                    .collect();
+                let single = match values.as_slice() {
+                    [value] => !never_single_field(value, env),
+                    _ => false,
+                };
+                if !shape.multi && !single {
+                    found = Some(single_field_slot(&slot.name.text, at));
+                    return;
                 }
             }
         });
     }
-    let (slot, template) = found?;
-    Some(super::errors::invalid_slot(&slot, &template, at))
+    found
 }
 
 /// The fact-address variables of the patterns outside not, exists and forall, with the

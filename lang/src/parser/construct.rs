@@ -369,16 +369,7 @@ impl<'s> Parser<'s> {
                     slot_tok.span,
                 ));
             }
-            let single_error = |span: Span| {
-                Diagnostic::error(
-                    Some(ErrorId::new("TMPLTDEF", 2)),
-                    format!(
-                        "The single field slot '{}' can only contain a single field value.",
-                        name.text
-                    ),
-                    span,
-                )
-            };
+            let single_error = |span: Span| super::analysis::single_field_slot(&name.text, span);
             let mut values = Vec::new();
             let close = loop {
                 self.pp.save(" ");
@@ -394,7 +385,12 @@ impl<'s> Parser<'s> {
                     self.next_token();
                     let open = self.next_token();
                     let value = self.call_after_lparen(open, env)?;
-                    if !shape.multi && !values.is_empty() {
+                    // As CLIPS, a single-field slot's value is checked as soon as it is
+                    // read (the error shows the construct up to it).
+                    if !shape.multi
+                        && (!values.is_empty()
+                            || super::analysis::never_single_field(&value, &*env))
+                    {
                         return Err(single_error(value.span));
                     }
                     values.push(value);
@@ -402,7 +398,12 @@ impl<'s> Parser<'s> {
                 }
                 match self.argument(env)? {
                     Some(value) => {
-                        if !shape.multi && !values.is_empty() {
+                        let multi_variable = matches!(value.kind, ExprKind::MultiVariable(_));
+                        if !shape.multi
+                            && (!values.is_empty()
+                                || multi_variable
+                                || super::analysis::never_single_field(&value, &*env))
+                        {
                             return Err(single_error(value.span));
                         }
                         values.push(value);

@@ -195,6 +195,14 @@ pub trait ParseEnv {
         false
     }
 
+    /// Whether a call of `name` read now is a builtin that returns no single-field value
+    /// (only a multifield, or nothing, as `create$` and `printout`): it cannot give a
+    /// single-field slot its value.
+    fn returns_no_single_field(&self, name: &str) -> bool {
+        let _ = name;
+        false
+    }
+
     /// Whether a call of `name` read now means the builtin of that name for good: no
     /// deffunction or generic function of that name is visible.
     fn binds_to_builtin(&self, name: &str) -> bool {
