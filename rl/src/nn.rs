@@ -550,6 +550,35 @@ mod tests {
         }
     }
 
+    /// A layer of normal weights (and biases, when `biased`).
+    fn random_layer(rng: &mut Rng, n_in: usize, n_out: usize, biased: bool) -> Linear {
+        Linear {
+            n_in,
+            n_out,
+            w: (0..n_in * n_out).map(|_| rng.normal() as f32).collect(),
+            b: (0..n_out)
+                .map(|_| if biased { rng.normal() as f32 } else { 0.0 })
+                .collect(),
+        }
+    }
+
+    /// Gradients of a layer's output for a batch, some of them zero (as illegal actions'
+    /// logits give).
+    fn output_gradients(rng: &mut Rng, batch: usize, n_out: usize) -> Vec<f32> {
+        (0..batch * n_out)
+            .map(|i| if i % 3 == 1 { 0.0 } else { rng.normal() as f32 })
+            .collect()
+    }
+
+    /// Asserts that two backward passes gave the same bits: (weight and bias gradients,
+    /// input gradients) each.
+    fn assert_same_backward(what: &str, got: (&Linear, &[f32]), want: (&Linear, &[f32])) {
+        let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&got.0.w), bits(&want.0.w), "{what}: w");
+        assert_eq!(bits(&got.0.b), bits(&want.0.b), "{what}: b");
+        assert_eq!(bits(got.1), bits(want.1), "{what}: input");
+    }
+
     /// The kernels as dispatched (the AVX2 build on a CPU that has it) against their
     /// portable build: the same bits, over lengths that leave remainders.
     #[test]
@@ -557,12 +586,7 @@ mod tests {
         let mut rng = Rng::new(11);
         let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
         for (n_in, n_out) in [(1, 1), (7, 5), (9, 3), (13, 9), (36, 64), (67, 46)] {
-            let l = Linear {
-                n_in,
-                n_out,
-                w: (0..n_in * n_out).map(|_| rng.normal() as f32).collect(),
-                b: (0..n_out).map(|_| rng.normal() as f32).collect(),
-            };
+            let l = random_layer(&mut rng, n_in, n_out, true);
             for batch in [1, 3, 4, 6, 9] {
                 let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
                 let (mut y, mut want) = (vec![0.0; batch * n_out], vec![0.0; batch * n_out]);
@@ -574,18 +598,16 @@ mod tests {
                     "forward {n_in}x{n_out}, batch {batch}"
                 );
 
-                // Some zeros in g, as illegal actions' logits give.
-                let g: Vec<f32> = (0..batch * n_out)
-                    .map(|i| if i % 3 == 1 { 0.0 } else { rng.normal() as f32 })
-                    .collect();
+                let g = output_gradients(&mut rng, batch, n_out);
                 let (mut grad, mut want) = (Linear::zeros(n_in, n_out), Linear::zeros(n_in, n_out));
                 let (mut gin, mut want_gin) = (vec![0.0; batch * n_in], vec![0.0; batch * n_in]);
                 l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
                 l.backward_batch_portable(&x, &g, batch, &mut want, Some(&mut want_gin));
-                let what = format!("backward {n_in}x{n_out}, batch {batch}");
-                assert_eq!(bits(&grad.w), bits(&want.w), "{what}: w");
-                assert_eq!(bits(&grad.b), bits(&want.b), "{what}: b");
-                assert_eq!(bits(&gin), bits(&want_gin), "{what}: input");
+                assert_same_backward(
+                    &format!("backward {n_in}x{n_out}, batch {batch}"),
+                    (&grad, &gin),
+                    (&want, &want_gin),
+                );
             }
         }
     }
@@ -595,19 +617,11 @@ mod tests {
     #[test]
     fn the_backward_pass_gives_the_bits_of_one_axpy_at_a_time() {
         let mut rng = Rng::new(5);
-        let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
         for (n_in, n_out) in [(0, 3), (3, 0), (1, 1), (7, 5), (13, 9), (36, 64), (67, 46)] {
-            let l = Linear {
-                n_in,
-                n_out,
-                w: (0..n_in * n_out).map(|_| rng.normal() as f32).collect(),
-                b: vec![0.0; n_out],
-            };
+            let l = random_layer(&mut rng, n_in, n_out, false);
             for batch in [1, 3, 4, 6, 9] {
                 let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
-                let g: Vec<f32> = (0..batch * n_out)
-                    .map(|i| if i % 3 == 1 { 0.0 } else { rng.normal() as f32 })
-                    .collect();
+                let g = output_gradients(&mut rng, batch, n_out);
                 let mut grad = Linear::zeros(n_in, n_out);
                 let mut gin = vec![0.0; batch * n_in];
                 l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
@@ -625,10 +639,11 @@ mod tests {
                         axpy(&mut want_gin[s * n_in..][..n_in], go, wo);
                     }
                 }
-                let what = format!("{n_in}x{n_out}, batch {batch}");
-                assert_eq!(bits(&grad.w), bits(&want.w), "{what}: w");
-                assert_eq!(bits(&grad.b), bits(&want.b), "{what}: b");
-                assert_eq!(bits(&gin), bits(&want_gin), "{what}: input");
+                assert_same_backward(
+                    &format!("{n_in}x{n_out}, batch {batch}"),
+                    (&grad, &gin),
+                    (&want, &want_gin),
+                );
             }
         }
     }
