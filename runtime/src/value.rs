@@ -31,10 +31,10 @@ pub enum Value {
     NullPointer,
 }
 
-/// An immutable sequence of single-field values.
+/// An immutable sequence of single-field values. The values are behind one thin pointer (a
+/// value holding a multifield is two words), and making one moves the vector in without
+/// copying its values.
 #[derive(Clone, Debug, PartialEq, Default)]
-/// The values are behind one thin pointer (a value holding a multifield is two words), and
-/// making one moves the vector in without copying its values.
 pub struct Multifield(Arc<Vec<Value>>);
 
 impl Multifield {

@@ -2,7 +2,7 @@
 //! `reset`, `clear`, `fact-index`, `fact-existp`, `fact-relation`, `fact-slot-value`,
 //! `fact-slot-names`, `watch`, `unwatch`.
 
-use clipsx_lang::ast::{Expr, ExprKind, Literal};
+use clipsx_lang::ast::{Expr, ExprKind};
 use clipsx_lang::diagnostic::{Diagnostic, ErrorId};
 use clipsx_lang::Arity;
 use clipsx_runtime::agenda::SalienceEvaluation;
@@ -219,12 +219,7 @@ fn retract(env: &mut Environment, args: &Args) -> Eval {
 /// A slot's values as written in `modify` or `duplicate`, with each `=` that marks a value
 /// call (`(s =(+ ?x 1))`, as in a fact) dropped: the call's value is the field.
 fn without_value_call_marks(args: &[Expr]) -> std::borrow::Cow<'_, [Expr]> {
-    let is_mark = |i: usize| {
-        matches!(&args[i].kind, ExprKind::Literal(Literal::Symbol(s)) if &**s == "=")
-            && args
-                .get(i + 1)
-                .is_some_and(|next| matches!(next.kind, ExprKind::Call(_)))
-    };
+    let is_mark = |i: usize| clipsx_lang::ast::is_value_call_mark(args, i);
     if !(0..args.len()).any(is_mark) {
         return std::borrow::Cow::Borrowed(args);
     }

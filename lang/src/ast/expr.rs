@@ -152,6 +152,15 @@ impl Call {
     }
 }
 
+/// Whether `args[i]` is the `=` of a `=(f ...)` slot value in `modify` or `duplicate`: a mark
+/// before the call, not a value of its own.
+pub fn is_value_call_mark(args: &[Expr], i: usize) -> bool {
+    matches!(&args[i].kind, ExprKind::Literal(Literal::Symbol(s)) if &**s == "=")
+        && args
+            .get(i + 1)
+            .is_some_and(|next| matches!(next.kind, ExprKind::Call(_)))
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct If {
     pub condition: Expr,

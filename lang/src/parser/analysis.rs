@@ -443,20 +443,9 @@ pub(super) fn invalid_modify_slot(
                     return;
                 };
                 // `=(f ...)` is one value: its mark is no value of its own.
-                let values: Vec<&Expr> = slot
-                    .args
-                    .iter()
-                    .enumerate()
-                    .filter(|&(i, a)| {
-                        let mark =
-                            matches!(&a.kind, ExprKind::Literal(Literal::Symbol(s)) if &**s == "=");
-                        let call_next = slot
-                            .args
-                            .get(i + 1)
-                            .is_some_and(|n| matches!(n.kind, ExprKind::Call(_)));
-                        !(mark && call_next)
-                    })
-                    .map(|(_, a)| a)
+                let values: Vec<&Expr> = (0..slot.args.len())
+                    .filter(|&i| !is_value_call_mark(&slot.args, i))
+                    .map(|i| &slot.args[i])
                     .collect();
                 let single = match values.as_slice() {
                     [value] => !never_single_field(value, env),

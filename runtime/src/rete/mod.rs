@@ -64,6 +64,7 @@ const SPARE_LIST_ROOM: usize = 4096;
 
 /// One match of a fact against an alpha pattern.
 struct AlphaMatch {
+    /// `source`'s id, beside it for the many places that need no more (no pointer to follow).
     fact: FactId,
     /// The fact as it matched (a modified fact matches anew, as another `Fact`): its free
     /// slots are this match's captures from [`AlphaPattern::free_from`] on, and its time
