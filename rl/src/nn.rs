@@ -570,22 +570,42 @@ mod tests {
             .collect()
     }
 
-    /// Asserts that two backward passes gave the same bits: (weight and bias gradients,
-    /// input gradients) each.
-    fn assert_same_backward(what: &str, got: (&Linear, &[f32]), want: (&Linear, &[f32])) {
+    /// The dispatched backward pass against `reference` (given the layer, inputs, output
+    /// gradients and batch, it adds into gradients and input gradients), over layers of
+    /// several shapes (`biased` or not) and batches: the same bits.
+    fn backward_matches(
+        seed: u64,
+        shapes: &[(usize, usize)],
+        biased: bool,
+        reference: impl Fn(&Linear, &[f32], &[f32], usize, &mut Linear, &mut [f32]),
+    ) {
+        let mut rng = Rng::new(seed);
         let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&got.0.w), bits(&want.0.w), "{what}: w");
-        assert_eq!(bits(&got.0.b), bits(&want.0.b), "{what}: b");
-        assert_eq!(bits(got.1), bits(want.1), "{what}: input");
+        for &(n_in, n_out) in shapes {
+            let l = random_layer(&mut rng, n_in, n_out, biased);
+            for batch in [1, 3, 4, 6, 9] {
+                let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
+                let g = output_gradients(&mut rng, batch, n_out);
+                let (mut grad, mut want) = (Linear::zeros(n_in, n_out), Linear::zeros(n_in, n_out));
+                let (mut gin, mut want_gin) = (vec![0.0; batch * n_in], vec![0.0; batch * n_in]);
+                l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
+                reference(&l, &x, &g, batch, &mut want, &mut want_gin);
+                let what = format!("backward {n_in}x{n_out}, batch {batch}");
+                assert_eq!(bits(&grad.w), bits(&want.w), "{what}: w");
+                assert_eq!(bits(&grad.b), bits(&want.b), "{what}: b");
+                assert_eq!(bits(&gin), bits(&want_gin), "{what}: input");
+            }
+        }
     }
 
     /// The kernels as dispatched (the AVX2 build on a CPU that has it) against their
     /// portable build: the same bits, over lengths that leave remainders.
     #[test]
     fn the_dispatched_kernels_give_the_bits_of_the_portable_ones() {
+        let shapes = [(1, 1), (7, 5), (9, 3), (13, 9), (36, 64), (67, 46)];
         let mut rng = Rng::new(11);
         let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
-        for (n_in, n_out) in [(1, 1), (7, 5), (9, 3), (13, 9), (36, 64), (67, 46)] {
+        for (n_in, n_out) in shapes {
             let l = random_layer(&mut rng, n_in, n_out, true);
             for batch in [1, 3, 4, 6, 9] {
                 let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
@@ -597,55 +617,33 @@ mod tests {
                     bits(&want),
                     "forward {n_in}x{n_out}, batch {batch}"
                 );
-
-                let g = output_gradients(&mut rng, batch, n_out);
-                let (mut grad, mut want) = (Linear::zeros(n_in, n_out), Linear::zeros(n_in, n_out));
-                let (mut gin, mut want_gin) = (vec![0.0; batch * n_in], vec![0.0; batch * n_in]);
-                l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
-                l.backward_batch_portable(&x, &g, batch, &mut want, Some(&mut want_gin));
-                assert_same_backward(
-                    &format!("backward {n_in}x{n_out}, batch {batch}"),
-                    (&grad, &gin),
-                    (&want, &want_gin),
-                );
             }
         }
+        backward_matches(12, &shapes, true, |l, x, g, batch, want, want_gin| {
+            l.backward_batch_portable(x, g, batch, want, Some(want_gin))
+        });
     }
 
     /// The backward pass against the plain loop it reorders (sample after sample, output
     /// after output, one `axpy` each): the same bits.
     #[test]
     fn the_backward_pass_gives_the_bits_of_one_axpy_at_a_time() {
-        let mut rng = Rng::new(5);
-        for (n_in, n_out) in [(0, 3), (3, 0), (1, 1), (7, 5), (13, 9), (36, 64), (67, 46)] {
-            let l = random_layer(&mut rng, n_in, n_out, false);
-            for batch in [1, 3, 4, 6, 9] {
-                let x: Vec<f32> = (0..batch * n_in).map(|_| rng.normal() as f32).collect();
-                let g = output_gradients(&mut rng, batch, n_out);
-                let mut grad = Linear::zeros(n_in, n_out);
-                let mut gin = vec![0.0; batch * n_in];
-                l.backward_batch(&x, &g, batch, &mut grad, Some(&mut gin));
-                let mut want = Linear::zeros(n_in, n_out);
-                let mut want_gin = vec![0.0; batch * n_in];
-                for s in 0..batch {
-                    for o in 0..n_out {
-                        let go = g[s * n_out + o];
-                        if go == 0.0 {
-                            continue;
-                        }
-                        want.b[o] += go;
-                        let (xs, wo) = (&x[s * n_in..][..n_in], &l.w[o * n_in..][..n_in]);
-                        axpy(&mut want.w[o * n_in..][..n_in], go, xs);
-                        axpy(&mut want_gin[s * n_in..][..n_in], go, wo);
+        let shapes = [(0, 3), (3, 0), (1, 1), (7, 5), (13, 9), (36, 64), (67, 46)];
+        backward_matches(5, &shapes, false, |l, x, g, batch, want, want_gin| {
+            let (n_in, n_out) = (l.n_in, l.n_out);
+            for s in 0..batch {
+                for o in 0..n_out {
+                    let go = g[s * n_out + o];
+                    if go == 0.0 {
+                        continue;
                     }
+                    want.b[o] += go;
+                    let (xs, wo) = (&x[s * n_in..][..n_in], &l.w[o * n_in..][..n_in]);
+                    axpy(&mut want.w[o * n_in..][..n_in], go, xs);
+                    axpy(&mut want_gin[s * n_in..][..n_in], go, wo);
                 }
-                assert_same_backward(
-                    &format!("{n_in}x{n_out}, batch {batch}"),
-                    (&grad, &gin),
-                    (&want, &want_gin),
-                );
             }
-        }
+        });
     }
 
     #[test]
