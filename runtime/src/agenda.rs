@@ -4,7 +4,7 @@ use crate::modules::ModuleId;
 use crate::rete::{NetId, TokenId};
 use crate::spare::ReleaseSpare;
 use rustc_hash::FxHashMap;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ActivationId(pub u64);
@@ -112,6 +112,8 @@ pub struct Activation {
     pub complexity: u32,
     /// The C `rand()` drawn when the activation was made: the random strategy.
     pub random_id: i32,
+    /// Its place in its salience group's [`Arrivals`] (depth and breadth).
+    arrival: u64,
 }
 
 /// What an activation is made of, before the agenda gives it its id and time tag.
@@ -169,17 +171,114 @@ impl Key {
     }
 }
 
-/// The activations in firing order are only their keys (which end in their ids), so that
-/// the ordered tree moves small keys around; the activations themselves live by id.
+/// Where the activations stand in firing order.
+///
+/// Depth and breadth order a salience group by time tag alone, and an activation arrives
+/// with the newest time tag there is: each group is a queue in arrival order, which depth
+/// takes from the back and breadth from the front, so adding, removing and firing compare
+/// no keys (the ordered tree was a sixth of Manners-128's instructions). The other strategies
+/// order by what arrives with the activation and keep its key in an ordered tree.
+enum Order {
+    /// Depth and breadth: the salience groups by [`Key::group`], each in arrival order.
+    Arrival(BTreeMap<u64, Arrivals>),
+    /// The keys of every activation, in firing order.
+    Keys(BTreeSet<Key>),
+}
+
+/// One module's activations of one salience, in the order they arrived: a slot for each,
+/// emptied when it leaves. Both ends are kept live, so the newest and the oldest are found
+/// at once; when most slots are empty the queue is compacted (and the activations told
+/// their new places).
+#[derive(Default)]
+struct Arrivals {
+    slots: VecDeque<Option<ActivationId>>,
+    /// The arrival number of `slots[0]` (an activation's `arrival` less this is its slot).
+    first: u64,
+    live: usize,
+}
+
+/// Queues shorter than this are never compacted.
+const COMPACTED_FROM: usize = 64;
+
+impl Arrivals {
+    fn push(&mut self, id: ActivationId) -> u64 {
+        self.slots.push_back(Some(id));
+        self.live += 1;
+        self.first + self.slots.len() as u64 - 1
+    }
+
+    /// Empties `arrival`'s slot and trims the empty slots at either end.
+    fn remove(&mut self, arrival: u64) {
+        let Some(slot) = arrival
+            .checked_sub(self.first)
+            .and_then(|i| self.slots.get_mut(i as usize))
+        else {
+            return;
+        };
+        if slot.take().is_some() {
+            self.live -= 1;
+        }
+        while matches!(self.slots.back(), Some(None)) {
+            self.slots.pop_back();
+        }
+        while matches!(self.slots.front(), Some(None)) {
+            self.slots.pop_front();
+            self.first += 1;
+        }
+    }
+
+    fn needs_compacting(&self) -> bool {
+        self.slots.len() >= COMPACTED_FROM && self.live < self.slots.len() / 4
+    }
+
+    /// The live activations, oldest first.
+    fn oldest_first(&self) -> impl DoubleEndedIterator<Item = ActivationId> + '_ {
+        self.slots.iter().flatten().copied()
+    }
+}
+
 #[derive(Default)]
 pub struct Agenda {
     strategy: Strategy,
-    ordered: BTreeSet<Key>,
-    /// The activations by id; an activation's key is computed again to take it out of
-    /// `ordered` (only a strategy or salience change alters it, and those re-sort all).
+    order: Order,
+    /// The activations by id; in a tree order an activation's key is computed again to take
+    /// it out (only a strategy or salience change alters it, and those re-sort all).
     by_id: FxHashMap<ActivationId, Activation>,
+    /// Emptied queues, kept for the next group to form (an agenda that fills and drains
+    /// over and over allocates none).
+    spare: Vec<Arrivals>,
     next_id: u64,
     next_timetag: u64,
+}
+
+/// Emptied queues kept at most.
+const SPARE_QUEUES: usize = 8;
+
+impl Default for Order {
+    fn default() -> Order {
+        Order::for_strategy(Strategy::default())
+    }
+}
+
+impl Order {
+    fn for_strategy(strategy: Strategy) -> Order {
+        match strategy {
+            Strategy::Depth | Strategy::Breadth => Order::Arrival(BTreeMap::new()),
+            _ => Order::Keys(BTreeSet::new()),
+        }
+    }
+}
+
+/// The groups of `module` within an arrival order (their keys are the module's range).
+fn module_groups(
+    groups: &BTreeMap<u64, Arrivals>,
+    module: ModuleId,
+) -> std::collections::btree_map::Range<'_, u64, Arrivals> {
+    let start = u64::from(module.0) << 32;
+    match module.0.checked_add(1) {
+        Some(next) => groups.range(start..u64::from(next) << 32),
+        None => groups.range(start..),
+    }
 }
 
 impl Agenda {
@@ -240,14 +339,27 @@ impl Agenda {
             fact_timetags: new.fact_timetags,
             complexity: new.complexity,
             random_id: new.random_id,
+            arrival: 0,
         };
         let id = a.id;
         self.insert(a);
         id
     }
 
-    fn insert(&mut self, a: Activation) {
-        self.ordered.insert(self.key(&a));
+    /// Puts `a` in its place; in an arrival order, `a` must be newer than every activation
+    /// of its group.
+    fn insert(&mut self, mut a: Activation) {
+        if let Order::Keys(_) = self.order {
+            let key = self.key(&a);
+            if let Order::Keys(keys) = &mut self.order {
+                keys.insert(key);
+            }
+        } else if let Order::Arrival(groups) = &mut self.order {
+            let group = groups
+                .entry(Key::group(a.module, a.salience))
+                .or_insert_with(|| self.spare.pop().unwrap_or_default());
+            a.arrival = group.push(a.id);
+        }
         self.by_id.insert(a.id, a);
     }
 
@@ -258,11 +370,57 @@ impl Agenda {
 
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {
         let a = self.take(id)?;
-        self.ordered.remove(&self.key(&a));
+        self.unorder(&a);
         Some(a)
     }
 
-    /// Takes activation `id` from the activations by id (its key is the caller's to drop).
+    /// Takes `a` (no longer among the activations by id) out of the firing order.
+    fn unorder(&mut self, a: &Activation) {
+        if let Order::Keys(_) = self.order {
+            let key = self.key(a);
+            if let Order::Keys(keys) = &mut self.order {
+                keys.remove(&key);
+            }
+            return;
+        }
+        let Order::Arrival(groups) = &mut self.order else {
+            return;
+        };
+        let g = Key::group(a.module, a.salience);
+        let Some(group) = groups.get_mut(&g) else {
+            return;
+        };
+        group.remove(a.arrival);
+        if group.live == 0 {
+            let mut emptied = groups.remove(&g).expect("found above");
+            if self.spare.len() < SPARE_QUEUES && emptied.slots.capacity() <= COMPACTED_FROM {
+                emptied.first = 0;
+                self.spare.push(emptied);
+            }
+        } else if group.needs_compacting() {
+            self.compact(g);
+        }
+    }
+
+    /// Drops the empty slots of group `g`, giving its activations their new places.
+    fn compact(&mut self, g: u64) {
+        let Order::Arrival(groups) = &mut self.order else {
+            return;
+        };
+        let Some(group) = groups.get_mut(&g) else {
+            return;
+        };
+        group.slots.retain(Option::is_some);
+        group.slots.shrink_to_fit();
+        for (i, id) in group.oldest_first().enumerate() {
+            if let Some(a) = self.by_id.get_mut(&id) {
+                a.arrival = group.first + i as u64;
+            }
+        }
+    }
+
+    /// Takes activation `id` from the activations by id (its place in the order is the
+    /// caller's to drop).
     fn take(&mut self, id: ActivationId) -> Option<Activation> {
         let a = self.by_id.remove(&id)?;
         self.by_id.release_spare();
@@ -274,48 +432,100 @@ impl Agenda {
         self.next_timetag = 0;
     }
 
-    /// The activation of `module`'s agenda that fires next, removed from the agenda.
-    pub fn pop(&mut self, module: ModuleId) -> Option<Activation> {
-        // Mostly the module's agenda comes first (always when MAIN is the only module):
-        // one walk down the tree takes its first key out.
-        let first = self.ordered.first()?;
-        let key = if first.group >> 32 == u64::from(module.0) {
-            self.ordered.pop_first().expect("the tree has a first key")
-        } else {
-            let key = self.module_range(module).next()?.clone();
-            self.ordered.take(&key).expect("the key is in the tree")
-        };
-        let a = self.take(ActivationId(key.id));
-        Some(a.expect("every ordered id has its activation"))
+    /// The id of the activation of `module`'s agenda that fires next.
+    fn next_of(&self, module: ModuleId) -> Option<ActivationId> {
+        match &self.order {
+            Order::Arrival(groups) => {
+                // Mostly the module's agenda comes first (always when MAIN is the only
+                // module).
+                let (_, group) = match groups.first_key_value() {
+                    Some((g, group)) if g >> 32 == u64::from(module.0) => (g, group),
+                    _ => module_groups(groups, module).next()?,
+                };
+                match self.strategy {
+                    Strategy::Breadth => group.slots.front().copied().flatten(),
+                    _ => group.slots.back().copied().flatten(),
+                }
+            }
+            Order::Keys(keys) => {
+                let key = match keys.first() {
+                    Some(k) if k.group >> 32 == u64::from(module.0) => k,
+                    _ => Agenda::module_keys(keys, module).next()?,
+                };
+                Some(ActivationId(key.id))
+            }
+        }
     }
 
-    fn module_range(&self, module: ModuleId) -> std::collections::btree_set::Range<'_, Key> {
+    /// The activation of `module`'s agenda that fires next, removed from the agenda.
+    pub fn pop(&mut self, module: ModuleId) -> Option<Activation> {
+        let id = self.next_of(module)?;
+        self.remove(id)
+    }
+
+    fn module_keys(
+        keys: &BTreeSet<Key>,
+        module: ModuleId,
+    ) -> std::collections::btree_set::Range<'_, Key> {
         let start = Key::start_of(module);
         match module.0.checked_add(1) {
-            Some(next) => self.ordered.range(start..Key::start_of(ModuleId(next))),
-            None => self.ordered.range(start..),
+            Some(next) => keys.range(start..Key::start_of(ModuleId(next))),
+            None => keys.range(start..),
+        }
+    }
+
+    /// The ids of `module`'s agenda (every module's, module by module, for `None`), in
+    /// firing order.
+    fn ids_in_order(&self, module: Option<ModuleId>) -> Vec<ActivationId> {
+        match &self.order {
+            Order::Arrival(groups) => {
+                let groups: Box<dyn Iterator<Item = (&u64, &Arrivals)>> = match module {
+                    Some(m) => Box::new(module_groups(groups, m)),
+                    None => Box::new(groups.iter()),
+                };
+                let mut ids = Vec::new();
+                for (_, group) in groups {
+                    match self.strategy {
+                        Strategy::Breadth => ids.extend(group.oldest_first()),
+                        _ => ids.extend(group.oldest_first().rev()),
+                    }
+                }
+                ids
+            }
+            Order::Keys(keys) => match module {
+                Some(m) => Agenda::module_keys(keys, m)
+                    .map(|k| ActivationId(k.id))
+                    .collect(),
+                None => keys.iter().map(|k| ActivationId(k.id)).collect(),
+            },
         }
     }
 
     /// `module`'s agenda, in firing order.
     pub fn of_module(&self, module: ModuleId) -> impl Iterator<Item = &Activation> {
-        self.module_range(module)
-            .map(|k| &self.by_id[&ActivationId(k.id)])
+        self.ids_in_order(Some(module))
+            .into_iter()
+            .map(|id| &self.by_id[&id])
+    }
+
+    /// Whether `module`'s agenda holds an activation.
+    pub fn module_has_activations(&self, module: ModuleId) -> bool {
+        self.next_of(module).is_some()
     }
 
     /// Every module's agenda, module by module.
     pub fn iter(&self) -> impl Iterator<Item = &Activation> {
-        self.ordered
-            .iter()
-            .map(|k| &self.by_id[&ActivationId(k.id)])
+        self.ids_in_order(None)
+            .into_iter()
+            .map(|id| &self.by_id[&id])
     }
 
     pub fn len(&self) -> usize {
-        self.ordered.len()
+        self.by_id.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.ordered.is_empty()
+        self.by_id.is_empty()
     }
 
     pub fn strategy(&self) -> Strategy {
@@ -343,12 +553,12 @@ impl Agenda {
 
     /// Gives activations a new salience (`Some`) and puts every activation back in order.
     pub fn reorder(&mut self, mut salience: impl FnMut(&Activation) -> Option<i64>) {
-        let order = std::mem::take(&mut self.ordered);
-        let mut by_id = std::mem::take(&mut self.by_id);
-        for key in order {
-            let mut a = by_id
-                .remove(&ActivationId(key.id))
-                .expect("every ordered id has its activation");
+        let mut all: Vec<Activation> = std::mem::take(&mut self.by_id).into_values().collect();
+        // Arrival order is time tag order: every activation goes back newer than the ones
+        // before it in its group.
+        all.sort_unstable_by_key(|a| a.timetag);
+        self.order = Order::for_strategy(self.strategy);
+        for mut a in all {
             if let Some(s) = salience(&a) {
                 a.salience = s;
             }
@@ -357,7 +567,7 @@ impl Agenda {
     }
 
     pub fn clear(&mut self) {
-        self.ordered.clear();
+        self.order = Order::for_strategy(self.strategy);
         self.by_id.clear();
     }
 }
@@ -378,4 +588,116 @@ pub fn basis_text(facts: &[u64]) -> String {
         }
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn new(agenda: &mut Agenda, module: u16, salience: i64) -> ActivationId {
+        agenda.add(NewActivation {
+            net: NetId::for_test(0),
+            token: TokenId::for_test(0),
+            rule: std::sync::Arc::from("r"),
+            module: ModuleId(module),
+            salience,
+            fact_timetags: Vec::new(),
+            complexity: 0,
+            random_id: 0,
+        })
+    }
+
+    fn ids(agenda: &Agenda) -> Vec<u64> {
+        agenda.iter().map(|a| a.id.0).collect()
+    }
+
+    /// The firing order by the strategy's keys, the way the tree strategies keep it.
+    fn by_keys(agenda: &Agenda) -> Vec<u64> {
+        let mut keys: Vec<Key> = agenda.by_id.values().map(|a| agenda.key(a)).collect();
+        keys.sort();
+        keys.iter().map(|k| k.id).collect()
+    }
+
+    #[test]
+    fn depth_and_breadth_fire_by_arrival_within_salience() {
+        let mut agenda = Agenda::default();
+        for salience in [0, 10, 0, 10, 0] {
+            new(&mut agenda, 0, salience);
+        }
+        assert_eq!(ids(&agenda), vec![4, 2, 5, 3, 1]);
+        assert_eq!(ids(&agenda), by_keys(&agenda));
+        agenda.set_strategy(Strategy::Breadth, |_| Vec::new());
+        assert_eq!(ids(&agenda), vec![2, 4, 1, 3, 5]);
+        assert_eq!(ids(&agenda), by_keys(&agenda));
+        let popped: Vec<u64> = std::iter::from_fn(|| agenda.pop(ModuleId(0)))
+            .map(|a| a.id.0)
+            .collect();
+        assert_eq!(popped, vec![2, 4, 1, 3, 5]);
+        assert!(agenda.is_empty());
+    }
+
+    #[test]
+    fn removals_anywhere_and_compaction_keep_the_order() {
+        let mut agenda = Agenda::default();
+        let made: Vec<ActivationId> = (0..300).map(|_| new(&mut agenda, 0, 0)).collect();
+        // Keep the first, the last and every tenth: the queue compacts on the way.
+        for (i, id) in made.iter().enumerate() {
+            if i % 10 != 0 && i != 299 {
+                assert!(agenda.remove(*id).is_some());
+            }
+        }
+        let Order::Arrival(groups) = &agenda.order else {
+            panic!("depth keeps arrival queues");
+        };
+        let queue = groups.values().next().expect("one group");
+        assert_eq!(queue.live, 31);
+        // Compacted when three quarters of its 300 slots had emptied (74 left then).
+        assert!(
+            queue.slots.len() < 100,
+            "not compacted: {} slots",
+            queue.slots.len()
+        );
+        new(&mut agenda, 0, 0);
+        let mut expected: Vec<u64> = (1..=300)
+            .filter(|i| (i - 1) % 10 == 0 || *i == 300)
+            .collect();
+        expected.push(301);
+        expected.reverse();
+        assert_eq!(ids(&agenda), expected);
+        assert_eq!(ids(&agenda), by_keys(&agenda));
+        // An activation told its new place after compaction leaves from it.
+        assert!(agenda.remove(ActivationId(151)).is_some());
+        expected.retain(|&i| i != 151);
+        assert_eq!(ids(&agenda), expected);
+        assert!(agenda.remove(ActivationId(151)).is_none());
+    }
+
+    #[test]
+    fn each_module_fires_its_own_and_strategies_round_trip() {
+        let mut agenda = Agenda::default();
+        for (module, salience) in [(1, 0), (0, 5), (1, 7), (0, 5), (1, 0)] {
+            new(&mut agenda, module, salience);
+        }
+        assert!(agenda.module_has_activations(ModuleId(1)));
+        assert!(!agenda.module_has_activations(ModuleId(2)));
+        let of_one: Vec<u64> = agenda.of_module(ModuleId(1)).map(|a| a.id.0).collect();
+        assert_eq!(of_one, vec![3, 5, 1]);
+        for strategy in [
+            Strategy::Lex,
+            Strategy::Breadth,
+            Strategy::Random,
+            Strategy::Depth,
+        ] {
+            agenda.set_strategy(strategy, |_| Vec::new());
+            assert_eq!(ids(&agenda), by_keys(&agenda), "{}", strategy.name());
+        }
+        assert_eq!(agenda.pop(ModuleId(1)).map(|a| a.id.0), Some(3));
+        assert_eq!(agenda.pop(ModuleId(0)).map(|a| a.id.0), Some(4));
+        // A salience change re-sorts: activation 1 now comes first in its module.
+        agenda.reorder(|a| (a.id.0 == 1).then_some(20));
+        let of_one: Vec<u64> = agenda.of_module(ModuleId(1)).map(|a| a.id.0).collect();
+        assert_eq!(of_one, vec![1, 5]);
+        agenda.clear();
+        assert!(agenda.is_empty() && agenda.pop(ModuleId(0)).is_none());
+    }
 }

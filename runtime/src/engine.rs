@@ -218,7 +218,7 @@ impl Environment {
     fn next_focus_with_activations(&mut self) -> Option<ModuleId> {
         loop {
             let module = self.modules.focus()?;
-            if self.matcher.agenda.of_module(module).next().is_some() {
+            if self.matcher.agenda.module_has_activations(module) {
                 return Some(module);
             }
             self.pop_focus();

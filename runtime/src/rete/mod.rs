@@ -53,6 +53,12 @@ macro_rules! id_type {
             pub fn index(self) -> usize {
                 self.0 as usize
             }
+
+            /// An id made up by a test outside the matcher.
+            #[cfg(test)]
+            pub(crate) fn for_test(index: u32) -> $name {
+                $name(index)
+            }
         }
     )*};
 }
