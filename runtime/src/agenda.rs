@@ -420,11 +420,17 @@ impl Agenda {
     }
 
     /// Takes activation `id` from the activations by id (its place in the order is the
-    /// caller's to drop).
+    /// caller's to drop). The map keeps its room (see [`Agenda::release_spare`]).
     fn take(&mut self, id: ActivationId) -> Option<Activation> {
-        let a = self.by_id.remove(&id)?;
+        self.by_id.remove(&id)
+    }
+
+    /// Gives back the room a wave of activations left unused. Done between runs, not as
+    /// activations leave: an agenda that fills and drains within a run would otherwise
+    /// shrink and grow its map again each time (Manners' agenda grows to thousands and
+    /// drains every few firings; the regrowing was 1 % of its instructions).
+    pub fn release_spare(&mut self) {
         self.by_id.release_spare();
-        Some(a)
     }
 
     /// CLIPS's activation time tag counter restarts at `(clear)`.

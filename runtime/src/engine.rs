@@ -211,6 +211,9 @@ impl Environment {
             let report = statistics.finish(fired);
             self.write("stdout", &report);
         }
+        // The agenda keeps its room while rules fire (waves of activations come and go);
+        // what a wave left unused is given back once the run is over.
+        self.matcher.agenda.release_spare();
         fired
     }
 
