@@ -311,6 +311,8 @@ pub struct Environment {
     pub(crate) raised_value: Option<Value>,
     /// Spare vectors for builtin calls' arguments.
     pub(crate) arg_vecs: crate::arg_vecs::ArgVecs,
+    /// The running fact-set queries, innermost last: their `?member:slot` references.
+    pub(crate) query_scopes: Vec<crate::query::MemberSlots>,
     /// The value of the builtin call that failed last: what the console prints after the
     /// error.
     pub(crate) error_value: Option<Value>,
@@ -379,6 +381,7 @@ impl Environment {
             console_frame: Default::default(),
             raised_value: None,
             arg_vecs: Default::default(),
+            query_scopes: Vec::new(),
             error_value: None,
             halt_warning: None,
             argument_unbound: false,

@@ -61,7 +61,10 @@ impl Environment {
             ExprKind::Literal(lit) => Ok(literal_value(lit)),
             ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {
                 Some(v) => Ok(v.clone()),
-                None if name.contains(':') => self.member_slot(name, frame),
+                None if name.contains(':') => match self.listed_member_slot(expr, name) {
+                    Some(v) => Ok(v),
+                    None => self.member_slot(name, frame),
+                },
                 None => {
                     // CLIPS names a multifield variable `$?x` only when it is the whole
                     // command (see `eval_command`); anywhere else it is `?x`.

@@ -4,10 +4,66 @@
 
 use crate::env::Environment;
 use crate::eval::{Eval, Frame, Unwind};
-use crate::facts::FactId;
+use crate::facts::{FactId, TemplateId};
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
 use clipsx_lang::diagnostic::ErrorId;
+use rustc_hash::FxHashMap;
+
+/// A query tries this many combinations or more before its `?member:slot` references are
+/// looked up once for the whole query ([`MemberSlots`]); a smaller one reads them by name.
+const MEMBER_SLOTS_FROM: usize = 32;
+
+/// The `?member:slot` references a running query makes to its own members, found once per
+/// query call: each is then read from the member's fact by the slot's index, instead of
+/// splitting the name and searching the template for every combination tried. References
+/// inside a nested query, or in a deffunction the query calls, are not listed and are read
+/// by name as before.
+#[derive(Default)]
+pub(crate) struct MemberSlots {
+    /// By the address of the reference's expression: its place in `refs`.
+    by_expr: FxHashMap<usize, usize>,
+    refs: Vec<MemberSlot>,
+    /// The combination being tried, a fact per member.
+    facts: Vec<FactId>,
+}
+
+struct MemberSlot {
+    member: usize,
+    /// Where the slot's name starts in the reference's variable name.
+    slot_from: usize,
+    /// The slot's index in the template of the fact it was last read from.
+    resolved: Option<(TemplateId, usize)>,
+}
+
+impl MemberSlots {
+    /// The references to `names` (the members) in `query`'s test and actions.
+    fn of(query: &Query, names: &[&str]) -> MemberSlots {
+        let mut out = MemberSlots::default();
+        for e in std::iter::once(&query.query).chain(&query.actions) {
+            clipsx_lang::parser::visit_while(e, &mut |x| match &x.kind {
+                ExprKind::Variable(name) | ExprKind::MultiVariable(name) => {
+                    if let Some((var, _)) = name.split_once(':') {
+                        if let Some(member) = names.iter().position(|n| *n == var) {
+                            out.by_expr
+                                .insert(x as *const Expr as usize, out.refs.len());
+                            out.refs.push(MemberSlot {
+                                member,
+                                slot_from: var.len() + 1,
+                                resolved: None,
+                            });
+                        }
+                    }
+                    false
+                }
+                // A nested query's members may take the same names.
+                ExprKind::Query(_) => false,
+                _ => true,
+            });
+        }
+        out
+    }
+}
 
 impl Environment {
     /// The fact-set queries: every combination of facts of the member variables' templates
@@ -49,7 +105,23 @@ impl Environment {
             .map(|t| t.variable.text.as_str())
             .collect();
         let saved: Vec<Option<Value>> = names.iter().map(|n| frame.get(n).cloned()).collect();
-        let result = self.query_combinations(query, &names, &candidates, frame);
+        let combinations = candidates
+            .iter()
+            .try_fold(1usize, |n, c| n.checked_mul(c.len()))
+            .unwrap_or(usize::MAX);
+        let mut scoped = false;
+        if combinations >= MEMBER_SLOTS_FROM {
+            let mut scope = MemberSlots::of(query, &names);
+            if !scope.refs.is_empty() {
+                scope.facts = vec![FactId(0); names.len()];
+                self.query_scopes.push(scope);
+                scoped = true;
+            }
+        }
+        let result = self.query_combinations(query, &names, &candidates, frame, scoped);
+        if scoped {
+            self.query_scopes.pop();
+        }
         for (name, old) in names.iter().zip(saved) {
             match old {
                 Some(v) => frame.set(name, v),
@@ -75,6 +147,7 @@ impl Environment {
         names: &[&str],
         candidates: &[Vec<FactId>],
         frame: &mut Frame,
+        scoped: bool,
     ) -> Eval {
         let mut found: Vec<Vec<FactId>> = Vec::new();
         let mut last = Value::boolean(false);
@@ -90,6 +163,9 @@ impl Environment {
             if combination.iter().all(|id| self.facts.get(*id).is_some()) {
                 for (name, id) in names.iter().zip(&combination) {
                     frame.set(name, Value::Fact(*id));
+                }
+                if scoped {
+                    self.track_combination(&combination);
                 }
                 if self.eval(&query.query, frame)?.is_true() {
                     match query.kind {
@@ -135,6 +211,9 @@ impl Environment {
                 for (name, id) in names.iter().zip(combination) {
                     frame.set(name, Value::Fact(*id));
                 }
+                if scoped {
+                    self.track_combination(combination);
+                }
                 match self.eval_actions(&query.actions, frame) {
                     Ok(v) => last = v,
                     Err(Unwind::Break) => break,
@@ -160,5 +239,105 @@ fn query_result(kind: QueryKind, found: &[Vec<FactId>], last: Value) -> Value {
         | QueryKind::FindInstance
         | QueryKind::FindAllInstances => facts(found),
         _ => last,
+    }
+}
+
+impl Environment {
+    /// The combination the innermost query's [`MemberSlots`] read from.
+    fn track_combination(&mut self, combination: &[FactId]) {
+        if let Some(scope) = self.query_scopes.last_mut() {
+            // Only what changed (mostly the last member's fact): a plain copy loop would be
+            // turned into a call of memcpy, which costs more than this slice's one or two
+            // entries.
+            for (tracked, id) in scope.facts.iter_mut().zip(combination) {
+                if *tracked != *id {
+                    *tracked = *id;
+                }
+            }
+        }
+    }
+
+    /// The value of `?member:slot` reference `expr` (named `name`) when the innermost
+    /// running query listed it and its member's fact is there with that slot; `None` sends
+    /// the caller to the lookup by name (which also reports what is wrong).
+    pub(crate) fn listed_member_slot(&mut self, expr: &Expr, name: &str) -> Option<Value> {
+        let scope = self.query_scopes.last_mut()?;
+        let &i = scope.by_expr.get(&(expr as *const Expr as usize))?;
+        let r = &mut scope.refs[i];
+        let fact = self.facts.get(scope.facts[r.member])?;
+        let index = match r.resolved {
+            Some((template, index)) if template == fact.template => index,
+            _ => {
+                let index = self
+                    .templates
+                    .get(fact.template)
+                    .slot_index(name.get(r.slot_from..)?)?;
+                r.resolved = Some((fact.template, index));
+                index
+            }
+        };
+        fact.fields.get(index).cloned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clipsx_lang::ast::ConstructKind;
+
+    /// The query of the first expression of deffunction `q`'s body in `source`.
+    fn first_query(source: &str) -> Query {
+        let file = clipsx_lang::SourceFile::new("test.clp", source);
+        let (constructs, diags) = clipsx_lang::parse_file(&file);
+        assert!(diags.is_empty(), "{diags:?}");
+        let ConstructKind::Deffunction(d) = &constructs[0].kind else {
+            panic!("a deffunction");
+        };
+        let ExprKind::Query(q) = &d.body[0].kind else {
+            panic!("a query");
+        };
+        (**q).clone()
+    }
+
+    /// The listed references, as (member, slot name), in the order the query's test and
+    /// actions hold them.
+    fn listed(query: &Query, names: &[&str]) -> Vec<(usize, String)> {
+        let slots = MemberSlots::of(query, names);
+        let mut out = Vec::new();
+        for e in std::iter::once(&query.query).chain(&query.actions) {
+            clipsx_lang::parser::visit(e, &mut |e| {
+                if let (Some(&i), ExprKind::Variable(name)) =
+                    (slots.by_expr.get(&(e as *const Expr as usize)), &e.kind)
+                {
+                    let r = &slots.refs[i];
+                    out.push((r.member, name[r.slot_from..].to_string()));
+                }
+            });
+        }
+        assert_eq!(
+            out.len(),
+            slots.refs.len(),
+            "every listed reference is in the query"
+        );
+        out
+    }
+
+    #[test]
+    fn members_slots_are_listed_in_the_test_and_actions_but_not_in_a_nested_query() {
+        let q = first_query(
+            "(deffunction q (?x)
+               (do-for-all-facts ((?a item) (?b tag)) (and (eq ?a:id ?b:id) (> ?a:weight ?x))
+                 (printout t ?b:label ?x crlf)
+                 (do-for-all-facts ((?a part)) (eq ?a:id ?b:id) (printout t ?a:weight))))",
+        );
+        assert_eq!(
+            listed(&q, &["a", "b"]),
+            vec![
+                (0, "id".to_string()),
+                (1, "id".to_string()),
+                (0, "weight".to_string()),
+                (1, "label".to_string()),
+            ]
+        );
     }
 }

@@ -25,7 +25,7 @@ mod scope;
 mod slot_check;
 mod special;
 pub use analysis::{expression_text, Place};
-pub use special::visit;
+pub use special::{visit, visit_while};
 mod template;
 
 use crate::ast::{Construct, Expr, Item, Literal, Name, SlotDef};

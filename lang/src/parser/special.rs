@@ -851,12 +851,25 @@ fn find_bind(exprs: &[Expr], name: &str) -> Option<Span> {
 
 /// Calls `f` on `e` and every expression nested in it.
 pub fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    visit_while(e, &mut |x| {
+        f(x);
+        true
+    })
+}
+
+/// Calls `f` on `e` and on the expressions nested in it, but not below an expression for
+/// which `f` returns false.
+pub fn visit_while(e: &Expr, f: &mut dyn FnMut(&Expr) -> bool) {
     stacker::maybe_grow(64 * 1024, 1024 * 1024, || visit_here(e, f))
 }
 
-fn visit_here(e: &Expr, f: &mut dyn FnMut(&Expr)) {
-    f(e);
-    let all = |list: &[Expr], f: &mut dyn FnMut(&Expr)| list.iter().for_each(|x| visit(x, f));
+fn visit_here(e: &Expr, f: &mut dyn FnMut(&Expr) -> bool) {
+    if !f(e) {
+        return;
+    }
+    let visit = visit_while;
+    let all =
+        |list: &[Expr], f: &mut dyn FnMut(&Expr) -> bool| list.iter().for_each(|x| visit(x, f));
     match &e.kind {
         ExprKind::Call(c) => all(&c.args, f),
         ExprKind::If(i) => {

@@ -1,0 +1,41 @@
+; Queries over enough facts that clipsx reads their ?member:slot references by position
+; (from 32 combinations on): the values, a slot at a different place in each of a member's
+; two templates, a nested query whose member reuses an outer member's name, a deffunction
+; reading an outer member's slot, the delayed form, and a fact retracted by an action
+; before its slot is read again.
+(deftemplate item (slot id) (slot group) (slot weight))
+(deftemplate part (slot weight) (slot id) (slot group))
+(deftemplate tag (slot id) (slot label))
+(deffunction fill (?n)
+   (loop-for-count (?i 1 ?n) do
+      (assert (item (id ?i) (group (mod ?i 5)) (weight (* ?i 3))))
+      (if (= (mod ?i 4) 0) then (assert (part (weight ?i) (id (+ 100 ?i)) (group (mod ?i 3)))))
+      (if (= (mod ?i 7) 0) then (assert (tag (id ?i) (label (sym-cat L ?i)))))))
+(fill 60)
+(deffunction group-weight (?g)
+   (bind ?sum 0)
+   (do-for-all-facts ((?f item)) (eq ?f:group ?g) (bind ?sum (+ ?sum ?f:weight)))
+   ?sum)
+(printout t "group 2: " (group-weight 2) crlf)
+(printout t "heavy: " (length$ (find-all-facts ((?f item part)) (> ?f:weight 150))) crlf)
+(do-for-all-facts ((?f item part)) (and (> ?f:weight 40) (< ?f:weight 50))
+   (printout t (fact-relation ?f) " " ?f:id " " ?f:weight " " ?f:group crlf))
+(deffunction label-of (?t) (fact-slot-value ?t label))
+(do-for-all-facts ((?f item) (?t tag)) (and (eq ?f:id ?t:id) (> ?f:weight 100))
+   (printout t ?f:id " " ?t:label " " (label-of ?t) crlf)
+   (do-for-all-facts ((?f part)) (eq ?f:id (+ 100 ?t:id))
+      (printout t "  part " ?f:id " weight " ?f:weight crlf)))
+(do-for-all-facts ((?f item)) (eq ?f:id 21)
+   (do-for-all-facts ((?f item)) (and (eq ?f:group 1) (< ?f:id 30)) (printout t ?f:id " "))
+   (printout t "| " ?f:id " " ?f:weight crlf))
+(do-for-all-facts ((?t tag)) (> ?t:id 40)
+   (do-for-all-facts ((?t item)) (eq ?t:id 44) (printout t "inner " ?t:weight " "))
+   (printout t "outer " ?t:label crlf))
+(delayed-do-for-all-facts ((?f item)) (eq ?f:group 4)
+   (if (> ?f:weight 150) then (retract ?f)))
+(printout t "items left: " (length$ (find-all-facts ((?f item)) TRUE)) crlf)
+(do-for-all-facts ((?f item)) (< ?f:id 40)
+   (if (= ?f:id 38) then
+      (retract ?f)
+      (printout t "after retract: " ?f:weight crlf)))
+(printout t "done" crlf)
