@@ -1,7 +1,7 @@
 //! The environment: one independent CLIPS world (its constructs, globals, functions and
 //! router). Several can live in one process; nothing is global.
 
-use crate::facts::{FactStore, Templates};
+use crate::facts::{FactId, FactStore, Templates};
 use crate::function::{Args, Registry};
 use crate::modules::Portable;
 use crate::procedure::Procedure;
@@ -313,6 +313,8 @@ pub struct Environment {
     pub(crate) arg_vecs: crate::arg_vecs::ArgVecs,
     /// The running fact-set queries, innermost last: their `?member:slot` references.
     pub(crate) query_scopes: Vec<crate::query::MemberSlots>,
+    /// How many fact-set queries are running (their facts are in use: `(clear)` refuses).
+    pub(crate) queries_running: u32,
     /// The value of the builtin call that failed last: what the console prints after the
     /// error.
     pub(crate) error_value: Option<Value>,
@@ -382,6 +384,7 @@ impl Environment {
             raised_value: None,
             arg_vecs: Default::default(),
             query_scopes: Vec::new(),
+            queries_running: 0,
             error_value: None,
             halt_warning: None,
             argument_unbound: false,
@@ -712,10 +715,30 @@ impl Environment {
         crate::eval::Unwind::Error
     }
 
-    /// True while a rule's actions, a deffunction or a method run: constructs are in use
-    /// then, and `(clear)` refuses.
+    /// True while a rule's actions, a deffunction, a method or a fact-set query run:
+    /// constructs are in use then, and `(clear)` refuses.
     pub fn constructs_in_use(&self) -> bool {
-        self.in_actions || self.call_depth > 0
+        self.in_actions || self.call_depth > 0 || self.queries_running > 0
+    }
+
+    /// What a `(clear)` that refuses leaves done, as CLIPS's does (measured with clips-ref,
+    /// `tests/programs/clips/facts/clear-in-use.clp`): while a rule fires, whatever its
+    /// actions call, the facts are cleared first (every fact retracted, without traces, and
+    /// the fact index restarted) and the constructs stay; a deffunction, method or query run
+    /// from the top level leaves everything as it was.
+    pub fn clear_refused(&mut self) {
+        if !self.in_actions {
+            return;
+        }
+        let watch = self.watch;
+        self.watch.facts = false;
+        self.watch.activations = false;
+        let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();
+        for id in ids {
+            self.retract_fact(id);
+        }
+        self.watch = watch;
+        self.facts.restart_index();
     }
 
     /// Whether the builtin running was given an unbound variable (reported already; FALSE

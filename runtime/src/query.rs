@@ -37,6 +37,13 @@ struct MemberSlot {
 }
 
 impl MemberSlots {
+    /// Forgets every slot index resolved so far (the templates are gone: `(clear)`).
+    pub(crate) fn forget_resolved(&mut self) {
+        for r in &mut self.refs {
+            r.resolved = None;
+        }
+    }
+
     /// The references to `names` (the members) in `query`'s test and actions.
     fn of(query: &Query, names: &[&str]) -> MemberSlots {
         let mut out = MemberSlots::default();
@@ -118,7 +125,9 @@ impl Environment {
                 scoped = true;
             }
         }
+        self.queries_running += 1;
         let result = self.query_combinations(query, &names, &candidates, frame, scoped);
+        self.queries_running -= 1;
         if scoped {
             self.query_scopes.pop();
         }
@@ -265,6 +274,8 @@ impl Environment {
         let &i = scope.by_expr.get(&(expr as *const Expr as usize))?;
         let r = &mut scope.refs[i];
         let fact = self.facts.get(scope.facts[r.member])?;
+        // A template keeps its id and its slots while it has facts; only `(clear)` hands its
+        // id out again, and it makes the scopes forget what they resolved.
         let index = match r.resolved {
             Some((template, index)) if template == fact.template => index,
             _ => {

@@ -47,8 +47,10 @@ pub fn install(r: &mut Registry) {
     })
     .returns(Types::VOID);
     r.strict("clear", Arity::exactly(0), |e, _| {
-        // While a rule or procedure runs its constructs are in use: CLIPS says so and goes on.
+        // While a rule, a procedure or a query runs its constructs are in use: CLIPS says so
+        // and goes on (in a rule's actions, without the facts).
         if e.constructs_in_use() {
+            e.clear_refused();
             e.error(
                 ErrorId::new("CONSTRCT", 1),
                 "Some constructs are still in use. Clear cannot continue.",

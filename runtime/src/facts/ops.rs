@@ -314,6 +314,9 @@ impl Environment {
         self.matcher = crate::rete::Matcher::default();
         self.matcher.agenda.set_strategy(strategy, |_| Vec::new());
         self.templates.clear();
+        for scope in &mut self.query_scopes {
+            scope.forget_resolved();
+        }
         self.rules.clear();
         self.deffacts.clear();
         self.deffunctions.clear();

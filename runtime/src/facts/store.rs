@@ -188,6 +188,11 @@ impl FactStore {
     }
 
     /// Removes every fact and starts the indices at 1 again (`reset`, `clear`).
+    /// Numbers the next fact 1 again (the facts are gone; time tags go on).
+    pub fn restart_index(&mut self) {
+        self.next_index = 1;
+    }
+
     pub fn clear(&mut self) {
         self.facts.clear();
         self.order.clear();

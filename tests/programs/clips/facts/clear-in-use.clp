@@ -1,0 +1,38 @@
+; (clear) while constructs are in use refuses with [CONSTRCT1], and what it leaves done
+; depends on where it runs: in a deffunction, a method or a fact-set query run from the top
+; level nothing changes; while a rule fires (in its actions, or a query or deffunction they
+; run) the facts are retracted without a trace and the fact index starts again at 1, while
+; every construct stays.
+(deftemplate b (slot x))
+(deffacts start (b (x 1)) (b (x 2)))
+(reset)
+(deffunction f () (clear) (printout t "deffunction went on" crlf))
+(f)
+(defgeneric g)
+(defmethod g ((?n INTEGER)) (clear) (printout t "method went on " ?n crlf))
+(g 3)
+(do-for-fact ((?f b)) (= ?f:x 2) (clear) (printout t "query went on " ?f:x crlf))
+(facts)
+(watch facts)
+(watch activations)
+(defrule other (b (x 2)) =>)
+(defrule in-rule (b (x 1)) => (clear) (printout t "rule went on" crlf) (assert (b (x 7))))
+(run 1)
+(unwatch facts)
+(unwatch activations)
+(facts)
+(agenda)
+(list-defrules)
+(list-deffacts)
+(undefrule in-rule)
+(reset)
+(defrule query-in-rule (b (x 1)) =>
+   (do-for-fact ((?f b)) (= ?f:x 2) (clear))
+   (printout t "query in a rule went on" crlf)
+   (assert (b (x 8))))
+(run)
+(facts)
+(reset)
+(defrule deffunction-in-rule (b (x 2)) => (f) (assert (b (x 9))))
+(run)
+(facts)
