@@ -177,7 +177,8 @@ impl Key {
 /// with the newest time tag there is: each group is a queue in arrival order, which depth
 /// takes from the back and breadth from the front, so adding, removing and firing compare
 /// no keys (the ordered tree was a sixth of Manners-128's instructions). The other strategies
-/// order by what arrives with the activation and keep its key in an ordered tree.
+/// order by what the activation carries (its rule's complexity, its drawn number, its facts'
+/// time tags), so they keep its key in an ordered tree.
 enum Order {
     /// Depth and breadth: the salience groups by [`Key::group`], each in arrival order.
     Arrival(BTreeMap<u64, Arrivals>),
