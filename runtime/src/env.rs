@@ -1,7 +1,7 @@
 //! The environment: one independent CLIPS world (its constructs, globals, functions and
 //! router). Several can live in one process; nothing is global.
 
-use crate::facts::{FactId, FactStore, Templates};
+use crate::facts::{FactStore, Templates};
 use crate::function::{Args, Registry};
 use crate::modules::Portable;
 use crate::procedure::Procedure;
@@ -719,26 +719,6 @@ impl Environment {
     /// constructs are in use then, and `(clear)` refuses.
     pub fn constructs_in_use(&self) -> bool {
         self.in_actions || self.call_depth > 0 || self.queries_running > 0
-    }
-
-    /// What a `(clear)` that refuses leaves done, as CLIPS's does (measured with clips-ref,
-    /// `tests/programs/clips/facts/clear-in-use.clp`): while a rule fires, whatever its
-    /// actions call, the facts are cleared first (every fact retracted, without traces, and
-    /// the fact index restarted) and the constructs stay; a deffunction, method or query run
-    /// from the top level leaves everything as it was.
-    pub fn clear_refused(&mut self) {
-        if !self.in_actions {
-            return;
-        }
-        let watch = self.watch;
-        self.watch.facts = false;
-        self.watch.activations = false;
-        let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();
-        for id in ids {
-            self.retract_fact(id);
-        }
-        self.watch = watch;
-        self.facts.restart_index();
     }
 
     /// Whether the builtin running was given an unbound variable (reported already; FALSE

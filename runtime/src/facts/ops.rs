@@ -264,10 +264,7 @@ impl Environment {
     fn reset_now(&mut self) {
         self.restart_focus();
         self.unprime_roots();
-        let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();
-        for id in ids {
-            self.retract_fact(id);
-        }
+        self.retract_all_facts();
         self.facts.clear();
         if self.settings.reset_globals {
             self.reset_globals();
@@ -303,6 +300,31 @@ impl Environment {
                 self.set_global(&name, v);
             }
         }
+    }
+
+    /// Retracts every fact, oldest first.
+    fn retract_all_facts(&mut self) {
+        let ids: Vec<FactId> = self.facts.iter().map(|f| f.id).collect();
+        for id in ids {
+            self.retract_fact(id);
+        }
+    }
+
+    /// What a `(clear)` that refuses leaves done, as CLIPS's does (measured with clips-ref,
+    /// `tests/programs/clips/facts/clear-in-use.clp`): while a rule fires, whatever its
+    /// actions call, the facts are cleared first (every fact retracted, without traces, and
+    /// the fact index restarted) and the constructs stay; a deffunction, method or query run
+    /// from the top level leaves everything as it was.
+    pub fn clear_refused(&mut self) {
+        if !self.in_actions {
+            return;
+        }
+        let watch = self.watch;
+        self.watch.facts = false;
+        self.watch.activations = false;
+        self.retract_all_facts();
+        self.watch = watch;
+        self.facts.restart_index();
     }
 
     /// `(clear)`: every construct, fact and global removed.
