@@ -160,6 +160,43 @@ impl Key {
         (u64::from(module.0) << 32) | u64::from(highest_first)
     }
 
+    /// Where `a` stands under `strategy`.
+    fn of(strategy: Strategy, a: &Activation) -> Key {
+        let t = a.timetag as i64;
+        let lex = |k: &mut Vec<i64>| {
+            // Most recent fact first; a longer key wins over its own prefix.
+            let mut tags = a.fact_timetags.clone();
+            tags.sort_unstable_by(|x, y| y.cmp(x));
+            k.extend(tags.iter().map(|x| -(*x as i64)));
+            k.push(i64::MAX);
+            k.push(-(a.complexity as i64));
+            k.push(t);
+        };
+        let (rank, recency) = match strategy {
+            Strategy::Depth => ((-t, 0), Vec::new()),
+            Strategy::Breadth => ((t, 0), Vec::new()),
+            Strategy::Lex => {
+                let mut k = Vec::new();
+                lex(&mut k);
+                ((0, 0), k)
+            }
+            Strategy::Mea => {
+                let mut k = vec![-(a.fact_timetags.first().copied().unwrap_or(0) as i64)];
+                lex(&mut k);
+                ((0, 0), k)
+            }
+            Strategy::Complexity => ((-(a.complexity as i64), t), Vec::new()),
+            Strategy::Simplicity => ((a.complexity as i64, t), Vec::new()),
+            Strategy::Random => ((a.random_id as i64, t), Vec::new()),
+        };
+        Key {
+            group: Key::group(a.module, a.salience),
+            rank,
+            recency: recency.into_boxed_slice(),
+            id: a.id.0,
+        }
+    }
+
     /// The first key of `module`'s agenda.
     fn start_of(module: ModuleId) -> Key {
         Key {
@@ -289,40 +326,21 @@ impl Agenda {
         matches!(strategy, Strategy::Lex | Strategy::Mea)
     }
 
-    fn key(&self, a: &Activation) -> Key {
-        let t = a.timetag as i64;
-        let lex = |k: &mut Vec<i64>| {
-            // Most recent fact first; a longer key wins over its own prefix.
-            let mut tags = a.fact_timetags.clone();
-            tags.sort_unstable_by(|x, y| y.cmp(x));
-            k.extend(tags.iter().map(|x| -(*x as i64)));
-            k.push(i64::MAX);
-            k.push(-(a.complexity as i64));
-            k.push(t);
-        };
-        let (rank, recency) = match self.strategy {
-            Strategy::Depth => ((-t, 0), Vec::new()),
-            Strategy::Breadth => ((t, 0), Vec::new()),
-            Strategy::Lex => {
-                let mut k = Vec::new();
-                lex(&mut k);
-                ((0, 0), k)
+    /// Puts `a` in its place; in an arrival order, `a` must be newer than every activation
+    /// of its group.
+    fn insert(&mut self, mut a: Activation) {
+        match &mut self.order {
+            Order::Keys(keys) => {
+                keys.insert(Key::of(self.strategy, &a));
             }
-            Strategy::Mea => {
-                let mut k = vec![-(a.fact_timetags.first().copied().unwrap_or(0) as i64)];
-                lex(&mut k);
-                ((0, 0), k)
+            Order::Arrival(groups) => {
+                let group = groups
+                    .entry(Key::group(a.module, a.salience))
+                    .or_insert_with(|| self.spare.pop().unwrap_or_default());
+                a.arrival = group.push(a.id);
             }
-            Strategy::Complexity => ((-(a.complexity as i64), t), Vec::new()),
-            Strategy::Simplicity => ((a.complexity as i64, t), Vec::new()),
-            Strategy::Random => ((a.random_id as i64, t), Vec::new()),
-        };
-        Key {
-            group: Key::group(a.module, a.salience),
-            rank,
-            recency: recency.into_boxed_slice(),
-            id: a.id.0,
         }
+        self.by_id.insert(a.id, a);
     }
 
     /// Adds an activation; returns its id.
@@ -347,23 +365,6 @@ impl Agenda {
         id
     }
 
-    /// Puts `a` in its place; in an arrival order, `a` must be newer than every activation
-    /// of its group.
-    fn insert(&mut self, mut a: Activation) {
-        if let Order::Keys(_) = self.order {
-            let key = self.key(&a);
-            if let Order::Keys(keys) = &mut self.order {
-                keys.insert(key);
-            }
-        } else if let Order::Arrival(groups) = &mut self.order {
-            let group = groups
-                .entry(Key::group(a.module, a.salience))
-                .or_insert_with(|| self.spare.pop().unwrap_or_default());
-            a.arrival = group.push(a.id);
-        }
-        self.by_id.insert(a.id, a);
-    }
-
     /// The activation `id`, while it is on the agenda.
     pub fn get(&self, id: ActivationId) -> Option<&Activation> {
         self.by_id.get(&id)
@@ -377,15 +378,12 @@ impl Agenda {
 
     /// Takes `a` (no longer among the activations by id) out of the firing order.
     fn unorder(&mut self, a: &Activation) {
-        if let Order::Keys(_) = self.order {
-            let key = self.key(a);
-            if let Order::Keys(keys) = &mut self.order {
-                keys.remove(&key);
+        let groups = match &mut self.order {
+            Order::Keys(keys) => {
+                keys.remove(&Key::of(self.strategy, a));
+                return;
             }
-            return;
-        }
-        let Order::Arrival(groups) = &mut self.order else {
-            return;
+            Order::Arrival(groups) => groups,
         };
         let g = Key::group(a.module, a.salience);
         let Some(group) = groups.get_mut(&g) else {
@@ -620,7 +618,11 @@ mod tests {
 
     /// The firing order by the strategy's keys, the way the tree strategies keep it.
     fn by_keys(agenda: &Agenda) -> Vec<u64> {
-        let mut keys: Vec<Key> = agenda.by_id.values().map(|a| agenda.key(a)).collect();
+        let mut keys: Vec<Key> = agenda
+            .by_id
+            .values()
+            .map(|a| Key::of(agenda.strategy, a))
+            .collect();
         keys.sort();
         keys.iter().map(|k| k.id).collect()
     }
