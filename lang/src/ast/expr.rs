@@ -93,6 +93,16 @@ pub struct Call {
     /// Where the evaluator remembers which builtin the name resolved to (the reader leaves
     /// it empty; see [`ResolveCache`]).
     pub resolved: ResolveCache,
+    /// What [`Call::new`] found in the name and the arguments, so that the evaluator does
+    /// not compare names on every call. Private: a call is only made by `new`.
+    shape: CallShape,
+}
+
+/// Whether a call is a sequence expansion, and whether it has one among its arguments.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+struct CallShape {
+    expansion: bool,
+    expands: bool,
 }
 
 /// A word the evaluator may fill with what a name resolved to, so a call evaluated again
@@ -138,17 +148,39 @@ impl std::fmt::Debug for ResolveCache {
 pub const SEQUENCE_EXPANSION: &str = "(expand$)";
 
 impl Call {
-    /// Whether some argument is a sequence expansion (its count is known only at run time).
-    pub fn expands(&self) -> bool {
-        self.args
+    /// The call of `name` with `args`; `builtin` as in [`Call::builtin`].
+    pub fn new(name: Name, args: Vec<Expr>, builtin: bool) -> Call {
+        let expansion = name.text == SEQUENCE_EXPANSION || name.text == "expand$";
+        let expands = args
             .iter()
-            .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.is_expansion()))
+            .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.is_expansion()));
+        Call {
+            name,
+            args,
+            builtin,
+            resolved: ResolveCache::default(),
+            shape: CallShape { expansion, expands },
+        }
+    }
+
+    /// Whether some argument is a sequence expansion (its count is known only at run time).
+    #[inline]
+    pub fn expands(&self) -> bool {
+        self.shape.expands
     }
 
     /// Whether this call is a sequence expansion: the reader's hidden one or a written
     /// `(expand$ ...)`.
+    #[inline]
     pub fn is_expansion(&self) -> bool {
-        self.name.text == SEQUENCE_EXPANSION || self.name.text == "expand$"
+        self.shape.expansion
+    }
+
+    /// Whether this call is the reader's hidden sequence expansion (not a written
+    /// `(expand$ ...)`).
+    #[inline]
+    pub fn is_hidden_expansion(&self) -> bool {
+        self.shape.expansion && self.name.text.len() == SEQUENCE_EXPANSION.len()
     }
 }
 

@@ -308,12 +308,7 @@ impl<'s> Parser<'s> {
         };
         let span = Span::new(open.span.start, self.last_end());
         Ok(Expr {
-            kind: ExprKind::Call(Call {
-                name: relation,
-                args,
-                builtin: false,
-                resolved: Default::default(),
-            }),
+            kind: ExprKind::Call(Call::new(relation, args, false)),
             span,
         })
     }
@@ -419,12 +414,7 @@ impl<'s> Parser<'s> {
             }
             let span = Span::new(tok.span.start, close.span.end);
             let slot = Expr {
-                kind: ExprKind::Call(Call {
-                    name,
-                    args: values,
-                    builtin: false,
-                    resolved: Default::default(),
-                }),
+                kind: ExprKind::Call(Call::new(name, values, false)),
                 span,
             };
             if let Some(diag) = env.check_fact_slot(&relation.text, &slot) {

@@ -155,15 +155,14 @@ impl<'s> Parser<'s> {
                     expanded = true;
                     let span = arg.span;
                     Expr {
-                        kind: ExprKind::Call(Call {
-                            name: Name {
+                        kind: ExprKind::Call(Call::new(
+                            Name {
                                 text: SEQUENCE_EXPANSION.to_string(),
                                 span,
                             },
-                            args: vec![arg],
-                            builtin: false,
-                            resolved: Default::default(),
-                        }),
+                            vec![arg],
+                            false,
+                        )),
                         span,
                     }
                 })
@@ -175,7 +174,7 @@ impl<'s> Parser<'s> {
         if text == "expand$"
             && args
                 .iter()
-                .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.name.text == SEQUENCE_EXPANSION))
+                .any(|a| matches!(&a.kind, ExprKind::Call(c) if c.is_hidden_expansion()))
         {
             return Err(sequence_not_valid(text, Span::new(start, close.span.end)));
         }
@@ -190,12 +189,7 @@ impl<'s> Parser<'s> {
         let defining = matches!(&self.defining, Some((d, _)) if d == text);
         let builtin = !defining && env.binds_to_builtin(text);
         Ok(Expr {
-            kind: ExprKind::Call(Call {
-                name: self.name(name),
-                args,
-                builtin,
-                resolved: Default::default(),
-            }),
+            kind: ExprKind::Call(Call::new(self.name(name), args, builtin)),
             span,
         })
     }

@@ -646,12 +646,7 @@ impl<'s> Parser<'s> {
         self.pp.rewrite_tail(")");
         let span = Span::new(start, self.last_end());
         Ok(Expr {
-            kind: crate::ast::ExprKind::Call(crate::ast::Call {
-                name: self.name(name),
-                args,
-                builtin: false,
-                resolved: Default::default(),
-            }),
+            kind: crate::ast::ExprKind::Call(crate::ast::Call::new(self.name(name), args, false)),
             span,
         })
     }

@@ -317,12 +317,7 @@ impl<'s> Parser<'s> {
         }
         let span = Span::new(start, actions.end.span.end);
         Ok(Expr {
-            kind: ExprKind::Call(Call {
-                name: self.name(name),
-                args: actions.exprs,
-                builtin: false,
-                resolved: Default::default(),
-            }),
+            kind: ExprKind::Call(Call::new(self.name(name), actions.exprs, false)),
             span,
         })
     }
@@ -565,12 +560,7 @@ impl<'s> Parser<'s> {
             let (values, close) = self.collect_arguments(env)?;
             let span = Span::new(open.span.start, close.span.end);
             args.push(Expr {
-                kind: ExprKind::Call(Call {
-                    name: self.name(slot),
-                    args: values,
-                    builtin: false,
-                    resolved: Default::default(),
-                }),
+                kind: ExprKind::Call(Call::new(self.name(slot), values, false)),
                 span,
             });
         }
@@ -594,12 +584,7 @@ impl<'s> Parser<'s> {
         self.pp.rewrite_tail(")");
         let span = Span::new(start, close.span.end);
         Ok(Expr {
-            kind: ExprKind::Call(Call {
-                name: self.name(name),
-                args: Vec::new(),
-                builtin: false,
-                resolved: Default::default(),
-            }),
+            kind: ExprKind::Call(Call::new(self.name(name), Vec::new(), false)),
             span,
         })
     }

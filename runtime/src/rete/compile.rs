@@ -371,12 +371,11 @@ impl Bound {
             ExprKind::MultiVariable(v) => {
                 ExprKind::MultiVariable(planned(v).unwrap_or_else(|| v.clone()))
             }
-            ExprKind::Call(c) => ExprKind::Call(Call {
-                name: c.name.clone(),
-                args: c.args.iter().map(|a| self.rename(a, local)).collect(),
-                builtin: c.builtin,
-                resolved: Default::default(),
-            }),
+            ExprKind::Call(c) => ExprKind::Call(Call::new(
+                c.name.clone(),
+                c.args.iter().map(|a| self.rename(a, local)).collect(),
+                c.builtin,
+            )),
             ExprKind::Literal(_) | ExprKind::Global(_) | ExprKind::MultiGlobal(_) => e.kind.clone(),
             _ => {
                 let mut reached = false;
@@ -704,15 +703,14 @@ fn plan_ces(
 /// tests the test it stands for); `None` when it holds a pattern.
 fn tests_only(ce: &CondElem) -> Option<Expr> {
     let call = |name: &str, args: Vec<Expr>| Expr {
-        kind: clipsx_lang::ast::ExprKind::Call(clipsx_lang::ast::Call {
-            name: clipsx_lang::ast::Name {
+        kind: clipsx_lang::ast::ExprKind::Call(clipsx_lang::ast::Call::new(
+            clipsx_lang::ast::Name {
                 text: name.to_string(),
                 span: ce.span,
             },
             args,
-            builtin: true,
-            resolved: Default::default(),
-        }),
+            true,
+        )),
         span: ce.span,
     };
     let all = |ces: &[CondElem]| -> Option<Expr> {
