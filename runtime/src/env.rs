@@ -3,6 +3,7 @@
 
 use crate::facts::{FactStore, Templates};
 use crate::function::{Args, Registry};
+use crate::global_hints::GlobalHints;
 use crate::modules::Portable;
 use crate::procedure::Procedure;
 use crate::router::{Output, Router, StdStreams};
@@ -87,6 +88,10 @@ impl<T> ByName<T> {
     /// The item at a [`ByName::position`].
     pub fn at(&self, position: usize) -> Option<&T> {
         self.items.get(position)
+    }
+
+    pub(crate) fn at_mut(&mut self, position: usize) -> Option<&mut T> {
+        self.items.get_mut(position)
     }
 
     /// A count that grows whenever an item is added or removed.
@@ -251,6 +256,7 @@ pub struct Environment {
     pub(crate) rules: Table<Defrule>,
     pub(crate) deffacts: Table<Deffacts>,
     pub(crate) globals: Globals,
+    pub(crate) global_hints: GlobalHints,
     /// Generic functions (their `defgeneric` text) and, by the same key, their methods.
     pub(crate) generics: Table<clipsx_lang::ast::Defgeneric>,
     pub(crate) methods: HashMap<String, crate::generic::Methods>,
@@ -354,6 +360,7 @@ impl Environment {
             rules: Table::default(),
             deffacts: Table::default(),
             globals: Globals::default(),
+            global_hints: GlobalHints::default(),
             generics: Table::default(),
             methods: HashMap::default(),
             generic_calls: Vec::new(),
@@ -535,6 +542,25 @@ impl Environment {
     pub fn global(&self, name: &str) -> Option<&Value> {
         let key = self.global_filing(name)?;
         self.globals.get(&key).map(|g| &g.value)
+    }
+
+    /// Where the global written `name` is in the table, `name` being the text of an
+    /// expression that lives on (its address files a hint: see [`GlobalHints`]).
+    pub(crate) fn global_position(&mut self, name: &str) -> Option<usize> {
+        let only_main = self.modules.only_main();
+        if only_main {
+            if let Some(p) = self.global_hints.get(name) {
+                if self.globals.at(p).is_some_and(|g| g.name == name) {
+                    return Some(p);
+                }
+            }
+        }
+        let key = self.global_filing(name)?;
+        let position = self.globals.position(&key)?;
+        if only_main {
+            self.global_hints.set(name, position);
+        }
+        Some(position)
     }
 
     /// The key the global written `name` would be filed under, for a lookup that follows.

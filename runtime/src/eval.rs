@@ -3,7 +3,7 @@
 //! unwind the evaluation with [`Unwind::Error`].
 
 use crate::env::Environment;
-use crate::function::{Args, FunctionId, Implementation};
+use crate::function::{ArgValues, Args, FunctionId, Implementation};
 use crate::procedure::Procedure;
 use crate::value::{Multifield, Value};
 use clipsx_lang::ast::*;
@@ -84,13 +84,15 @@ impl Environment {
                     ))
                 }
             },
-            ExprKind::Global(name) | ExprKind::MultiGlobal(name) => match self.global(name) {
-                Some(v) => Ok(v.clone()),
-                None => Err(self.error(
-                    ErrorId::new("GLOBLDEF", 1),
-                    format!("Global variable ?*{name}* is unbound."),
-                )),
-            },
+            ExprKind::Global(name) | ExprKind::MultiGlobal(name) => {
+                match self.global_position(name).and_then(|p| self.globals.at(p)) {
+                    Some(g) => Ok(g.value.clone()),
+                    None => Err(self.error(
+                        ErrorId::new("GLOBLDEF", 1),
+                        format!("Global variable ?*{name}* is unbound."),
+                    )),
+                }
+            }
             ExprKind::Call(call) => self.call(call, frame),
             ExprKind::If(form) => {
                 if self.eval(&form.condition, frame)?.is_true() {
@@ -129,7 +131,7 @@ impl Environment {
 
     fn call(&mut self, call: &Call, frame: &mut Frame) -> Eval {
         let name = call.name.text.as_str();
-        if name == SEQUENCE_EXPANSION {
+        if call.is_hidden_expansion() {
             // Outside an argument list the expansion is its value.
             return match call.args.first() {
                 Some(e) => self.eval(e, frame),
@@ -237,36 +239,24 @@ impl Environment {
 
     fn call_builtin_expr(&mut self, id: FunctionId, call: &Call, frame: &mut Frame) -> Eval {
         let name = call.name.text.as_str();
-        match self.functions.get(id).implementation.clone() {
+        // Only function pointers are copied out of the registry (not a host closure's `Arc`).
+        match self.functions.get(id).implementation {
             Implementation::Strict(f) => {
                 // As in CLIPS, an unbound variable is reported and the function still runs
                 // with FALSE in its place (so its own type check may report too); the call
                 // then fails all the same.
-                let mut values = self.arg_vecs.take(call.args.len());
-                let evaluated = self
-                    .eval_args_into(&call.args, frame, true, &mut values)
-                    .and_then(|unbound| match call.expands() {
-                        true => {
-                            let arity = self.functions.get(id).arity;
-                            self.check_spliced_arity(name, arity, values.len())?;
-                            Ok(unbound)
-                        }
-                        false => Ok(unbound),
-                    });
-                let unbound = match evaluated {
-                    Ok(unbound) => unbound,
-                    Err(e) => {
-                        self.arg_vecs.give(values);
-                        return Err(e);
-                    }
-                };
+                let mut values = ArgValues::new();
+                let unbound = self.eval_args_into(&call.args, frame, true, &mut values)?;
+                if call.expands() {
+                    let arity = self.functions.get(id).arity;
+                    self.check_spliced_arity(name, arity, values.len())?;
+                }
                 self.argument_unbound = unbound;
                 let args = Args {
                     function: name,
                     values,
                 };
                 let result = f(self, &args);
-                self.arg_vecs.give(args.values);
                 self.argument_unbound = false;
                 if unbound {
                     return Err(Unwind::Error);
@@ -305,10 +295,7 @@ impl Environment {
         };
         let builtin = self.functions.get(id);
         let types = builtin.arg_types;
-        let args = Args {
-            function: name,
-            values,
-        };
+        let args = Args::new(name, values);
         match builtin.implementation.clone() {
             Implementation::Strict(f) => f(self, &args),
             Implementation::Host(f) => {
@@ -324,7 +311,8 @@ impl Environment {
                 // Its arguments, already values, reach it through frame variables no source
                 // can name.
                 let mut frame = Frame::new();
-                let exprs = values_as_args(args.values, &mut frame, clipsx_lang::Span::default());
+                let values = args.values.into_vec();
+                let exprs = values_as_args(values, &mut frame, clipsx_lang::Span::default());
                 f(self, &mut frame, &exprs)
             }
             Implementation::SpecialForm => Ok(Value::boolean(false)),
@@ -456,13 +444,14 @@ impl Environment {
         Ok((values, unbound))
     }
 
-    /// `eval_args_inner`, appending to `values` (a spare vector, or the arguments so far).
+    /// `eval_args_inner`, appending to `values` (a spare vector, the arguments so far, or a
+    /// builtin call's arguments in place).
     fn eval_args_into(
         &mut self,
         args: &[Expr],
         frame: &mut Frame,
         past_unbound: bool,
-        values: &mut Vec<Value>,
+        values: &mut impl ValueSink,
     ) -> Eval<bool> {
         let mut unbound = false;
         for arg in args {
@@ -475,7 +464,7 @@ impl Environment {
             if let ExprKind::Call(c) = &arg.kind {
                 if c.is_expansion() {
                     match c.args.first().map(|e| self.eval(e, frame)).transpose()? {
-                        Some(Value::Multifield(m)) => values.extend(m.as_slice().iter().cloned()),
+                        Some(Value::Multifield(m)) => values.push_all(m.as_slice()),
                         Some(v) => values.push(v),
                         None => {}
                     }
@@ -611,10 +600,7 @@ impl Environment {
         let builtin = self.functions.get(id);
         let (arity, types) = (builtin.arity, builtin.arg_types);
         let implementation = builtin.implementation.clone();
-        let args = Args {
-            function: name,
-            values,
-        };
+        let args = Args::new(name, values);
         if args.len() < arity.min || arity.max.is_some_and(|max| args.len() > max) {
             return Some(Err(self.error(
                 ErrorId::new("ARGACCES", 1),
@@ -647,7 +633,7 @@ impl Environment {
             _ => {
                 let args = Args {
                     function,
-                    values: Vec::new(),
+                    values: ArgValues::new(),
                 };
                 Err(self.type_error(&args, index, "integer"))
             }
@@ -777,12 +763,13 @@ impl Environment {
         result
     }
 
-    fn bind(&mut self, form: &Bind, frame: &mut Frame) -> Eval {
-        let mut values = self.eval_args(&form.values, frame)?;
-        let value = match values.len() {
+    /// The value `bind` gives from its value expressions: none (the variable is unbound),
+    /// one, or one multifield of several, multifield values spliced in.
+    fn bind_values(&mut self, exprs: &[Expr], frame: &mut Frame) -> Eval<Option<Value>> {
+        let mut values = self.eval_args(exprs, frame)?;
+        Ok(match values.len() {
             0 => None,
             1 => values.pop(),
-            // Several values make one multifield, multifield values spliced in.
             _ => {
                 let mut fields = Vec::with_capacity(values.len());
                 for v in values {
@@ -793,6 +780,16 @@ impl Environment {
                 }
                 Some(Value::Multifield(Multifield::new(fields)))
             }
+        })
+    }
+
+    fn bind(&mut self, form: &Bind, frame: &mut Frame) -> Eval {
+        let value = match &form.values[..] {
+            // The usual one value, not spliced: no vector to collect it in.
+            [one] if !matches!(&one.kind, ExprKind::Call(c) if c.is_expansion()) => {
+                Some(self.eval(one, frame)?)
+            }
+            values => self.bind_values(values, frame)?,
         };
         match &form.target {
             BindTarget::Local(name) => match value {
@@ -832,17 +829,42 @@ impl Environment {
 
     /// Sets a defined global; false if there is none of that name.
     pub fn set_global(&mut self, name: &str, value: Value) -> bool {
-        // The key borrows from `name`, not from the environment: no copy needed.
-        let Some(key) = self.global_filing(name) else {
-            return false;
-        };
-        match self.globals.get_mut(&key) {
+        match self
+            .global_position(name)
+            .and_then(|p| self.globals.at_mut(p))
+        {
             Some(g) => {
                 g.value = value;
                 true
             }
             None => false,
         }
+    }
+}
+
+/// Where [`Environment::eval_args_into`] puts the values it evaluates.
+trait ValueSink {
+    fn push(&mut self, value: Value);
+    fn push_all(&mut self, values: &[Value]);
+}
+
+impl ValueSink for Vec<Value> {
+    #[inline]
+    fn push(&mut self, value: Value) {
+        Vec::push(self, value)
+    }
+    fn push_all(&mut self, values: &[Value]) {
+        self.extend_from_slice(values)
+    }
+}
+
+impl ValueSink for ArgValues {
+    #[inline]
+    fn push(&mut self, value: Value) {
+        smallvec::SmallVec::push(self, value)
+    }
+    fn push_all(&mut self, values: &[Value]) {
+        self.extend(values.iter().cloned())
     }
 }
 

@@ -328,10 +328,29 @@ impl Registry {
 /// The evaluated arguments of a call, with the function's name for error messages.
 pub struct Args<'a> {
     pub function: &'a str,
-    pub values: Vec<Value>,
+    pub values: ArgValues,
 }
 
-impl Args<'_> {
+/// The values of a call's arguments: most calls have four or fewer, which are kept in place,
+/// so collecting them allocates nothing.
+pub type ArgValues = smallvec::SmallVec<[Value; 4]>;
+
+impl<'a> Args<'a> {
+    /// The arguments `values` of a call of `function`.
+    pub fn new(function: &'a str, values: impl Into<ArgValues>) -> Args<'a> {
+        Args {
+            function,
+            values: values.into(),
+        }
+    }
+
+    /// One argument, for a message about it.
+    pub fn one(function: &'a str, value: Value) -> Args<'a> {
+        let mut values = ArgValues::new();
+        values.push(value);
+        Args { function, values }
+    }
+
     pub fn len(&self) -> usize {
         self.values.len()
     }

@@ -20,6 +20,7 @@ pub mod function;
 pub mod generic;
 mod generic_checks;
 pub mod generic_watch;
+mod global_hints;
 pub mod interrupt;
 pub mod limits;
 pub mod load;
@@ -41,7 +42,7 @@ pub mod value;
 
 pub use env::Environment;
 pub use eval::{Eval, Frame, Unwind};
-pub use function::{ArgTypes, Args, Registry, Types};
+pub use function::{ArgTypes, ArgValues, Args, Registry, Types};
 pub use interrupt::InterruptHandle;
 pub use load::BatchMode;
 pub use value::{Multifield, Value};

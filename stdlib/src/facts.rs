@@ -236,20 +236,14 @@ fn change(env: &mut Environment, frame: &mut Frame, args: &[Expr], function: &st
         Ok(v) => v,
         Err(Unwind::Error) => {
             // CLIPS goes on to check the (missing) value's type, and says so too.
-            let call = Args {
-                function,
-                values: vec![Value::Void],
-            };
+            let call = Args::one(function, Value::Void);
             return Err(env.type_error(&call, 0, "integer or fact address"));
         }
         Err(other) => return Err(other),
     };
     let Some(id) = fact_id(&target).filter(|id| env.facts().get(*id).is_some()) else {
         if !matches!(target, Value::Integer(_) | Value::Fact(_)) {
-            let call = Args {
-                function,
-                values: vec![target],
-            };
+            let call = Args::one(function, target);
             return Err(env.type_error(&call, 0, "integer or fact address"));
         }
         unable_to_find(env, &target);

@@ -91,10 +91,7 @@ fn printout(env: &mut Environment, frame: &mut Frame, exprs: &[Expr]) -> Eval {
     if logical_name(&first).is_none() && !matches!(exprs[0].kind, ExprKind::Call(_)) {
         return Err(illegal_name(env, "printout"));
     }
-    let args = Args {
-        function: "printout",
-        values: vec![first],
-    };
+    let args = Args::one("printout", first);
     let router = match output_name(env, &args, 0)? {
         Some(router) => router,
         None => return Ok(Value::Void),
