@@ -43,56 +43,67 @@ impl Environment {
                 ));
             }
         }
-        match expr.kind {
-            // A leaf evaluates nothing beneath it: no stack to grow.
-            ExprKind::Literal(_)
-            | ExprKind::Variable(_)
-            | ExprKind::MultiVariable(_)
-            | ExprKind::Global(_)
-            | ExprKind::MultiGlobal(_) => self.eval_here(expr, frame),
+        match &expr.kind {
+            // A leaf evaluates nothing beneath it: no stack to grow, and no call of the large
+            // `eval_here` (whose entry and exit alone cost as much as a variable's lookup).
+            ExprKind::Literal(lit) => Ok(literal_value(lit)),
+            ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {
+                Some(v) => Ok(v.clone()),
+                None => self.variable_not_in_frame(expr, name, frame),
+            },
+            ExprKind::Global(name) | ExprKind::MultiGlobal(name) => self.global_value(name),
             // Deep expressions and deffunction recursion continue on a fresh stack segment
             // instead of overflowing the caller's thread.
             _ => stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame)),
         }
     }
 
+    /// A variable the frame does not bind: a fact-set query member's slot (`?f:slot`), or
+    /// the unbound variable error.
+    #[inline(never)]
+    fn variable_not_in_frame(&mut self, expr: &Expr, name: &str, frame: &mut Frame) -> Eval {
+        if name.contains(':') {
+            return match self.listed_member_slot(expr, name) {
+                Some(v) => Ok(v),
+                None => self.member_slot(name, frame),
+            };
+        }
+        // CLIPS names a multifield variable `$?x` only when it is the whole command (see
+        // `eval_command`); anywhere else it is `?x`.
+        let sigil = if self.command_atom && matches!(expr.kind, ExprKind::MultiVariable(_)) {
+            "$?"
+        } else {
+            "?"
+        };
+        if let Some(context) = self.unbound_context.last() {
+            let message = format!("Variable {sigil}{name} unbound{context}.");
+            return Err(self.error(ErrorId::new("PRCCODE", 5), message));
+        }
+        Err(self.error(
+            ErrorId::new("EVALUATN", 1),
+            format!("Variable {sigil}{name} is unbound."),
+        ))
+    }
+
+    /// The value of the global written `name`, or `[GLOBLDEF1]`.
+    fn global_value(&mut self, name: &str) -> Eval {
+        match self.global_position(name).and_then(|p| self.globals.at(p)) {
+            Some(g) => Ok(g.value.clone()),
+            None => Err(self.error(
+                ErrorId::new("GLOBLDEF", 1),
+                format!("Global variable ?*{name}* is unbound."),
+            )),
+        }
+    }
+
+    /// Evaluates a call or special form (`eval` answers the leaves itself).
     fn eval_here(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
         match &expr.kind {
-            ExprKind::Literal(lit) => Ok(literal_value(lit)),
-            ExprKind::Variable(name) | ExprKind::MultiVariable(name) => match frame.get(name) {
-                Some(v) => Ok(v.clone()),
-                None if name.contains(':') => match self.listed_member_slot(expr, name) {
-                    Some(v) => Ok(v),
-                    None => self.member_slot(name, frame),
-                },
-                None => {
-                    // CLIPS names a multifield variable `$?x` only when it is the whole
-                    // command (see `eval_command`); anywhere else it is `?x`.
-                    let sigil =
-                        if self.command_atom && matches!(expr.kind, ExprKind::MultiVariable(_)) {
-                            "$?"
-                        } else {
-                            "?"
-                        };
-                    if let Some(context) = self.unbound_context.last() {
-                        let message = format!("Variable {sigil}{name} unbound{context}.");
-                        return Err(self.error(ErrorId::new("PRCCODE", 5), message));
-                    }
-                    Err(self.error(
-                        ErrorId::new("EVALUATN", 1),
-                        format!("Variable {sigil}{name} is unbound."),
-                    ))
-                }
-            },
-            ExprKind::Global(name) | ExprKind::MultiGlobal(name) => {
-                match self.global_position(name).and_then(|p| self.globals.at(p)) {
-                    Some(g) => Ok(g.value.clone()),
-                    None => Err(self.error(
-                        ErrorId::new("GLOBLDEF", 1),
-                        format!("Global variable ?*{name}* is unbound."),
-                    )),
-                }
-            }
+            ExprKind::Literal(_)
+            | ExprKind::Variable(_)
+            | ExprKind::MultiVariable(_)
+            | ExprKind::Global(_)
+            | ExprKind::MultiGlobal(_) => self.eval(expr, frame),
             ExprKind::Call(call) => self.call(call, frame),
             ExprKind::If(form) => {
                 if self.eval(&form.condition, frame)?.is_true() {
