@@ -267,6 +267,9 @@ pub struct Environment {
     /// CLIPS's evaluation depth, as watch traces show it (`ED:n`): one per deffunction call,
     /// generic function dispatch and rule firing under way.
     pub(crate) eval_depth: usize,
+    /// Calls and special forms being evaluated, one inside the other (the Rust nesting the
+    /// evaluator counts to know when to look at the stack; see `eval`).
+    pub(crate) nesting: u32,
     /// What CLIPS's `[PRCCODE5]` names for an unbound variable in the procedure running
     /// (` in deffunction 'f'`, empty in a rule's actions); at the top level it is
     /// `[EVALUATN1]` instead.
@@ -366,6 +369,7 @@ impl Environment {
             generic_calls: Vec::new(),
             query_failed: false,
             eval_depth: 0,
+            nesting: 0,
             unbound_context: Vec::new(),
             resetting: false,
             batch_input: Vec::new(),

@@ -14,6 +14,15 @@ use std::sync::Arc;
 /// The deepest nesting of deffunction calls; deeper recursion is an error, not a crash.
 pub const MAX_CALL_DEPTH: usize = 512;
 
+/// Evaluations nested between two looks at the room left on the stack.
+const STACK_CHECK_EVERY: u32 = 8;
+/// The room below which an evaluation continues on a new stack segment: enough for
+/// [`STACK_CHECK_EVERY`] levels (an `eval_here` frame is about 1 KiB, and the builtins between
+/// two levels add a few more).
+const STACK_RED_ZONE: usize = 256 * 1024;
+/// The size of each new stack segment.
+const STACK_SEGMENT: usize = 2 * 1024 * 1024;
+
 /// Why an evaluation stopped early.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Unwind {
@@ -53,8 +62,20 @@ impl Environment {
             },
             ExprKind::Global(name) | ExprKind::MultiGlobal(name) => self.global_value(name),
             // Deep expressions and deffunction recursion continue on a fresh stack segment
-            // instead of overflowing the caller's thread.
-            _ => stacker::maybe_grow(128 * 1024, 2 * 1024 * 1024, || self.eval_here(expr, frame)),
+            // instead of overflowing the caller's thread. The room left is looked at every
+            // few levels only (it costs a thread-local read and a call); the red zone covers
+            // the levels in between.
+            _ => {
+                self.nesting += 1;
+                let result = match self.nesting % STACK_CHECK_EVERY {
+                    0 => stacker::maybe_grow(STACK_RED_ZONE, STACK_SEGMENT, || {
+                        self.eval_here(expr, frame)
+                    }),
+                    _ => self.eval_here(expr, frame),
+                };
+                self.nesting -= 1;
+                result
+            }
         }
     }
 
@@ -256,17 +277,17 @@ impl Environment {
                 // As in CLIPS, an unbound variable is reported and the function still runs
                 // with FALSE in its place (so its own type check may report too); the call
                 // then fails all the same.
-                let mut values = ArgValues::new();
-                let unbound = self.eval_args_into(&call.args, frame, true, &mut values)?;
+                // Made first and filled in place: a finished SmallVec is not moved.
+                let mut args = Args {
+                    function: name,
+                    values: ArgValues::new(),
+                };
+                let unbound = self.eval_args_into(&call.args, frame, true, &mut args.values)?;
                 if call.expands() {
                     let arity = self.functions.get(id).arity;
-                    self.check_spliced_arity(name, arity, values.len())?;
+                    self.check_spliced_arity(name, arity, args.values.len())?;
                 }
                 self.argument_unbound = unbound;
-                let args = Args {
-                    function: name,
-                    values,
-                };
                 let result = f(self, &args);
                 self.argument_unbound = false;
                 if unbound {
