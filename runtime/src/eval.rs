@@ -503,7 +503,10 @@ impl Environment {
                     continue;
                 }
             }
-            let value = match self.eval(arg, frame) {
+            // Each arm pushes its own value: a value chosen between the arms is copied to
+            // the stack in halves and read back whole, which stalls the store buffer.
+            match self.eval(arg, frame) {
+                Ok(value) => values.push(value),
                 Err(Unwind::Error)
                     if past_unbound
                         && matches!(
@@ -512,11 +515,10 @@ impl Environment {
                         ) =>
                 {
                     unbound = true;
-                    Value::boolean(false)
+                    values.push(Value::boolean(false));
                 }
-                other => other?,
-            };
-            values.push(value);
+                Err(e) => return Err(e),
+            }
         }
         Ok(unbound)
     }

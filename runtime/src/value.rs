@@ -9,7 +9,7 @@ use std::sync::Arc;
 /// Text shared between values without copying.
 pub type Atom = clipsx_lang::ast::Text;
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub enum Value {
     /// The "no value" result of functions such as `printout`.
     Void,
@@ -29,6 +29,32 @@ pub enum Value {
     /// The external address an EXTERNAL-ADDRESS slot gets by default: C's NULL pointer,
     /// `<Pointer-C-(nil)>` as CLIPS 6.4 prints it on Linux.
     NullPointer,
+}
+
+impl Clone for Value {
+    /// The copy is made whole, two words at once, after the shared text or multifield (if
+    /// any) counts one more owner. The derived clone wrote the tag and the payload apart, and
+    /// the caller, reading the value back as one 16-byte word, then waited for both stores to
+    /// finish (a store-forwarding stall on every evaluated argument).
+    #[inline]
+    fn clone(&self) -> Value {
+        match self {
+            Value::Symbol(a) | Value::String(a) | Value::InstanceName(a) => {
+                std::mem::forget(a.clone())
+            }
+            Value::Multifield(m) => std::mem::forget(m.clone()),
+            Value::Void
+            | Value::Integer(_)
+            | Value::Float(_)
+            | Value::Fact(_)
+            | Value::DummyFact
+            | Value::DummyInstance
+            | Value::NullPointer => {}
+        }
+        // SAFETY: the other variants hold plain data, and the reference counts of these were
+        // raised just above for the owner this copy becomes.
+        unsafe { std::ptr::read(self) }
+    }
 }
 
 /// An immutable sequence of single-field values. The values are behind one thin pointer (a
@@ -262,6 +288,41 @@ mod tests {
         assert_eq!(mf.print_form().to_string(), "(a \"b c\" 2.0 -3)");
         assert_eq!(Value::string("x\"y").print_form().to_string(), "\"x\\\"y\"");
         assert_eq!(Value::string("x\"y").display().to_string(), "x\"y");
+    }
+
+    #[test]
+    fn a_clone_owns_its_share_of_text_and_multifields() {
+        let fields = Arc::new(vec![Value::symbol("x"), Value::Integer(1)]);
+        let mf = Value::Multifield(Multifield(Arc::clone(&fields)));
+        let copies: Vec<Value> = (0..3).map(|_| mf.clone()).collect();
+        assert_eq!(Arc::strong_count(&fields), 5);
+        drop(mf);
+        drop(copies);
+        assert_eq!(Arc::strong_count(&fields), 1);
+        // Text outlives the value it was cloned from, whatever its type.
+        for original in [
+            Value::symbol("sym"),
+            Value::string("a string"),
+            Value::InstanceName(Atom::from("inst")),
+        ] {
+            let copy = original.clone();
+            drop(original);
+            assert!(
+                matches!(&copy, Value::Symbol(t) | Value::String(t) | Value::InstanceName(t) if t.len() > 2)
+            );
+            assert_eq!(copy.clone(), copy);
+        }
+        for plain in [
+            Value::Void,
+            Value::Integer(-7),
+            Value::Float(2.5),
+            Value::Fact(crate::facts::FactId(3)),
+            Value::DummyFact,
+            Value::DummyInstance,
+            Value::NullPointer,
+        ] {
+            assert_eq!(plain.clone(), plain);
+        }
     }
 
     #[test]
