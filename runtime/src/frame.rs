@@ -86,13 +86,30 @@ impl Frame {
     }
 }
 
-/// Whether two names are the same. Names are short and most pairs differ in their first or
-/// last byte (a rule's planned names, ` 3:1`, share their first), which are compared before
-/// the rest (a call of `memcmp` per pair otherwise).
+/// Whether two names are the same. Names are short: up to 16 bytes they are compared as two
+/// overlapping words, which cover every byte, without a call of `memcmp` (which a found
+/// variable paid on every lookup).
 #[inline]
 fn same_name(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
-    a.len() == b.len() && a.first() == b.first() && a.last() == b.last() && a == b
+    let n = a.len();
+    if n != b.len() {
+        return false;
+    }
+    let word4 = |s: &[u8], at: usize| u32::from_le_bytes([s[at], s[at + 1], s[at + 2], s[at + 3]]);
+    let word8 = |s: &[u8], at: usize| {
+        let mut w = [0u8; 8];
+        w.copy_from_slice(&s[at..at + 8]);
+        u64::from_le_bytes(w)
+    };
+    match n {
+        0 => true,
+        // Bytes 0, n/2 and n-1 are every byte of a name this short.
+        1..=3 => a[0] == b[0] && a[n / 2] == b[n / 2] && a[n - 1] == b[n - 1],
+        4..=7 => word4(a, 0) == word4(b, 0) && word4(a, n - 4) == word4(b, n - 4),
+        8..=16 => word8(a, 0) == word8(b, 0) && word8(a, n - 8) == word8(b, n - 8),
+        _ => a.first() == b.first() && a.last() == b.last() && a == b,
+    }
 }
 
 #[cfg(test)]
@@ -112,6 +129,54 @@ mod tests {
         frame.set_shared(&Arc::from("x"), Value::Integer(4));
         assert_eq!(frame.get("x"), Some(&Value::Integer(4)));
         assert_eq!(frame.locals.len(), 2);
+    }
+
+    #[test]
+    fn names_are_the_same_exactly_when_their_bytes_are() {
+        let names = [
+            "",
+            "a",
+            "b",
+            "ab",
+            "ba",
+            "abc",
+            "abd",
+            "xbc",
+            "goal",
+            "goaL",
+            "gOal",
+            "mps-id",
+            "mps-ie",
+            "nps-id",
+            "robot-at",
+            "robot-au",
+            "robot-bt",
+            "a-rather-long-name",
+            "a-rather-long-namf",
+            "b-rather-long-name",
+            "exactly-16-bytes",
+            "exactly-16-bytez",
+            "exactlx-16-bytes",
+            " 3:1",
+            " 3:2",
+            " 4:1",
+        ];
+        for a in names {
+            for b in names {
+                assert_eq!(same_name(a, b), a == b, "{a:?} {b:?}");
+            }
+        }
+        // Every single-byte difference, at every position, for every handled length.
+        for n in 1..=20 {
+            let base: String = (0..n).map(|i| (b'a' + (i % 26) as u8) as char).collect();
+            assert!(same_name(&base, &base.clone()));
+            for at in 0..n {
+                let mut other = base.clone().into_bytes();
+                other[at] = b'Z';
+                let other = String::from_utf8(other).unwrap();
+                assert!(!same_name(&base, &other), "{base:?} {other:?}");
+            }
+        }
     }
 
     #[test]
