@@ -1,9 +1,9 @@
 //! The agenda: activations ordered by salience, then by the conflict-resolution strategy.
 
+use crate::id_hash::IdMap;
 use crate::modules::ModuleId;
 use crate::rete::{NetId, TokenId};
 use crate::spare::ReleaseSpare;
-use rustc_hash::FxHashMap;
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -281,7 +281,7 @@ pub struct Agenda {
     order: Order,
     /// The activations by id; in a tree order an activation's key is computed again to take
     /// it out (only a strategy or salience change alters it, and those re-sort all).
-    by_id: FxHashMap<ActivationId, Activation>,
+    by_id: IdMap<ActivationId, Activation>,
     /// Emptied queues, kept for the next group to form (an agenda that fills and drains
     /// over and over allocates none).
     spare: Vec<Arrivals>,

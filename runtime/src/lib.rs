@@ -21,6 +21,7 @@ pub mod generic;
 mod generic_checks;
 pub mod generic_watch;
 mod global_hints;
+mod id_hash;
 pub mod interrupt;
 pub mod limits;
 pub mod load;
