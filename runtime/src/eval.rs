@@ -69,13 +69,23 @@ impl Environment {
                 self.nesting += 1;
                 let result = match self.nesting % STACK_CHECK_EVERY {
                     0 => stacker::maybe_grow(STACK_RED_ZONE, STACK_SEGMENT, || {
-                        self.eval_here(expr, frame)
+                        self.eval_nested(expr, frame)
                     }),
-                    _ => self.eval_here(expr, frame),
+                    _ => self.eval_nested(expr, frame),
                 };
                 self.nesting -= 1;
                 result
             }
+        }
+    }
+
+    /// A call or special form: a call goes straight to [`Environment::call`], without the
+    /// special forms' large `eval_here` around it.
+    #[inline(always)]
+    fn eval_nested(&mut self, expr: &Expr, frame: &mut Frame) -> Eval {
+        match &expr.kind {
+            ExprKind::Call(call) => self.call(call, frame),
+            _ => self.eval_here(expr, frame),
         }
     }
 
@@ -161,6 +171,7 @@ impl Environment {
         Ok(last)
     }
 
+    #[inline(never)]
     fn call(&mut self, call: &Call, frame: &mut Frame) -> Eval {
         let name = call.name.text.as_str();
         if call.is_hidden_expansion() {
