@@ -110,7 +110,7 @@ impl Environment {
 
     /// A new alpha match reaches join `j` from the right.
     pub(super) fn right_activate(&mut self, j: JoinId, m: MatchId) {
-        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
+        let shape = self.matcher.joins[j.index()].kind.shape();
         let parent = self.matcher.joins[j.index()].parent;
         let mut lefts = self.matcher.spare_tokens.pop().unwrap_or_default();
         match &self.matcher.joins[j.index()].left_index {
@@ -129,30 +129,27 @@ impl Environment {
             if !self.matcher.live(left) || !self.matcher.match_live(m) {
                 continue;
             }
-            match &*kind {
-                JoinKind::Positive(p) => {
-                    if self.joins(j, left, p, m) {
+            match shape {
+                JoinShape::Positive => {
+                    if self.joins(j, left, m) {
                         self.pass(j, left, Some(m));
                     }
                 }
-                JoinKind::Not(p) | JoinKind::Exists(p) => {
-                    if self.joins(j, left, p, m) {
+                JoinShape::Not | JoinShape::Exists => {
+                    if self.joins(j, left, m) {
                         self.record_block(left, j, m);
                         let count = self.matcher.count_mut(left, j);
                         *count += 1;
                         if *count == 1 {
-                            match &*kind {
-                                JoinKind::Not(_) => self.remove_child_at(left, j),
-                                _ => {
-                                    if self.secondary_holds(p, left) {
-                                        self.pass(j, left, None);
-                                    }
-                                }
+                            if shape == JoinShape::Not {
+                                self.remove_child_at(left, j);
+                            } else if self.secondary_holds(j, left) {
+                                self.pass(j, left, None);
                             }
                         }
                     }
                 }
-                _ => {}
+                JoinShape::Other => {}
             }
         }
         if lefts.capacity() <= SPARE_LIST_ROOM {
@@ -172,36 +169,44 @@ impl Environment {
 
     /// Token `left` (which passed `j`'s parent) reaches join `j`.
     pub(super) fn left_activate(&mut self, j: JoinId, left: TokenId) {
-        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
-        match &*kind {
-            JoinKind::Positive(p) => {
+        let shape = self.matcher.joins[j.index()].kind.shape();
+        match shape {
+            JoinShape::Positive => {
                 let candidates = self.candidates(j, left);
                 for &m in &candidates {
-                    if self.matcher.match_live(m) && self.joins(j, left, p, m) {
+                    if self.matcher.match_live(m) && self.joins(j, left, m) {
                         self.pass(j, left, Some(m));
                     }
                 }
                 self.give_back(candidates);
+                return;
             }
-            JoinKind::Not(p) | JoinKind::Exists(p) => {
+            JoinShape::Not | JoinShape::Exists => {
                 let mut count = 0;
                 let candidates = self.candidates(j, left);
                 for &m in &candidates {
-                    if self.joins(j, left, p, m) {
+                    if self.joins(j, left, m) {
                         self.record_block(left, j, m);
                         count += 1;
                     }
                 }
                 self.give_back(candidates);
                 self.matcher.set_count(left, j, count);
-                let passes = match &*kind {
-                    JoinKind::Not(_) => count == 0,
+                let passes = match shape {
+                    JoinShape::Not => count == 0,
                     _ => count > 0,
                 };
-                if passes && self.secondary_holds(p, left) {
+                if passes && self.secondary_holds(j, left) {
                     self.pass(j, left, None);
                 }
+                return;
             }
+            JoinShape::Other => {}
+        }
+        // A test evaluates, and may change the network: the join's kind is held by a count.
+        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
+        match &*kind {
+            JoinKind::Positive(_) | JoinKind::Not(_) | JoinKind::Exists(_) => {}
             JoinKind::Test(expr) => {
                 let mut frame = self.token_frame(left);
                 if self
@@ -347,10 +352,16 @@ impl Environment {
 
     /// Whether the secondary test of not/exists pattern `p` (the tests after it) holds for
     /// `token`.
-    pub(super) fn secondary_holds(&mut self, p: &PatternStep, token: TokenId) -> bool {
-        if p.secondary.is_empty() {
+    pub(super) fn secondary_holds(&mut self, j: JoinId, token: TokenId) -> bool {
+        let kind = &self.matcher.joins[j.index()].kind;
+        if kind.pattern().is_none_or(|p| p.secondary.is_empty()) {
             return true;
         }
+        // The tests evaluate: the join's kind is held by a count while they run.
+        let kind = Arc::clone(kind);
+        let Some(p) = kind.pattern() else {
+            return true;
+        };
         let mut frame = self.token_frame(token);
         p.secondary.iter().all(|e| {
             self.eval(e, &mut frame)
@@ -368,7 +379,48 @@ impl Environment {
     }
 
     /// Whether match `m` passes the join tests of pattern `p` against `token`.
-    pub(super) fn joins(&mut self, j: JoinId, token: TokenId, p: &PatternStep, m: MatchId) -> bool {
+    pub(super) fn joins(&mut self, j: JoinId, token: TokenId, m: MatchId) -> bool {
+        if let Some(holds) = self.equalities_hold(j, token, m) {
+            return holds;
+        }
+        // Some test evaluates (and may change the network): the kind is held by a count.
+        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
+        match kind.pattern() {
+            Some(p) => self.joins_evaluating(j, token, p, m),
+            None => true,
+        }
+    }
+
+    /// Whether `m` passes join `j`'s tests against `token` when they are all equalities
+    /// (compared in place, nothing evaluated); `None` when some test evaluates.
+    fn equalities_hold(&self, j: JoinId, token: TokenId, m: MatchId) -> Option<bool> {
+        let join = &self.matcher.joins[j.index()];
+        let p = join.kind.pattern()?;
+        let mut holds = true;
+        for (k, test) in p.joins.iter().enumerate() {
+            let JoinTest::Equal {
+                capture, negated, ..
+            } = test
+            else {
+                return None;
+            };
+            if !holds {
+                continue; // settled, but a later test may still need evaluating: see above
+            }
+            let source = join.sources.get(k).copied().flatten();
+            let value = self.matcher.alpha_match(m).capture(*capture);
+            let same = self
+                .with_binding(token, source, |v| v.same(value))
+                .unwrap_or(false);
+            if same == *negated {
+                holds = false;
+            }
+        }
+        Some(holds)
+    }
+
+    /// [`Environment::joins`] for a pattern with a test that evaluates.
+    fn joins_evaluating(&mut self, j: JoinId, token: TokenId, p: &PatternStep, m: MatchId) -> bool {
         if p.joins.is_empty() {
             return true;
         }

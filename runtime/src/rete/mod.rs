@@ -138,6 +138,37 @@ enum JoinKind {
     },
 }
 
+impl JoinKind {
+    /// The pattern a positive, not or exists join matches.
+    fn pattern(&self) -> Option<&PatternStep> {
+        match self {
+            JoinKind::Positive(p) | JoinKind::Not(p) | JoinKind::Exists(p) => Some(p),
+            JoinKind::Test(_) | JoinKind::NotAll { .. } => None,
+        }
+    }
+
+    fn shape(&self) -> JoinShape {
+        match self {
+            JoinKind::Positive(_) => JoinShape::Positive,
+            JoinKind::Not(_) => JoinShape::Not,
+            JoinKind::Exists(_) => JoinShape::Exists,
+            JoinKind::Test(_) | JoinKind::NotAll { .. } => JoinShape::Other,
+        }
+    }
+}
+
+/// Which kind a join is, without its pattern: what activating it branches on while the
+/// network is changed. (Holding the kind itself across the change takes a count of its
+/// `Arc`, and the two atomic operations were a tenth of Manners-128's time.)
+#[derive(Clone, Copy, PartialEq)]
+enum JoinShape {
+    Positive,
+    Not,
+    Exists,
+    /// A test or the close of a negated conjunction.
+    Other,
+}
+
 /// Where a join sends the tokens that pass it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Child {

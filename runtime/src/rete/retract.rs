@@ -60,17 +60,16 @@ impl Environment {
         if *count > 0 {
             return;
         }
-        let kind = Arc::clone(&self.matcher.joins[j.index()].kind);
-        match &*kind {
-            JoinKind::Not(p) => {
+        match self.matcher.joins[j.index()].kind.shape() {
+            JoinShape::Not => {
                 if !(self.matcher.joins[j.index()].unprimed && token == self.matcher.root)
-                    && self.secondary_holds(p, token)
+                    && self.secondary_holds(j, token)
                 {
                     self.pass(j, token, None);
                 }
             }
-            JoinKind::Exists(_) => self.remove_child_at(token, j),
-            _ => {}
+            JoinShape::Exists => self.remove_child_at(token, j),
+            JoinShape::Positive | JoinShape::Other => {}
         }
     }
 
