@@ -93,11 +93,12 @@ impl Environment {
     /// the unbound variable error.
     #[inline(never)]
     fn variable_not_in_frame(&mut self, expr: &Expr, name: &str, frame: &mut Frame) -> Eval {
+        // A running query lists its own references (all `?f:slot`), found by address.
+        if let Some(v) = self.listed_member_slot(expr, name) {
+            return Ok(v);
+        }
         if name.contains(':') {
-            return match self.listed_member_slot(expr, name) {
-                Some(v) => Ok(v),
-                None => self.member_slot(name, frame),
-            };
+            return self.member_slot(name, frame);
         }
         // CLIPS names a multifield variable `$?x` only when it is the whole command (see
         // `eval_command`); anywhere else it is `?x`.
@@ -745,9 +746,10 @@ impl Environment {
         };
         let end = self.integer_of(&form.end, frame, "loop-for-count", 1)?;
         let mut i = start;
+        let mut hint = usize::MAX;
         while i <= end {
             if let Some(var) = &form.variable {
-                frame.set(&var.text, Value::Integer(i));
+                frame.set_hinted(&mut hint, &var.text, Value::Integer(i));
             }
             match self.eval_actions(&form.body, frame) {
                 Err(Unwind::Break) => break,

@@ -21,7 +21,9 @@ const MEMBER_SLOTS_FROM: usize = 32;
 /// by name as before.
 #[derive(Default)]
 pub(crate) struct MemberSlots {
-    /// By the address of the reference's expression: its place in `refs`.
+    /// By the address of the reference's expression: its place in `refs`. Only made for a
+    /// query with more than [`MemberSlots::SCANNED`] references; fewer are looked for in
+    /// `refs` directly, which costs less than hashing.
     by_expr: FxHashMap<usize, usize>,
     refs: Vec<MemberSlot>,
     /// The combination being tried, a fact per member.
@@ -29,6 +31,8 @@ pub(crate) struct MemberSlots {
 }
 
 struct MemberSlot {
+    /// The address of the reference's expression.
+    expr: usize,
     member: usize,
     /// Where the slot's name starts in the reference's variable name.
     slot_from: usize,
@@ -37,6 +41,19 @@ struct MemberSlot {
 }
 
 impl MemberSlots {
+    /// Up to this many references are found by a scan of the list.
+    const SCANNED: usize = 8;
+
+    /// Where reference `expr` is in `refs`.
+    #[inline]
+    fn position(&self, expr: &Expr) -> Option<usize> {
+        let address = expr as *const Expr as usize;
+        match self.by_expr.is_empty() {
+            true => self.refs.iter().position(|r| r.expr == address),
+            false => self.by_expr.get(&address).copied(),
+        }
+    }
+
     /// Forgets every slot index resolved so far (the templates are gone: `(clear)`).
     pub(crate) fn forget_resolved(&mut self) {
         for r in &mut self.refs {
@@ -52,9 +69,8 @@ impl MemberSlots {
                 ExprKind::Variable(name) | ExprKind::MultiVariable(name) => {
                     if let Some((var, _)) = name.split_once(':') {
                         if let Some(member) = names.iter().position(|n| *n == var) {
-                            out.by_expr
-                                .insert(x as *const Expr as usize, out.refs.len());
                             out.refs.push(MemberSlot {
+                                expr: x as *const Expr as usize,
                                 member,
                                 slot_from: var.len() + 1,
                                 resolved: None,
@@ -67,6 +83,11 @@ impl MemberSlots {
                 ExprKind::Query(_) => false,
                 _ => true,
             });
+        }
+        if out.refs.len() > Self::SCANNED {
+            out.by_expr = (out.refs.iter().enumerate())
+                .map(|(i, r)| (r.expr, i))
+                .collect();
         }
         out
     }
@@ -166,12 +187,14 @@ impl Environment {
         }
         // One buffer for every combination tried; only the ones kept are copied.
         let mut combination: Vec<FactId> = Vec::with_capacity(candidates.len());
+        // Where each member is bound in the frame, found once (see `Frame::set_hinted`).
+        let mut hints = vec![usize::MAX; names.len()];
         'combinations: loop {
             combination.clear();
             combination.extend(choice.iter().zip(candidates).map(|(&i, c)| c[i]));
             if combination.iter().all(|id| self.facts.get(*id).is_some()) {
-                for (name, id) in names.iter().zip(&combination) {
-                    frame.set(name, Value::Fact(*id));
+                for ((name, id), hint) in names.iter().zip(&combination).zip(&mut hints) {
+                    frame.set_hinted(hint, name, Value::Fact(*id));
                 }
                 if scoped {
                     self.track_combination(&combination);
@@ -271,7 +294,7 @@ impl Environment {
     /// the caller to the lookup by name (which also reports what is wrong).
     pub(crate) fn listed_member_slot(&mut self, expr: &Expr, name: &str) -> Option<Value> {
         let scope = self.query_scopes.last_mut()?;
-        let &i = scope.by_expr.get(&(expr as *const Expr as usize))?;
+        let i = scope.position(expr)?;
         let r = &mut scope.refs[i];
         let fact = self.facts.get(scope.facts[r.member])?;
         // A template keeps its id and its slots while it has facts; only `(clear)` hands its
@@ -317,9 +340,7 @@ mod tests {
         let mut out = Vec::new();
         for e in std::iter::once(&query.query).chain(&query.actions) {
             clipsx_lang::parser::visit(e, &mut |e| {
-                if let (Some(&i), ExprKind::Variable(name)) =
-                    (slots.by_expr.get(&(e as *const Expr as usize)), &e.kind)
-                {
+                if let (Some(i), ExprKind::Variable(name)) = (slots.position(e), &e.kind) {
                     let r = &slots.refs[i];
                     out.push((r.member, name[r.slot_from..].to_string()));
                 }
@@ -350,5 +371,19 @@ mod tests {
                 (1, "label".to_string()),
             ]
         );
+    }
+
+    #[test]
+    fn many_references_are_found_by_address_through_the_index() {
+        let q = first_query(
+            "(deffunction q ()
+               (do-for-all-facts ((?a item)) (and (eq ?a:s0 0) (eq ?a:s1 1) (eq ?a:s2 2)
+                                                 (eq ?a:s3 3) (eq ?a:s4 4) (eq ?a:s5 5))
+                 (printout t ?a:s6 ?a:s7 ?a:s8 ?a:s9 crlf)))",
+        );
+        assert!(!MemberSlots::of(&q, &["a"]).by_expr.is_empty());
+        let slots: Vec<String> = listed(&q, &["a"]).into_iter().map(|(_, s)| s).collect();
+        let expected: Vec<String> = (0..10).map(|i| format!("s{i}")).collect();
+        assert_eq!(slots, expected);
     }
 }
