@@ -45,6 +45,23 @@ impl Frame {
         }
     }
 
+    /// As [`Frame::set`] for a loop that sets one name again and again: `hint` is where the
+    /// name was last bound, tried before the search (and updated by it).
+    #[inline]
+    pub fn set_hinted(&mut self, hint: &mut usize, name: &str, value: Value) {
+        match self.locals.get_mut(*hint) {
+            Some(slot) if same_name(&slot.0, name) => slot.1 = value,
+            _ => {
+                self.set(name, value);
+                *hint = self
+                    .locals
+                    .iter()
+                    .rposition(|(n, _)| same_name(n, name))
+                    .unwrap_or(usize::MAX);
+            }
+        }
+    }
+
     /// As [`Frame::set`], with a name the caller shares (no copy of the text).
     pub fn set_shared(&mut self, name: &Arc<str>, value: Value) {
         let found = self
@@ -177,6 +194,32 @@ mod tests {
                 assert!(!same_name(&base, &other), "{base:?} {other:?}");
             }
         }
+    }
+
+    #[test]
+    fn a_hinted_set_finds_the_binding_wherever_it_moved() {
+        let mut frame = Frame::new();
+        let mut hint = usize::MAX;
+        frame.set("a", Value::Integer(0));
+        frame.set_hinted(&mut hint, "i", Value::Integer(1));
+        assert_eq!(hint, 1);
+        frame.set_hinted(&mut hint, "i", Value::Integer(2));
+        assert_eq!(frame.get("i"), Some(&Value::Integer(2)));
+        assert_eq!(frame.locals.len(), 2);
+        // The loop's body unbinds an earlier name: the binding moves down, and the stale
+        // hint (now past the end, or at another name) is not trusted.
+        frame.unset("a");
+        frame.set_hinted(&mut hint, "i", Value::Integer(3));
+        assert_eq!(frame.get("i"), Some(&Value::Integer(3)));
+        assert_eq!((frame.locals.len(), hint), (1, 0));
+        frame.set("b", Value::Integer(9));
+        frame.unset("i");
+        frame.set("c", Value::Integer(8));
+        frame.set_hinted(&mut hint, "i", Value::Integer(4));
+        assert_eq!(frame.get("b"), Some(&Value::Integer(9)));
+        assert_eq!(frame.get("c"), Some(&Value::Integer(8)));
+        assert_eq!(frame.get("i"), Some(&Value::Integer(4)));
+        assert_eq!(frame.locals.len(), 3);
     }
 
     #[test]
