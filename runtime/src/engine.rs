@@ -129,6 +129,7 @@ impl Environment {
     pub fn run(&mut self, limit: Option<i64>) -> i64 {
         self.halted = false;
         self.interrupt_noticed_at = None;
+        self.matcher.run_started();
         let mut fired = 0i64;
         if self.modules.focus().is_none() {
             self.focus(ModuleId::MAIN);
@@ -211,9 +212,11 @@ impl Environment {
             let report = statistics.finish(fired);
             self.write("stdout", &report);
         }
-        // The agenda keeps its room while rules fire (waves of activations come and go);
-        // what a wave left unused is given back once the run is over.
+        // The agenda and the left indexes keep their room while rules fire (waves of
+        // activations and tokens come and go); what a wave left unused is given back once
+        // the run is over.
         self.matcher.agenda.release_spare();
+        self.matcher.runs_ended();
         fired
     }
 

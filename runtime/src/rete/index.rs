@@ -105,23 +105,33 @@ impl StepIndex {
 }
 
 impl LeftIndex {
+    /// How many keys the index has room for.
+    #[cfg(test)]
+    pub(super) fn capacity(&self) -> usize {
+        self.by_key.capacity()
+    }
+
     /// The tokens filed under `key`, oldest first.
     pub(super) fn bucket(&self, key: IndexKey) -> Option<&InsertionOrder<TokenId>> {
         self.by_key.get(&key)
     }
 }
 
-/// Takes `item` out of its bucket, dropping the bucket when it empties.
+/// Takes `item` out of its bucket, dropping the bucket when it empties; with `release`, the
+/// map gives back its spare room once it is mostly empty.
 fn unfile<T: Copy + Eq + std::hash::Hash>(
     by_key: &mut FxHashMap<IndexKey, InsertionOrder<T>>,
     key: IndexKey,
     item: T,
+    release: bool,
 ) {
     if let Some(set) = by_key.get_mut(&key) {
         set.remove(item);
         if set.is_empty() {
             by_key.remove(&key);
-            by_key.release_spare();
+            if release {
+                by_key.release_spare();
+            }
         }
     }
 }
@@ -175,7 +185,7 @@ impl Matcher {
         let record = self.matches.get_mut(m.0).expect("live match");
         for (j, key) in std::mem::take(&mut record.filed) {
             if let Some(ix) = self.joins[j.index()].index.as_mut() {
-                unfile(&mut ix.by_key, key, m);
+                unfile(&mut ix.by_key, key, m, true);
             }
         }
     }
@@ -226,9 +236,33 @@ impl Environment {
 
     /// Takes a removed token out of the left indexes it was filed in.
     pub(super) fn left_index_remove(&mut self, id: TokenId, indexed: &[(JoinId, IndexKey)]) {
+        // During a run the tokens of a join come and go in waves (Manners-128 empties and
+        // refills the same indexes 300 times): shrinking after each wave made every refill
+        // rehash its way back up.
+        let release = self.matcher.runs == 0;
         for &(c, key) in indexed {
             if let Some(ix) = self.matcher.joins[c.index()].left_index.as_mut() {
-                unfile(&mut ix.by_key, key, id);
+                unfile(&mut ix.by_key, key, id, release);
+            }
+        }
+    }
+}
+
+impl Matcher {
+    /// A `run` begins: the left indexes keep their room until it ends.
+    pub(crate) fn run_started(&mut self) {
+        self.runs += 1;
+    }
+
+    /// A `run` ended: when it was the outermost, the left indexes give back what the run
+    /// left unused.
+    pub(crate) fn runs_ended(&mut self) {
+        self.runs = self.runs.saturating_sub(1);
+        if self.runs == 0 {
+            for join in &mut self.joins {
+                if let Some(ix) = join.left_index.as_mut() {
+                    ix.by_key.release_spare();
+                }
             }
         }
     }

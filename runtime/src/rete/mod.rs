@@ -374,6 +374,9 @@ pub struct Matcher {
     /// While subtrees are dropped wholesale (reset, rule removal), negated conjunctions that
     /// lose their matches do not pass again.
     dropping: bool,
+    /// How many `run`s are under way (one, unless actions run rules). While one is, the left
+    /// indexes keep the room they grew to (see [`Matcher::runs_ended`]).
+    runs: u32,
     /// Emptied candidate lists, reused so that a join activation allocates none (activations
     /// nest, so there is one list per level in use).
     spare_matches: Vec<Vec<MatchId>>,
@@ -413,6 +416,7 @@ impl Default for Matcher {
             nets_by_rule: FxHashMap::default(),
             agenda: Agenda::default(),
             dropping: false,
+            runs: 0,
             spare_matches: Vec::new(),
             spare_tokens: Vec::new(),
             more_counts_for: FxHashMap::default(),

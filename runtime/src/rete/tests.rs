@@ -282,3 +282,56 @@ fn a_token_stays_small() {
     // Every partial match is one of these; what only negations need is boxed apart.
     assert!(std::mem::size_of::<super::Token>() <= 120);
 }
+
+#[test]
+fn left_indexes_keep_their_room_during_a_run_and_give_it_back_after() {
+    let (mut env, _) = env();
+    rule(
+        &mut env,
+        "r",
+        vec![
+            Step::Pattern(pattern("p", &[F::Bind("x")])),
+            Step::Pattern(pattern("q", &[F::Same("x")])),
+        ],
+    );
+    let capacity = |env: &Environment| -> usize {
+        env.matcher
+            .joins
+            .iter()
+            .filter_map(|j| j.left_index.as_ref())
+            .map(|ix| ix.capacity())
+            .sum()
+    };
+    let fill = |env: &mut Environment| -> Vec<crate::facts::FactId> {
+        (0..2000).map(|i| assert(env, "p", &[i])).collect()
+    };
+    // Outside a run, an emptied index shrinks as it empties.
+    for id in fill(&mut env) {
+        env.retract_fact(id);
+    }
+    let shrunk = capacity(&env);
+    assert!(
+        shrunk <= 128,
+        "capacity {shrunk} after emptying outside a run"
+    );
+    // Inside one it keeps its room, so that the next wave does not rehash its way up...
+    env.matcher.run_started();
+    let ids = fill(&mut env);
+    for id in ids {
+        env.retract_fact(id);
+    }
+    // (What `capacity` says falls as removals leave tombstones, but the table is the size
+    // it grew to.)
+    assert!(
+        capacity(&env) > 1000,
+        "capacity {} during the run",
+        capacity(&env)
+    );
+    // ...and gives it back when the run ends.
+    env.matcher.runs_ended();
+    assert!(
+        capacity(&env) <= 128,
+        "capacity {} after the run",
+        capacity(&env)
+    );
+}
