@@ -93,6 +93,18 @@ fn assert(env: &mut Environment, relation: &str, fields: &[i64]) -> crate::facts
     env.assert_fact(t, vec![Value::Multifield(Multifield::new(values))])
 }
 
+/// Rule `r`: `(p ?x) (q ?x)`, whose second join has a left index on `?x`.
+fn pair_rule(env: &mut Environment) {
+    rule(
+        env,
+        "r",
+        vec![
+            Step::Pattern(pattern("p", &[F::Bind("x")])),
+            Step::Pattern(pattern("q", &[F::Same("x")])),
+        ],
+    );
+}
+
 /// The agenda as `rule: basis` lines, in firing order.
 fn agenda(env: &Environment) -> Vec<String> {
     env.agenda()
@@ -104,14 +116,7 @@ fn agenda(env: &Environment) -> Vec<String> {
 #[test]
 fn a_join_pairs_left_and_right_in_either_order_and_retraction_removes_pairs() {
     let (mut env, _) = env();
-    rule(
-        &mut env,
-        "r",
-        vec![
-            Step::Pattern(pattern("p", &[F::Bind("x")])),
-            Step::Pattern(pattern("q", &[F::Same("x")])),
-        ],
-    );
+    pair_rule(&mut env);
     let p1 = assert(&mut env, "p", &[1]);
     assert(&mut env, "q", &[1]); // right activation finds the left token
     assert(&mut env, "q", &[2]); // no partner
@@ -286,14 +291,7 @@ fn a_token_stays_small() {
 #[test]
 fn left_indexes_keep_their_room_during_a_run_and_give_it_back_after() {
     let (mut env, _) = env();
-    rule(
-        &mut env,
-        "r",
-        vec![
-            Step::Pattern(pattern("p", &[F::Bind("x")])),
-            Step::Pattern(pattern("q", &[F::Same("x")])),
-        ],
-    );
+    pair_rule(&mut env);
     let capacity = |env: &Environment| -> usize {
         env.matcher
             .joins
