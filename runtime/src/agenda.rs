@@ -370,8 +370,10 @@ impl Agenda {
         self.by_id.get(&id)
     }
 
+    /// Takes activation `id` off the agenda. The map by id keeps its room (see
+    /// [`Agenda::release_spare`]).
     pub fn remove(&mut self, id: ActivationId) -> Option<Activation> {
-        let a = self.take(id)?;
+        let a = self.by_id.remove(&id)?;
         self.unorder(&a);
         Some(a)
     }
@@ -416,12 +418,6 @@ impl Agenda {
                 a.arrival = group.first + i as u64;
             }
         }
-    }
-
-    /// Takes activation `id` from the activations by id (its place in the order is the
-    /// caller's to drop). The map keeps its room (see [`Agenda::release_spare`]).
-    fn take(&mut self, id: ActivationId) -> Option<Activation> {
-        self.by_id.remove(&id)
     }
 
     /// Gives back the room a wave of activations left unused. Done between runs, not as

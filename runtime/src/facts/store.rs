@@ -187,12 +187,12 @@ impl FactStore {
         self.by_template.shrink_to_fit();
     }
 
-    /// Removes every fact and starts the indices at 1 again (`reset`, `clear`).
     /// Numbers the next fact 1 again (the facts are gone; time tags go on).
     pub fn restart_index(&mut self) {
         self.next_index = 1;
     }
 
+    /// Removes every fact and starts the indices at 1 again (`reset`, `clear`).
     pub fn clear(&mut self) {
         self.facts.clear();
         self.order.clear();
